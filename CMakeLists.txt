@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+# The release version lives here; git describe refines it (see cmake/GamerVersion.cmake).
+project(gamer VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GAMER_BUILD_PYTHON "Build the pygamer Python module" ON)
+option(GAMER_BUILD_TESTS "Build the test suites" ON)
+option(GAMER_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+
+# Blender on Debian 12 runs the system interpreter; build for exactly that one, not a pyenv shim.
+set(GAMER_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter the module is built for")
+
+include(cmake/GamerVersion.cmake)
+gamer_detect_version(GAMER_VERSION_STRING)
+message(STATUS "GAMer version ${GAMER_VERSION_STRING}")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+include(cmake/FindTetGen.cmake)
+
+# Warnings apply to our own targets only (set per target in gamer_warnings()).
+function(gamer_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()
+
+add_subdirectory(core)
+if(GAMER_BUILD_PYTHON)
+  set(Python_EXECUTABLE "${GAMER_PYTHON}")
+  find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(bindings)
+endif()
+if(GAMER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GAMER_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

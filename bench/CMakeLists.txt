@@ -1,0 +1,8 @@
+# Benchmarks measure the issue targets; run them by hand (see docs/benchmarks.md), not in ctest.
+file(GLOB GAMER_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
+foreach(src ${GAMER_BENCH_SOURCES})
+  get_filename_component(name "${src}" NAME_WE)
+  add_executable(${name} "${src}")
+  target_link_libraries(${name} PRIVATE gamer::core)
+  gamer_warnings(${name})
+endforeach()

@@ -1,0 +1,13 @@
+#pragma once
+// One bind_<area>() per core area; module.cpp calls them in dependency order.
+#include <pybind11/pybind11.h>
+
+namespace gamer::bindings {
+void bind_errors(pybind11::module_& m);
+void bind_mesh(pybind11::module_& m);
+void bind_io(pybind11::module_& m);
+void bind_conditioning(pybind11::module_& m);
+void bind_analysis(pybind11::module_& m);
+void bind_tetrahedralize(pybind11::module_& m);
+void bind_molecule(pybind11::module_& m);
+}  // namespace gamer::bindings

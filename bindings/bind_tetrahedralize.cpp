@@ -1,0 +1,6 @@
+#include "bind.h"
+
+namespace gamer::bindings {
+// Filled in by the tetrahedralize work; kept so module.cpp has one fixed list of areas.
+void bind_tetrahedralize(pybind11::module_& /*m*/) {}
+}  // namespace gamer::bindings
