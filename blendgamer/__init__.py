@@ -1,0 +1,34 @@
+"""BlendGAMer: GAMer's mesh conditioning, analysis and tetrahedralization in Blender.
+
+This file holds the add-on metadata and registration only. The layers (DESIGN.md section 2):
+properties.py (data), *_ops.py (operators: read arrays, call pygamer, write back, report),
+panels.py (layout), mesh_io.py (Blender mesh <-> numpy arrays), _pygamer.py (finds the module).
+"""
+
+bl_info = {
+    "name": "GAMer: Geometry-preserving Adaptive MeshER",
+    "author": "GAMer developers",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "3D Viewport > Sidebar > GAMer",
+    "description": "Surface mesh conditioning, topology and quality checks, boundary marking "
+                   "and tetrahedralization for biophysical models",
+    "doc_url": "https://gamer.readthedocs.io",
+    "category": "Mesh",
+    "support": "COMMUNITY",
+}
+
+from . import properties, topology_ops, panels  # noqa: E402
+
+# Registration order: data first (operators and panels refer to it), layout last.
+_modules = (properties, topology_ops, panels)
+
+
+def register():
+    for module in _modules:
+        module.register()
+
+
+def unregister():
+    for module in reversed(_modules):
+        module.unregister()

@@ -1,0 +1,288 @@
+"""Blender mesh object <-> numpy arrays (the only place the add-on touches mesh geometry).
+
+Bulk data moves with foreach_get / foreach_set, never a Python loop per vertex or face. The object
+is always passed explicitly. Arrays follow pygamer's conventions: V (n,3) float64, F (m,3) int32,
+markers (m,) int32, masks (n,) / (m,) bool.
+
+* Coordinates are the mesh's local coordinates, or world coordinates (obj.matrix_world applied)
+  with world=True.
+* Polygons with more than 3 corners (n-gons, quads) are triangulated through mesh.loop_triangles
+  (Blender's own triangulation; the count is reported in MeshArrays.n_triangulated) or rejected with
+  a MeshIOError when triangulate=False.
+* Face markers are the INT attribute MARKER_ATTRIBUTE on the FACE domain (0 = unmarked); every
+  triangle of a triangulated polygon takes its polygon's marker.
+* write_mesh() into the same datablock keeps the user's other attributes (UVs, colours, creases,
+  custom layers) when the topology is unchanged: only positions (and markers) are written.
+  Otherwise the geometry is rebuilt, which drops the other attributes.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+MARKER_ATTRIBUTE = "gamer_marker"
+
+
+class MeshIOError(ValueError):
+    """A Blender mesh cannot be converted; the message names the object and what to do."""
+
+
+@dataclass
+class MeshArrays:
+    """A triangle mesh read from a Blender object.
+
+    vertices          (n,3) float64  vertex coordinates (local, or world when world is True)
+    faces             (m,3) int32    triangle corners, indices into vertices, Blender winding
+    markers           (m,)  int32    face markers from the gamer_marker attribute (0 = unmarked)
+    vertex_selection  (n,)  bool     Blender vertex selection
+    face_selection    (m,)  bool     selection of the polygon each triangle comes from
+    face_polygon      (m,)  int32    index of the Blender polygon each triangle comes from
+    n_polygons        int            number of Blender polygons
+    n_triangulated    int            number of polygons with more than 3 corners that were split
+    world             bool           whether matrix_world was applied
+    """
+    vertices: np.ndarray
+    faces: np.ndarray
+    markers: np.ndarray
+    vertex_selection: np.ndarray
+    face_selection: np.ndarray
+    face_polygon: np.ndarray
+    n_polygons: int
+    n_triangulated: int
+    world: bool
+
+
+def _mesh_of(obj):
+    if obj is None:
+        raise MeshIOError("no object given: select a mesh object")
+    if obj.type != 'MESH':
+        raise MeshIOError(f"object '{obj.name}' is a {obj.type.lower()}, not a mesh")
+    return obj.data
+
+
+def _matrix(obj):
+    return np.array(obj.matrix_world, dtype=np.float64)
+
+
+def _get(collection, attr, n, dtype, width=1):
+    buf = np.empty(n * width, dtype=dtype)
+    collection.foreach_get(attr, buf)
+    return buf if width == 1 else buf.reshape(n, width)
+
+
+def _polygon_triangles(me):
+    """Returns (faces (m,3) int32, face_polygon (m,) int32, n_triangulated) of a mesh."""
+    n_poly = len(me.polygons)
+    totals = _get(me.polygons, "loop_total", n_poly, np.int32)
+    n_big = int(np.count_nonzero(totals > 3))
+    if n_poly and n_big == 0 and int(totals.min()) == 3:
+        starts = _get(me.polygons, "loop_start", n_poly, np.int32)
+        loop_verts = _get(me.loops, "vertex_index", len(me.loops), np.int32)
+        faces = loop_verts[starts[:, None] + np.arange(3, dtype=np.int32)]
+        return faces, np.arange(n_poly, dtype=np.int32), 0
+    me.calc_loop_triangles()
+    n_tri = len(me.loop_triangles)
+    faces = _get(me.loop_triangles, "vertices", n_tri, np.int32, 3)
+    polygon = _get(me.loop_triangles, "polygon_index", n_tri, np.int32)
+    return faces, polygon, n_big
+
+
+def ngon_count(obj):
+    """Number of polygons with more than 3 corners in a mesh object."""
+    me = _mesh_of(obj)
+    totals = _get(me.polygons, "loop_total", len(me.polygons), np.int32)
+    return int(np.count_nonzero(totals > 3))
+
+
+def read_markers(me):
+    """Per-polygon markers (len(me.polygons),) int32 from the gamer_marker attribute, 0 if absent."""
+    n_poly = len(me.polygons)
+    attr = me.attributes.get(MARKER_ATTRIBUTE)
+    if attr is None:
+        return np.zeros(n_poly, dtype=np.int32)
+    if attr.domain != 'FACE' or attr.data_type != 'INT':
+        raise MeshIOError(
+            f"mesh '{me.name}' has an attribute '{MARKER_ATTRIBUTE}' of type {attr.data_type} on "
+            f"the {attr.domain} domain; GAMer markers must be INT on the FACE domain (rename or "
+            "remove that attribute)")
+    return _get(attr.data, "value", n_poly, np.int32)
+
+
+def read_mesh(obj, *, world=False, triangulate=True):
+    """Reads a mesh object into MeshArrays.
+
+    obj          a Blender object of type 'MESH' (its own mesh data, modifiers not applied); in Edit
+                 Mode the edit mesh is synced first (obj.update_from_editmode()).
+    world        apply obj.matrix_world to the coordinates (default False: local coordinates)
+    triangulate  split polygons with more than 3 corners (default True); when False they are
+                 rejected with a MeshIOError naming the first one.
+    """
+    me = _mesh_of(obj)
+    if obj.mode == 'EDIT':
+        obj.update_from_editmode()
+    n_v = len(me.vertices)
+    n_poly = len(me.polygons)
+    if not triangulate:
+        totals = _get(me.polygons, "loop_total", n_poly, np.int32)
+        big = np.flatnonzero(totals > 3)
+        if big.size:
+            first = int(big[0])
+            raise MeshIOError(
+                f"object '{obj.name}' has {big.size} polygon(s) with more than 3 corners (first: "
+                f"polygon {first} with {int(totals[first])} corners); GAMer needs triangles: "
+                "triangulate the mesh (Face > Triangulate Faces in Edit Mode) or allow n-gon "
+                "triangulation")
+    co = _get(me.vertices, "co", n_v, np.float32, 3)
+    vertices = co.astype(np.float64)
+    if world:
+        m = _matrix(obj)
+        vertices = vertices @ m[:3, :3].T + m[:3, 3]
+    faces, face_polygon, n_big = _polygon_triangles(me)
+    poly_markers = read_markers(me)
+    poly_select = _get(me.polygons, "select", n_poly, bool)
+    vsel = _get(me.vertices, "select", n_v, bool)
+    return MeshArrays(
+        vertices=vertices,
+        faces=np.ascontiguousarray(faces, dtype=np.int32),
+        markers=poly_markers[face_polygon],
+        vertex_selection=vsel,
+        face_selection=poly_select[face_polygon],
+        face_polygon=face_polygon,
+        n_polygons=n_poly,
+        n_triangulated=n_big,
+        world=bool(world),
+    )
+
+
+def _check_arrays(obj, vertices, faces, markers):
+    v = np.asarray(vertices, dtype=np.float64)
+    if v.ndim != 2 or v.shape[1] != 3:
+        raise MeshIOError(f"vertices for '{obj.name}' must have shape (n,3), got {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise MeshIOError(f"vertices for '{obj.name}' contain NaN or infinite coordinates")
+    f = np.asarray(faces)
+    if f.ndim != 2 or f.shape[1] != 3 or (f.size and f.dtype.kind not in "iu"):
+        raise MeshIOError(f"faces for '{obj.name}' must be an integer array of shape (m,3), "
+                          f"got {f.dtype} {f.shape}")
+    f = f.astype(np.int32, copy=False)
+    if f.size and (int(f.min()) < 0 or int(f.max()) >= len(v)):
+        raise MeshIOError(f"faces for '{obj.name}' index vertices outside 0..{len(v) - 1}")
+    mk = None
+    if markers is not None:
+        mk = np.asarray(markers)
+        if mk.shape != (len(f),) or (mk.size and mk.dtype.kind not in "iu"):
+            raise MeshIOError(f"markers for '{obj.name}' must be an integer array of shape "
+                              f"({len(f)},), got {mk.dtype} {mk.shape}")
+        mk = mk.astype(np.int32, copy=False)
+    return v, f, mk
+
+
+def _marker_attribute(me):
+    attr = me.attributes.get(MARKER_ATTRIBUTE)
+    if attr is not None and (attr.domain != 'FACE' or attr.data_type != 'INT'):
+        me.attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = me.attributes.new(MARKER_ATTRIBUTE, 'INT', 'FACE')
+    return attr
+
+
+def write_mesh(obj, vertices, faces, markers=None, *, world=False):
+    """Writes arrays back into obj's mesh datablock; returns 'POSITIONS' or 'REBUILT'.
+
+    vertices  (n,3) float   coordinates (world coordinates when world=True; matrix_world is
+                            inverted before they are stored)
+    faces     (m,3) int     triangles indexing vertices
+    markers   (m,)  int     face markers for the gamer_marker attribute, or None to leave them
+
+    When n equals the vertex count and faces equal what read_mesh() gives for the current mesh
+    (same triangles in the same order), only positions are written (and markers, per polygon,
+    when every triangle of a polygon carries the same marker): the user's other attributes, UVs,
+    n-gons and edges survive ('POSITIONS'). Otherwise the geometry is rebuilt from the arrays
+    ('REBUILT'); other attributes are then lost. Needs Object Mode (edit-mode data would
+    overwrite the result).
+    """
+    me = _mesh_of(obj)
+    if obj.mode == 'EDIT':
+        raise MeshIOError(f"object '{obj.name}' is in Edit Mode; switch to Object Mode before "
+                          "writing mesh data")
+    v, f, mk = _check_arrays(obj, vertices, faces, markers)
+    if world:
+        m = _matrix(obj)
+        inv = np.linalg.inv(m)
+        v = v @ inv[:3, :3].T + inv[:3, 3]
+    co = np.ascontiguousarray(v, dtype=np.float32).ravel()
+
+    if len(v) == len(me.vertices) and len(me.polygons):
+        cur_faces, cur_poly, _ = _polygon_triangles(me)
+        if cur_faces.shape == f.shape and np.array_equal(cur_faces, f):
+            poly_mk = None
+            if mk is not None:
+                poly_mk = np.zeros(len(me.polygons), dtype=np.int32)
+                poly_mk[cur_poly] = mk
+                if not np.array_equal(poly_mk[cur_poly], mk):
+                    poly_mk = None   # triangles of one polygon disagree: rebuild below
+            if mk is None or poly_mk is not None:
+                me.vertices.foreach_set("co", co)
+                if poly_mk is not None:
+                    _marker_attribute(me).data.foreach_set("value", poly_mk)
+                me.update()
+                return 'POSITIONS'
+
+    me.clear_geometry()
+    n_v, n_f = len(v), len(f)
+    me.vertices.add(n_v)
+    me.vertices.foreach_set("co", co)
+    me.loops.add(3 * n_f)
+    me.loops.foreach_set("vertex_index", np.ascontiguousarray(f, dtype=np.int32).ravel())
+    me.polygons.add(n_f)
+    me.polygons.foreach_set("loop_start", np.arange(0, 3 * n_f, 3, dtype=np.int32))
+    me.polygons.foreach_set("loop_total", np.full(n_f, 3, dtype=np.int32))
+    me.update(calc_edges=True)
+    if mk is not None:
+        _marker_attribute(me).data.foreach_set("value", mk)
+    return 'REBUILT'
+
+
+def edge_vertices(obj):
+    """Blender edges as vertex pairs, (k,2) int32."""
+    me = _mesh_of(obj)
+    return _get(me.edges, "vertices", len(me.edges), np.int32, 2)
+
+
+def edge_indices(obj, pairs):
+    """Indices of the Blender edges joining the given vertex pairs ((k,2) int), in any order.
+
+    Pairs that are not an edge of the mesh are skipped."""
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    edges = edge_vertices(obj).astype(np.int64)
+    if not len(pairs) or not len(edges):
+        return np.zeros(0, dtype=np.int64)
+    n = int(max(edges.max(), pairs.max())) + 1
+    keys = np.minimum(edges[:, 0], edges[:, 1]) * n + np.maximum(edges[:, 0], edges[:, 1])
+    want = np.minimum(pairs[:, 0], pairs[:, 1]) * n + np.maximum(pairs[:, 0], pairs[:, 1])
+    order = np.argsort(keys)
+    pos = np.searchsorted(keys[order], want)
+    pos = np.minimum(pos, len(keys) - 1)
+    hit = keys[order][pos] == want
+    return np.unique(order[pos[hit]])
+
+
+def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
+    """Sets the Blender selection flags from boolean masks (None leaves that domain alone).
+
+    vertex_mask (n,) bool, edge_mask (len(mesh.edges),) bool, face_mask (len(mesh.polygons),)
+    bool. Needs Object Mode; Edit Mode picks the flags up when it is entered."""
+    me = _mesh_of(obj)
+    if obj.mode == 'EDIT':
+        raise MeshIOError(f"object '{obj.name}' is in Edit Mode; switch to Object Mode before "
+                          "writing the selection")
+    for coll, mask, what in ((me.vertices, vertex_mask, "vertex"), (me.edges, edge_mask, "edge"),
+                             (me.polygons, face_mask, "face")):
+        if mask is None:
+            continue
+        mask = np.asarray(mask, dtype=bool)
+        if mask.shape != (len(coll),):
+            raise MeshIOError(f"{what} mask for '{obj.name}' must have shape ({len(coll)},), "
+                              f"got {mask.shape}")
+        coll.foreach_set("select", mask)
+    me.update()

@@ -1,0 +1,143 @@
+"""The GAMer tab of the 3D viewport sidebar (layout only; no computation here)."""
+import bpy
+from bpy.types import Panel
+
+from . import _pygamer, info
+
+
+class GAMerPanelMixin:
+    """Shared placement of every GAMer panel: 3D viewport, sidebar (N panel), "GAMer" tab."""
+    bl_space_type = 'VIEW_3D'
+    bl_region_type = 'UI'
+    bl_category = "GAMer"
+
+
+def _placeholder(layout, *lines):
+    col = layout.column(align=True)
+    for i, line in enumerate(lines):
+        col.label(text=line, icon='INFO' if i == 0 else 'BLANK1')
+
+
+class GAMER_PT_surface_conditioning(GAMerPanelMixin, Panel):
+    bl_label = "Surface Mesh Conditioning"
+    bl_idname = "GAMER_PT_surface_conditioning"
+    bl_order = 0
+
+    def draw(self, context):
+        _placeholder(self.layout, "Coming in a later release:",
+                     "smoothing, edge flips, coarsening,", "normal smoothing, hole filling")
+
+
+class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):
+    bl_label = "Mesh Quality"
+    bl_idname = "GAMER_PT_mesh_quality"
+    bl_order = 1
+
+    def draw(self, context):
+        layout = self.layout
+        settings = context.scene.gamer
+        col = layout.column()
+        col.prop(settings, "ngon_handling")
+        col.prop(settings, "select_offenders")
+        op = col.operator("gamer.check_topology", icon='MESH_DATA')
+        op.ngon_handling = settings.ngon_handling
+        op.select_offenders = settings.select_offenders
+
+        obj = context.active_object
+        if obj is None:
+            return
+        report = obj.gamer.topology
+        if report.error:
+            box = layout.box()
+            box.label(text="Last check failed:", icon='ERROR')
+            box.label(text=report.error)
+            return
+        if not report.checked:
+            layout.label(text="Not checked yet")
+            return
+        box = layout.box()
+        box.label(text=f"Topology of '{report.mesh_name}'", icon='MESH_DATA')
+        grid = box.grid_flow(columns=2, even_columns=False, align=True)
+        rows = (
+            ("Vertices / edges / faces",
+             f"{report.n_vertices} / {report.n_edges} / {report.n_faces}", 'NONE'),
+            ("Components", str(report.components), 'NONE'),
+            ("Boundary edges", str(report.boundary_edges),
+             'CHECKMARK' if report.boundary_edges == 0 else 'ERROR'),
+            ("Non-manifold edges", str(report.nonmanifold_edges),
+             'CHECKMARK' if report.nonmanifold_edges == 0 else 'ERROR'),
+            ("Non-manifold vertices", str(report.nonmanifold_vertices),
+             'CHECKMARK' if report.nonmanifold_vertices == 0 else 'ERROR'),
+            ("Isolated vertices", str(report.isolated_vertices),
+             'CHECKMARK' if report.isolated_vertices == 0 else 'ERROR'),
+            ("Orientable", "yes" if report.orientable else "no",
+             'CHECKMARK' if report.orientable else 'ERROR'),
+            ("Consistently wound", "yes" if report.consistently_oriented else
+             f"no ({report.inconsistent_edges} edges)",
+             'CHECKMARK' if report.consistently_oriented else 'ERROR'),
+            ("Euler characteristic", str(report.euler_characteristic), 'NONE'),
+        )
+        for label, value, icon in rows:
+            grid.label(text=label)
+            grid.label(text=value, icon=icon)
+        if report.n_triangulated:
+            box.label(text=f"{report.n_triangulated} n-gons triangulated for the check",
+                      icon='INFO')
+
+
+class GAMER_PT_boundary_marking(GAMerPanelMixin, Panel):
+    bl_label = "Boundary Marking"
+    bl_idname = "GAMER_PT_boundary_marking"
+    bl_order = 2
+
+    def draw(self, context):
+        _placeholder(self.layout, "Coming in a later release:",
+                     "named boundaries with integer markers", "assigned to selected faces")
+
+
+class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
+    bl_label = "Tetrahedralization"
+    bl_idname = "GAMER_PT_tetrahedralization"
+    bl_order = 3
+
+    def draw(self, context):
+        _placeholder(self.layout, "Coming in a later release:",
+                     "domains, holes and region markers,", "TetGen quality settings and export")
+
+
+class GAMER_PT_info(GAMerPanelMixin, Panel):
+    bl_label = "Info"
+    bl_idname = "GAMER_PT_info"
+    bl_order = 4
+
+    def draw(self, context):
+        layout = self.layout
+        col = layout.column(align=True)
+        col.label(text="BlendGAMer " + ".".join(map(str, info.ADDON_VERSION)))
+        version = _pygamer.version()
+        if version is None:
+            col.label(text="pygamer: not available", icon='ERROR')
+            col.label(text="(see the Check Topology error)")
+        else:
+            col.label(text=f"pygamer {version}")
+        layout.label(text="If GAMer helps your research, please cite:")
+        for citation in info.CITATIONS:
+            box = layout.box()
+            col = box.column(align=True)
+            for line in citation["lines"]:
+                col.label(text=line)
+            box.operator("wm.url_open", text="Open DOI", icon='URL').url = citation["url"]
+
+
+_classes = (GAMER_PT_surface_conditioning, GAMER_PT_mesh_quality, GAMER_PT_boundary_marking,
+            GAMER_PT_tetrahedralization, GAMER_PT_info)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

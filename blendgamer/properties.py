@@ -1,0 +1,94 @@
+"""Add-on data (no behaviour): settings on the scene, results stored on each object.
+
+Scene.gamer  -> GAMerSceneSettings   options shared by the operators
+Object.gamer -> GAMerObjectProperties per-object results (the last topology report)
+"""
+import bpy
+from bpy.props import BoolProperty, EnumProperty, IntProperty, PointerProperty, StringProperty
+from bpy.types import PropertyGroup
+
+# Counts are stored in 32-bit ints (Blender IntProperty).
+_INT_MAX = 2**31 - 1
+
+NGON_ITEMS = (
+    ('TRIANGULATE', "Triangulate",
+     "Split polygons with more than 3 corners into triangles when the mesh is read "
+     "(the mesh itself is not changed)"),
+    ('REJECT', "Reject", "Refuse meshes that contain polygons with more than 3 corners"),
+)
+
+
+def _count(name, description):
+    return IntProperty(name=name, description=description, default=0, min=0, max=_INT_MAX)
+
+
+class GAMerTopologyReport(PropertyGroup):
+    """The result of the last Check Topology run on an object."""
+    checked: BoolProperty(
+        name="Checked", description="Check Topology has run on this object", default=False)
+    error: StringProperty(
+        name="Error", description="Why the last Check Topology failed (empty when it succeeded)",
+        default="")
+    mesh_name: StringProperty(
+        name="Mesh", description="Name of the mesh datablock that was checked", default="")
+    n_vertices: _count("Vertices", "Number of vertices of the checked mesh")
+    n_edges: _count("Edges", "Number of edges of the checked triangle mesh")
+    n_faces: _count("Faces", "Number of triangles of the checked mesh")
+    n_triangulated: _count(
+        "Triangulated Polygons", "Polygons with more than 3 corners split into triangles for the check")
+    components: _count("Components", "Number of edge-connected components of the faces")
+    boundary_edges: _count("Boundary Edges", "Edges with exactly one face (holes, open borders)")
+    nonmanifold_edges: _count("Non-manifold Edges", "Edges shared by three or more faces")
+    nonmanifold_vertices: _count(
+        "Non-manifold Vertices", "Vertices whose faces form more than one fan (bow-ties)")
+    isolated_vertices: _count("Isolated Vertices", "Vertices used by no face")
+    inconsistent_edges: _count(
+        "Inconsistent Edges", "Edges whose two faces wind in opposite directions (flipped faces)")
+    euler_characteristic: IntProperty(
+        name="Euler Characteristic", description="V - E + F of the triangle mesh (2 for a sphere)",
+        default=0, min=-_INT_MAX, max=_INT_MAX)
+    orientable: BoolProperty(
+        name="Orientable", description="Every component can be wound consistently", default=False)
+    consistently_oriented: BoolProperty(
+        name="Consistently Oriented", description="Every edge's two faces wind the same way",
+        default=False)
+    closed: BoolProperty(name="Closed", description="The mesh has no boundary edges", default=False)
+    manifold: BoolProperty(
+        name="Manifold", description="No non-manifold edges or vertices", default=False)
+
+
+class GAMerObjectProperties(PropertyGroup):
+    """Per-object GAMer data (Object.gamer)."""
+    topology: PointerProperty(type=GAMerTopologyReport, name="Topology Report",
+                              description="Result of the last Check Topology")
+
+
+class GAMerSceneSettings(PropertyGroup):
+    """Options shared by the GAMer operators (Scene.gamer)."""
+    ngon_handling: EnumProperty(
+        name="N-gons", description="What to do with polygons that have more than 3 corners",
+        items=NGON_ITEMS, default='TRIANGULATE')
+    select_offenders: BoolProperty(
+        name="Select Problems",
+        description="In Edit Mode, Check Topology selects the vertices and edges it reports "
+                    "(boundary, non-manifold, isolated and inconsistently wound)",
+        default=True)
+
+
+_classes = (GAMerTopologyReport, GAMerObjectProperties, GAMerSceneSettings)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+    bpy.types.Object.gamer = PointerProperty(type=GAMerObjectProperties, name="GAMer",
+                                             description="GAMer data of this object")
+    bpy.types.Scene.gamer = PointerProperty(type=GAMerSceneSettings, name="GAMer",
+                                            description="GAMer settings of this scene")
+
+
+def unregister():
+    del bpy.types.Scene.gamer
+    del bpy.types.Object.gamer
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)
