@@ -366,7 +366,7 @@ class SimplicialComplex {
 
   template <int K>
   Index facet_index(Index s, int i) const {
-    if constexpr (K == 1) return store<1>().verts[s][i];
+    if constexpr (K == 1) return store<1>().verts[s][1 - i];  // the vertex opposite vertex i
     else return store<K>().facets[s][i];
   }
 

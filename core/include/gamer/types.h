@@ -1,6 +1,7 @@
 #pragma once
 // Scalar and index types shared by every part of the core.
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products on Vec3
 #include <array>
 #include <cstdint>
 #include <functional>
