@@ -1,2 +1,8 @@
-"""pygamer: GAMer's mesh generation and conditioning library for Python (no Blender needed)."""
-from ._core import __version__, MeshError, FileError, Cancelled  # noqa: F401
+"""pygamer: GAMer's mesh generation and conditioning library for Python (no Blender needed).
+
+Arrays: V (n, 3) float64 positions, F (m, 3) int faces (rows of V, counter-clockwise seen from
+outside), markers (m,) int32 (0 = unmarked). Errors: ValueError for malformed arguments,
+MeshError for meshes an operation cannot handle, FileError (a MeshError and an OSError) for files.
+"""
+from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
+from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401

@@ -1,0 +1,58 @@
+"""Checks and converts user arrays before they reach C++; every message says what to fix."""
+import numpy as np
+
+_INT32 = np.iinfo(np.int32)
+
+
+def vertices(V, name="V"):
+    """(n, 3) float64 C-contiguous copy-free when possible; ValueError if wrong or non-finite."""
+    a = np.asarray(V)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (n, 3), got shape {a.shape}")
+    if a.dtype == bool or not np.issubdtype(a.dtype, np.number) or np.issubdtype(a.dtype, np.complexfloating):
+        raise ValueError(f"{name} must hold real numbers, got dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    finite = np.isfinite(a).all(axis=1)
+    if not finite.all():
+        row = int(np.flatnonzero(~finite)[0])
+        raise ValueError(f"{name} row {row} is not finite: {a[row].tolist()}")
+    return a
+
+
+def indices(F, n_vertices, width, name="F", what="face"):
+    """(m, width) int64 rows of vertex indices in [0, n_vertices), no vertex repeated in a row."""
+    a = np.asarray(F)
+    if a.size == 0 and a.ndim in (1, 2):
+        a = a.reshape(0, width)
+    if a.ndim != 2 or a.shape[1] != width:
+        raise ValueError(f"{name} must have shape (m, {width}), got shape {a.shape}")
+    if not np.issubdtype(a.dtype, np.integer) or a.dtype == bool:
+        raise ValueError(f"{name} must be an integer array, got dtype {a.dtype} "
+                         f"(use {name}.astype(np.int64) if it holds whole numbers)")
+    a = np.ascontiguousarray(a, dtype=np.int64)
+    if a.size:
+        bad = (a < 0) | (a >= n_vertices)
+        if bad.any():
+            row, col = (int(x) for x in np.argwhere(bad)[0])
+            raise ValueError(f"{name} row {row} ({what} {row}) refers to vertex {int(a[row, col])}, "
+                             f"but there are {n_vertices} vertices (valid: 0..{n_vertices - 1})")
+        s = np.sort(a, axis=1)
+        repeated = (s[:, 1:] == s[:, :-1]).any(axis=1)
+        if repeated.any():
+            row = int(np.flatnonzero(repeated)[0])
+            raise ValueError(f"{name} row {row} ({what} {row}) repeats a vertex: {a[row].tolist()}")
+    return a
+
+
+def markers(values, count, name="markers", what="face"):
+    """(count,) int32, or None when values is None."""
+    if values is None:
+        return None
+    a = np.asarray(values)
+    if a.ndim != 1 or a.shape[0] != count:
+        raise ValueError(f"{name} must have shape ({count},) (one per {what}), got shape {a.shape}")
+    if not np.issubdtype(a.dtype, np.integer) or a.dtype == bool:
+        raise ValueError(f"{name} must be an integer array, got dtype {a.dtype}")
+    if a.size and (a.min() < _INT32.min or a.max() > _INT32.max):
+        raise ValueError(f"{name} must fit in 32-bit integers")
+    return np.ascontiguousarray(a, dtype=np.int32)
