@@ -80,6 +80,8 @@ class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):
         for label, value, icon in rows:
             grid.label(text=label)
             grid.label(text=value, icon=icon)
+        if report.duplicate_faces:
+            box.label(text=f"{report.duplicate_faces} duplicate faces ignored", icon='ERROR')
         if report.n_triangulated:
             box.label(text=f"{report.n_triangulated} n-gons triangulated for the check",
                       icon='INFO')

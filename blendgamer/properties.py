@@ -36,7 +36,9 @@ class GAMerTopologyReport(PropertyGroup):
     n_faces: _count("Faces", "Number of triangles of the checked mesh")
     n_triangulated: _count(
         "Triangulated Polygons", "Polygons with more than 3 corners split into triangles for the check")
-    components: _count("Components", "Number of edge-connected components of the faces")
+    duplicate_faces: _count(
+        "Duplicate Faces", "Triangles with the same three vertices as an earlier one; ignored")
+    components: _count("Components", "Number of connected pieces (pieces touching at a single vertex count as one)")
     boundary_edges: _count("Boundary Edges", "Edges with exactly one face (holes, open borders)")
     nonmanifold_edges: _count("Non-manifold Edges", "Edges shared by three or more faces")
     nonmanifold_vertices: _count(

@@ -13,7 +13,7 @@ from . import _pygamer, mesh_io
 from .properties import NGON_ITEMS
 
 
-def summary_text(name, topo, n_triangulated=0):
+def summary_text(name, topo, n_triangulated=0, duplicates=0):
     """One line describing a pygamer topology dict (the INFO report of Check Topology)."""
     def plural(n, word):
         return f"{n} {word}{'' if n == 1 else 's'}"
@@ -43,10 +43,12 @@ def summary_text(name, topo, n_triangulated=0):
               f"{topo['n_faces']} triangles")
     if n_triangulated:
         counts += f"; {plural(n_triangulated, 'polygon')} triangulated for the check"
+    if duplicates:
+        counts += f"; {plural(duplicates, 'duplicate face')} ignored"
     return f"{name}: " + ", ".join(parts) + f" ({counts})"
 
 
-def _store(report, mesh_name, topo, n_triangulated):
+def _store(report, mesh_name, topo, n_triangulated, duplicates):
     report.checked = True
     report.error = ""
     report.mesh_name = mesh_name
@@ -54,6 +56,7 @@ def _store(report, mesh_name, topo, n_triangulated):
     report.n_edges = int(topo["n_edges"])
     report.n_faces = int(topo["n_faces"])
     report.n_triangulated = int(n_triangulated)
+    report.duplicate_faces = int(duplicates)
     report.components = int(topo["components"])
     report.boundary_edges = len(topo["boundary_edges"])
     report.nonmanifold_edges = len(topo["nonmanifold_edges"])
@@ -128,8 +131,10 @@ class GAMER_OT_check_topology(Operator):
                 raise mesh_io.MeshIOError(
                     f"mesh '{obj.data.name}' has no faces ({len(arrays.vertices)} vertices); "
                     "Check Topology needs triangles")
-            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
+            mesh, build = pygamer.SurfaceMesh.from_arrays(
+                arrays.vertices, arrays.faces, arrays.markers, return_report=True)
             topo = mesh.topology()
+            duplicates = int(build["duplicate_faces_dropped"])
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
             return self._fail(obj, str(exc))
 
@@ -148,8 +153,8 @@ class GAMER_OT_check_topology(Operator):
             finally:
                 bpy.ops.object.mode_set(mode='EDIT')
 
-        _store(obj.gamer.topology, obj.data.name, topo, arrays.n_triangulated)
-        self.report({'INFO'}, summary_text(obj.name, topo, arrays.n_triangulated))
+        _store(obj.gamer.topology, obj.data.name, topo, arrays.n_triangulated, duplicates)
+        self.report({'INFO'}, summary_text(obj.name, topo, arrays.n_triangulated, duplicates))
         return {'FINISHED'}
 
 

@@ -64,9 +64,24 @@ def test_two_cubes_sharing_a_vertex_have_one_bowtie_vertex():
     assert r.nonmanifold_vertices == 1
     assert r.nonmanifold_edges == 0
     assert not r.manifold
-    assert r.components == 2                    # faces connect only through edges
+    assert r.components == 1                    # connected through the shared vertex
     assert r.euler_characteristic == 15 - 36 + 24
     assert r.closed
+
+
+def test_two_separate_cubes_are_two_components():
+    V = np.concatenate([CUBE_V, CUBE_V + 3.0])
+    F = np.concatenate([CUBE_F, CUBE_F + 8])
+    r = check(add_object("pair", V, F))
+    assert r.components == 2
+    assert r.euler_characteristic == 4 and r.closed and r.manifold
+
+
+def test_duplicate_face_is_counted_and_ignored():
+    F = np.concatenate([CUBE_F, CUBE_F[3:4, [1, 2, 0]]])     # face 3 again, rotated
+    r = check(add_object("dup", CUBE_V, F))
+    assert r.duplicate_faces == 1
+    assert r.n_faces == 12 and r.closed and r.manifold and r.euler_characteristic == 2
 
 
 def test_flipped_face_is_inconsistent_on_its_three_edges():
@@ -250,7 +265,12 @@ def test_suzanne_quads_are_triangulated_and_open(data_dir):
     r = check(obj)
     assert r.n_vertices == 507
     assert r.n_triangulated == 468            # README: 468 quads + 32 triangles
-    assert r.n_faces == 2 * 468 + 32
+    tris = mesh_io.read_mesh(obj).faces
+    assert len(tris) == 2 * 468 + 32
+    # Independent count of repeated vertex triples (triangulating a quad can duplicate a triangle).
+    _, counts = np.unique(np.sort(tris, axis=1), axis=0, return_counts=True)
+    assert r.duplicate_faces == int((counts - 1).sum()) == 1
+    assert r.n_faces == len(tris) - r.duplicate_faces
     assert r.components == 3 and not r.closed
 
 
