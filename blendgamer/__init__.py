@@ -18,10 +18,12 @@ bl_info = {
     "support": "COMMUNITY",
 }
 
-from . import properties, topology_ops, panels  # noqa: E402
+from . import (boundary_ops, boundary_panel, boundary_props, domain_ops, domain_props,  # noqa: E402
+               metadata, migrate_blendgamer2, panels, properties, topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last.
-_modules = (properties, topology_ops, panels)
+_modules = (boundary_props, domain_props, migrate_blendgamer2, properties, topology_ops,
+            boundary_ops, domain_ops, metadata, boundary_panel, panels)
 
 
 def register():

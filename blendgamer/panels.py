@@ -2,7 +2,7 @@
 import bpy
 from bpy.types import Panel
 
-from . import _pygamer, info
+from . import _pygamer, boundary_panel, info
 
 
 class GAMerPanelMixin:
@@ -93,8 +93,7 @@ class GAMER_PT_boundary_marking(GAMerPanelMixin, Panel):
     bl_order = 2
 
     def draw(self, context):
-        _placeholder(self.layout, "Coming in a later release:",
-                     "named boundaries with integer markers", "assigned to selected faces")
+        boundary_panel.draw_boundary_marking(self.layout, context)
 
 
 class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
@@ -103,8 +102,8 @@ class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
     bl_order = 3
 
     def draw(self, context):
-        _placeholder(self.layout, "Coming in a later release:",
-                     "domains, holes and region markers,", "TetGen quality settings and export")
+        boundary_panel.draw_domains(self.layout, context)
+        _placeholder(self.layout, "Coming in a later release:", "TetGen quality settings and export")
 
 
 class GAMER_PT_info(GAMerPanelMixin, Panel):

@@ -1,11 +1,18 @@
 """Add-on data (no behaviour): settings on the scene, results stored on each object.
 
 Scene.gamer  -> GAMerSceneSettings   options shared by the operators
-Object.gamer -> GAMerObjectProperties per-object results (the last topology report)
+Object.gamer -> GAMerObjectProperties per-object results (the last topology report), boundaries,
+                domain settings
+Layout, schema versions and the names reserved by BlendGAMer 2: docs/metadata.md.
 """
 import bpy
-from bpy.props import BoolProperty, EnumProperty, IntProperty, PointerProperty, StringProperty
+from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, IntProperty,
+                       PointerProperty, StringProperty)
 from bpy.types import PropertyGroup
+
+from .boundary_props import GAMerBoundary
+from .domain_props import GAMerDomain
+from .migrate_blendgamer2 import GAMerBlendGAMer2Settings
 
 # Counts are stored in 32-bit ints (Blender IntProperty).
 _INT_MAX = 2**31 - 1
@@ -63,6 +70,18 @@ class GAMerObjectProperties(PropertyGroup):
     """Per-object GAMer data (Object.gamer)."""
     topology: PointerProperty(type=GAMerTopologyReport, name="Topology Report",
                               description="Result of the last Check Topology")
+    # Boundary marking, domains, schema (boundary_props.py, domain_props.py, metadata.py)
+    schema_version: IntProperty(
+        name="Schema Version", description="Layout version of this object's GAMer data "
+        "(0 = not stamped yet)", default=0, min=0)
+    boundaries: CollectionProperty(
+        type=GAMerBoundary, name="Boundaries",
+        description="Named boundaries; their faces carry the marker in gamer_marker")
+    active_boundary_index: IntProperty(name="Active Boundary", default=0, min=0)
+    boundary_message: StringProperty(
+        name="Boundary Message", description="Result of the last boundary edit", default="")
+    domain: PointerProperty(type=GAMerDomain, name="Domain",
+                            description="Tetrahedralization settings of this object")
 
 
 class GAMerSceneSettings(PropertyGroup):
@@ -75,6 +94,15 @@ class GAMerSceneSettings(PropertyGroup):
         description="In Edit Mode, Check Topology selects the vertices and edges it reports "
                     "(boundary, non-manifold, isolated and inconsistently wound)",
         default=True)
+    # Metadata and the domain list (metadata.py, domain_ops.py)
+    schema_version: IntProperty(
+        name="Schema Version", description="Layout version of this scene's GAMer data "
+        "(0 = not stamped yet)", default=0, min=0)
+    migration_log: StringProperty(
+        name="Migration Log", description="What the last metadata migration changed", default="")
+    active_domain_index: IntProperty(name="Active Domain", default=0, min=0)
+    blendgamer2: PointerProperty(type=GAMerBlendGAMer2Settings, name="BlendGAMer 2 Settings",
+                                 description="Settings migrated from a BlendGAMer 2 file")
 
 
 _classes = (GAMerTopologyReport, GAMerObjectProperties, GAMerSceneSettings)

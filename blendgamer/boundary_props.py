@@ -1,0 +1,108 @@
+"""Boundary data (Object.gamer.boundaries): named boundaries with a unique integer marker and a colour.
+
+Where markers live (docs/markers.md):
+* per face: the INT attribute "gamer_marker" on the FACE domain (mesh_io.MARKER_ATTRIBUTE) holds the
+  boundary's MARKER VALUE; UNMARKED (0) means the face belongs to no boundary (gamer::kUnmarked).
+* per object: Object.gamer.boundaries, one GAMerBoundary per boundary (name, marker, colour).
+* display only: the BYTE_COLOR attribute "gamer_marker_color" on the CORNER domain, rewritten from
+  the boundary colours (boundary_ops.update_marker_colors); never the user's materials.
+
+Editing a boundary's marker value relabels its faces (old value -> new value). A value that is 0 or
+already used by another boundary of the same object is refused: the old value is put back and the
+reason is stored in Object.gamer.boundary_message (shown in the Boundary Marking panel) and printed.
+Changing a colour rewrites the colour attribute.
+"""
+import bpy
+from bpy.props import FloatVectorProperty, IntProperty
+from bpy.types import PropertyGroup
+
+UNMARKED = 0                                   # == gamer::kUnmarked; exporters write it as is
+UNMARKED_COLOR = (0.8, 0.8, 0.8, 1.0)          # colour of unmarked faces in the colour attribute
+UNLISTED_COLOR = (1.0, 0.0, 1.0, 1.0)          # faces whose marker no listed boundary has
+MARKER_MIN, MARKER_MAX = -2**31, 2**31 - 1
+
+
+def _owner(boundary):
+    """The object whose boundary list holds this boundary."""
+    return boundary.id_data
+
+
+def _marker_changed(self, context):
+    obj = _owner(self)
+    new, old = self.marker, self.applied_marker
+    if new == old:
+        return
+    problem = None
+    if new == UNMARKED:
+        problem = (f"marker value {UNMARKED} is reserved for unmarked faces; boundary "
+                   f"'{self.name}' keeps {old}")
+    else:
+        for other in obj.gamer.boundaries:
+            if other != self and other.applied_marker == new:
+                problem = (f"marker value {new} is already used by boundary '{other.name}' of "
+                           f"'{obj.name}'; boundary '{self.name}' keeps {old} (marker values are "
+                           "unique per object)")
+                break
+    if problem is None:
+        from . import metadata
+        problem = metadata.read_only_reason()
+    if problem is not None:
+        obj.gamer.boundary_message = problem
+        print(f"GAMer: {problem}")
+        self.marker = old          # re-enters with new == applied_marker: no-op
+        return
+    from . import boundary_ops
+    n = boundary_ops.relabel_faces(obj, old, new)
+    self.applied_marker = new
+    obj.gamer.boundary_message = (f"boundary '{self.name}': marker {old} -> {new} "
+                                  f"({n} face{'' if n == 1 else 's'} relabelled)")
+    boundary_ops.update_marker_colors(obj)
+
+
+def _color_changed(self, context):
+    from . import boundary_ops
+    boundary_ops.update_marker_colors(_owner(self))
+
+
+class GAMerBoundary(PropertyGroup):
+    """One named boundary of an object: the faces whose gamer_marker equals `marker`."""
+    # `name` (the display name) is PropertyGroup's own string property.
+    marker: IntProperty(
+        name="Marker", description="Integer written to the faces of this boundary and exported as "
+        "their face marker; unique per object, never 0 (0 = unmarked)",
+        default=1, min=MARKER_MIN, max=MARKER_MAX, update=_marker_changed)
+    applied_marker: IntProperty(
+        name="Applied Marker", description="The marker value the faces of this boundary carry "
+        "(internal: lets an edit of Marker relabel the faces, or be refused)",
+        default=1, min=MARKER_MIN, max=MARKER_MAX, options={'HIDDEN'})
+    color: FloatVectorProperty(
+        name="Colour", description="Colour of this boundary's faces in the gamer_marker_color "
+        "attribute (Solid shading, Attribute colour)", subtype='COLOR', size=4, min=0.0, max=1.0,
+        default=(0.8, 0.2, 0.2, 1.0), update=_color_changed)
+
+
+def boundary_by_marker(obj, value):
+    for b in obj.gamer.boundaries:
+        if b.applied_marker == value:
+            return b
+    return None
+
+
+def active_boundary(obj):
+    g = obj.gamer
+    if 0 <= g.active_boundary_index < len(g.boundaries):
+        return g.boundaries[g.active_boundary_index]
+    return None
+
+
+_classes = (GAMerBoundary,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,129 @@
+"""Domain list operators (Tetrahedralization panel): gamer.domain_add_selected, gamer.domain_remove,
+gamer.domain_remove_all. The list is every mesh object of the scene with Object.gamer.domain.is_domain;
+the settings themselves are edited on the object (domain_props.GAMerDomain)."""
+import bpy
+from bpy.types import Operator
+
+from .domain_props import scene_domains
+
+
+def _poll(cls, context):
+    from . import metadata
+    reason = metadata.read_only_reason()
+    if reason:
+        cls.poll_message_set(reason)
+        return False
+    return True
+
+
+def active_domain_object(context):
+    """The object highlighted in the domain list (Scene.gamer.active_domain_index indexes
+    bpy.data.objects, as the UIList over that collection does), if it is a domain."""
+    i = context.scene.gamer.active_domain_index
+    if 0 <= i < len(bpy.data.objects):
+        obj = bpy.data.objects[i]
+        if obj.type == 'MESH' and obj.gamer.domain.is_domain and \
+                context.scene.objects.get(obj.name) is not None:
+            return obj
+    return None
+
+
+class GAMER_OT_domain_add_selected(Operator):
+    """Make the selected mesh objects tetrahedralization domains (each new domain gets an unused
+    region marker)"""
+    bl_idname = "gamer.domain_add_selected"
+    bl_label = "Add Selected"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        if not _poll(cls, context):
+            return False
+        if not any(o.type == 'MESH' for o in context.selected_objects):
+            cls.poll_message_set("Select one or more mesh objects")
+            return False
+        return True
+
+    def execute(self, context):
+        from . import metadata
+        used = {o.gamer.domain.region_marker for o in scene_domains(context.scene)}
+        added, skipped = [], []
+        for obj in sorted(context.selected_objects, key=lambda o: o.name):
+            if obj.type != 'MESH':
+                skipped.append(obj.name)
+                continue
+            d = obj.gamer.domain
+            if d.is_domain:
+                continue
+            if d.region_marker in used:
+                d.region_marker = max(used) + 1
+            used.add(d.region_marker)
+            d.is_domain = True
+            metadata.stamp(obj)
+            added.append(obj.name)
+        last = added[-1] if added else None
+        if last is not None:
+            context.scene.gamer.active_domain_index = bpy.data.objects.find(last)
+        msg = f"{len(added)} domain(s) added" + (f": {', '.join(added)}" if added else "")
+        if skipped:
+            msg += f"; not meshes, skipped: {', '.join(skipped)}"
+        self.report({'INFO'}, msg)
+        return {'FINISHED'}
+
+
+class GAMER_OT_domain_remove(Operator):
+    """Remove the highlighted object from the domain list (its settings are kept on the object)"""
+    bl_idname = "gamer.domain_remove"
+    bl_label = "Remove Domain"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        if not _poll(cls, context):
+            return False
+        if active_domain_object(context) is None:
+            cls.poll_message_set("No domain highlighted in the list")
+            return False
+        return True
+
+    def execute(self, context):
+        obj = active_domain_object(context)
+        obj.gamer.domain.is_domain = False
+        self.report({'INFO'}, f"'{obj.name}' is no longer a domain")
+        return {'FINISHED'}
+
+
+class GAMER_OT_domain_remove_all(Operator):
+    """Remove every object of the scene from the domain list (their settings are kept)"""
+    bl_idname = "gamer.domain_remove_all"
+    bl_label = "Remove All Domains"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        if not _poll(cls, context):
+            return False
+        if not scene_domains(context.scene):
+            cls.poll_message_set("The scene has no domains")
+            return False
+        return True
+
+    def execute(self, context):
+        objs = scene_domains(context.scene)
+        for obj in objs:
+            obj.gamer.domain.is_domain = False
+        self.report({'INFO'}, f"{len(objs)} domain(s) removed")
+        return {'FINISHED'}
+
+
+_classes = (GAMER_OT_domain_add_selected, GAMER_OT_domain_remove, GAMER_OT_domain_remove_all)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

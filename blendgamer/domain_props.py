@@ -1,0 +1,57 @@
+"""Tetrahedralization domain settings of an object (Object.gamer.domain), read by tetrahedralization.
+
+A closed surface object takes part in tetrahedralization when `is_domain` is set. A hole (`is_hole`)
+is left empty; every other domain is a region whose tetrahedra get `region_marker`, optionally with
+a maximum tetrahedron volume (`use_volume_constraint` + `volume_constraint`) and an optional region
+point (an Empty whose world location lies inside the region; none = chosen automatically).
+The Tetrahedralization panel lists the domains of the scene (objects with is_domain set).
+"""
+import bpy
+from bpy.props import BoolProperty, FloatProperty, IntProperty, PointerProperty
+from bpy.types import PropertyGroup
+
+DEFAULT_VOLUME_CONSTRAINT = 10.0
+
+
+def _is_empty(self, obj):
+    return obj.type == 'EMPTY'
+
+
+class GAMerDomain(PropertyGroup):
+    """Per-object tetrahedralization settings."""
+    is_domain: BoolProperty(
+        name="Domain", description="Tetrahedralize the inside of this closed surface", default=False)
+    is_hole: BoolProperty(
+        name="Hole", description="Leave the inside of this surface empty (no tetrahedra)",
+        default=False)
+    region_marker: IntProperty(
+        name="Region Marker", description="Marker given to the tetrahedra of this region",
+        default=1)
+    use_volume_constraint: BoolProperty(
+        name="Constrain Volume", description="Limit the volume of the tetrahedra of this region",
+        default=False)
+    volume_constraint: FloatProperty(
+        name="Max Volume", description="Largest tetrahedron volume in this region (mesh units cubed)",
+        default=DEFAULT_VOLUME_CONSTRAINT, min=0.0, soft_min=1e-6)
+    region_point: PointerProperty(
+        type=bpy.types.Object, name="Region Point", poll=_is_empty,
+        description="Optional Empty whose location is inside this region (none: chosen automatically)")
+
+
+def scene_domains(scene):
+    """Mesh objects of the scene marked as domains, in name order."""
+    return sorted((o for o in scene.objects if o.type == 'MESH' and o.gamer.domain.is_domain),
+                  key=lambda o: o.name)
+
+
+_classes = (GAMerDomain,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)
