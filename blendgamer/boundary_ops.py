@@ -501,7 +501,7 @@ class GAMER_OT_show_marker_colors(Operator):
         n = 0
         for space in _view3d_spaces(context):
             space.shading.type = 'SOLID'
-            space.shading.color_type = 'ATTRIBUTE'
+            space.shading.color_type = 'VERTEX'   # shown as "Attribute" (3.2+, 4.x, 5.x)
             n += 1
         self.report({'INFO'}, f"{obj.name}: marker colours written to '{COLOR_ATTRIBUTE}'; "
                     f"{_plural(n, '3D view')} set to Solid shading with Attribute colour")

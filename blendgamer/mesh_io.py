@@ -104,6 +104,15 @@ def read_markers(me):
             f"mesh '{me.name}' has an attribute '{MARKER_ATTRIBUTE}' of type {attr.data_type} on "
             f"the {attr.domain} domain; GAMer markers must be INT on the FACE domain (rename or "
             "remove that attribute)")
+    if me.is_editmode:
+        # In Edit Mode the attribute arrays read as empty (even after update_from_editmode):
+        # the values live in the edit mesh.
+        import bmesh
+        bm = bmesh.from_edit_mesh(me)
+        layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
+        if layer is None:
+            return np.zeros(n_poly, dtype=np.int32)
+        return np.fromiter((f[layer] for f in bm.faces), dtype=np.int32, count=len(bm.faces))
     return _get(attr.data, "value", n_poly, np.int32)
 
 
