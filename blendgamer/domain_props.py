@@ -38,6 +38,23 @@ class GAMerDomain(PropertyGroup):
         description="Optional Empty whose location is inside this region (none: chosen automatically)")
 
 
+def domain_settings(obj):
+    """What tetrahedralization reads for one domain object (pygamer.SurfaceMesh's domain fields):
+    {"is_hole": bool, "marker": int, "max_volume": float or None (no constraint),
+     "region_point": (x, y, z) world location of the region-point Empty, or None}.
+    A region point that is not an Empty (possible from Python; the panel offers Empties only)
+    is ignored."""
+    d = obj.gamer.domain
+    point = d.region_point
+    return {
+        "is_hole": bool(d.is_hole),
+        "marker": int(d.region_marker),
+        "max_volume": float(d.volume_constraint) if d.use_volume_constraint else None,
+        "region_point": tuple(point.matrix_world.translation)
+        if point is not None and point.type == 'EMPTY' else None,
+    }
+
+
 def scene_domains(scene):
     """Mesh objects of the scene marked as domains, in name order."""
     return sorted((o for o in scene.objects if o.type == 'MESH' and o.gamer.domain.is_domain),
