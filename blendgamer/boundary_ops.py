@@ -47,7 +47,7 @@ def _bm(obj):
 
 def read_face_markers(obj):
     """Per-polygon marker values (len(polygons),) int32; works in Object and Edit Mode."""
-    if obj.mode == 'EDIT':
+    if obj.data.is_editmode:
         bm = _bm(obj)
         layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
         if layer is None:
@@ -58,7 +58,7 @@ def read_face_markers(obj):
 
 def write_face_markers(obj, values):
     """Writes per-polygon marker values (Object Mode only)."""
-    if obj.mode == 'EDIT':
+    if obj.data.is_editmode:
         raise mesh_io.MeshIOError(f"object '{obj.name}' is in Edit Mode")
     me = obj.data
     values = np.ascontiguousarray(values, dtype=np.int32)
@@ -73,7 +73,7 @@ def relabel_faces(obj, old, new):
     """Faces carrying marker `old` get `new`; returns how many. Object or Edit Mode."""
     if obj.type != 'MESH':
         return 0
-    if obj.mode == 'EDIT':
+    if obj.data.is_editmode:
         import bmesh
         bm = _bm(obj)
         layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
@@ -145,7 +145,7 @@ def update_marker_colors(obj):
     if obj is None or obj.type != 'MESH':
         return
     me = obj.data
-    if obj.mode == 'EDIT':
+    if obj.data.is_editmode:
         import bmesh
         bm = _bm(obj)
         mk = read_face_markers(obj)

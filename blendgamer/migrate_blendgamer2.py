@@ -163,7 +163,7 @@ def _material_colors():
 def _read_face_int(obj, name):
     """A FACE INT attribute as (len(polygons),) int32 (bmesh in Edit Mode), or None if absent."""
     me = obj.data
-    if obj.mode == 'EDIT':
+    if obj.data.is_editmode:
         import bmesh
         bm = bmesh.from_edit_mesh(me)
         layer = bm.faces.layers.int.get(name)
@@ -181,7 +181,7 @@ def _read_face_int(obj, name):
 def _write_markers(obj, values):
     from . import boundary_ops, mesh_io
     me = obj.data
-    if obj.mode == 'EDIT':
+    if obj.data.is_editmode:
         import bmesh
         bm = bmesh.from_edit_mesh(me)
         layer = bm.faces.layers.int.get(mesh_io.MARKER_ATTRIBUTE)
@@ -248,7 +248,7 @@ def migrate_object(obj, log, colors=None):
                 g.active_boundary_index = i
 
     ids = _read_face_int(obj, LEGACY_MARKER_ATTRIBUTE)
-    n_faces = len(obj.data.polygons) if obj.mode != 'EDIT' else (len(ids) if ids is not None else 0)
+    n_faces = len(ids) if ids is not None else len(obj.data.polygons)
     if ids is not None:
         values = np.zeros(len(ids), dtype=np.int32)
         known = np.zeros(len(ids), dtype=bool)
