@@ -1,19 +1,17 @@
 """Boundary marking operators and the face-marker helpers they share (docs/markers.md).
 
 Face markers are the FACE INT attribute mesh_io.MARKER_ATTRIBUTE ("gamer_marker", 0 = unmarked)
-holding the boundary's marker value. Bulk work uses foreach_get/foreach_set on the attributes and
-the polygon/vertex/edge selection flags; operators working on the Edit-Mode selection switch to
-Object Mode for that (Blender writes the edit mesh back, including every attribute) and return to
-Edit Mode afterwards. Property update callbacks cannot switch modes, so in Edit Mode they go
-through bmesh instead (relabel_faces, update_marker_colors).
+holding the boundary's marker value. In Object Mode bulk work uses foreach_get/foreach_set on the
+attributes and the polygon/vertex/edge selection flags. In Edit Mode the data lives in the edit
+mesh, so bmesh is used (one pass to read a flag or layer, then only the faces that change are
+written); switching to Object Mode and back would be vectorized but costs Blender far more
+(about 15 s per round trip for 1M faces on the test machine, against ~1 s for the bmesh passes).
 
 Operators: gamer.boundary_add, gamer.boundary_remove, gamer.boundary_remove_all,
 gamer.boundary_assign, gamer.boundary_unassign, gamer.boundary_select (deselect=True to
 deselect), gamer.select_marked_faces (unmarked=True for the unmarked ones),
 gamer.show_marker_colors.
 """
-from contextlib import contextmanager
-
 import bpy
 import numpy as np
 from bpy.props import BoolProperty
@@ -39,10 +37,19 @@ def _get(coll, attr, n, dtype, width=1):
 
 
 # ---- face markers ----------------------------------------------------------------------------
+# Object Mode: foreach_get/foreach_set on the attribute. Edit Mode: the values live in the edit mesh
+# (the Mesh attribute arrays read as empty), so bmesh is used, touching only the faces that change.
 
 def _bm(obj):
     import bmesh
-    return bmesh.from_edit_mesh(obj.data)
+    bm = bmesh.from_edit_mesh(obj.data)
+    bm.faces.ensure_lookup_table()
+    return bm
+
+
+def _edit_done(obj):
+    import bmesh
+    bmesh.update_edit_mesh(obj.data, loop_triangles=False, destructive=False)
 
 
 def read_face_markers(obj):
@@ -56,15 +63,29 @@ def read_face_markers(obj):
     return mesh_io.read_markers(obj.data)
 
 
-def write_face_markers(obj, values):
-    """Writes per-polygon marker values (Object Mode only)."""
-    if obj.data.is_editmode:
-        raise mesh_io.MeshIOError(f"object '{obj.name}' is in Edit Mode")
+def write_face_markers(obj, values, changed=None):
+    """Writes per-polygon marker values, (len(polygons),) int. Object and Edit Mode.
+
+    changed: optional bool mask of the faces whose value differs from the stored one (Edit Mode
+    then writes only those; Object Mode always writes the whole array)."""
     me = obj.data
     values = np.ascontiguousarray(values, dtype=np.int32)
-    if values.shape != (len(me.polygons),):
-        raise mesh_io.MeshIOError(f"markers for '{obj.name}' must have shape "
-                                  f"({len(me.polygons)},), got {values.shape}")
+    n = len(_bm(obj).faces) if me.is_editmode else len(me.polygons)
+    if values.shape != (n,):
+        raise mesh_io.MeshIOError(f"markers for '{obj.name}' must have shape ({n},), got "
+                                  f"{values.shape}")
+    if me.is_editmode:
+        bm = _bm(obj)
+        layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
+        if layer is None:
+            layer = bm.faces.layers.int.new(MARKER_ATTRIBUTE)
+            changed = None
+        faces = bm.faces
+        idx = np.flatnonzero(changed) if changed is not None else np.arange(n)
+        for i, v in zip(idx.tolist(), values[idx].tolist()):
+            faces[i][layer] = v
+        _edit_done(obj)
+        return
     mesh_io._marker_attribute(me).data.foreach_set("value", values)
     me.update()
 
@@ -73,28 +94,24 @@ def relabel_faces(obj, old, new):
     """Faces carrying marker `old` get `new`; returns how many. Object or Edit Mode."""
     if obj.type != 'MESH':
         return 0
-    if obj.data.is_editmode:
-        import bmesh
-        bm = _bm(obj)
-        layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
-        if layer is None:
-            return 0
-        n = 0
-        for f in bm.faces:
-            if f[layer] == old:
-                f[layer] = new
-                n += 1
-        bmesh.update_edit_mesh(obj.data, loop_triangles=False, destructive=False)
-        return n
-    if obj.data.attributes.get(MARKER_ATTRIBUTE) is None:
+    if not obj.data.is_editmode and obj.data.attributes.get(MARKER_ATTRIBUTE) is None:
         return 0
     mk = read_face_markers(obj)
     hit = mk == old
     n = int(np.count_nonzero(hit))
     if n:
         mk[hit] = new
-        write_face_markers(obj, mk)
+        write_face_markers(obj, mk, hit)
     return n
+
+
+def face_flags(obj, flag):
+    """Per-polygon 'select' or 'hide' flags, (len(polygons),) bool; Object and Edit Mode."""
+    if obj.data.is_editmode:
+        faces = _bm(obj).faces
+        return np.fromiter((getattr(f, flag) for f in faces), dtype=bool, count=len(faces))
+    me = obj.data
+    return _get(me.polygons, flag, len(me.polygons), bool)
 
 
 # ---- colours -----------------------------------------------------------------------------------
@@ -138,29 +155,32 @@ def _color_attribute(me):
     return attr
 
 
-def update_marker_colors(obj):
+def update_marker_colors(obj, changed=None, markers=None):
     """Rewrites the gamer_marker_color attribute (CORNER, BYTE_COLOR) from the boundary colours.
 
-    Materials and material slots are never touched. Object or Edit Mode."""
+    Materials and material slots are never touched. Object or Edit Mode; in Edit Mode `changed`
+    (bool per face) limits the rewrite to those faces; `markers` saves re-reading them."""
     if obj is None or obj.type != 'MESH':
         return
     me = obj.data
-    if obj.data.is_editmode:
-        import bmesh
+    if me.is_editmode:
         bm = _bm(obj)
-        mk = read_face_markers(obj)
-        colors = face_colors(obj, mk)
+        mk = read_face_markers(obj) if markers is None else markers
         layer = bm.loops.layers.color.get(COLOR_ATTRIBUTE)
         if layer is None:
             layer = bm.loops.layers.color.new(COLOR_ATTRIBUTE)
-        for f, c in zip(bm.faces, colors.tolist()):
-            for loop in f.loops:
+            changed = None
+        idx = np.flatnonzero(changed) if changed is not None else np.arange(len(mk))
+        colors = face_colors(obj, mk[idx])
+        faces = bm.faces
+        for i, c in zip(idx.tolist(), colors.tolist()):
+            for loop in faces[i].loops:
                 loop[layer] = c
-        bmesh.update_edit_mesh(me, loop_triangles=False, destructive=False)
+        _edit_done(obj)
         return
     if not len(me.polygons):
         return
-    colors = face_colors(obj, read_face_markers(obj))
+    colors = face_colors(obj, read_face_markers(obj) if markers is None else markers)
     attr = _color_attribute(me)
     attr.data.foreach_set("color", np.ascontiguousarray(colors[loop_polygons(me)]).ravel())
     me.update()
@@ -179,15 +199,16 @@ def _used(me, face_mask, what):
 
 
 def apply_face_selection(obj, target, mode):
-    """Changes the face selection by the (len(polygons),) bool mask `target` (Object Mode).
+    """Changes the face selection by the (len(polygons),) bool mask `target`; Object or Edit Mode.
 
     mode 'ADD' selects the target faces (with their edges and vertices), 'SET' selects exactly
     them, 'REMOVE' deselects them (edges and vertices stay selected if a selected face uses them).
     Hidden faces are never selected. Returns the number of faces selected afterwards."""
+    target = np.asarray(target, dtype=bool) & ~face_flags(obj, "hide")
+    if obj.data.is_editmode:
+        return _edit_face_selection(obj, target, mode)
     me = obj.data
     n_poly = len(me.polygons)
-    hidden = _get(me.polygons, "hide", n_poly, bool)
-    target = np.asarray(target, dtype=bool) & ~hidden
     old_f = _get(me.polygons, "select", n_poly, bool)
     old_v = _get(me.vertices, "select", len(me.vertices), bool)
     old_e = _get(me.edges, "select", len(me.edges), bool)
@@ -210,17 +231,35 @@ def apply_face_selection(obj, target, mode):
     return int(np.count_nonzero(f))
 
 
-@contextmanager
-def object_mode(obj):
-    """Object Mode for the body (Edit-Mode changes written to the mesh), Edit Mode again after."""
-    was_edit = obj.mode == 'EDIT'
-    if was_edit:
-        bpy.ops.object.mode_set(mode='OBJECT')
-    try:
-        yield
-    finally:
-        if was_edit:
-            bpy.ops.object.mode_set(mode='EDIT')
+def _edit_face_selection(obj, target, mode):
+    bm = _bm(obj)
+    faces = bm.faces
+    old = face_flags(obj, "select")
+    if mode == 'SET':
+        for elems in (bm.faces, bm.edges, bm.verts):
+            for el in elems:
+                if el.select:
+                    el.select = False
+        old = np.zeros_like(old)
+        mode = 'ADD'
+    if mode == 'ADD':
+        for i in np.flatnonzero(target & ~old).tolist():
+            faces[i].select_set(True)          # flushes to its edges and vertices
+        new = old | target
+    else:
+        idx = np.flatnonzero(target & old).tolist()
+        for i in idx:
+            faces[i].select_set(False)         # deselects its edges and vertices too ...
+        verts, edges = set(), set()
+        for i in idx:
+            verts.update(faces[i].verts)
+            edges.update(faces[i].edges)
+        for el in verts | edges:               # ... so give back those a selected face uses
+            if any(f.select for f in el.link_faces):
+                el.select = True
+        new = old & ~target
+    _edit_done(obj)
+    return int(np.count_nonzero(new))
 
 
 # ---- operators ---------------------------------------------------------------------------------
@@ -280,15 +319,15 @@ class GAMER_OT_boundary_add(Operator):
 
 
 def _unmark(obj, values):
-    """Sets the faces carrying any of `values` to UNMARKED; returns how many. Object Mode."""
-    if obj.data.attributes.get(MARKER_ATTRIBUTE) is None or not values:
+    """Sets the faces carrying any of `values` to UNMARKED; returns how many."""
+    if not values:
         return 0
     mk = read_face_markers(obj)
     hit = np.isin(mk, np.array(sorted(values), dtype=np.int32))
     n = int(np.count_nonzero(hit))
     if n:
         mk[hit] = UNMARKED
-        write_face_markers(obj, mk)
+        write_face_markers(obj, mk, hit)
     return n
 
 
@@ -307,11 +346,10 @@ class GAMER_OT_boundary_remove(Operator):
         g = obj.gamer
         b = active_boundary(obj)
         name, value = b.name, b.applied_marker
-        with object_mode(obj):
-            n = _unmark(obj, {value})
-            g.boundaries.remove(g.active_boundary_index)
-            g.active_boundary_index = max(0, min(g.active_boundary_index, len(g.boundaries) - 1))
-            update_marker_colors(obj)
+        n = _unmark(obj, {value})
+        g.boundaries.remove(g.active_boundary_index)
+        g.active_boundary_index = max(0, min(g.active_boundary_index, len(g.boundaries) - 1))
+        update_marker_colors(obj)
         self.report({'INFO'}, f"{obj.name}: removed boundary '{name}' (marker {value}); "
                     f"{_plural(n, 'face')} unmarked")
         return {'FINISHED'}
@@ -339,11 +377,10 @@ class GAMER_OT_boundary_remove_all(Operator):
         obj = context.active_object
         g = obj.gamer
         k = len(g.boundaries)
-        with object_mode(obj):
-            n = _unmark(obj, {b.applied_marker for b in g.boundaries})
-            g.boundaries.clear()
-            g.active_boundary_index = 0
-            update_marker_colors(obj)
+        n = _unmark(obj, {b.applied_marker for b in g.boundaries})
+        g.boundaries.clear()
+        g.active_boundary_index = 0
+        update_marker_colors(obj)
         self.report({'INFO'}, f"{obj.name}: removed {_plural(k, 'boundary')}".replace(
             "boundarys", "boundaries") + f"; {_plural(n, 'face')} unmarked")
         return {'FINISHED'}
@@ -363,19 +400,18 @@ class GAMER_OT_boundary_assign(Operator):
         from . import metadata
         obj = context.active_object
         b = active_boundary(obj)
-        with object_mode(obj):
-            me = obj.data
-            sel = _get(me.polygons, "select", len(me.polygons), bool)
-            n = int(np.count_nonzero(sel))
-            if n == 0:
-                self.report({'WARNING'}, "No faces selected: select faces in Edit Mode first")
-                return {'CANCELLED'}
-            mk = read_face_markers(obj)
-            moved = int(np.count_nonzero((mk[sel] != UNMARKED) & (mk[sel] != b.applied_marker)))
-            mk[sel] = b.applied_marker
-            write_face_markers(obj, mk)
-            update_marker_colors(obj)
-            metadata.stamp(obj)
+        sel = face_flags(obj, "select")
+        n = int(np.count_nonzero(sel))
+        if n == 0:
+            self.report({'WARNING'}, "No faces selected: select faces in Edit Mode first")
+            return {'CANCELLED'}
+        mk = read_face_markers(obj)
+        moved = int(np.count_nonzero((mk[sel] != UNMARKED) & (mk[sel] != b.applied_marker)))
+        changed = sel & (mk != b.applied_marker)
+        mk[sel] = b.applied_marker
+        write_face_markers(obj, mk, changed)
+        update_marker_colors(obj, changed, mk)
+        metadata.stamp(obj)
         msg = f"{obj.name}: {_plural(n, 'face')} assigned to '{b.name}' (marker {b.applied_marker})"
         if moved:
             msg += f", {moved} of them taken from other boundaries"
@@ -396,16 +432,14 @@ class GAMER_OT_boundary_unassign(Operator):
     def execute(self, context):
         obj = context.active_object
         b = active_boundary(obj)
-        with object_mode(obj):
-            me = obj.data
-            sel = _get(me.polygons, "select", len(me.polygons), bool)
-            mk = read_face_markers(obj)
-            hit = sel & (mk == b.applied_marker)
-            n = int(np.count_nonzero(hit))
-            if n:
-                mk[hit] = UNMARKED
-                write_face_markers(obj, mk)
-                update_marker_colors(obj)
+        sel = face_flags(obj, "select")
+        mk = read_face_markers(obj)
+        hit = sel & (mk == b.applied_marker)
+        n = int(np.count_nonzero(hit))
+        if n:
+            mk[hit] = UNMARKED
+            write_face_markers(obj, mk, hit)
+            update_marker_colors(obj, hit, mk)
         self.report({'INFO'}, f"{obj.name}: {_plural(n, 'selected face')} removed from "
                     f"'{b.name}' (now unmarked)")
         return {'FINISHED'}
@@ -434,9 +468,8 @@ class GAMER_OT_boundary_select(Operator):
         b = active_boundary(obj)
         if not self.deselect:
             _select_mode_faces(context)
-        with object_mode(obj):
-            target = read_face_markers(obj) == b.applied_marker
-            total = apply_face_selection(obj, target, 'REMOVE' if self.deselect else 'ADD')
+        target = read_face_markers(obj) == b.applied_marker
+        total = apply_face_selection(obj, target, 'REMOVE' if self.deselect else 'ADD')
         verb = "deselected" if self.deselect else "selected"
         self.report({'INFO'}, f"{obj.name}: {_plural(int(target.sum()), 'face')} of '{b.name}' "
                     f"{verb} ({total} selected)")
@@ -460,10 +493,9 @@ class GAMER_OT_select_marked_faces(Operator):
     def execute(self, context):
         obj = context.active_object
         _select_mode_faces(context)
-        with object_mode(obj):
-            mk = read_face_markers(obj)
-            target = (mk == UNMARKED) if self.unmarked else (mk != UNMARKED)
-            apply_face_selection(obj, target, 'ADD' if self.extend else 'SET')
+        mk = read_face_markers(obj)
+        target = (mk == UNMARKED) if self.unmarked else (mk != UNMARKED)
+        apply_face_selection(obj, target, 'ADD' if self.extend else 'SET')
         what = "unmarked" if self.unmarked else "marked"
         self.report({'INFO'}, f"{obj.name}: {_plural(int(target.sum()), what + ' face')} selected")
         return {'FINISHED'}
@@ -492,12 +524,11 @@ class GAMER_OT_show_marker_colors(Operator):
 
     def execute(self, context):
         obj = context.active_object
-        with object_mode(obj):
-            update_marker_colors(obj)
-            me = obj.data
-            attr = me.color_attributes.get(COLOR_ATTRIBUTE)
-            if attr is not None:
-                me.color_attributes.active_color = attr
+        update_marker_colors(obj)
+        me = obj.data
+        attr = me.color_attributes.get(COLOR_ATTRIBUTE)
+        if attr is not None:
+            me.color_attributes.active_color = attr
         n = 0
         for space in _view3d_spaces(context):
             space.shading.type = 'SOLID'
