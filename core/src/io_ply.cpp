@@ -290,7 +290,7 @@ class PlyReader {
       for (std::uint64_t i = 0; i < e.count; ++i) {
         s.skip_space();
         if (s.eof())
-          fail_line(s.eof_line(), "expected " + e.name + " " + std::to_string(i + 1) + " of " +
+          fail_line(s.eof_line() + line_offset_, "expected " + e.name + " " + std::to_string(i + 1) + " of " +
                                       std::to_string(e.count) + ", found end of file");
         const std::uint64_t line = s.line() + line_offset_;
         double xyz[3] = {0, 0, 0};
