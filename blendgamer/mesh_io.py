@@ -69,27 +69,42 @@ def _get(collection, attr, n, dtype, width=1):
     return buf if width == 1 else buf.reshape(n, width)
 
 
+# Blender 3.4 stores vertex indices, loop starts and totals as unsigned ints: foreach_get/set
+# with a uint32 buffer takes the raw memcpy path, about 10x faster than int32 (which converts
+# item by item). Indices are < 2**31, so the same bytes viewed as int32 are the values.
+def _get_index(collection, attr, n, width=1):
+    return _get(collection, attr, n, np.uint32, width).view(np.int32)
+
+
+def _set_index(collection, attr, values):
+    collection.foreach_set(attr, np.ascontiguousarray(values, dtype=np.int32).ravel()
+                           .view(np.uint32))
+
+
 def _polygon_triangles(me):
     """Returns (faces (m,3) int32, face_polygon (m,) int32, n_triangulated) of a mesh."""
     n_poly = len(me.polygons)
-    totals = _get(me.polygons, "loop_total", n_poly, np.int32)
+    totals = _get_index(me.polygons, "loop_total", n_poly)
     n_big = int(np.count_nonzero(totals > 3))
     if n_poly and n_big == 0 and int(totals.min()) == 3:
-        starts = _get(me.polygons, "loop_start", n_poly, np.int32)
-        loop_verts = _get(me.loops, "vertex_index", len(me.loops), np.int32)
-        faces = loop_verts[starts[:, None] + np.arange(3, dtype=np.int32)]
+        starts = _get_index(me.polygons, "loop_start", n_poly)
+        loop_verts = _get_index(me.loops, "vertex_index", len(me.loops))
+        if np.array_equal(starts, np.arange(0, 3 * n_poly, 3, dtype=np.int32)):
+            faces = loop_verts.reshape(n_poly, 3)      # the usual layout: no gather needed
+        else:
+            faces = loop_verts[starts[:, None] + np.arange(3, dtype=np.int32)]
         return faces, np.arange(n_poly, dtype=np.int32), 0
     me.calc_loop_triangles()
     n_tri = len(me.loop_triangles)
-    faces = _get(me.loop_triangles, "vertices", n_tri, np.int32, 3)
-    polygon = _get(me.loop_triangles, "polygon_index", n_tri, np.int32)
+    faces = _get_index(me.loop_triangles, "vertices", n_tri, 3)
+    polygon = _get_index(me.loop_triangles, "polygon_index", n_tri)
     return faces, polygon, n_big
 
 
 def ngon_count(obj):
     """Number of polygons with more than 3 corners in a mesh object."""
     me = _mesh_of(obj)
-    totals = _get(me.polygons, "loop_total", len(me.polygons), np.int32)
+    totals = _get_index(me.polygons, "loop_total", len(me.polygons))
     return int(np.count_nonzero(totals > 3))
 
 
@@ -122,7 +137,7 @@ def read_mesh(obj, *, world=False, triangulate=True):
     n_v = len(me.vertices)
     n_poly = len(me.polygons)
     if not triangulate:
-        totals = _get(me.polygons, "loop_total", n_poly, np.int32)
+        totals = _get_index(me.polygons, "loop_total", n_poly)
         big = np.flatnonzero(totals > 3)
         if big.size:
             first = int(big[0])
@@ -233,10 +248,10 @@ def write_mesh(obj, vertices, faces, markers=None, *, world=False):
     me.vertices.add(n_v)
     me.vertices.foreach_set("co", co)
     me.loops.add(3 * n_f)
-    me.loops.foreach_set("vertex_index", np.ascontiguousarray(f, dtype=np.int32).ravel())
+    _set_index(me.loops, "vertex_index", f)
     me.polygons.add(n_f)
-    me.polygons.foreach_set("loop_start", np.arange(0, 3 * n_f, 3, dtype=np.int32))
-    me.polygons.foreach_set("loop_total", np.full(n_f, 3, dtype=np.int32))
+    _set_index(me.polygons, "loop_start", np.arange(0, 3 * n_f, 3, dtype=np.int32))
+    _set_index(me.polygons, "loop_total", np.full(n_f, 3, dtype=np.int32))
     me.update(calc_edges=True)
     if mk is not None:
         _marker_attribute(me).data.foreach_set("value", mk)
@@ -246,7 +261,7 @@ def write_mesh(obj, vertices, faces, markers=None, *, world=False):
 def edge_vertices(obj):
     """Blender edges as vertex pairs, (k,2) int32."""
     me = _mesh_of(obj)
-    return _get(me.edges, "vertices", len(me.edges), np.int32, 2)
+    return _get_index(me.edges, "vertices", len(me.edges), 2)
 
 
 def edge_indices(obj, pairs):

@@ -198,3 +198,21 @@ def test_edge_indices_finds_blender_edges_by_vertex_pair():
     want = [ev[3][::-1], ev[10]]               # either vertex order
     assert list(mesh_io.edge_indices(obj, want)) == [3, 10]
     assert len(mesh_io.edge_indices(obj, [[0, 6]])) == 0    # the diagonal 0-6 is no edge
+
+
+def test_writing_back_a_triangulated_ngon_mesh_keeps_the_ngons_when_markers_agree():
+    n = 3
+    V, Q = grid(n, quads=True)
+    obj = add_object("quads", V, Q)
+    a = mesh_io.read_mesh(obj)
+    per_poly = (np.arange(n * n) + 10).astype(np.int32)
+    assert mesh_io.write_mesh(obj, a.vertices + 1.0, a.faces, per_poly[a.face_polygon]) == \
+        'POSITIONS'
+    assert len(obj.data.polygons) == n * n                   # still quads
+    assert np.array_equal(mesh_io.read_markers(obj.data), per_poly)
+    assert np.array_equal(mesh_io.read_mesh(obj).vertices, V + 1.0)
+    # Triangles of one quad with different markers cannot be stored on the quad: rebuild.
+    split = np.arange(len(a.faces), dtype=np.int32)
+    assert mesh_io.write_mesh(obj, a.vertices, a.faces, split) == 'REBUILT'
+    assert len(obj.data.polygons) == 2 * n * n
+    assert np.array_equal(mesh_io.read_mesh(obj).markers, split)
