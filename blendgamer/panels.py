@@ -1,4 +1,6 @@
 """The GAMer tab of the 3D viewport sidebar (layout only; no computation here)."""
+import textwrap
+
 import bpy
 from bpy.types import Panel
 
@@ -24,8 +26,8 @@ class GAMER_PT_surface_conditioning(GAMerPanelMixin, Panel):
     bl_order = 0
 
     def draw(self, context):
-        _placeholder(self.layout, "Coming in a later release:",
-                     "smoothing, edge flips, coarsening,", "normal smoothing, hole filling")
+        _placeholder(self.layout, "Arrives in a later release:", "smoothing, edge flips,",
+                     "coarsening, normal", "smoothing, hole filling")
 
 
 class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):
@@ -57,34 +59,32 @@ class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):
             return
         box = layout.box()
         box.label(text=f"Topology of '{report.mesh_name}'", icon='MESH_DATA')
-        grid = box.grid_flow(columns=2, even_columns=False, align=True)
+        # (label, value, is a problem): problem rows are drawn in the alert colour (red).
         rows = (
-            ("Vertices / edges / faces",
-             f"{report.n_vertices} / {report.n_edges} / {report.n_faces}", 'NONE'),
-            ("Components", str(report.components), 'NONE'),
-            ("Boundary edges", str(report.boundary_edges),
-             'CHECKMARK' if report.boundary_edges == 0 else 'ERROR'),
-            ("Non-manifold edges", str(report.nonmanifold_edges),
-             'CHECKMARK' if report.nonmanifold_edges == 0 else 'ERROR'),
-            ("Non-manifold vertices", str(report.nonmanifold_vertices),
-             'CHECKMARK' if report.nonmanifold_vertices == 0 else 'ERROR'),
-            ("Isolated vertices", str(report.isolated_vertices),
-             'CHECKMARK' if report.isolated_vertices == 0 else 'ERROR'),
-            ("Orientable", "yes" if report.orientable else "no",
-             'CHECKMARK' if report.orientable else 'ERROR'),
-            ("Consistently wound", "yes" if report.consistently_oriented else
-             f"no ({report.inconsistent_edges} edges)",
-             'CHECKMARK' if report.consistently_oriented else 'ERROR'),
-            ("Euler characteristic", str(report.euler_characteristic), 'NONE'),
+            ("Vertices", str(report.n_vertices), False),
+            ("Edges", str(report.n_edges), False),
+            ("Triangles", str(report.n_faces), False),
+            ("Components", str(report.components), False),
+            ("Boundary edges", str(report.boundary_edges), report.boundary_edges > 0),
+            ("Non-manifold edges", str(report.nonmanifold_edges), report.nonmanifold_edges > 0),
+            ("Non-manifold verts", str(report.nonmanifold_vertices),
+             report.nonmanifold_vertices > 0),
+            ("Isolated verts", str(report.isolated_vertices), report.isolated_vertices > 0),
+            ("Orientable", "yes" if report.orientable else "no", not report.orientable),
+            ("Consistent winding", "yes" if report.consistently_oriented else
+             f"no: {report.inconsistent_edges}", not report.consistently_oriented),
+            ("Euler characteristic", str(report.euler_characteristic), False),
         )
-        for label, value, icon in rows:
-            grid.label(text=label)
-            grid.label(text=value, icon=icon)
+        col = box.column(align=True)
+        for label, value, problem in rows:
+            split = col.split(factor=0.75)
+            split.alert = problem
+            split.label(text=label)
+            split.label(text=value)
         if report.duplicate_faces:
             box.label(text=f"{report.duplicate_faces} duplicate faces ignored", icon='ERROR')
         if report.n_triangulated:
-            box.label(text=f"{report.n_triangulated} n-gons triangulated for the check",
-                      icon='INFO')
+            box.label(text=f"{report.n_triangulated} n-gons triangulated", icon='INFO')
 
 
 class GAMER_PT_boundary_marking(GAMerPanelMixin, Panel):
@@ -93,8 +93,8 @@ class GAMER_PT_boundary_marking(GAMerPanelMixin, Panel):
     bl_order = 2
 
     def draw(self, context):
-        _placeholder(self.layout, "Coming in a later release:",
-                     "named boundaries with integer markers", "assigned to selected faces")
+        _placeholder(self.layout, "Arrives in a later release:", "named boundaries with",
+                     "integer markers for", "the selected faces")
 
 
 class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
@@ -103,8 +103,8 @@ class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
     bl_order = 3
 
     def draw(self, context):
-        _placeholder(self.layout, "Coming in a later release:",
-                     "domains, holes and region markers,", "TetGen quality settings and export")
+        _placeholder(self.layout, "Arrives in a later release:", "domains, holes, region",
+                     "markers, TetGen quality", "settings and export")
 
 
 class GAMER_PT_info(GAMerPanelMixin, Panel):
@@ -122,11 +122,13 @@ class GAMER_PT_info(GAMerPanelMixin, Panel):
             col.label(text="(see the Check Topology error)")
         else:
             col.label(text=f"pygamer {version}")
-        layout.label(text="If GAMer helps your research, please cite:")
+        layout.label(text="Please cite GAMer:")
+        # Labels do not wrap: break the text to the sidebar width (about 7.5 px per character).
+        width = max(20, int((context.region.width - 30) / (7.5 * context.preferences.view.ui_scale)))
         for citation in info.CITATIONS:
             box = layout.box()
             col = box.column(align=True)
-            for line in citation["lines"]:
+            for line in textwrap.wrap(citation["text"], width):
                 col.label(text=line)
             box.operator("wm.url_open", text="Open DOI", icon='URL').url = citation["url"]
 
