@@ -19,7 +19,7 @@ from bpy.types import PropertyGroup
 UNMARKED = 0                                   # == gamer::kUnmarked; exporters write it as is
 UNMARKED_COLOR = (0.8, 0.8, 0.8, 1.0)          # colour of unmarked faces in the colour attribute
 UNLISTED_COLOR = (1.0, 0.0, 1.0, 1.0)          # faces whose marker no listed boundary has
-MARKER_MIN, MARKER_MAX = -2**31, 2**31 - 1
+MARKER_MIN, MARKER_MAX = -(2**31 - 1), 2**31 - 1
 
 
 def _owner(boundary):
@@ -60,8 +60,17 @@ def _marker_changed(self, context):
 
 
 def _color_changed(self, context):
-    from . import boundary_ops
-    boundary_ops.update_marker_colors(_owner(self))
+    from . import boundary_ops, metadata
+    if metadata.read_only_reason():
+        return                     # a file of a newer add-on: write nothing to the mesh
+    obj = _owner(self)
+    if obj.type != 'MESH':
+        return
+    if obj.data.is_editmode:       # only this boundary's faces change colour
+        mk = boundary_ops.read_face_markers(obj)
+        boundary_ops.update_marker_colors(obj, mk == self.applied_marker, mk)
+    else:
+        boundary_ops.update_marker_colors(obj)
 
 
 class GAMerBoundary(PropertyGroup):

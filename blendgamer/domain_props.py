@@ -26,7 +26,7 @@ class GAMerDomain(PropertyGroup):
         default=False)
     region_marker: IntProperty(
         name="Region Marker", description="Marker given to the tetrahedra of this region",
-        default=1)
+        default=1, min=-(2**31 - 1), max=2**31 - 1)
     use_volume_constraint: BoolProperty(
         name="Constrain Volume", description="Limit the volume of the tetrahedra of this region",
         default=False)

@@ -63,9 +63,15 @@ assert sorted(SCENE_STEPS) == list(range(SCHEMA_VERSION))
 assert sorted(OBJECT_STEPS) == list(range(SCHEMA_VERSION))
 
 
+_OBJECT_DATA = ("topology", "boundaries", "active_boundary_index", "domain")
+
+
 def _has_object_data(obj):
-    # Objects of this add-on's layout with schema 0 do not exist (writes stamp); legacy ones do.
-    return migrate_blendgamer2.legacy_group(obj) is not None
+    """The object holds data of this add-on or of BlendGAMer 2 (so it gets a schema stamp)."""
+    if migrate_blendgamer2.legacy_group(obj) is not None:
+        return True
+    g = obj.gamer
+    return any(g.is_property_set(name) for name in _OBJECT_DATA)
 
 
 def migrate_file():

@@ -93,7 +93,8 @@ def _prop(kind, key, default):
     if kind == 'FLOAT':
         return FloatProperty(name=key, description=desc, default=default)
     if kind == 'INT':
-        return IntProperty(name=key, description=desc, default=default)
+        return IntProperty(name=key, description=desc, default=default, min=-(2**31 - 1),
+                           max=2**31 - 1)
     if kind == 'BOOL':
         return BoolProperty(name=key, description=desc, default=default)
     return StringProperty(name=key, description=desc, default=default)

@@ -73,11 +73,13 @@ class GAMerObjectProperties(PropertyGroup):
     # Boundary marking, domains, schema (boundary_props.py, domain_props.py, metadata.py)
     schema_version: IntProperty(
         name="Schema Version", description="Layout version of this object's GAMer data "
-        "(0 = not stamped yet)", default=0, min=0)
+        "(0 = not stamped yet)", default=0, min=0, max=_INT_MAX)
     boundaries: CollectionProperty(
         type=GAMerBoundary, name="Boundaries",
         description="Named boundaries; their faces carry the marker in gamer_marker")
-    active_boundary_index: IntProperty(name="Active Boundary", default=0, min=0)
+    active_boundary_index: IntProperty(
+        name="Active Boundary", description="Index of the highlighted boundary in the list",
+        default=0, min=0, max=_INT_MAX)
     boundary_message: StringProperty(
         name="Boundary Message", description="Result of the last boundary edit", default="")
     domain: PointerProperty(type=GAMerDomain, name="Domain",
@@ -97,10 +99,12 @@ class GAMerSceneSettings(PropertyGroup):
     # Metadata and the domain list (metadata.py, domain_ops.py)
     schema_version: IntProperty(
         name="Schema Version", description="Layout version of this scene's GAMer data "
-        "(0 = not stamped yet)", default=0, min=0)
+        "(0 = not stamped yet)", default=0, min=0, max=_INT_MAX)
     migration_log: StringProperty(
         name="Migration Log", description="What the last metadata migration changed", default="")
-    active_domain_index: IntProperty(name="Active Domain", default=0, min=0)
+    active_domain_index: IntProperty(
+        name="Active Domain", description="Highlighted row of the domain list (an index into "
+        "bpy.data.objects)", default=0, min=0, max=_INT_MAX)
     blendgamer2: PointerProperty(type=GAMerBlendGAMer2Settings, name="BlendGAMer 2 Settings",
                                  description="Settings migrated from a BlendGAMer 2 file")
 

@@ -297,3 +297,16 @@ def test_write_face_markers_checks_the_shape():
     obj, V, F = make_grid()
     with pytest.raises(mesh_io.MeshIOError, match="must have shape"):
         boundary_ops.write_face_markers(obj, np.zeros(3, dtype=np.int32))
+
+
+def test_every_property_of_the_boundary_domain_and_import_groups_is_described_and_bounded():
+    from blendgamer.boundary_props import GAMerBoundary
+    from blendgamer.domain_props import GAMerDomain
+    from blendgamer.migrate_blendgamer2 import GAMerBlendGAMer2Settings
+    for cls in (GAMerBoundary, GAMerDomain, GAMerBlendGAMer2Settings):
+        for prop in cls.bl_rna.properties:
+            if prop.identifier in ("rna_type", "name"):
+                continue
+            assert prop.name and prop.description, (cls.__name__, prop.identifier)
+            if prop.type == 'INT':
+                assert prop.hard_min > -2**31, (cls.__name__, prop.identifier)

@@ -173,3 +173,25 @@ def test_no_property_uses_a_name_blendgamer2_stored_in_the_same_groups():
 def test_version_strings_parse():
     p = migrate_blendgamer2.parse_version
     assert p("(2, 0, 3)") == (2, 0, 3) and p("2.0.8") == (2, 0, 8) and p("abc") is None
+
+
+def test_colour_edit_in_a_newer_file_writes_nothing(tmp_path):
+    bpy.ops.wm.open_mainfile(filepath=str(_newer_file(tmp_path)))
+    obj = bpy.data.objects["cube"]
+
+    def colours():
+        attr = obj.data.color_attributes[boundary_ops.COLOR_ATTRIBUTE]
+        c = np.empty(len(obj.data.loops) * 4, dtype=np.float32)
+        attr.data.foreach_get("color", c)
+        return c
+    before = colours()
+    obj.gamer.boundaries[0].color = (0.0, 1.0, 0.0, 1.0)
+    assert np.array_equal(colours(), before)
+
+
+def test_objects_with_only_this_add_ons_data_are_stamped_on_save(tmp_path):
+    obj = add_object("cube", CUBE_V, CUBE_F)
+    obj.gamer.domain.region_marker = 4                      # a property edit: no stamp yet
+    assert obj.gamer.schema_version == 0
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "s.blend"))
+    assert obj.gamer.schema_version == 1
