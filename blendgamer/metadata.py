@@ -10,7 +10,8 @@ original BlendGAMer 2). On every file load (persistent load_post handler) migrat
    OBJECT_STEPS (step v turns schema v into v + 1) and stamped; each step is idempotent.
 What changed is stored as one readable line in Scene.gamer.migration_log, printed to the console
 and reported (INFO) through the gamer.report operator.
-save_pre stamps unstamped scenes / objects with SCHEMA_VERSION (never in a newer file).
+save_pre stamps unstamped scenes / objects with SCHEMA_VERSION (never in a newer file). The file
+that is already open when the add-on is enabled is migrated once from a timer.
 Policy and layout: docs/metadata.md. A schema change adds a step here and a fixture in
 tests/blender/fixtures/.
 """
@@ -130,6 +131,16 @@ def on_load_post(*_args):
     _report(migrate_file())
 
 
+def migrate_open_file():
+    """Migrates the file that is open when the add-on is enabled (load_post only sees later loads);
+    run once from a timer, as registration cannot touch bpy.data."""
+    try:
+        _report(migrate_file())
+    except Exception as exc:       # never break the session over it; the next load retries
+        print(f"GAMer metadata: migration of the open file failed: {exc}")
+    return None                    # do not repeat
+
+
 @persistent
 def on_save_pre(*_args):
     if _state["newer"]:
@@ -163,9 +174,13 @@ def register():
         bpy.app.handlers.load_post.append(on_load_post)
     if on_save_pre not in bpy.app.handlers.save_pre:
         bpy.app.handlers.save_pre.append(on_save_pre)
+    if not bpy.app.timers.is_registered(migrate_open_file):
+        bpy.app.timers.register(migrate_open_file, first_interval=0.0)
 
 
 def unregister():
+    if bpy.app.timers.is_registered(migrate_open_file):
+        bpy.app.timers.unregister(migrate_open_file)
     for handlers, fn in ((bpy.app.handlers.load_post, on_load_post),
                          (bpy.app.handlers.save_pre, on_save_pre)):
         while fn in handlers:

@@ -309,3 +309,14 @@ def test_a_newer_blendgamer2_layout_is_migrated_with_a_note(tmp_path):
     bpy.ops.wm.open_mainfile(filepath=save_legacy(tmp_path))
     assert "newer than the last known layout" in bpy.context.scene.gamer.migration_log
     assert mesh_io.read_markers(bpy.data.objects["cell"].data).tolist() == [5] * 12
+
+
+def test_the_file_open_when_the_add_on_is_enabled_is_migrated_by_the_timer():
+    legacy_cube([1] * 12, [{"name": "1", "boundary_id": 1, "boundary_name": "a", "marker": 6}])
+    for block in (bpy.context.scene, bpy.data.objects["cell"]):
+        if "schema_version" in block.gamer.keys():
+            del block.gamer["schema_version"]
+    assert bpy.app.timers.is_registered(metadata.migrate_open_file)
+    assert metadata.migrate_open_file() is None              # what the timer runs, once
+    assert mesh_io.read_markers(bpy.data.objects["cell"].data).tolist() == [6] * 12
+    assert bpy.context.scene.gamer.schema_version == 1
