@@ -477,7 +477,8 @@ class GAMER_OT_boundary_select(Operator):
 
 
 class GAMER_OT_select_marked_faces(Operator):
-    """Select every face that belongs to a boundary (marker not 0), or every unmarked face (Edit Mode)"""
+    """Select every face that belongs to a boundary (marker not 0), or every unmarked face
+    (Edit Mode)"""
     bl_idname = "gamer.select_marked_faces"
     bl_label = "Select Marked Faces"
     bl_options = {'REGISTER', 'UNDO'}

@@ -1,4 +1,4 @@
-"""Boundary data (Object.gamer.boundaries): named boundaries with a unique integer marker and a colour.
+"""Boundary data (Object.gamer.boundaries): named boundaries with a unique marker and a colour.
 
 Where markers live (docs/markers.md):
 * per face: the INT attribute "gamer_marker" on the FACE domain (mesh_io.MARKER_ATTRIBUTE) holds the

@@ -1,6 +1,7 @@
 """Domain list operators (Tetrahedralization panel): gamer.domain_add_selected, gamer.domain_remove,
-gamer.domain_remove_all. The list is every mesh object of the scene with Object.gamer.domain.is_domain;
-the settings themselves are edited on the object (domain_props.GAMerDomain)."""
+gamer.domain_remove_all. The list is every mesh object of the scene with
+Object.gamer.domain.is_domain; the settings themselves are edited on the object
+(domain_props.GAMerDomain)."""
 import bpy
 from bpy.types import Operator
 

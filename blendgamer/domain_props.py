@@ -1,4 +1,4 @@
-"""Tetrahedralization domain settings of an object (Object.gamer.domain), read by tetrahedralization.
+"""Tetrahedralization settings of an object (Object.gamer.domain), read by tetrahedralization.
 
 A closed surface object takes part in tetrahedralization when `is_domain` is set. A hole (`is_hole`)
 is left empty; every other domain is a region whose tetrahedra get `region_marker`, optionally with
@@ -20,7 +20,8 @@ def _is_empty(self, obj):
 class GAMerDomain(PropertyGroup):
     """Per-object tetrahedralization settings."""
     is_domain: BoolProperty(
-        name="Domain", description="Tetrahedralize the inside of this closed surface", default=False)
+        name="Domain", description="Tetrahedralize the inside of this closed surface",
+        default=False)
     is_hole: BoolProperty(
         name="Hole", description="Leave the inside of this surface empty (no tetrahedra)",
         default=False)
@@ -31,11 +32,13 @@ class GAMerDomain(PropertyGroup):
         name="Constrain Volume", description="Limit the volume of the tetrahedra of this region",
         default=False)
     volume_constraint: FloatProperty(
-        name="Max Volume", description="Largest tetrahedron volume in this region (mesh units cubed)",
+        name="Max Volume",
+        description="Largest tetrahedron volume in this region (mesh units cubed)",
         default=DEFAULT_VOLUME_CONSTRAINT, min=0.0, soft_min=1e-6)
     region_point: PointerProperty(
         type=bpy.types.Object, name="Region Point", poll=_is_empty,
-        description="Optional Empty whose location is inside this region (none: chosen automatically)")
+        description="Optional Empty whose location is inside this region "
+        "(none: chosen automatically)")
 
 
 def domain_settings(obj):

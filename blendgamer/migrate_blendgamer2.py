@@ -40,7 +40,8 @@ RESERVED_SCENE_KEYS = frozenset((
     "surfmesh_improvement_properties", "mesh_quality_properties", "tet_group", "surfmesh_procs"))
 RESERVED_OBJECT_KEYS = frozenset(("markers", "curvatures"))
 
-# (legacy group, key, kind, RNA default of BlendGAMer 2.0.8) -> Scene.gamer.blendgamer2.<prefix>_<key>
+# (legacy group, key, kind, RNA default of BlendGAMer 2.0.8)
+#   -> Scene.gamer.blendgamer2.<prefix>_<key>
 _F32 = lambda x: float(np.float32(x))  # noqa: E731  (defaults as the 32-bit values stored)
 SETTINGS = (
     ("conditioning", "dense_rate", 'FLOAT', 1.0),

@@ -52,7 +52,8 @@ bpy.ops.gamer.boundary_add()
 sel = np.zeros(len(F), dtype=bool)
 sel[: len(F) // 2] = True
 bpy.context.tool_settings.mesh_select_mode = (False, False, True)
-timed("apply_face_selection (Object Mode)", lambda: boundary_ops.apply_face_selection(obj, sel, 'SET'))
+timed("apply_face_selection (Object Mode)",
+      lambda: boundary_ops.apply_face_selection(obj, sel, 'SET'))
 timed("enter Edit Mode (Blender)", lambda: bpy.ops.object.mode_set(mode='EDIT'))
 timed("Assign (Edit Mode, bmesh)", lambda: bpy.ops.gamer.boundary_assign())
 timed("Select boundary faces", lambda: bpy.ops.gamer.boundary_select())

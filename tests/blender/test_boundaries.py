@@ -33,7 +33,7 @@ def face_selection(obj):
 
 
 def edit_with_faces_selected(obj, mask):
-    """Object Mode: select exactly the faces in mask (with their vertices/edges); enter Edit Mode."""
+    """Object Mode: select exactly the faces in mask (with their vertices, edges); Edit Mode."""
     if obj.mode == 'EDIT':
         bpy.ops.object.mode_set(mode='OBJECT')
     bpy.context.tool_settings.mesh_select_mode = (False, False, True)
