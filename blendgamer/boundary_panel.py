@@ -1,5 +1,7 @@
 """Layout of the Boundary Marking panel and of the domain rows of the Tetrahedralization panel
 (the panel classes are in panels.py and call draw_boundary_marking / draw_domains)."""
+import textwrap
+
 import bpy
 from bpy.types import UIList
 
@@ -12,10 +14,12 @@ class GAMER_UL_boundaries(UIList):
 
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
         row = layout.row(align=True)
-        row.prop(item, "color", text="")
+        sub = row.row()
+        sub.ui_units_x = 1.2
+        sub.prop(item, "color", text="")
         row.prop(item, "name", text="", emboss=False)
         sub = row.row()
-        sub.ui_units_x = 3.5
+        sub.ui_units_x = 2.6
         sub.prop(item, "marker", text="")
 
 
@@ -63,7 +67,13 @@ def draw_boundary_marking(layout, context):
     col.separator()
     col.operator("gamer.boundary_remove_all", icon='X', text="")
     if g.boundary_message:
-        layout.label(text=g.boundary_message, icon='INFO')
+        col = layout.column(align=True)
+        width = 40
+        if context.region is not None:
+            scale = 7.5 * context.preferences.view.ui_scale
+            width = max(20, int((context.region.width - 40) / scale))
+        for i, line in enumerate(textwrap.wrap(g.boundary_message, width)):
+            col.label(text=line, icon='ERROR' if i == 0 else 'BLANK1')
 
     b = active_boundary(obj)
     if obj.mode == 'EDIT':

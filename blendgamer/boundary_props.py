@@ -54,8 +54,9 @@ def _marker_changed(self, context):
     from . import boundary_ops
     n = boundary_ops.relabel_faces(obj, old, new)
     self.applied_marker = new
-    obj.gamer.boundary_message = (f"boundary '{self.name}': marker {old} -> {new} "
-                                  f"({n} face{'' if n == 1 else 's'} relabelled)")
+    obj.gamer.boundary_message = ""          # the panel shows refused edits only
+    print(f"GAMer: {obj.name}: boundary '{self.name}' marker {old} -> {new} "
+          f"({n} face{'' if n == 1 else 's'} relabelled)")
     boundary_ops.update_marker_colors(obj)
 
 

@@ -185,8 +185,10 @@ def test_changing_the_marker_relabels_the_faces_in_both_modes():
     set_active(obj, b)
     edit_with_faces_selected(obj, mask)
     bpy.ops.gamer.boundary_assign()
+    other.marker = 1                                 # b has 1: refused
+    assert "already used" in obj.gamer.boundary_message
     b.marker = 40                                    # Edit Mode: through bmesh
-    assert "1 -> 40" in obj.gamer.boundary_message
+    assert obj.gamer.boundary_message == ""          # accepted: the old complaint is cleared
     bpy.ops.object.mode_set(mode='OBJECT')
     assert np.array_equal(markers(obj), np.where(mask, 40, 0))
     b.marker = 41                                    # Object Mode: through the attribute
