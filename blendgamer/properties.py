@@ -81,7 +81,8 @@ class GAMerObjectProperties(PropertyGroup):
         name="Active Boundary", description="Index of the highlighted boundary in the list",
         default=0, min=0, max=_INT_MAX)
     boundary_message: StringProperty(
-        name="Boundary Message", description="Result of the last boundary edit", default="")
+        name="Boundary Message", description="Why the last marker value edit was refused "
+        "(empty after an accepted edit)", default="")
     domain: PointerProperty(type=GAMerDomain, name="Domain",
                             description="Tetrahedralization settings of this object")
 
