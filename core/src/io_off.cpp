@@ -95,9 +95,10 @@ SurfaceArrays read_off_buffer(const char* data, std::size_t size, const std::str
   for (std::int64_t i = 0; i < nv; ++i) {
     s.skip_space();
     if (s.eof()) s.missing_record("vertex " + std::to_string(i + 1) + " of " + nv_s + " (the header says " + nv_s + ")");
-    double x = s.line_double("the x coordinate of vertex " + std::to_string(i + 1));
-    double y = s.line_double("the y coordinate of vertex " + std::to_string(i + 1));
-    double z = s.line_double("the z coordinate of vertex " + std::to_string(i + 1));
+    const std::uint64_t n = static_cast<std::uint64_t>(i) + 1;
+    double x = s.line_double("the x coordinate of vertex", n);
+    double y = s.line_double("the y coordinate of vertex", n);
+    double z = s.line_double("the z coordinate of vertex", n);
     if (!finite3(x, y, z)) s.fail("vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
     mesh.vertices.emplace_back(x, y, z);
     if (!extra_vertex_values && !s.at_eol()) extra_vertex_values = true;
@@ -114,7 +115,7 @@ SurfaceArrays read_off_buffer(const char* data, std::size_t size, const std::str
     if (s.eof())
       s.missing_record("face " + std::to_string(f + 1) + " of " + nf_s + " (the header says " + nf_s + " faces)");
     const std::uint64_t line = s.line();
-    std::int64_t k = s.line_int("the vertex count of face " + std::to_string(f + 1));
+    std::int64_t k = s.line_int("the vertex count of face", static_cast<std::uint64_t>(f) + 1);
     if (k < 0) s.fail("face " + std::to_string(f + 1) + " has a negative vertex count");
     poly.clear();
     for (std::int64_t j = 0; j < k; ++j) {

@@ -299,12 +299,12 @@ class PlyReader {
         for (std::size_t pj = 0; pj < e.props.size(); ++pj) {
           const Prop& p = e.props[pj];
           if (p.is_list) {
-            std::int64_t k = ascii_int(s, "the item count of list '" + p.name + "' of " + e.name + " " + std::to_string(i + 1));
+            std::int64_t k = ascii_int(s, [&] { return "the item count of list '" + p.name + "' of " + e.name + " " + std::to_string(i + 1); });
             if (k < 0) fail_line(s.line() + line_offset_, "negative list count in " + e.name + " " + std::to_string(i + 1));
             const bool want = is_f && static_cast<int>(pj) == indices_;
             for (std::int64_t j = 0; j < k; ++j) {
               if (want) {
-                std::int64_t v = ascii_int(s, "vertex index " + std::to_string(j + 1) + " of face " + std::to_string(i + 1));
+                std::int64_t v = ascii_int(s, [&] { return "vertex index " + std::to_string(j + 1) + " of face " + std::to_string(i + 1); });
                 check_index(v, static_cast<std::size_t>(i), s.line() + line_offset_, 0);
                 poly.push_back(static_cast<Index>(v));
               } else {
@@ -316,7 +316,7 @@ class PlyReader {
             double v = ascii_number(s, p, e, i);
             xyz[static_cast<int>(pj) == xyz_[0] ? 0 : static_cast<int>(pj) == xyz_[1] ? 1 : 2] = v;
           } else if (is_f && static_cast<int>(pj) == marker_) {
-            std::int64_t v = ascii_int(s, "the " + p.name + " of face " + std::to_string(i + 1));
+            std::int64_t v = ascii_int(s, [&] { return "the " + p.name + " of face " + std::to_string(i + 1); });
             marker = to_marker(v, static_cast<std::size_t>(i), s.line() + line_offset_, 0);
           } else {
             ascii_number(s, p, e, i);
@@ -333,12 +333,13 @@ class PlyReader {
     }
   }
   [[noreturn]] void fail_line(std::uint64_t line, const std::string& msg) const { throw FileError(name_, line, msg); }
-  std::int64_t ascii_int(TextScanner& s, const std::string& what) {
+  template <class What>
+  std::int64_t ascii_int(TextScanner& s, What&& what) {
     std::string_view t = s.any_token();
     std::int64_t v;
     if (t.empty() || !parse_int64(t, v))
       fail_line((t.empty() ? s.eof_line() : s.line()) + line_offset_,
-                "expected " + what + " (an integer), found " + describe_token(t, s.eof()));
+                "expected " + what() + " (an integer), found " + describe_token(t, s.eof()));
     return v;
   }
   double ascii_number(TextScanner& s, const Prop& p, const Elem& e, std::uint64_t i) {

@@ -8,7 +8,7 @@
 #include <istream>
 #include <ostream>
 #include <sstream>
-#include <unordered_map>
+#include <array>
 
 namespace gamer::io_detail {
 
@@ -100,38 +100,52 @@ bool parse_int64(std::string_view t, std::int64_t& value) {
 }
 
 namespace {
-struct CoordKey {
-  std::uint64_t x, y, z;
-  bool operator==(const CoordKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct CoordHash {
-  std::size_t operator()(const CoordKey& k) const {
-    std::uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
-    h ^= (k.y + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2)) * 0xC2B2AE3D27D4EB4Full;
-    h ^= (k.z + 0x165667B19E3779F9ull + (h << 6) + (h >> 2)) * 0x27D4EB2F165667C5ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
 std::uint64_t bits(double v) {
   if (v == 0.0) v = 0.0;  // -0.0 and 0.0 are the same coordinate
   std::uint64_t b;
   std::memcpy(&b, &v, sizeof(b));
   return b;
 }
+std::uint64_t mix(std::uint64_t h) {  // splitmix64 finaliser
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ull;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebull;
+  return h ^ (h >> 31);
+}
 }  // namespace
 
 std::size_t weld_identical(const std::vector<Vec3>& points, std::vector<Vec3>& unique,
                            std::vector<Index>& remap) {
-  std::unordered_map<CoordKey, Index, CoordHash> seen;
-  seen.reserve(points.size() / 2 + 16);
+  // open addressing, linear probing, table of unique-vertex indices (power of two, load <= 0.5)
+  std::size_t cap = 16;
+  while (cap < 2 * points.size()) cap <<= 1;
+  std::vector<Index> table(cap, kInvalidIndex);
+  std::vector<std::array<std::uint64_t, 3>> keys;
+  keys.reserve(points.size() / 2 + 16);
   unique.clear();
+  unique.reserve(points.size() / 2 + 16);
   remap.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];
-    CoordKey k{bits(p.x()), bits(p.y()), bits(p.z())};
-    auto [it, inserted] = seen.emplace(k, static_cast<Index>(unique.size()));
-    if (inserted) unique.push_back(p);
-    remap[i] = it->second;
+    const std::array<std::uint64_t, 3> k = {bits(p.x()), bits(p.y()), bits(p.z())};
+    std::size_t h = static_cast<std::size_t>(mix(k[0] ^ mix(k[1] ^ mix(k[2])))) & (cap - 1);
+    for (;;) {
+      Index u = table[h];
+      if (u == kInvalidIndex) {
+        u = static_cast<Index>(unique.size());
+        table[h] = u;
+        unique.push_back(p);
+        keys.push_back(k);
+        remap[i] = u;
+        break;
+      }
+      if (keys[u] == k) {
+        remap[i] = u;
+        break;
+      }
+      h = (h + 1) & (cap - 1);
+    }
   }
   return points.size() - unique.size();
 }

@@ -154,26 +154,32 @@ class TextScanner {
     return (end_ > begin_ && end_[-1] != '\n') ? line_ + 1 : line_;
   }
 
-  // Reads a number token on this line / across lines, or fails with "expected <what>".
-  double line_double(const std::string& what) {
+  // Reads a number token on this line / across lines, or fails with "expected <what>[ <n>]"
+  // (the message is only built on failure: these sit in the inner loops).
+  double line_double(std::string_view what, std::uint64_t n = 0) {
     std::string_view t = token();
     double v;
-    if (t.empty() || !parse_double(t, v)) expected(what, t);
+    if (t.empty() || !parse_double(t, v)) expected(numbered(what, n), t);
     return v;
   }
-  std::int64_t line_int(const std::string& what) {
+  std::int64_t line_int(std::string_view what, std::uint64_t n = 0) {
     std::string_view t = token();
     std::int64_t v;
-    if (t.empty() || !parse_int64(t, v)) expected(what, t);
+    if (t.empty() || !parse_int64(t, v)) expected(numbered(what, n), t);
     return v;
   }
-  double next_double(const std::string& what) {
+  double next_double(std::string_view what, std::uint64_t n = 0) {
     skip_space();
-    return line_double(what);
+    return line_double(what, n);
   }
-  std::int64_t next_int(const std::string& what) {
+  std::int64_t next_int(std::string_view what, std::uint64_t n = 0) {
     skip_space();
-    return line_int(what);
+    return line_int(what, n);
+  }
+  static std::string numbered(std::string_view what, std::uint64_t n) {
+    std::string s(what);
+    if (n) s += " " + std::to_string(n);
+    return s;
   }
 
  private:

@@ -93,11 +93,13 @@ SurfaceArrays read_ascii_stl(const char* data, std::size_t size, const std::stri
   std::vector<Vec3> points;
   points.reserve(size / 120 * 3 + 3);
   std::size_t solids = 0;
-  auto keyword = [&](const char* kw, const char* context) {
+  std::size_t facet = 0;
+  auto keyword = [&](const char* kw, const char* extra = "") {
     std::string_view t = s.any_token();
     if (!iequals(t, kw)) {
-      if (t.empty()) s.missing_record(std::string("'") + kw + "' " + context);
-      s.expected(std::string("'") + kw + "' " + context, t);
+      std::string what = std::string("'") + kw + "' in facet " + std::to_string(facet) + extra;
+      if (t.empty()) s.missing_record(what);
+      s.expected(what, t);
     }
   };
   for (;;) {
@@ -114,22 +116,21 @@ SurfaceArrays read_ascii_stl(const char* data, std::size_t size, const std::stri
         break;
       }
       if (!iequals(k, "facet")) s.expected("'facet' or 'endsolid'", k);
-      const std::size_t facet = points.size() / 3 + 1;
-      const std::string ctx = "in facet " + std::to_string(facet);
-      keyword("normal", ctx.c_str());
-      for (int i = 0; i < 3; ++i) s.next_double("a normal component " + ctx);
-      keyword("outer", ctx.c_str());
-      keyword("loop", ctx.c_str());
+      facet = points.size() / 3 + 1;
+      keyword("normal");
+      for (int i = 0; i < 3; ++i) s.next_double("a normal component in facet", facet);
+      keyword("outer");
+      keyword("loop");
       for (int v = 0; v < 3; ++v) {
-        keyword("vertex", ctx.c_str());
-        double x = s.next_double("the x coordinate of a vertex " + ctx);
-        double y = s.next_double("the y coordinate of a vertex " + ctx);
-        double z = s.next_double("the z coordinate of a vertex " + ctx);
-        if (!finite3(x, y, z)) s.fail("non-finite coordinate " + ctx);
+        keyword("vertex");
+        double x = s.next_double("the x coordinate of a vertex in facet", facet);
+        double y = s.next_double("the y coordinate of a vertex in facet", facet);
+        double z = s.next_double("the z coordinate of a vertex in facet", facet);
+        if (!finite3(x, y, z)) s.fail("non-finite coordinate in facet " + std::to_string(facet));
         points.emplace_back(x, y, z);
       }
-      keyword("endloop", (ctx + " (STL facets are triangles)").c_str());
-      keyword("endfacet", ctx.c_str());
+      keyword("endloop", " (STL facets are triangles)");
+      keyword("endfacet");
     }
   }
   if (solids == 0) s.missing_record("'solid'");
