@@ -178,15 +178,35 @@ TEST(ReadObj, NotEnoughIndicesFileDropsTheTwoIndexFace) {
 }
 
 TEST(ReadObj, WallholeContinuationLines) {
+  const std::string path = data_dir() + "/test_meshes/defects/trimesh_wallhole.obj";
   ReadReport r;
-  SurfaceArrays m = read_surface(data_dir() + "/test_meshes/defects/trimesh_wallhole.obj", {}, &r);
+  SurfaceArrays m = read_surface(path, {}, &r);
   EXPECT_EQ(r.input_faces, 13u);
   EXPECT_EQ(r.polygons_triangulated, 13u);  // 6 to 11 sides each
-  EXPECT_EQ(m.faces.size() + 2 * 13, [&] {  // a k-gon gives k-2 triangles: sum(k) = F + 2 * polygons
-    std::size_t corners = 0;
-    for (const auto& t : m.faces) corners += t.size() > 0 ? 1 : 0;
-    return corners + 2 * 13;
-  }());
+  // independent count: join "\<newline>" continuations, a k-gon gives k - 2 triangles
+  std::string text = slurp(path), joined;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\\' && i + 1 < text.size() && text[i + 1] == '\n') {
+      ++i;
+      joined += ' ';
+    } else {
+      joined += text[i];
+    }
+  }
+  std::istringstream lines(joined);
+  std::string line;
+  std::size_t triangles = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream ls(line);
+    std::string kw, tok;
+    ls >> kw;
+    if (kw != "f") continue;
+    std::size_t k = 0;
+    while (ls >> tok) ++k;
+    triangles += k - 2;
+  }
+  EXPECT_EQ(m.faces.size(), triangles);
+  EXPECT_GT(triangles, 13u * 3);
 }
 
 TEST(ReadObj, ForwardReferencesAreCheckedAtTheEnd) {
