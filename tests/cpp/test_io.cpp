@@ -186,8 +186,8 @@ TEST(ReadObj, WallholeContinuationLines) {
   // independent count: join "\<newline>" continuations, a k-gon gives k - 2 triangles
   std::string text = slurp(path), joined;
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '\\' && i + 1 < text.size() && text[i + 1] == '\n') {
-      ++i;
+    if (text[i] == '\\' && text.compare(i + 1, 2, "\r\n") == 0) {  // the file has CRLF line ends
+      i += 2;
       joined += ' ';
     } else {
       joined += text[i];
