@@ -282,6 +282,13 @@ def edge_indices(obj, pairs):
     return np.unique(order[pos[hit]])
 
 
+def hidden_masks(obj):
+    """(vertex_hidden (n,) bool, edge_hidden (len(mesh.edges),) bool) of a mesh object."""
+    me = _mesh_of(obj)
+    return (_get(me.vertices, "hide", len(me.vertices), bool),
+            _get(me.edges, "hide", len(me.edges), bool))
+
+
 def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
     """Sets the Blender selection flags from boolean masks (None leaves that domain alone).
 

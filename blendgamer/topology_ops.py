@@ -74,7 +74,8 @@ def offender_masks(obj, topo):
     """Vertex and edge masks of everything Check Topology reports, for the Blender selection.
 
     Edges: boundary, non-manifold and inconsistently wound ones (as Blender edge indices).
-    Vertices: their end points, non-manifold (bow-tie) vertices and isolated vertices."""
+    Vertices: their end points, non-manifold (bow-tie) vertices and isolated vertices.
+    Hidden vertices and edges are left out."""
     me = obj.data
     pairs = [np.asarray(topo[k], dtype=np.int64).reshape(-1, 2)
              for k in ("boundary_edges", "nonmanifold_edges", "inconsistent_edges")]
@@ -85,7 +86,9 @@ def offender_masks(obj, topo):
     vmask[np.asarray(topo["isolated_vertices"], dtype=np.int64)] = True
     emask = np.zeros(len(me.edges), dtype=bool)
     emask[mesh_io.edge_indices(obj, pairs)] = True
-    return vmask, emask
+    # Hidden elements stay unselected (Blender never selects what it hides).
+    vhide, ehide = mesh_io.hidden_masks(obj)
+    return vmask & ~vhide, emask & ~ehide
 
 
 class GAMER_OT_check_topology(Operator):

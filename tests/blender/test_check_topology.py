@@ -149,6 +149,26 @@ def test_edit_mode_selects_exactly_the_boundary_of_a_grid():
     assert not fsel.any()
 
 
+def test_edit_mode_does_not_select_hidden_elements():
+    n = 2
+    V, F = grid(n)
+    obj = add_object("grid", V, F)
+    hidden = np.zeros(len(V), dtype=bool)
+    hidden[0] = True                              # a corner: on the boundary
+    obj.data.vertices.foreach_set("hide", hidden)
+    ev = mesh_io.edge_vertices(obj)
+    ehidden = (ev == 0).any(axis=1)
+    obj.data.edges.foreach_set("hide", ehidden)
+    bpy.ops.object.mode_set(mode='EDIT')
+    check(obj)
+    bpy.ops.object.mode_set(mode='OBJECT')
+    vsel, esel, _ = selected(obj)
+    assert not vsel[0] and not esel[ehidden].any()
+    assert vsel.sum() == 4 * n - 1               # the other border vertices
+    assert esel.sum() == 4 * n - 2               # the two border edges at the corner are hidden
+    assert obj.gamer.topology.boundary_edges == 4 * n   # the count is of the whole mesh
+
+
 def test_edit_mode_selects_the_bowtie_vertex():
     V, F = two_cubes_sharing_a_vertex()
     obj = add_object("bowtie", V, F)
