@@ -30,6 +30,8 @@ function(gamer_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
 endfunction()
 
+find_program(BLENDER_EXECUTABLE blender)  # the Blender test suite and the demo need it
+
 add_subdirectory(core)
 if(GAMER_BUILD_PYTHON)
   set(Python_EXECUTABLE "${GAMER_PYTHON}")
@@ -43,4 +45,17 @@ if(GAMER_BUILD_TESTS)
 endif()
 if(GAMER_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+# The README's main job: a headless Blender batch on the bundled example (see blendgamer/batch.py).
+if(GAMER_BUILD_PYTHON AND BLENDER_EXECUTABLE)
+  add_custom_target(demo
+    COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${GAMER_PYTHON_DIR}"
+            "${BLENDER_EXECUTABLE}" -b --factory-startup --python-exit-code 1
+            -P "${PROJECT_SOURCE_DIR}/blendgamer/batch.py" --
+            check-topology "${PROJECT_SOURCE_DIR}/docs/examples/data/single-TT.off"
+            --output "${CMAKE_BINARY_DIR}/demo"
+    DEPENDS pygamer_core
+    USES_TERMINAL
+    COMMENT "Main job: Check Topology on docs/examples/data/single-TT.off in headless Blender")
 endif()

@@ -308,3 +308,14 @@ def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
                               f"got {mask.shape}")
         coll.foreach_set("select", mask)
     me.update()
+
+
+def new_object(name, vertices, faces, markers=None, *, collection=None):
+    """Creates a mesh object from arrays (local coordinates = the given ones), links it into
+    collection (default: the scene's master collection) and returns it."""
+    import bpy
+    me = bpy.data.meshes.new(name)
+    obj = bpy.data.objects.new(name, me)
+    (collection or bpy.context.scene.collection).objects.link(obj)
+    write_mesh(obj, vertices, faces, markers)
+    return obj

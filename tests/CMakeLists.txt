@@ -22,7 +22,6 @@ if(GAMER_BUILD_PYTHON)
     COMMAND "${GAMER_PYTHON}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python")
   set_tests_properties(python PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV}" TIMEOUT 1800)
 
-  find_program(BLENDER_EXECUTABLE blender)
   if(BLENDER_EXECUTABLE)
     add_test(NAME blender
       COMMAND "${BLENDER_EXECUTABLE}" -b --factory-startup --python-exit-code 1
