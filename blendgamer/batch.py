@@ -75,7 +75,11 @@ def main(argv):
     check.add_argument("--output", default="gamer-output", help="output folder (default: gamer-output)")
     check.set_defaults(run=job_check_topology)
     args = parser.parse_args(argv)
-    args.run(args)
+    try:
+        args.run(args)
+    except (OSError, ValueError, RuntimeError) as e:  # pygamer's FileError/MeshError included
+        print(f"GAMer batch {args.job}: error: {e}", file=sys.stderr)
+        raise SystemExit(1) from None
 
 
 if __name__ == "__main__":

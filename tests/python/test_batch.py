@@ -33,5 +33,6 @@ def test_missing_input_fails_with_the_file_named(tmp_path):
     missing = tmp_path / "nope.off"
     r = run_batch("check-topology", str(missing), "--output", str(tmp_path / "out"))
     assert r.returncode != 0
-    assert str(missing) in (r.stderr + r.stdout)
+    assert f"GAMer batch check-topology: error: {missing}:0: cannot open for reading" in r.stderr
+    assert "Traceback" not in r.stderr
     assert not (tmp_path / "out").exists()
