@@ -300,3 +300,19 @@ def test_cow_has_one_pinched_vertex(data_dir):
     assert (r.n_vertices, r.n_faces) == (2903, 5804)
     assert r.closed and r.nonmanifold_vertices == 1 and r.nonmanifold_edges == 0
     assert r.euler_characteristic == 1
+
+
+def test_beetle_nonmanifold_edges_and_holes(data_dir):
+    obj = import_obj(os.path.join(data_dir, "test_meshes", "classic", "beetle.obj"))
+    r = check(obj)
+    assert (r.n_vertices, r.n_faces) == (1148, 2053)      # README counts
+    assert r.nonmanifold_edges == 47 and r.boundary_edges == 296
+    assert not r.manifold and not r.closed
+
+
+def test_rocker_arm_is_a_closed_genus_1_surface(data_dir):
+    obj = import_obj(os.path.join(data_dir, "test_meshes", "classic", "rocker-arm.obj"))
+    r = check(obj)
+    assert (r.n_vertices, r.n_faces) == (10044, 20088)
+    assert r.closed and r.manifold and r.consistently_oriented and r.components == 1
+    assert r.euler_characteristic == 0                     # 2 - 2g with genus 1
