@@ -44,7 +44,7 @@ BASE_SYSTEM_LIBS = (
 REQUIRED = (
     f"{ADDON}/__init__.py", f"{ADDON}/blender_manifest.toml", f"{ADDON}/mesh_io.py",
     f"{ADDON}/_pygamer.py", f"{ADDON}/properties.py", f"{ADDON}/panels.py",
-    f"{ADDON}/topology_ops.py", f"{ADDON}/pygamer/__init__.py",
+    f"{ADDON}/topology_ops.py", f"{ADDON}/info.py", f"{ADDON}/pygamer/__init__.py",
 )
 SKIP_NAMES = ("__pycache__", "pygamer", ".gitignore")
 
