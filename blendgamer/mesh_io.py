@@ -291,6 +291,13 @@ def edge_indices(obj, pairs):
     return np.unique(order[pos[hit]])
 
 
+def hidden_masks(obj):
+    """(vertex_hidden (n,) bool, edge_hidden (len(mesh.edges),) bool) of a mesh object."""
+    me = _mesh_of(obj)
+    return (_get(me.vertices, "hide", len(me.vertices), bool),
+            _get(me.edges, "hide", len(me.edges), bool))
+
+
 def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
     """Sets the Blender selection flags from boolean masks (None leaves that domain alone).
 
@@ -310,3 +317,14 @@ def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
                               f"got {mask.shape}")
         coll.foreach_set("select", mask)
     me.update()
+
+
+def new_object(name, vertices, faces, markers=None, *, collection=None):
+    """Creates a mesh object from arrays (local coordinates = the given ones), links it into
+    collection (default: the scene's master collection) and returns it."""
+    import bpy
+    me = bpy.data.meshes.new(name)
+    obj = bpy.data.objects.new(name, me)
+    (collection or bpy.context.scene.collection).objects.link(obj)
+    write_mesh(obj, vertices, faces, markers)
+    return obj
