@@ -43,11 +43,12 @@ def _marker_changed(self, context):
                            f"'{obj.name}'; boundary '{self.name}' keeps {old} (marker values are "
                            "unique per object)")
                 break
-    if problem is None:
-        from . import metadata
-        problem = metadata.read_only_reason()
+    from . import metadata
+    read_only = metadata.read_only_reason()
+    problem = problem or read_only
     if problem is not None:
-        obj.gamer.boundary_message = problem
+        if not read_only:          # a newer add-on's file: only put the old value back
+            obj.gamer.boundary_message = problem
         print(f"GAMer: {problem}")
         self.marker = old          # re-enters with new == applied_marker: no-op
         return

@@ -137,6 +137,7 @@ def test_a_newer_file_opens_read_only_with_a_warning_and_is_not_changed(tmp_path
         bpy.ops.gamer.boundary_add()
     obj.gamer.boundaries[0].marker = 5                      # refused in the update callback
     assert obj.gamer.boundaries[0].marker == 1
+    assert obj.gamer.boundary_message == ""
     assert mesh_io.read_markers(obj.data).tolist() == [1] * 6 + [0] * 6
     # Saving keeps the newer stamps (never downgraded).
     bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "again.blend"))
