@@ -109,3 +109,18 @@ def test_voxel_remesh_drops_the_attribute(cube):
     # Documented: the voxel remesher builds a new surface without face attributes.
     bpy.ops.object.voxel_remesh()
     assert mesh_io.MARKER_ATTRIBUTE not in cube.data.attributes
+
+
+@pytest.mark.parametrize("ext", ["ply", "obj"])
+def test_markers_survive_writing_and_reading_a_file_through_pygamer(cube, tmp_path, ext):
+    a = mesh_io.read_mesh(cube)
+    path = tmp_path / f"cube.{ext}"
+    pygamer.SurfaceMesh.from_arrays(a.vertices, a.faces, a.markers).write(str(path))
+    back = pygamer.read(str(path))
+    V, F, M = (np.asarray(back.vertices), np.asarray(back.faces), np.asarray(back.markers))
+    assert _by_triangle(V, F, M) == _by_triangle(CUBE_V, CUBE_F, CUBE_MARKERS)
+    target = add_object("back", CUBE_V, CUBE_F)
+    mesh_io.write_mesh(target, V, F, M)
+    got = mesh_io.read_mesh(target)
+    assert _by_triangle(got.vertices, got.faces, got.markers) == \
+        _by_triangle(CUBE_V, CUBE_F, CUBE_MARKERS)
