@@ -274,9 +274,7 @@ def _poll_mesh(cls, context, edit=False, boundary=False):
     if obj is None or obj.type != 'MESH':
         cls.poll_message_set("Select a mesh object")
         return False
-    reason = metadata.read_only_reason()
-    if reason:
-        cls.poll_message_set(reason)
+    if not metadata.poll_writable(cls):
         return False
     if edit and obj.mode != 'EDIT':
         cls.poll_message_set("Needs Edit Mode (faces are picked by the Edit-Mode selection)")

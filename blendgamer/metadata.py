@@ -32,6 +32,15 @@ def read_only_reason():
     return _state["newer"]
 
 
+def poll_writable(cls):
+    """Operator poll helper: False (with the reason as poll message) in a read-only file."""
+    reason = read_only_reason()
+    if reason:
+        cls.poll_message_set(reason)
+        return False
+    return True
+
+
 def stamp(obj=None, scene=None):
     """Marks an object (and the scene) as holding data in the current schema."""
     if _state["newer"]:

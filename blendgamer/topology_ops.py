@@ -9,7 +9,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty
 from bpy.types import Operator
 
-from . import _pygamer, mesh_io
+from . import _pygamer, mesh_io, metadata
 from .properties import NGON_ITEMS
 
 
@@ -111,7 +111,7 @@ class GAMER_OT_check_topology(Operator):
         if context.active_object is None:
             cls.poll_message_set("No active object: select a mesh object")
             return False
-        return True
+        return metadata.poll_writable(cls)  # it stores its report on the object
 
     def _fail(self, obj, message):
         if obj is not None:

@@ -131,7 +131,8 @@ def test_a_newer_file_opens_read_only_with_a_warning_and_is_not_changed(tmp_path
     assert scene.gamer["future_setting"] == 42
     bpy.context.view_layer.objects.active = obj
     for op in (bpy.ops.gamer.boundary_add, bpy.ops.gamer.boundary_remove,
-               bpy.ops.gamer.show_marker_colors, bpy.ops.gamer.domain_remove_all):
+               bpy.ops.gamer.show_marker_colors, bpy.ops.gamer.domain_remove_all,
+               bpy.ops.gamer.check_topology):
         assert not op.poll()
     with pytest.raises(RuntimeError, match="newer GAMer add-on"):
         bpy.ops.gamer.boundary_add()
