@@ -399,7 +399,11 @@ class PlyReader {
         }
         continue;
       }
-      if (is_f) mesh.faces.reserve(e.count);
+      if (is_f) {  // reserve for triangles only as many as the bytes left can hold
+        const Prop& ip = e.props[indices_];
+        const std::size_t tri_bytes = min_bytes + 3 * ptype_size(ip.type);
+        mesh.faces.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(e.count, left / tri_bytes + 1)));
+      }
       for (std::uint64_t i = 0; i < e.count; ++i) {
         const char* const start = p;
         double xyz[3] = {0, 0, 0};
