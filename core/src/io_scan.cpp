@@ -1,7 +1,10 @@
 // Shared helpers of the surface mesh readers and writers (see io_scan.h).
 #include "io_scan.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -12,24 +15,39 @@
 
 namespace gamer::io_detail {
 
-std::string read_file(const std::string& path) {
+FileBuffer::~FileBuffer() {
+  if (map_) ::munmap(map_, map_size_);
+}
+
+void load_file(const std::string& path, FileBuffer& out) {
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw FileError(path, 0, "cannot read: is a directory");
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw FileError(path, 0, std::string("cannot open for reading: ") + std::strerror(errno));
-  std::string data;
-  if (S_ISREG(st.st_mode) && st.st_size > 0) data.reserve(static_cast<std::size_t>(st.st_size));
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw FileError(path, 0, std::string("cannot open for reading: ") + std::strerror(errno));
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+    if (p != MAP_FAILED) {
+      out.map_ = p;
+      out.map_size_ = static_cast<std::size_t>(st.st_size);
+      ::close(fd);
+      return;
+    }
+  }
+  // not mappable (pipe, special file): read it
   char buf[1 << 16];
   for (;;) {
-    std::size_t n = std::fread(buf, 1, sizeof(buf), f);
-    data.append(buf, n);
-    if (n < sizeof(buf)) break;
+    ssize_t n = ::read(fd, buf, sizeof(buf));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      throw FileError(path, 0, "read error after " + std::to_string(out.text_.size()) + " bytes: " + std::strerror(err));
+    }
+    if (n == 0) break;
+    out.text_.append(buf, static_cast<std::size_t>(n));
   }
-  bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw FileError(path, 0, "read error after " + std::to_string(data.size()) + " bytes");
-  return data;
+  ::close(fd);
 }
 
 std::string read_stream(std::istream& in, const std::string& name) {
@@ -115,38 +133,57 @@ std::uint64_t mix(std::uint64_t h) {  // splitmix64 finaliser
 }
 }  // namespace
 
+std::size_t hash3(const Vec3& p) {
+  return static_cast<std::size_t>(mix(bits(p.x()) ^ mix(bits(p.y()) ^ mix(bits(p.z())))));
+}
+bool same_point(const Vec3& a, const Vec3& b) { return a.x() == b.x() && a.y() == b.y() && a.z() == b.z(); }
+
+Welder::Welder(std::vector<Vec3>& unique, std::size_t expected_unique) : unique_(unique) {
+  std::size_t cap = 16;
+  while (cap < 2 * expected_unique) cap <<= 1;
+  table_.assign(cap, kInvalidIndex);
+  mask_ = cap - 1;
+  for (std::size_t i = 0; i < unique_.size(); ++i) {  // already present vertices count as inserted
+    std::size_t h = hash3(unique_[i]) & mask_;
+    while (table_[h] != kInvalidIndex) h = (h + 1) & mask_;
+    table_[h] = static_cast<Index>(i);
+  }
+}
+
+void Welder::grow() {
+  std::vector<Index> old;
+  old.swap(table_);
+  table_.assign(old.size() * 2, kInvalidIndex);
+  mask_ = table_.size() - 1;
+  for (Index u : old)
+    if (u != kInvalidIndex) {
+      std::size_t h = hash3(unique_[u]) & mask_;
+      while (table_[h] != kInvalidIndex) h = (h + 1) & mask_;
+      table_[h] = u;
+    }
+}
+
+Index Welder::insert(const Vec3& p) {
+  std::size_t h = hash3(p) & mask_;
+  for (;;) {
+    const Index u = table_[h];
+    if (u == kInvalidIndex) break;
+    if (same_point(unique_[u], p)) return u;  // NaN never reaches here: readers reject it first
+    h = (h + 1) & mask_;
+  }
+  const Index u = static_cast<Index>(unique_.size());
+  table_[h] = u;
+  unique_.push_back(p);
+  if (2 * unique_.size() > table_.size()) grow();
+  return u;
+}
+
 std::size_t weld_identical(const std::vector<Vec3>& points, std::vector<Vec3>& unique,
                            std::vector<Index>& remap) {
-  // open addressing, linear probing, table of unique-vertex indices (power of two, load <= 0.5)
-  std::size_t cap = 16;
-  while (cap < 2 * points.size()) cap <<= 1;
-  std::vector<Index> table(cap, kInvalidIndex);
-  std::vector<std::array<std::uint64_t, 3>> keys;
-  keys.reserve(points.size() / 2 + 16);
   unique.clear();
-  unique.reserve(points.size() / 2 + 16);
+  Welder w(unique, points.size() / 2);
   remap.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Vec3& p = points[i];
-    const std::array<std::uint64_t, 3> k = {bits(p.x()), bits(p.y()), bits(p.z())};
-    std::size_t h = static_cast<std::size_t>(mix(k[0] ^ mix(k[1] ^ mix(k[2])))) & (cap - 1);
-    for (;;) {
-      Index u = table[h];
-      if (u == kInvalidIndex) {
-        u = static_cast<Index>(unique.size());
-        table[h] = u;
-        unique.push_back(p);
-        keys.push_back(k);
-        remap[i] = u;
-        break;
-      }
-      if (keys[u] == k) {
-        remap[i] = u;
-        break;
-      }
-      h = (h + 1) & (cap - 1);
-    }
-  }
+  for (std::size_t i = 0; i < points.size(); ++i) remap[i] = w.insert(points[i]);
   return points.size() - unique.size();
 }
 

@@ -17,8 +17,24 @@
 
 namespace gamer::io_detail {
 
-// Whole file into memory; FileError(path, 0, "cannot open ...") on failure.
-std::string read_file(const std::string& path);
+// A whole file in memory: mapped read-only when it is a regular file, else read into a string.
+class FileBuffer {
+ public:
+  FileBuffer() = default;
+  FileBuffer(const FileBuffer&) = delete;
+  FileBuffer& operator=(const FileBuffer&) = delete;
+  ~FileBuffer();
+  const char* data() const { return map_ ? static_cast<const char*>(map_) : text_.data(); }
+  std::size_t size() const { return map_ ? map_size_ : text_.size(); }
+
+ private:
+  friend void load_file(const std::string& path, FileBuffer& out);
+  void* map_ = nullptr;
+  std::size_t map_size_ = 0;
+  std::string text_;
+};
+// FileError(path, 0, "cannot open ...") on failure.
+void load_file(const std::string& path, FileBuffer& out);
 std::string read_stream(std::istream& in, const std::string& name);
 
 // Throws FileError if the buffer holds a NUL byte (a text format fed binary data).
@@ -243,6 +259,20 @@ class FaceSink {
   ReadReport& report_;
   bool with_markers_;
   std::vector<Index> poly_;
+};
+
+// Incremental welding: insert(p) returns the index of the first vertex with p's coordinates
+// (-0.0 == 0.0), appending p to `unique` if it is new. Open addressing, grows at load 1/2.
+class Welder {
+ public:
+  explicit Welder(std::vector<Vec3>& unique, std::size_t expected_unique = 16);
+  Index insert(const Vec3& p);
+
+ private:
+  void grow();
+  std::vector<Vec3>& unique_;
+  std::vector<Index> table_;
+  std::size_t mask_ = 0;
 };
 
 // Merges vertices with identical coordinates (-0.0 == 0.0), in order of first appearance.

@@ -34,41 +34,53 @@ bool starts_with_solid(const char* data, std::size_t size) {
          (size - i == 5 || is_blank(data[i + 5]) || data[i + 5] == '\n');
 }
 
-SurfaceArrays finish(std::vector<Vec3>& points, ReadReport& report) {
-  SurfaceArrays mesh;
-  std::vector<Index> remap;
-  report.input_vertices = points.size();
-  report.welded_vertices = weld_identical(points, mesh.vertices, remap);
-  mesh.faces.reserve(points.size() / 3);
-  FaceSink sink(mesh, report, false);
-  for (std::size_t t = 0; t + 2 < points.size(); t += 3) {
-    Index tri[3] = {remap[t], remap[t + 1], remap[t + 2]};
-    sink.add(tri, 3, kUnmarked, 0, t / 3);
+// Collects triangles, welding their corners as they come.
+class StlSink {
+ public:
+  StlSink(ReadReport& report, std::size_t expected_triangles)
+      : report_(report), welder_(mesh_.vertices, expected_triangles / 2 + 16), sink_(mesh_, report, false) {
+    mesh_.faces.reserve(expected_triangles);
   }
-  if (report.degenerate_faces_dropped > 0) {
-    // vertices used only by dropped triangles go too (STL has no unused vertices), order kept
-    std::vector<Index> renum(mesh.vertices.size(), kInvalidIndex);
-    std::vector<Vec3> used;
-    for (Triangle& t : mesh.faces)
-      for (Index& v : t) {
-        if (renum[v] == kInvalidIndex) {
-          renum[v] = static_cast<Index>(used.size());
-          used.push_back(mesh.vertices[v]);
+  void add(const Vec3& a, const Vec3& b, const Vec3& c) {
+    Index tri[3] = {welder_.insert(a), welder_.insert(b), welder_.insert(c)};
+    sink_.add(tri, 3, kUnmarked, 0, triangles_++);
+  }
+  SurfaceArrays finish() {
+    report_.input_vertices = 3 * triangles_;
+    report_.welded_vertices = 3 * triangles_ - mesh_.vertices.size();
+    if (report_.degenerate_faces_dropped > 0) {
+      // vertices used only by dropped triangles go too (STL has no unused vertices), order kept
+      std::vector<Index> renum(mesh_.vertices.size(), kInvalidIndex);
+      std::vector<Vec3> used;
+      for (Triangle& t : mesh_.faces)
+        for (Index& v : t) {
+          if (renum[v] == kInvalidIndex) {
+            renum[v] = static_cast<Index>(used.size());
+            used.push_back(mesh_.vertices[v]);
+          }
+          v = renum[v];
         }
-        v = renum[v];
-      }
-    mesh.vertices.swap(used);
+      mesh_.vertices.swap(used);
+    }
+    return std::move(mesh_);
   }
-  return mesh;
-}
+  std::size_t triangles() const { return triangles_; }
+
+ private:
+  ReadReport& report_;
+  SurfaceArrays mesh_;
+  Welder welder_;
+  FaceSink sink_;
+  std::size_t triangles_ = 0;
+};
 
 SurfaceArrays read_binary_stl(const char* data, const std::string& name, ReadReport& report) {
   report.encoding = "binary_little_endian";
   const bool swap = !host_is_little_endian();
   const std::uint32_t n = load_scalar<std::uint32_t>(data + 80, swap);
-  std::vector<Vec3> points;
-  points.reserve(static_cast<std::size_t>(n) * 3);
+  StlSink sink(report, n);
   bool attributes = false;
+  Vec3 c[3];
   for (std::uint32_t t = 0; t < n; ++t) {
     const char* rec = data + 84 + static_cast<std::size_t>(t) * 50;
     for (int k = 0; k < 3; ++k) {
@@ -77,21 +89,21 @@ SurfaceArrays read_binary_stl(const char* data, const std::string& name, ReadRep
       if (!finite3(x, y, z))
         throw FileError(name, 0, "at byte offset " + std::to_string(v - data) + ": triangle " + std::to_string(t + 1) +
                                      " has a non-finite coordinate");
-      points.emplace_back(x, y, z);
+      c[k] = Vec3(x, y, z);
     }
+    sink.add(c[0], c[1], c[2]);
     if (rec[48] != 0 || rec[49] != 0) attributes = true;
   }
   if (attributes) report.notes.push_back("attribute byte counts (colours) ignored");
-  report.input_faces = 0;
-  return finish(points, report);
+  return sink.finish();
 }
 
 SurfaceArrays read_ascii_stl(const char* data, std::size_t size, const std::string& name, ReadReport& report) {
   report.encoding = "ascii";
   require_text(data, size, name, "ASCII STL");
   TextScanner s(data, size, name, 0);
-  std::vector<Vec3> points;
-  points.reserve(size / 120 * 3 + 3);
+  StlSink sink(report, size / 250 + 1);
+  Vec3 c[3];
   std::size_t solids = 0;
   std::size_t facet = 0;
   auto keyword = [&](const char* kw, const char* extra = "") {
@@ -116,7 +128,7 @@ SurfaceArrays read_ascii_stl(const char* data, std::size_t size, const std::stri
         break;
       }
       if (!iequals(k, "facet")) s.expected("'facet' or 'endsolid'", k);
-      facet = points.size() / 3 + 1;
+      facet = sink.triangles() + 1;
       keyword("normal");
       for (int i = 0; i < 3; ++i) s.next_double("a normal component in facet", facet);
       keyword("outer");
@@ -127,15 +139,16 @@ SurfaceArrays read_ascii_stl(const char* data, std::size_t size, const std::stri
         double y = s.next_double("the y coordinate of a vertex in facet", facet);
         double z = s.next_double("the z coordinate of a vertex in facet", facet);
         if (!finite3(x, y, z)) s.fail("non-finite coordinate in facet " + std::to_string(facet));
-        points.emplace_back(x, y, z);
+        c[v] = Vec3(x, y, z);
       }
       keyword("endloop", " (STL facets are triangles)");
       keyword("endfacet");
+      sink.add(c[0], c[1], c[2]);
     }
   }
   if (solids == 0) s.missing_record("'solid'");
   if (solids > 1) report.notes.push_back(std::to_string(solids) + " solids merged into one mesh");
-  return finish(points, report);
+  return sink.finish();
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ std::string surface_format_from_path(const std::string& path) {
 
 SurfaceArrays read_surface(const std::string& path, const ReadOptions& options, ReadReport* report) {
   const std::string format = surface_format_from_path(path);
-  const std::string data = read_file(path);
+  FileBuffer data;
+  load_file(path, data);
   if (format == "off") return read_off_buffer(data.data(), data.size(), path, report);
   if (format == "obj") return read_obj_buffer(data.data(), data.size(), path, options, report);
   if (format == "ply") return read_ply_buffer(data.data(), data.size(), path, report);
