@@ -1,8 +1,11 @@
 // Unit tests of the surface mesh readers and writers (core/include/gamer/io.h): every format feature
 // the issue lists, and every error path with its message.
+#include <sys/stat.h>
+
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "io_test_util.h"
 
@@ -520,6 +523,21 @@ TEST(ReadSurface, DispatchAndFileErrors) {
   EXPECT_TRUE(throws_file_error([] { read_surface("mesh"); }, "unknown surface mesh format (no extension)"));
   std::filesystem::create_directories(temp_path("dir.obj"));
   EXPECT_TRUE(throws_file_error([] { read_surface(temp_path("dir.obj")); }, "is a directory"));
+}
+
+TEST(ReadSurface, EmptyFileAndPipe) {
+  spit(temp_path("empty.off"), "");
+  EXPECT_TRUE(throws_file_error([] { read_surface(temp_path("empty.off")); }, "empty.off:1: expected an OFF header"));
+  // a named pipe cannot be mapped: it is read
+  const std::string fifo = temp_path("pipe.off");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { spit(fifo, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"); });
+  SurfaceArrays m = read_surface(fifo);
+  writer.join();
+  EXPECT_EQ(m.faces.size(), 1u);
+  EXPECT_EQ(m.vertices[1], Vec3(1, 0, 0));
+  std::filesystem::remove(fifo);
 }
 
 TEST(ReadSurface, StreamFunctions) {
