@@ -19,10 +19,19 @@ inline std::string data_dir() {
   return env ? env : GAMER_DATA_DIR;
 }
 
+// A file in this process's own temporary directory, removed when the test program exits.
 inline std::string temp_path(const std::string& leaf) {
-  auto dir = std::filesystem::temp_directory_path() / ("gamer_io_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / leaf).string();
+  struct Dir {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("gamer_io_test_" + std::to_string(::getpid()));
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static Dir dir;
+  std::filesystem::create_directories(dir.path);
+  return (dir.path / leaf).string();
 }
 
 inline std::string slurp(const std::string& path) {
