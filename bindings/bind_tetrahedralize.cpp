@@ -1,6 +1,384 @@
+// pygamer bindings of the tetrahedralization area: tetrahedralize, region points, tet quality, writers.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <optional>
+
 #include "bind.h"
+#include "gamer/error.h"
+#include "gamer/region_point.h"
+#include "gamer/tet_export.h"
+#include "gamer/tet_quality.h"
+#include "gamer/tetrahedralize.h"
+
+namespace py = pybind11;
 
 namespace gamer::bindings {
-// Filled in by the tetrahedralize work; kept so module.cpp has one fixed list of areas.
-void bind_tetrahedralize(pybind11::module_& /*m*/) {}
+namespace {
+
+using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using LArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+
+std::vector<Vec3> to_vertices(const py::handle& obj, const std::string& what) {
+  DArray a = DArray::ensure(obj);
+  if (!a || a.ndim() != 2 || a.shape(1) != 3)
+    throw py::value_error(what + " must be an (n, 3) array of float64");
+  std::vector<Vec3> v(std::size_t(a.shape(0)));
+  const double* p = a.data();
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  return v;
+}
+
+template <std::size_t K>
+std::vector<std::array<Index, K>> to_simplices(const py::handle& obj, std::size_t nv, const std::string& what) {
+  LArray a = LArray::ensure(obj);
+  if (!a || a.ndim() != 2 || a.shape(1) != py::ssize_t(K))
+    throw py::value_error(what + " must be an (m, " + std::to_string(K) + ") array of integers");
+  std::vector<std::array<Index, K>> r(std::size_t(a.shape(0)));
+  const std::int64_t* p = a.data();
+  for (std::size_t i = 0; i < r.size(); ++i)
+    for (std::size_t k = 0; k < K; ++k) {
+      const std::int64_t x = p[K * i + k];
+      if (x < 0 || std::uint64_t(x) >= nv)
+        throw py::value_error(what + "[" + std::to_string(i) + "] refers to vertex " + std::to_string(x) + " of " +
+                              std::to_string(nv));
+      r[i][k] = Index(x);
+    }
+  return r;
+}
+
+std::vector<int> to_markers(const py::handle& obj, std::size_t n, const std::string& what) {
+  if (obj.is_none()) return {};
+  py::array_t<std::int32_t, py::array::c_style | py::array::forcecast> a =
+      py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(obj);
+  if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != n)
+    throw py::value_error(what + " must be a (" + std::to_string(n) + ",) array of integers");
+  return std::vector<int>(a.data(), a.data() + n);
+}
+
+py::array_t<double> vertices_out(const std::vector<Vec3>& v) {
+  py::array_t<double> a({py::ssize_t(v.size()), py::ssize_t(3)});
+  double* p = a.mutable_data();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k) p[3 * i + std::size_t(k)] = v[i][k];
+  return a;
+}
+template <std::size_t K>
+py::array_t<std::int32_t> simplices_out(const std::vector<std::array<Index, K>>& s) {
+  py::array_t<std::int32_t> a({py::ssize_t(s.size()), py::ssize_t(K)});
+  if (!s.empty()) std::memcpy(a.mutable_data(), s.data(), s.size() * K * sizeof(Index));
+  return a;
+}
+py::array_t<std::int32_t> ints_out(const std::vector<int>& v) {
+  py::array_t<std::int32_t> a(py::ssize_t(v.size()));
+  if (!v.empty()) std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(int));
+  return a;
+}
+
+template <class T>
+T get_or(const py::dict& d, const char* key, T fallback) {
+  return d.contains(key) && !d[key].is_none() ? d[key].cast<T>() : fallback;
+}
+
+std::vector<Domain> to_domains(const py::list& list) {
+  std::vector<Domain> ds;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string what = "domains[" + std::to_string(i) + "]";
+    if (!py::isinstance<py::dict>(list[i])) throw py::type_error(what + " must be a dict with keys V, F, ...");
+    py::dict d = list[i].cast<py::dict>();
+    for (auto item : d) {
+      const std::string key = py::str(item.first);
+      if (key != "V" && key != "F" && key != "markers" && key != "marker" && key != "is_hole" &&
+          key != "max_volume" && key != "region_point")
+        throw py::value_error(what + ": unknown key '" + key +
+                              "' (expected V, F, markers, marker, is_hole, max_volume, region_point)");
+    }
+    if (!d.contains("V") || !d.contains("F")) throw py::value_error(what + " needs 'V' (n,3) and 'F' (m,3)");
+    Domain dom;
+    dom.surface.vertices = to_vertices(d["V"], what + "['V']");
+    dom.surface.faces = to_simplices<3>(d["F"], dom.surface.vertices.size(), what + "['F']");
+    if (d.contains("markers"))
+      dom.surface.markers = to_markers(d["markers"], dom.surface.faces.size(), what + "['markers']");
+    dom.marker = get_or<int>(d, "marker", dom.marker);
+    dom.is_hole = get_or<bool>(d, "is_hole", false);
+    if (d.contains("max_volume") && !d["max_volume"].is_none()) dom.max_volume = d["max_volume"].cast<double>();
+    if (d.contains("region_point") && !d["region_point"].is_none()) {
+      auto p = d["region_point"].cast<std::vector<double>>();
+      if (p.size() != 3) throw py::value_error(what + "['region_point'] must have 3 coordinates");
+      dom.region_point = Vec3(p[0], p[1], p[2]);
+    }
+    ds.push_back(std::move(dom));
+  }
+  return ds;
+}
+
+TetArrays to_tet_arrays(const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
+                        const py::handle& faces, const py::handle& face_markers) {
+  TetArrays m;
+  m.vertices = to_vertices(V, "vertices");
+  m.cells = to_simplices<4>(cells, m.vertices.size(), "cells");
+  m.cell_markers = to_markers(cell_markers, m.cells.size(), "cell_markers");
+  if (!faces.is_none()) {
+    m.faces = to_simplices<3>(faces, m.vertices.size(), "faces");
+    m.face_markers = face_markers.is_none() ? std::vector<int>(m.faces.size(), kUnmarked)
+                                            : to_markers(face_markers, m.faces.size(), "face_markers");
+  }
+  return m;
+}
+
+MarkerNames to_names(const py::object& cell_names, const py::object& face_names) {
+  MarkerNames n;
+  if (!cell_names.is_none()) n.cells = cell_names.cast<std::map<int, std::string>>();
+  if (!face_names.is_none()) n.faces = face_names.cast<std::map<int, std::string>>();
+  return n;
+}
+
+py::list vec3_list(const std::vector<Vec3>& v) {
+  py::list l;
+  for (const auto& p : v) l.append(py::make_tuple(p.x(), p.y(), p.z()));
+  return l;
+}
+
+}  // namespace
+
+void bind_tetrahedralize(py::module_& m) {
+  py::class_<TetOptions>(m, "TetOptions", "Options of tetrahedralize (defaults as in gamer/tetrahedralize.h)")
+      .def(py::init<>())
+      .def_readwrite("quality", &TetOptions::quality)
+      .def_readwrite("max_radius_edge_ratio", &TetOptions::max_radius_edge_ratio)
+      .def_readwrite("min_dihedral_angle", &TetOptions::min_dihedral_angle)
+      .def_readwrite("optimization_level", &TetOptions::optimization_level)
+      .def_readwrite("keep_input_surface", &TetOptions::keep_input_surface)
+      .def_readwrite("max_volume", &TetOptions::max_volume)
+      .def_readwrite("second_order", &TetOptions::second_order)
+      .def_readwrite("epsilon", &TetOptions::epsilon)
+      .def_readwrite("time_limit", &TetOptions::time_limit)
+      .def_readwrite("quiet", &TetOptions::quiet)
+      .def_readwrite("isolate", &TetOptions::isolate)
+      .def_readwrite("memory_limit", &TetOptions::memory_limit)
+      .def_readwrite("check_input", &TetOptions::check_input)
+      .def_readwrite("coincidence_tolerance", &TetOptions::coincidence_tolerance)
+      .def_readwrite("extra_switches", &TetOptions::extra_switches);
+
+  m.def(
+      "tetrahedralize",
+      [](const py::list& domains, std::optional<TetOptions> options, const py::object& progress,
+         const py::kwargs& kwargs) {
+        py::object opt_obj = py::cast(options.value_or(TetOptions()));
+        for (auto item : kwargs) {
+          const std::string key = py::str(item.first);
+          if (!py::hasattr(opt_obj, key.c_str()))
+            throw py::type_error("tetrahedralize: unknown option '" + key + "' (see pygamer.TetOptions)");
+          opt_obj.attr(key.c_str()) = item.second;
+        }
+        const TetOptions opt = opt_obj.cast<TetOptions>();
+        const std::vector<Domain> ds = to_domains(domains);
+        std::optional<py::error_already_set> py_error;
+        ProgressCallback cb = [&](double f, const std::string& what) {
+          py::gil_scoped_acquire gil;
+          try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            if (!progress.is_none()) {
+              py::object r = progress(f, what);
+              if (!r.is_none() && !r.cast<bool>()) return false;
+            }
+            return true;
+          } catch (py::error_already_set& e) {
+            py_error.emplace(std::move(e));
+            return false;
+          }
+        };
+        TetResult r;
+        try {
+          py::gil_scoped_release release;
+          r = tetrahedralize(ds, opt, cb);
+        } catch (const Cancelled&) {
+          if (py_error) throw *py_error;
+          throw;
+        }
+        py::dict out;
+        out["vertices"] = vertices_out(r.mesh.vertices);
+        out["cells"] = simplices_out<4>(r.mesh.cells);
+        out["cell_markers"] = ints_out(r.mesh.cell_markers);
+        out["faces"] = simplices_out<3>(r.mesh.faces);
+        out["face_markers"] = ints_out(r.mesh.face_markers);
+        if (opt.second_order) out["edge_nodes"] = simplices_out<6>(r.edge_nodes);
+        py::dict st;
+        const TetStats& s = r.stats;
+        st["num_vertices"] = s.num_vertices;
+        st["num_cells"] = s.num_cells;
+        st["num_faces"] = s.num_faces;
+        st["num_regions"] = s.num_regions;
+        st["num_holes"] = s.num_holes;
+        st["input_vertices"] = s.input_vertices;
+        st["input_faces"] = s.input_faces;
+        st["switches"] = s.switches;
+        st["region_points"] = vec3_list(s.region_points);
+        st["hole_points"] = vec3_list(s.hole_points);
+        st["check_seconds"] = s.check_seconds;
+        st["tetgen_seconds"] = s.tetgen_seconds;
+        st["total_seconds"] = s.total_seconds;
+        st["child_max_rss_kb"] = s.child_max_rss_kb;
+        st["log"] = s.log;
+        out["stats"] = st;
+        return out;
+      },
+      py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+      "Tetrahedralize closed surfaces (list of dicts {V, F, markers, marker, is_hole, max_volume, region_point}).\n"
+      "Options: a TetOptions and/or its fields as keywords. progress(fraction, message) -> bool (False cancels).\n"
+      "Returns {vertices, cells, cell_markers, faces, face_markers, [edge_nodes], stats}.");
+
+  m.def(
+      "check_tet_domains",
+      [](const py::list& domains, double tol) {
+        const auto ds = to_domains(domains);
+        py::gil_scoped_release release;
+        check_tet_domains(ds, tol);
+      },
+      py::arg("domains"), py::arg("coincidence_tolerance") = 1e-9,
+      "Pre-flight checks of tetrahedralize alone; raises MeshError naming domain and faces.");
+
+  m.def(
+      "find_region_points",
+      [](const py::list& domains) {
+        const auto ds = to_domains(domains);
+        std::vector<std::vector<Vec3>> pts;
+        {
+          py::gil_scoped_release release;
+          pts = find_region_points(ds);
+        }
+        py::list l;
+        for (const auto& p : pts) l.append(vertices_out(p));
+        return l;
+      },
+      py::arg("domains"), "Per domain, an (k,3) array of region points (one per surface component).");
+
+  m.def(
+      "winding_number",
+      [](const py::handle& V, const py::handle& F, const py::handle& points) {
+        const auto v = to_vertices(V, "V");
+        const auto f = to_simplices<3>(F, v.size(), "F");
+        const auto p = to_vertices(points, "points");
+        py::array_t<double> out(py::ssize_t(p.size()));
+        double* o = out.mutable_data();
+        py::gil_scoped_release release;
+        for (std::size_t i = 0; i < p.size(); ++i) o[i] = winding_number(v, f, p[i]);
+        return out;
+      },
+      py::arg("V"), py::arg("F"), py::arg("points"), "Generalized winding number of (V, F) at each point.");
+
+  m.def(
+      "tet_quality",
+      [](const py::handle& V, const py::handle& cells, int volume_bins, double sliver_min_dihedral,
+         double sliver_max_radius_edge, bool per_cell) {
+        TetArrays mesh;
+        mesh.vertices = to_vertices(V, "vertices");
+        mesh.cells = to_simplices<4>(cells, mesh.vertices.size(), "cells");
+        TetQualityOptions o;
+        o.volume_bins = volume_bins;
+        o.sliver_min_dihedral = sliver_min_dihedral;
+        o.sliver_max_radius_edge = sliver_max_radius_edge;
+        o.per_cell = per_cell;
+        TetQualityReport r;
+        {
+          py::gil_scoped_release release;
+          r = tet_quality(mesh, o);
+        }
+        py::dict d;
+        d["num_cells"] = r.num_cells;
+        d["num_inverted"] = r.num_inverted;
+        d["num_slivers"] = r.num_slivers;
+        d["min_dihedral"] = r.min_dihedral;
+        d["max_dihedral"] = r.max_dihedral;
+        d["min_radius_edge"] = r.min_radius_edge;
+        d["max_radius_edge"] = r.max_radius_edge;
+        d["mean_radius_edge"] = r.mean_radius_edge;
+        d["min_radius_ratio"] = r.min_radius_ratio;
+        d["mean_radius_ratio"] = r.mean_radius_ratio;
+        d["min_volume"] = r.min_volume;
+        d["max_volume"] = r.max_volume;
+        d["total_volume"] = r.total_volume;
+        d["volume_bin_edges"] = py::array_t<double>(py::ssize_t(r.volume_bin_edges.size()), r.volume_bin_edges.data());
+        d["volume_histogram"] = py::array_t<std::size_t>(py::ssize_t(r.volume_histogram.size()), r.volume_histogram.data());
+        d["dihedral_histogram"] =
+            py::array_t<std::size_t>(py::ssize_t(r.dihedral_histogram.size()), r.dihedral_histogram.data());
+        d["sliver_min_dihedral"] = o.sliver_min_dihedral;
+        d["sliver_max_radius_edge"] = o.sliver_max_radius_edge;
+        if (per_cell) {
+          const auto arr = [](const std::vector<double>& v) { return py::array_t<double>(py::ssize_t(v.size()), v.data()); };
+          d["cell_min_dihedral"] = arr(r.cell_min_dihedral);
+          d["cell_max_dihedral"] = arr(r.cell_max_dihedral);
+          d["cell_radius_edge"] = arr(r.cell_radius_edge);
+          d["cell_radius_ratio"] = arr(r.cell_radius_ratio);
+          d["cell_volume"] = arr(r.cell_volume);
+        }
+        return d;
+      },
+      py::arg("vertices"), py::arg("cells"), py::arg("volume_bins") = 20, py::arg("sliver_min_dihedral") = 5.0,
+      py::arg("sliver_max_radius_edge") = 2.0, py::arg("per_cell") = false,
+      "Quality report of a tet mesh (see docs/tetrahedralization.md for the definitions).");
+
+  // Writers: (path, vertices, cells, cell_markers=None, faces=None, face_markers=None) -> list of paths.
+  using Writer = std::vector<std::string> (*)(const std::string&, const TetArrays&);
+  const auto def_writer = [&m](const char* name, Writer w, const char* doc) {
+    m.def(
+        name,
+        [w](const std::string& path, const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
+            const py::handle& faces, const py::handle& face_markers) {
+          const TetArrays mesh = to_tet_arrays(V, cells, cell_markers, faces, face_markers);
+          py::gil_scoped_release release;
+          return w(path, mesh);
+        },
+        py::arg("path"), py::arg("vertices"), py::arg("cells"), py::arg("cell_markers") = py::none(),
+        py::arg("faces") = py::none(), py::arg("face_markers") = py::none(), doc);
+  };
+  def_writer("write_dolfin_xml", &write_dolfin_xml, "Legacy DOLFIN XML with cell and facet markers.");
+  def_writer("write_xdmf", &write_xdmf, "XDMF + HDF5 (dolfinx layout: mesh, cell_tags, facet_tags).");
+  def_writer("write_vtu", &write_vtu, "VTU of the cells and <stem>_faces.vtu of the marked faces.");
+  def_writer("write_tetgen", &write_tetgen, "TetGen .node/.ele/.face; path is the base name.");
+  def_writer("write_comsol_mphtxt", &write_comsol_mphtxt, "COMSOL .mphtxt text mesh.");
+  m.def(
+      "write_gmsh",
+      [](const std::string& path, const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
+         const py::handle& faces, const py::handle& face_markers, const py::object& cell_names,
+         const py::object& face_names) {
+        const TetArrays mesh = to_tet_arrays(V, cells, cell_markers, faces, face_markers);
+        const MarkerNames names = to_names(cell_names, face_names);
+        py::gil_scoped_release release;
+        return write_gmsh(path, mesh, names);
+      },
+      py::arg("path"), py::arg("vertices"), py::arg("cells"), py::arg("cell_markers") = py::none(),
+      py::arg("faces") = py::none(), py::arg("face_markers") = py::none(), py::arg("cell_names") = py::none(),
+      py::arg("face_names") = py::none(), "Gmsh MSH 4.1 ASCII with named physical groups from the markers.");
+  m.def(
+      "write_mcell_mdl",
+      [](const std::string& path, const py::handle& V, const py::handle& F, const py::handle& markers,
+         const std::string& object_name, const py::object& face_names) {
+        SurfaceArrays s;
+        s.vertices = to_vertices(V, "V");
+        s.faces = to_simplices<3>(F, s.vertices.size(), "F");
+        s.markers = to_markers(markers, s.faces.size(), "markers");
+        const MarkerNames names = to_names(py::none(), face_names);
+        py::gil_scoped_release release;
+        return write_mcell_mdl(path, s, object_name, names);
+      },
+      py::arg("path"), py::arg("V"), py::arg("F"), py::arg("markers") = py::none(), py::arg("object_name") = "object",
+      py::arg("face_names") = py::none(), "MCell MDL POLYGON_LIST with surface regions from the markers.");
+
+  m.def(
+      "_set_tetgen_child_fault",
+      [](const std::string& fault) {
+        using F = testing::ChildFault;
+        static const std::map<std::string, F> kFaults = {
+            {"none", F::none},       {"abort", F::abort}, {"segfault", F::segfault}, {"hang", F::hang},
+            {"exit", F::exit_nonzero}, {"oom", F::out_of_memory}, {"throw", F::throw_int}};
+        auto it = kFaults.find(fault);
+        if (it == kFaults.end()) throw py::value_error("unknown fault '" + fault + "'");
+        testing::set_tetgen_child_fault(it->second);
+      },
+      py::arg("fault"), "Test-only: make the next TetGen child misbehave (abort, segfault, hang, exit, oom, throw).");
+}
+
 }  // namespace gamer::bindings
