@@ -37,7 +37,7 @@ std::vector<std::string> write_dolfin_xml(const std::string& path, const TetArra
     Tetrahedron t = m.cells[c];
     std::sort(t.begin(), t.end());  // DOLFIN's ordered cells
     out << "      <tetrahedron index=\"";
-    out.integer(c);
+    out.integer(c) << '"';
     for (int k = 0; k < 4; ++k) {
       out << " v" << char('0' + k) << "=\"";
       out.integer(t[k]) << '"';

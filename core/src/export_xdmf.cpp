@@ -61,7 +61,7 @@ void tag_grid(detail::TextOut& out, const std::string& h5name, const std::string
                      << "/topology</DataItem>\n      </Topology>\n"
                      << "      <Attribute Name=\"" << name << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
                      << "        <DataItem Dimensions=\"";
-  out.integer(n) << " 1\" NumberType=\"Int\" Format=\"HDF\">" << h5name << ":/MeshTags/" << name
+  out.integer(n) << "\" NumberType=\"Int\" Format=\"HDF\">" << h5name << ":/MeshTags/" << name
                  << "/Values</DataItem>\n      </Attribute>\n    </Grid>\n";
 }
 
