@@ -76,6 +76,7 @@ struct Plc {
   // The first (domain, face) each PLC face came from, for messages.
   std::vector<std::pair<Index, Index>> origin;
   std::vector<std::vector<Index>> domain_faces;  // per domain: its faces as PLC face indices
+  std::vector<std::vector<bool>> domain_flipped;  // per domain face: the PLC face has the other orientation
   std::vector<double> regions;                   // x y z attribute maxvolume per region
   std::vector<double> holes;                     // x y z per hole
   bool region_volumes = false;
@@ -124,6 +125,7 @@ Plc build_plc(const std::vector<Domain>& domains) {
   plc.markers.reserve(nf);
   plc.origin.reserve(nf);
   plc.domain_faces.resize(domains.size());
+  plc.domain_flipped.resize(domains.size());
   std::vector<Index> remap;
   for (std::size_t d = 0; d < domains.size(); ++d) {
     const SurfaceArrays& s = domains[d].surface;
@@ -169,6 +171,10 @@ Plc build_plc(const std::vector<Domain>& domains) {
         plc.markers[it->second] = marker;  // a shared interface face: the first non-zero marker wins
       }
       plc.domain_faces[d].push_back(it->second);
+      // Same orientation iff t is a cyclic rotation of the stored face.
+      const Triangle& st = plc.faces[it->second];
+      const int k0 = st[0] == t[0] ? 0 : st[1] == t[0] ? 1 : 2;
+      plc.domain_flipped[d].push_back(st[(k0 + 1) % 3] != t[1]);
     }
   }
   return plc;
@@ -177,30 +183,36 @@ Plc build_plc(const std::vector<Domain>& domains) {
 void check_plc(const std::vector<Domain>& domains, const Plc& plc, double relative_tolerance) {
   // Closed and manifold, per domain: every edge in exactly two of the domain's faces.
   for (std::size_t d = 0; d < domains.size(); ++d) {
-    std::vector<std::pair<std::uint64_t, Index>> edges;  // (edge key, local face)
+    // (edge key, local face * 2 + direction bit)
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> edges;
     const auto& fl = plc.domain_faces[d];
     edges.reserve(fl.size() * 3);
     for (std::size_t f = 0; f < fl.size(); ++f) {
-      const Triangle& t = plc.faces[fl[f]];
+      Triangle t = plc.faces[fl[f]];
+      if (plc.domain_flipped[d][f]) std::swap(t[1], t[2]);
       for (int k = 0; k < 3; ++k) {
-        const std::uint64_t a = std::min(t[k], t[(k + 1) % 3]), b = std::max(t[k], t[(k + 1) % 3]);
-        edges.emplace_back((a << 32) | b, static_cast<Index>(f));
+        const Index u = t[k], w = t[(k + 1) % 3];
+        const std::uint64_t a = std::min(u, w), b = std::max(u, w);
+        edges.emplace_back((a << 32) | b, std::uint64_t(f) * 2 + (u < w));
       }
     }
     std::sort(edges.begin(), edges.end());
-    std::vector<std::string> open, nonmanifold;
+    std::vector<std::string> open, nonmanifold, flipped;
     for (std::size_t s = 0; s < edges.size();) {
       std::size_t e = s;
       while (e < edges.size() && edges[e].first == edges[s].first) ++e;
       const std::size_t count = e - s;
       const Index a = Index(edges[s].first >> 32), b = Index(edges[s].first & 0xffffffffu);
       const std::string edge = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ") of face";
-      if (count == 1 && open.size() < 5) open.push_back(edge + " " + std::to_string(edges[s].second));
+      if (count == 1 && open.size() < 5) open.push_back(edge + " " + std::to_string(edges[s].second / 2));
       if (count > 2 && nonmanifold.size() < 5) {
         std::string faces;
-        for (std::size_t k = s; k < e; ++k) faces += (k > s ? ", " : "s ") + std::to_string(edges[k].second);
+        for (std::size_t k = s; k < e; ++k) faces += (k > s ? ", " : "s ") + std::to_string(edges[k].second / 2);
         nonmanifold.push_back(edge + faces);
       }
+      if (count == 2 && (edges[s].second & 1) == (edges[s + 1].second & 1) && flipped.size() < 5)
+        flipped.push_back(edge + "s " + std::to_string(edges[s].second / 2) + " and " +
+                          std::to_string(edges[s + 1].second / 2));
       s = e;
     }
     const auto join = [](const std::vector<std::string>& v) {
@@ -214,6 +226,10 @@ void check_plc(const std::vector<Domain>& domains, const Plc& plc, double relati
     if (!nonmanifold.empty())
       throw MeshError("domain " + std::to_string(d) + " is not manifold: " + join(nonmanifold) +
                       " (vertex numbers are after welding equal coordinates)");
+    if (!flipped.empty())
+      throw MeshError("domain " + std::to_string(d) + " is not consistently oriented: " + join(flipped) +
+                      " run the edge in the same direction (orient each component's faces all outward or all "
+                      "inward; vertex numbers are after welding equal coordinates)");
   }
   for (std::size_t f = 0; f < plc.faces.size(); ++f) {
     const Triangle& t = plc.faces[f];

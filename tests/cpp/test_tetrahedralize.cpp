@@ -318,6 +318,20 @@ TEST(TetrahedralizeErrors, NonManifoldEdge) {
   EXPECT_NE(msg.find("faces 0, 1, 4, 5"), std::string::npos) << msg;
 }
 
+TEST(TetrahedralizeErrors, InconsistentOrientation) {
+  SurfaceArrays s = box_surface({0, 0, 0}, {1, 1, 1});
+  std::swap(s.faces[4][1], s.faces[4][2]);
+  const std::string msg = error_of({make_domain(s, 1)});
+  EXPECT_NE(msg.find("domain 0 is not consistently oriented"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("4 and"), std::string::npos) << msg;
+  // A shared interface face may be oriented either way in the two domains.
+  SurfaceArrays a = box_surface({0, 0, 0}, {1, 1, 1}), b = box_surface({1, 0, 0}, {2, 1, 1});
+  const auto r = tetrahedralize({make_domain(a, 1), make_domain(b, 2)});
+  const auto vol = region_volumes(r.mesh);
+  EXPECT_NEAR(vol.at(1), 1.0, 1e-9);
+  EXPECT_NEAR(vol.at(2), 1.0, 1e-9);
+}
+
 TEST(TetrahedralizeErrors, SelfIntersectingNamesFaces) {
   // Two overlapping boxes in one surface: closed and manifold, but self-intersecting.
   SurfaceArrays a = box_surface({0, 0, 0}, {2, 2, 2}), b = box_surface({1, 1, 1}, {3, 3, 3});
