@@ -123,6 +123,11 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
 
 bool triangles_intersect(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& q0, const Vec3& q1,
                          const Vec3& q2) {
+  // Early exits: all of one triangle strictly on one side of the other's plane.
+  const int a0 = orient3d_sign(p0, p1, p2, q0), a1 = orient3d_sign(p0, p1, p2, q1), a2 = orient3d_sign(p0, p1, p2, q2);
+  if ((a0 > 0 && a1 > 0 && a2 > 0) || (a0 < 0 && a1 < 0 && a2 < 0)) return false;
+  const int b0 = orient3d_sign(q0, q1, q2, p0), b1 = orient3d_sign(q0, q1, q2, p1), b2 = orient3d_sign(q0, q1, q2, p2);
+  if ((b0 > 0 && b1 > 0 && b2 > 0) || (b0 < 0 && b1 < 0 && b2 < 0)) return false;
   return segment_intersects_triangle(p0, p1, q0, q1, q2) || segment_intersects_triangle(p1, p2, q0, q1, q2) ||
          segment_intersects_triangle(p2, p0, q0, q1, q2) || segment_intersects_triangle(q0, q1, p0, p1, p2) ||
          segment_intersects_triangle(q1, q2, p0, p1, p2) || segment_intersects_triangle(q2, q0, p0, p1, p2);
@@ -292,9 +297,13 @@ std::vector<FacePair> find_intersecting_faces(const std::vector<Vec3>& V, const 
           for (int side = 0; side < 2 && !near; ++side) {
             const Triangle& t = side ? F[g] : F[f];
             const Triangle& o = side ? F[f] : F[g];
+            const Vec3 n = (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]);
+            const double nn = n.squaredNorm();
             for (int c = 0; c < 3 && !near; ++c) {
               const Index v = o[c];
               if (v == t[0] || v == t[1] || v == t[2]) continue;
+              const double h = n.dot(V[v] - V[t[0]]);
+              if (h * h >= tol2 * nn) continue;  // farther than tol from the plane
               near = point_triangle_distance_squared(V[v], V[t[0]], V[t[1]], V[t[2]]) < tol2;
             }
           }

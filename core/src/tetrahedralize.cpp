@@ -127,6 +127,9 @@ Plc build_plc(const std::vector<Domain>& domains) {
   plc.domain_faces.resize(domains.size());
   plc.domain_flipped.resize(domains.size());
   std::vector<Index> remap;
+  std::vector<Index> last_user, last_face;  // per PLC face: the last domain (and its face) that used it
+  last_user.reserve(nf);
+  last_face.reserve(nf);
   for (std::size_t d = 0; d < domains.size(); ++d) {
     const SurfaceArrays& s = domains[d].surface;
     if (!s.markers.empty() && s.markers.size() != s.faces.size())
@@ -142,8 +145,6 @@ Plc build_plc(const std::vector<Domain>& domains) {
       if (inserted) plc.vertices.push_back(p);
       remap[v] = it->second;
     }
-    std::unordered_map<Triangle, Index, TriHash> own;  // duplicates inside one domain are errors
-    own.reserve(s.faces.size());
     plc.domain_faces[d].reserve(s.faces.size());
     for (std::size_t f = 0; f < s.faces.size(); ++f) {
       Triangle t = s.faces[f];
@@ -157,19 +158,22 @@ Plc build_plc(const std::vector<Domain>& domains) {
         throw MeshError("domain " + std::to_string(d) + ": face " + std::to_string(f) +
                         " is degenerate (two of its vertices coincide)");
       const Triangle key = sorted(t);
-      auto [oit, fresh] = own.try_emplace(key, static_cast<Index>(f));
-      if (!fresh)
-        throw MeshError("domain " + std::to_string(d) + ": faces " + std::to_string(oit->second) + " and " +
-                        std::to_string(f) + " are duplicates (same three vertices)");
       const int marker = s.markers.empty() ? kUnmarked : s.markers[f];
       auto [it, inserted] = fmap.try_emplace(key, static_cast<Index>(plc.faces.size()));
       if (inserted) {
         plc.faces.push_back(t);
         plc.markers.push_back(marker);
         plc.origin.emplace_back(static_cast<Index>(d), static_cast<Index>(f));
+        last_user.push_back(static_cast<Index>(d));
+        last_face.push_back(static_cast<Index>(f));
+      } else if (last_user[it->second] == d) {
+        throw MeshError("domain " + std::to_string(d) + ": faces " + std::to_string(last_face[it->second]) + " and " +
+                        std::to_string(f) + " are duplicates (same three vertices)");
       } else if (plc.markers[it->second] == kUnmarked) {
         plc.markers[it->second] = marker;  // a shared interface face: the first non-zero marker wins
       }
+      last_user[it->second] = static_cast<Index>(d);
+      last_face[it->second] = static_cast<Index>(f);
       plc.domain_faces[d].push_back(it->second);
       // Same orientation iff t is a cyclic rotation of the stored face.
       const Triangle& st = plc.faces[it->second];
@@ -516,6 +520,12 @@ void run_isolated(Plc& plc, const std::string& switches, const TetOptions& opt, 
   if (::pipe2(res_pipe, O_CLOEXEC) != 0 || ::pipe2(log_pipe, O_CLOEXEC) != 0)
     throw MeshError(std::string("cannot create a pipe for the TetGen child: ") + std::strerror(errno));
   std::fflush(nullptr);
+  if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+    unsigned long size = 0, resident = 0;
+    if (std::fscanf(f, "%lu %lu", &size, &resident) == 2)
+      r.stats.rss_at_fork_kb = long(resident * (unsigned long)(::sysconf(_SC_PAGESIZE)) / 1024);
+    std::fclose(f);
+  }
   const pid_t pid = ::fork();
   if (pid < 0) {
     for (int fd : {res_pipe[0], res_pipe[1], log_pipe[0], log_pipe[1]}) ::close(fd);

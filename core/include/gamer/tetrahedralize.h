@@ -59,6 +59,8 @@ struct TetStats {
   double tetgen_seconds = 0;             // TetGen itself (measured in the child)
   double total_seconds = 0;              // whole call
   long child_max_rss_kb = 0;             // peak resident memory of the TetGen child (isolate only)
+  long rss_at_fork_kb = 0;               // resident memory of the caller when it forked (shared with the
+                                         // child at first, so part of child_max_rss_kb)
   std::string log;                       // TetGen's output when quiet == false (last 1 MB)
 };
 
