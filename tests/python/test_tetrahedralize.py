@@ -1,6 +1,8 @@
 """pygamer._core.tetrahedralize: arrays in, arrays out; volumes, markers, errors, crash isolation."""
 import os
 import re
+import signal
+import threading
 import time
 
 import numpy as np
@@ -126,6 +128,22 @@ def test_time_limit_and_cancel():
             _core.tetrahedralize([b], progress=boom)
     finally:
         _core._set_tetgen_child_fault("none")
+
+
+def test_ctrl_c_cancels_and_raises_keyboard_interrupt():
+    b = box((0, 0, 0), (1, 1, 1))
+    _core._set_tetgen_child_fault("hang")
+    timer = threading.Timer(0.4, lambda: os.kill(os.getpid(), signal.SIGINT))
+    try:
+        timer.start()
+        t0 = time.time()
+        with pytest.raises(KeyboardInterrupt):
+            _core.tetrahedralize([b])
+        assert time.time() - t0 < 5
+    finally:
+        timer.cancel()
+        _core._set_tetgen_child_fault("none")
+    assert len(_core.tetrahedralize([b])["cells"]) > 0
 
 
 def test_quality_report_and_plots(tmp_path):
