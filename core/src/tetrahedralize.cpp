@@ -16,6 +16,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <new>
 #include <string>
 #include <thread>
@@ -184,7 +185,8 @@ Plc build_plc(const std::vector<Domain>& domains) {
   return plc;
 }
 
-void check_plc(const std::vector<Domain>& domains, const Plc& plc, double relative_tolerance) {
+// Closed, manifold and consistently oriented, per domain.
+void check_plc_topology(const std::vector<Domain>& domains, const Plc& plc) {
   // Closed and manifold, per domain: every edge in exactly two of the domain's faces.
   for (std::size_t d = 0; d < domains.size(); ++d) {
     // (edge key, local face * 2 + direction bit)
@@ -235,12 +237,15 @@ void check_plc(const std::vector<Domain>& domains, const Plc& plc, double relati
                       " run the edge in the same direction (orient each component's faces all outward or all "
                       "inward; vertex numbers are after welding equal coordinates)");
   }
+}
+
+// Degenerate faces, intersections and near coincidences over all faces of all domains.
+void check_plc_geometry(const Plc& plc, double relative_tolerance) {
   for (std::size_t f = 0; f < plc.faces.size(); ++f) {
     const Triangle& t = plc.faces[f];
     if (triangle_degenerate(plc.vertices[t[0]], plc.vertices[t[1]], plc.vertices[t[2]]))
       throw MeshError(face_name(plc, Index(f)) + " is degenerate (zero area)");
   }
-  // Intersections and near coincidences over all faces of all domains.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (const Vec3& v : plc.vertices) {
     lo = lo.cwiseMin(v);
@@ -514,8 +519,10 @@ struct Sink {
   std::size_t len;
 };
 
+// Runs TetGen in a forked child. `while_child_runs` is called in the caller right after the fork (the
+// geometric checks run there, concurrently with TetGen); if it throws, the child is killed.
 void run_isolated(Plc& plc, const std::string& switches, const TetOptions& opt, const ProgressCallback& progress,
-                  TetResult& r, Clock::time_point t_start) {
+                  TetResult& r, const std::function<void()>& while_child_runs) {
   int res_pipe[2], log_pipe[2];
   if (::pipe2(res_pipe, O_CLOEXEC) != 0 || ::pipe2(log_pipe, O_CLOEXEC) != 0)
     throw MeshError(std::string("cannot create a pipe for the TetGen child: ") + std::strerror(errno));
@@ -538,6 +545,17 @@ void run_isolated(Plc& plc, const std::string& switches, const TetOptions& opt, 
   }
   ::close(res_pipe[1]);
   ::close(log_pipe[1]);
+  if (while_child_runs) {
+    try {
+      while_child_runs();
+    } catch (...) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      ::close(res_pipe[0]);
+      ::close(log_pipe[0]);
+      throw;
+    }
+  }
   plc = Plc();  // the child has its own copy; free ours
   const int rfd = res_pipe[0], lfd = log_pipe[0];
   ::fcntl(rfd, F_SETFL, O_NONBLOCK);
@@ -688,7 +706,6 @@ void run_isolated(Plc& plc, const std::string& switches, const TetOptions& opt, 
     throw MeshError("the TetGen child process ended (exit status " + std::to_string(WEXITSTATUS(status)) +
                     ") without a complete result");
   r.stats.tetgen_seconds = header.tetgen_seconds;
-  (void)t_start;
 }
 
 }  // namespace
@@ -717,7 +734,8 @@ std::string tetgen_switches(const TetOptions& o, bool regions, bool region_volum
 void check_tet_domains(const std::vector<Domain>& domains, double coincidence_tolerance) {
   if (domains.empty()) throw MeshError("tetrahedralize: no domains given");
   const Plc plc = build_plc(domains);
-  check_plc(domains, plc, coincidence_tolerance);
+  check_plc_topology(domains, plc);
+  check_plc_geometry(plc, coincidence_tolerance);
 }
 
 TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& options,
@@ -727,12 +745,22 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
   if (progress && !progress(0.0, "checking the input")) throw Cancelled();
   TetResult r;
   Plc plc = build_plc(domains);
-  if (options.check_input) check_plc(domains, plc, options.coincidence_tolerance);
+  // Topology first (region points need closed, consistently oriented surfaces); the geometric checks run
+  // in parallel with the TetGen child when isolated, before it otherwise.
+  if (options.check_input) check_plc_topology(domains, plc);
+  if (options.check_input && !options.isolate) check_plc_geometry(plc, options.coincidence_tolerance);
   for (std::size_t d = 0; d < domains.size(); ++d)
     if (domains[d].max_volume && !(*domains[d].max_volume > 0))
       throw MeshError("domain " + std::to_string(d) + ": max_volume must be > 0");
   if (progress && !progress(0.05, "finding region points")) throw Cancelled();
-  const std::vector<std::vector<Vec3>> points = find_region_points(domains);
+  std::vector<std::vector<Vec3>> points;
+  try {
+    points = find_region_points(domains);
+  } catch (const MeshError&) {
+    // A region point may be missing because surfaces cross: report that cause first.
+    if (options.check_input && options.isolate) check_plc_geometry(plc, options.coincidence_tolerance);
+    throw;
+  }
   for (std::size_t d = 0; d < domains.size(); ++d)
     for (const Vec3& p : points[d]) {
     if (domains[d].is_hole) {
@@ -753,7 +781,15 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
   if (progress && !progress(0.1, "starting TetGen")) throw Cancelled();
 
   if (options.isolate) {
-    run_isolated(plc, r.stats.switches, options, progress, r, t0);
+    const double check_so_far = seconds_since(t0);
+    std::function<void()> deferred;
+    if (options.check_input)
+      deferred = [&] {
+        const auto tc = Clock::now();
+        check_plc_geometry(plc, options.coincidence_tolerance);
+        r.stats.check_seconds = check_so_far + seconds_since(tc);
+      };
+    run_isolated(plc, r.stats.switches, options, progress, r, deferred);
   } else {
     tetgenio in, out;
     fill_tetgenio(plc, in);

@@ -350,6 +350,12 @@ TEST(TetrahedralizeErrors, CrossingDomains) {
                                     make_domain(sphere_surface({2, 1, 1}, 0.5, 1), 2)});
   EXPECT_NE(msg.find("the surfaces of domains 0 and 1 cross"), std::string::npos) << msg;
   EXPECT_NE(msg.find("of domain 1"), std::string::npos) << msg;
+  // The same check runs before TetGen when not isolated (and while the child runs when isolated).
+  TetOptions opt;
+  opt.isolate = false;
+  const std::string msg2 = error_of({make_domain(box_surface({0, 0, 0}, {2, 2, 2}), 1),
+                                     make_domain(sphere_surface({2, 1, 1}, 0.5, 1), 2)}, opt);
+  EXPECT_EQ(msg2, msg);
 }
 
 TEST(TetrahedralizeErrors, DuplicateFaces) {

@@ -55,7 +55,8 @@ struct TetStats {
   std::string switches;                  // the TetGen switches used
   std::vector<Vec3> region_points;       // of the non-hole domains, in domain order (one or more each)
   std::vector<Vec3> hole_points;         // of the hole domains, in domain order
-  double check_seconds = 0;              // pre-flight checks and region point search
+  double check_seconds = 0;              // pre-flight checks and region point search (the geometric
+                                         // checks run while the TetGen child works, when isolated)
   double tetgen_seconds = 0;             // TetGen itself (measured in the child)
   double total_seconds = 0;              // whole call
   long child_max_rss_kb = 0;             // peak resident memory of the TetGen child (isolate only)
