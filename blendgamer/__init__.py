@@ -1,0 +1,36 @@
+"""BlendGAMer: GAMer's mesh conditioning, analysis and tetrahedralization in Blender.
+
+This file holds the add-on metadata and registration only. The layers (DESIGN.md section 2):
+properties.py (data), *_ops.py (operators: read arrays, call pygamer, write back, report),
+panels.py (layout), mesh_io.py (Blender mesh <-> numpy arrays), _pygamer.py (finds the module).
+"""
+
+bl_info = {
+    "name": "GAMer: Geometry-preserving Adaptive MeshER",
+    "author": "GAMer developers",
+    "version": (0, 1, 0),
+    "blender": (3, 4, 0),
+    "location": "3D Viewport > Sidebar > GAMer",
+    "description": "Surface mesh conditioning, topology and quality checks, boundary marking "
+                   "and tetrahedralization for biophysical models",
+    "doc_url": "https://gamer.readthedocs.io",
+    "category": "Mesh",
+    "support": "COMMUNITY",
+}
+
+from . import (boundary_ops, boundary_panel, boundary_props, domain_ops, domain_props,  # noqa: E402
+               metadata, migrate_blendgamer2, panels, properties, topology_ops)
+
+# Registration order: data first (operators and panels refer to it), layout last.
+_modules = (boundary_props, domain_props, migrate_blendgamer2, properties, topology_ops,
+            boundary_ops, domain_ops, metadata, boundary_panel, panels)
+
+
+def register():
+    for module in _modules:
+        module.register()
+
+
+def unregister():
+    for module in reversed(_modules):
+        module.unregister()
