@@ -1,0 +1,41 @@
+#pragma once
+// Anisotropic normal smoothing (GAMer 2, Lee et al., Biophys. J. 2020, and its algorithm notes;
+// after Yu, Holst, Cheng, McCammon, J. Mol. Graph. Model. 26, 2008): face normals are averaged over
+// the edge-adjacent faces with weights e^{k n_i . n_j} (normals that already agree count more, so
+// creases are kept), then every free vertex is rotated about the opposite edge of each of its faces
+// so that the face's normal turns to the averaged one, and moves to the area-weighted mean of those
+// rotated positions.
+// Differences from the original: Jacobi updates (all moves from the same old positions; the result
+// does not depend on the number of threads or on vertex order); the rotation angle is that of the
+// averaged normal projected onto the plane the face normal can turn in; the mask is honoured;
+// neighbours across an inconsistently oriented edge count with their normal reversed.
+// Fixed vertices: boundary, non-manifold, isolated and unselected ones.
+#include <cstddef>
+#include <vector>
+
+#include "gamer/surface_mesh.h"
+#include "gamer/types.h"
+
+namespace gamer {
+
+struct NormalSmoothOptions {
+  double anisotropy = 1.0;  // k in e^{k n_i.n_j}; 0 = plain average; >= 0
+  int iterations = 1;       // passes, >= 0
+};
+
+struct NormalSmoothStats {
+  int iterations = 0;
+  std::size_t free_vertices = 0;
+  std::size_t vertices_moved = 0;
+  double max_displacement = 0;
+  double min_angle_before = 0, max_angle_before = 0;  // degrees, over every face
+  double min_angle_after = 0, max_angle_after = 0;
+};
+
+// mask (optional): indexed by vertex handle (size >= capacity<0>()); true = selected, may move.
+// progress: called after every pass; returning false restores the input and throws Cancelled.
+// Throws MeshError for invalid options or a mask of the wrong size, before changing anything.
+NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& options = {},
+                                const std::vector<bool>* mask = nullptr, const ProgressCallback& progress = {});
+
+}  // namespace gamer

@@ -1,0 +1,102 @@
+#pragma once
+// Surface smoothing: angle-weighted vertex smoothing damped by the local structure tensor,
+// interleaved with quality edge flips.
+//
+// Sources: Yu, Holst, Cheng, McCammon, "Feature-preserving adaptive mesh generation for molecular
+// shape modeling and simulation", J. Mol. Graph. Model. 26 (2008) 1370-1380; GAMer 2 (Lee et al.,
+// Biophys. J. 118, 2020) and its algorithm notes.
+//
+// Vertex move (one Jacobi step, every selected free vertex x from the same old positions):
+//   for each neighbour s of x, with p and n the third vertices of the two faces of edge (x, s),
+//   let u = unit(p - s), w = unit(n - s); the plane through s that perpendicularly bisects the angle
+//   p-s-n has normal unit((u x w) x unit(u + w)) (u when degenerate). x_s is the projection of x onto
+//   it, weighted by alpha_s = 1 + cos(p-s-n) = 1 + u.w. Target t = sum alpha_s x_s / sum alpha_s.
+//   The displacement d = t - x is written in the eigenbasis (e_k, lambda_k) of the local structure
+//   tensor T = sum n n^T over the unit normals of the faces incident to x and its neighbours up to
+//   rings-1 edges away (geometry.h local_structure_tensor), and scaled by 1 / (1 + lambda_k):
+//   x' = x + sum_k (e_k . d) / (1 + lambda_k) e_k. Motion across the surface (large lambda) is damped,
+//   motion along it is not, so the shape and the volume are kept.
+// Fixed vertices: boundary vertices (on an edge with one face), non-manifold vertices (on an edge
+// with three or more faces, or a pinch / bow-tie), isolated vertices, vertices not selected by the
+// mask, and with preserve_ridges every vertex on a sharp edge of the input (dihedral angle above
+// ridge_angle), so ridges and corners stay where they are.
+// Each iteration then runs one pass of independent quality flips (edge_flip.h) with the same
+// ridge settings and mask.
+// Results do not depend on the number of OpenMP threads (Jacobi moves; flips chosen in a fixed
+// order). The update is computed over a flat per-iteration copy of the adjacency.
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "gamer/edge_flip.h"
+#include "gamer/surface_mesh.h"
+#include "gamer/types.h"
+
+namespace gamer {
+
+struct SmoothOptions {
+  int iterations = 6;            // smoothing iterations (vertex pass + flip pass each), >= 0
+  int rings = 2;                 // LST neighbourhood: faces of the (rings-1)-ring, 1..5
+  double noise_weight = 1.0;     // normal noise term added to the target (see above), 0..2; 0 = GAMer's
+  bool flip_edges = true;        // run the edge-flip pass in every iteration
+  bool preserve_ridges = false;  // keep sharp edges: no flips across them, their vertices fixed
+  double ridge_angle = 60.0;     // degrees between face normals above which an edge is sharp, (0, 180)
+  EdgeFlipOptions flip;          // remaining flip settings; its ridge fields are taken from above
+};
+
+struct SmoothStats {
+  int iterations = 0;               // iterations done
+  std::size_t free_vertices = 0;    // vertices allowed to move
+  std::size_t fixed_vertices = 0;   // live vertices kept fixed (boundary, non-manifold, mask, ridge)
+  std::size_t ridge_vertices = 0;   // of those, fixed because they are on a sharp edge
+  std::size_t vertices_moved = 0;   // distinct vertices whose position changed
+  std::size_t flips = 0;            // edge flips over all iterations
+  std::vector<std::size_t> flips_per_iteration;
+  double max_displacement = 0;      // largest single-step move of a vertex
+  double min_angle_before = 0, max_angle_before = 0;  // degrees, over every face
+  double min_angle_after = 0, max_angle_after = 0;
+};
+
+// Smooths the whole surface (or the selected vertices).
+// mask (optional): indexed by vertex handle (size >= mesh.capacity<0>()); true = selected, may move.
+// progress (optional): called after every iteration with (fraction done, message); returning false
+// cancels: the mesh is restored to its input state and gamer::Cancelled is thrown (a copy of the
+// mesh is kept while a callback is given).
+// Throws MeshError for invalid options or a mask of the wrong size, before changing anything.
+SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options = {},
+                           const std::vector<bool>* mask = nullptr, const ProgressCallback& progress = {});
+
+// ---------------------------------------------------------------- local smoothing
+// For other algorithms (coarsening, hole filling): the same vertex move applied to a few vertices,
+// without flips, reading the mesh's own adjacency (no whole-mesh preparation, cost proportional to
+// the neighbourhoods). Each iteration is a Jacobi step over the listed vertices. Vertices that are
+// not interior manifold vertices (boundary, non-manifold, isolated) are left in place.
+struct VertexSmoothOptions {
+  int iterations = 1;         // Jacobi steps, >= 0
+  int rings = 2;              // LST neighbourhood as in SmoothOptions, 1..5
+  double noise_weight = 1.0;  // as in SmoothOptions, 0..2
+};
+
+// Scratch memory reused across calls (visit stamps sized to the mesh); pass one when calling often.
+// Not thread-safe: one workspace per thread.
+struct SmoothWorkspace {
+  SmoothWorkspace();
+  ~SmoothWorkspace();
+  SmoothWorkspace(SmoothWorkspace&&) noexcept;
+  SmoothWorkspace& operator=(SmoothWorkspace&&) noexcept;
+  struct Impl;
+  std::unique_ptr<Impl> impl;
+};
+
+// Returns the number of listed vertices that moved. Dead or repeated handles in `vertices` are
+// ignored. Throws MeshError for invalid options.
+std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vertices,
+                            const VertexSmoothOptions& options = {}, SmoothWorkspace* workspace = nullptr);
+
+// Smallest and largest interior angle over every face, degrees ({0, 0} for a mesh without faces).
+struct AngleRange {
+  double min = 0, max = 0;
+};
+AngleRange angle_range_degrees(const SurfaceMesh& mesh);
+
+}  // namespace gamer

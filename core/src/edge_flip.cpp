@@ -1,0 +1,244 @@
+// Quality edge flips (see gamer/edge_flip.h for the rules and sources).
+#include "gamer/edge_flip.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "edge_flip_detail.h"
+#include "gamer/error.h"
+
+namespace gamer {
+namespace {
+
+using namespace smooth_detail;
+
+// The quad of an edge with exactly two consistently oriented faces: faces c1 = (a, b, p) and
+// c2 = (b, a, n) in oriented order. False otherwise (boundary, non-manifold, inconsistent).
+struct Quad {
+  Index a, b, p, n;
+  FaceId c1, c2;
+};
+
+bool quad_of(const SurfaceMesh& m, EdgeId e, Quad& q) {
+  FaceId f[3];
+  int count = 0;
+  m.for_each_up(e, [&](FaceId c) {
+    if (count < 3) f[count] = c;
+    ++count;
+  });
+  if (count != 2) return false;
+  const auto& en = m.vertices(e);
+  Index x, y;
+  others(m.vertices(f[0]), en[0], x, y);
+  // f[0] seen from en[0] is (en[0], x, y); the edge runs en[0] -> en[1] in it when x == en[1].
+  if (x == en[1]) {
+    q.a = en[0], q.b = en[1], q.p = y;
+  } else {
+    q.a = en[1], q.b = en[0], q.p = x;
+  }
+  Index u, w;
+  others(m.vertices(f[1]), q.b, u, w);
+  if (u != q.a) return false;  // both faces run the edge the same way: inconsistent orientation
+  q.n = w;
+  q.c1 = f[0];
+  q.c2 = f[1];
+  return q.p != q.n;
+}
+
+struct Candidate {
+  double score;
+  Index edge;
+  Index quad[4];
+};
+
+}  // namespace
+
+namespace flip_detail {
+
+void check_options(const EdgeFlipOptions& o, const std::string& where) {
+  auto fail = [&](const std::string& what) { throw MeshError(where + ": " + what); };
+  if (!(o.ridge_angle > 0 && o.ridge_angle < 180))
+    fail("ridge_angle must be in (0, 180) degrees, got " + std::to_string(o.ridge_angle));
+  if (!(o.valence_weight >= 0) || !std::isfinite(o.valence_weight))
+    fail("valence_weight must be finite and >= 0, got " + std::to_string(o.valence_weight));
+  if (!(o.keep_min_angle >= 0 && o.keep_min_angle <= 60))
+    fail("keep_min_angle must be in [0, 60] degrees, got " + std::to_string(o.keep_min_angle));
+  if (!(o.max_area_growth >= 0) || !std::isfinite(o.max_area_growth))
+    fail("max_area_growth must be finite and >= 0, got " + std::to_string(o.max_area_growth));
+}
+
+std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const VertexFaces& vf) {
+  const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
+  std::vector<std::uint8_t> cls(static_cast<std::size_t>(nv), kIsolated);
+#pragma omp parallel if (nv > kParallelMin)
+  {
+    std::vector<NeighbourEntry> table;
+    std::vector<Index> seen, queue;
+    std::vector<char> reached;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < nv; ++i) {
+      const Index v = static_cast<Index>(i);
+      if (!m.alive(VertexId(v))) continue;
+      struct Range {
+        const Index *b, *e;
+        const Index* begin() const { return b; }
+        const Index* end() const { return e; }
+      } range{vf.begin(v), vf.end(v)};
+      neighbour_table(m, v, range, table, seen);
+      cls[i] = classify(m, v, seen, table, queue, reached);
+    }
+  }
+  return cls;
+}
+
+std::vector<Index> valences(const SurfaceMesh& m) {
+  const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
+  std::vector<Index> val(static_cast<std::size_t>(nv), 0);
+#pragma omp parallel for schedule(static) if (nv > kParallelMin)
+  for (std::int64_t i = 0; i < nv; ++i) {
+    const VertexId v(static_cast<Index>(i));
+    if (m.alive(v)) val[i] = static_cast<Index>(m.up_count(v));
+  }
+  return val;
+}
+
+EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vector<bool>* mask,
+                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence) {
+  EdgeFlipStats stats;
+  const double cos_ridge = std::cos(o.ridge_angle / kDeg);
+  const std::int64_t ne = static_cast<std::int64_t>(m.capacity<1>());
+  const int threads = omp_get_max_threads();
+  std::vector<std::vector<Candidate>> found(static_cast<std::size_t>(threads));
+  std::size_t considered = 0, ridge = 0;
+  const SurfaceMesh& cm = m;
+#pragma omp parallel reduction(+ : considered, ridge) if (ne > kParallelMin)
+  {
+    std::vector<Candidate>& out = found[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < ne; ++i) {
+      const EdgeId e(static_cast<Index>(i));
+      if (!cm.alive(e)) continue;
+      Quad q;
+      if (!quad_of(cm, e, q)) continue;
+      if (cm.data(q.c1).marker != cm.data(q.c2).marker) continue;
+      const Index qv[4] = {q.a, q.b, q.p, q.n};
+      bool ok = true;
+      for (Index v : qv) {
+        if (cls[v] == kNonManifold || cls[v] == kIsolated) ok = false;
+        if (mask && !(*mask)[v]) ok = false;
+      }
+      if (!ok) continue;
+      // Valence after the flip: a and b lose the edge, p and n gain one.
+      const int va = int(valence[q.a]), vb = int(valence[q.b]), vp = int(valence[q.p]), vn = int(valence[q.n]);
+      auto min_valence = [&](Index v) { return cls[v] == kBoundary ? 2 : 4; };
+      if (va - 1 < min_valence(q.a) || vb - 1 < min_valence(q.b)) continue;
+      ++considered;
+      const Vec3 &A = position(cm, q.a), &B = position(cm, q.b), &P = position(cm, q.p), &N = position(cm, q.n);
+      const Vec3 n1 = (B - A).cross(P - A), n2 = (A - B).cross(N - B);
+      const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
+      const double l1 = n1.norm(), l2 = n2.norm(), k1 = m1.norm(), k2 = m2.norm();
+      if (o.preserve_ridges && l1 > 0 && l2 > 0 && n1.dot(n2) < cos_ridge * l1 * l2) {
+        ++ridge;
+        continue;
+      }
+      // Never fold: each new face must face the way of the old pair.
+      const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);
+      if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) continue;
+      const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
+      const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
+      const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
+      if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) continue;  // degenerate new face
+      if (k1 + k2 > (l1 + l2) * (1.0 + o.max_area_growth)) continue;
+      const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
+      const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
+      const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
+      auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
+      const int excess_change =
+          2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
+      const double score = (min_after - min_before) - o.valence_weight * excess_change;
+      if (!(score > 1e-6)) continue;
+      if (min_after < min_before && min_after < o.keep_min_angle) continue;
+      if (cm.find<1>({q.p, q.n}).valid()) continue;  // would duplicate an edge
+      out.push_back({score, e.index, {q.a, q.b, q.p, q.n}});
+    }
+  }
+  stats.edges_considered = considered;
+  stats.rejected_ridge = ridge;
+  std::vector<Candidate> all;
+  for (auto& f : found) all.insert(all.end(), f.begin(), f.end());
+  stats.candidates = all.size();
+  std::sort(all.begin(), all.end(), [](const Candidate& x, const Candidate& y) {
+    return x.score != y.score ? x.score > y.score : x.edge < y.edge;
+  });
+  // Independent subset: quads that share no vertex.
+  std::vector<char> locked(m.capacity<0>(), 0);
+  for (const Candidate& c : all) {
+    bool free = true;
+    for (Index v : c.quad) free = free && !locked[v];
+    if (!free) continue;
+    for (Index v : c.quad) locked[v] = 1;
+    const EdgeId e(c.edge);
+    Quad q;
+    quad_of(m, e, q);
+    const int marker = m.data(q.c1).marker;
+    m.remove(e);
+    m.insert<2>({q.a, q.n, q.p}, SurfaceFace{marker});
+    m.insert<2>({q.n, q.b, q.p}, SurfaceFace{marker});
+    --valence[q.a];
+    --valence[q.b];
+    ++valence[q.p];
+    ++valence[q.n];
+    ++stats.flipped;
+  }
+  return stats;
+}
+
+}  // namespace flip_detail
+
+EdgeFlipStats flip_edges(SurfaceMesh& mesh, const EdgeFlipOptions& options, const std::vector<bool>* mask) {
+  flip_detail::check_options(options, "flip_edges");
+  if (mask && mask->size() < mesh.capacity<0>())
+    throw MeshError("flip_edges: mask has " + std::to_string(mask->size()) + " entries for " +
+                    std::to_string(mesh.capacity<0>()) + " vertex handles");
+  VertexFaces vf;
+  vf.build(mesh);
+  const std::vector<std::uint8_t> cls = flip_detail::classify_vertices(mesh, vf);
+  std::vector<Index> valence = flip_detail::valences(mesh);
+  return flip_detail::flip_pass(mesh, options, mask, cls, valence);
+}
+
+EdgeId flip_edge(SurfaceMesh& mesh, EdgeId edge) {
+  if (!mesh.alive(edge)) throw MeshError("flip_edge: edge " + std::to_string(edge.index) + " does not exist");
+  Quad q;
+  if (!quad_of(mesh, edge, q)) return EdgeId();
+  if (mesh.data(q.c1).marker != mesh.data(q.c2).marker) return EdgeId();
+  if (mesh.find<1>({q.p, q.n}).valid()) return EdgeId();
+  // An interior vertex must keep valence 4 or more (a boundary vertex 2 or more).
+  auto on_boundary = [&](Index v) {
+    bool b = false;
+    mesh.for_each_up(VertexId(v), [&](EdgeId e) { b = b || mesh.up_count(e) == 1; });
+    return b;
+  };
+  for (Index v : {q.a, q.b})
+    if (mesh.up_count(VertexId(v)) - 1 < (on_boundary(v) ? 2u : 4u)) return EdgeId();
+  const int marker = mesh.data(q.c1).marker;
+  mesh.remove(edge);
+  mesh.insert<2>({q.a, q.n, q.p}, SurfaceFace{marker});
+  mesh.insert<2>({q.n, q.b, q.p}, SurfaceFace{marker});
+  return mesh.find<1>({q.p, q.n});
+}
+
+double dihedral_angle_degrees(const SurfaceMesh& mesh, EdgeId edge) {
+  if (!mesh.alive(edge)) throw MeshError("dihedral_angle_degrees: edge " + std::to_string(edge.index) + " does not exist");
+  std::vector<FaceId> f = mesh.up(edge);
+  if (f.size() != 2)
+    throw MeshError("dihedral_angle_degrees: edge " + std::to_string(edge.index) + " has " +
+                    std::to_string(f.size()) + " faces, not 2");
+  const Vec3 a = face_area_vector(mesh, f[0]), b = face_area_vector(mesh, f[1]);
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * smooth_detail::kDeg;
+}
+
+}  // namespace gamer

@@ -1,0 +1,26 @@
+#pragma once
+// Internal entry points of the flip pass, used by smooth_surface (which keeps the vertex classes and
+// valences across iterations instead of recomputing them).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gamer/edge_flip.h"
+#include "smooth_detail.h"
+
+namespace gamer::flip_detail {
+
+// Throws MeshError naming the first invalid field; `where` prefixes the message.
+void check_options(const EdgeFlipOptions& o, const std::string& where);
+
+// Classes of every vertex slot (dead slots: kIsolated), from a CSR of the current mesh.
+std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const smooth_detail::VertexFaces& vf);
+
+// Number of edges at every vertex slot.
+std::vector<Index> valences(const SurfaceMesh& m);
+
+// One pass of independent flips; keeps `valence` up to date. Classes do not change under flips.
+EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vector<bool>* mask,
+                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence);
+
+}  // namespace gamer::flip_detail

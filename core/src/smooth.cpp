@@ -1,0 +1,214 @@
+// LST-damped angle-weighted smoothing with edge flips (see gamer/smooth.h for the method and sources).
+#include "gamer/smooth.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "edge_flip_detail.h"
+#include "gamer/error.h"
+#include "gamer/geometry.h"
+#include "smooth_detail.h"
+
+namespace gamer {
+
+using namespace smooth_detail;
+
+struct SmoothWorkspace::Impl {
+  MoveScratch scratch;
+  StampStore stamps;
+};
+SmoothWorkspace::SmoothWorkspace() : impl(std::make_unique<Impl>()) {}
+SmoothWorkspace::~SmoothWorkspace() = default;
+SmoothWorkspace::SmoothWorkspace(SmoothWorkspace&&) noexcept = default;
+SmoothWorkspace& SmoothWorkspace::operator=(SmoothWorkspace&&) noexcept = default;
+
+AngleRange angle_range_degrees(const SurfaceMesh& mesh) {
+  const std::int64_t nf = static_cast<std::int64_t>(mesh.capacity<2>());
+  double lo = 180, hi = 0;
+#pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi) if (nf > kParallelMin)
+  for (std::int64_t i = 0; i < nf; ++i) {
+    const FaceId f(static_cast<Index>(i));
+    if (!mesh.alive(f)) continue;
+    for (double a : face_angles(mesh, f)) {
+      lo = std::min(lo, a * kDeg);
+      hi = std::max(hi, a * kDeg);
+    }
+  }
+  if (mesh.size<2>() == 0) return {};
+  return {lo, hi};
+}
+
+namespace {
+
+void check_rings(int rings, const char* where) {
+  if (rings < 1 || rings > 5)
+    throw MeshError(std::string(where) + ": rings must be in 1..5, got " + std::to_string(rings));
+}
+
+void face_normals(const SurfaceMesh& m, std::vector<Vec3>& normals) {
+  const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
+  normals.resize(static_cast<std::size_t>(nf));
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (std::int64_t i = 0; i < nf; ++i) {
+    const FaceId f(static_cast<Index>(i));
+    if (m.alive(f)) normals[i] = face_normal(m, f);
+  }
+}
+
+}  // namespace
+
+SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, const std::vector<bool>* mask,
+                           const ProgressCallback& progress) {
+  if (options.iterations < 0)
+    throw MeshError("smooth_surface: iterations must be >= 0, got " + std::to_string(options.iterations));
+  check_rings(options.rings, "smooth_surface");
+  if (!(options.noise_weight >= 0 && options.noise_weight <= 2))
+    throw MeshError("smooth_surface: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
+  EdgeFlipOptions flip = options.flip;
+  flip.preserve_ridges = options.preserve_ridges;
+  flip.ridge_angle = options.ridge_angle;
+  flip_detail::check_options(flip, "smooth_surface");
+  if (mask && mask->size() < mesh.capacity<0>())
+    throw MeshError("smooth_surface: mask has " + std::to_string(mask->size()) + " entries for " +
+                    std::to_string(mesh.capacity<0>()) + " vertex handles");
+
+  SmoothStats stats;
+  const AngleRange before = angle_range_degrees(mesh);
+  stats.min_angle_before = before.min;
+  stats.max_angle_before = before.max;
+
+  std::optional<SurfaceMesh> backup;
+  if (progress) backup = mesh;  // cancellation restores the input
+  try {
+    const std::size_t nv = mesh.capacity<0>();
+    VertexFaces vf;
+    vf.build(mesh);
+    const std::vector<std::uint8_t> cls = flip_detail::classify_vertices(mesh, vf);
+    std::vector<char> ridge(nv, 0);
+    if (options.preserve_ridges) {
+      const double cos_ridge = std::cos(options.ridge_angle / kDeg);
+      mesh.for_each<1>([&](EdgeId e) {
+        FaceId f[2];
+        int c = 0;
+        mesh.for_each_up(e, [&](FaceId x) {
+          if (c < 2) f[c] = x;
+          ++c;
+        });
+        if (c != 2) return;
+        const Vec3 a = face_area_vector(mesh, f[0]), b = face_area_vector(mesh, f[1]);
+        const double la = a.norm(), lb = b.norm();
+        if (la > 0 && lb > 0 && a.dot(b) < cos_ridge * la * lb)
+          for (Index v : mesh.vertices(e)) ridge[v] = 1;
+      });
+    }
+    std::vector<Index> movable;
+    mesh.for_each<0>([&](VertexId v) {
+      if (ridge[v.index]) ++stats.ridge_vertices;
+      const bool selected = !mask || (*mask)[v.index];
+      if (cls[v.index] == kInterior && selected && !ridge[v.index]) movable.push_back(v.index);
+    });
+    stats.free_vertices = movable.size();
+    stats.fixed_vertices = mesh.size<0>() - movable.size();
+    std::vector<Index> valence = flip_detail::valences(mesh);
+
+    const int threads = omp_get_max_threads();
+    std::vector<StampStore> stamps(static_cast<std::size_t>(threads));
+    std::vector<Vec3> normals, umbrellas, moved(movable.size());
+    std::vector<char> ok(movable.size()), ever_moved(nv, 0);
+    const std::int64_t nm = static_cast<std::int64_t>(movable.size());
+
+    for (int it = 0; it < options.iterations; ++it) {
+      if (it > 0) vf.build(mesh);  // flips changed the faces
+      face_normals(mesh, normals);
+      if (options.noise_weight != 0) {
+        umbrellas.resize(nv);
+        const std::int64_t n_slots = static_cast<std::int64_t>(nv);
+#pragma omp parallel for schedule(static) if (n_slots > kParallelMin)
+        for (std::int64_t i = 0; i < n_slots; ++i) {
+          const Index v = static_cast<Index>(i);
+          umbrellas[i] = umbrella_vector(mesh, v, [&](auto&& f) {
+            for (const Index* p = vf.begin(v); p != vf.end(v); ++p) f(*p);
+          });
+        }
+      }
+      const CsrSource src{&vf, &normals, &umbrellas};
+      const SurfaceMesh& cm = mesh;
+#pragma omp parallel if (nm > kParallelMin)
+      {
+        MoveScratch s;
+        s.stamps = &stamps[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, 1024)
+        for (std::int64_t i = 0; i < nm; ++i) ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight, s, moved[i]);
+      }
+      for (std::int64_t i = 0; i < nm; ++i) {
+        if (!ok[i]) continue;
+        Vec3& x = mesh.data(VertexId(movable[i])).position;
+        if (moved[i] == x) continue;
+        stats.max_displacement = std::max(stats.max_displacement, (moved[i] - x).norm());
+        x = moved[i];
+        ever_moved[movable[i]] = 1;
+      }
+      std::size_t flips = 0;
+      if (options.flip_edges) flips = flip_detail::flip_pass(mesh, flip, mask, cls, valence).flipped;
+      stats.flips_per_iteration.push_back(flips);
+      stats.flips += flips;
+      stats.iterations = it + 1;
+      if (progress &&
+          !progress(double(it + 1) / options.iterations,
+                    "smooth_surface: iteration " + std::to_string(it + 1) + " of " + std::to_string(options.iterations)))
+        throw Cancelled();
+    }
+    for (char c : ever_moved) stats.vertices_moved += c != 0;
+  } catch (...) {
+    if (backup) mesh = std::move(*backup);
+    throw;
+  }
+  const AngleRange after = angle_range_degrees(mesh);
+  stats.min_angle_after = after.min;
+  stats.max_angle_after = after.max;
+  return stats;
+}
+
+std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vertices, const VertexSmoothOptions& options,
+                            SmoothWorkspace* workspace) {
+  if (options.iterations < 0)
+    throw MeshError("smooth_vertices: iterations must be >= 0, got " + std::to_string(options.iterations));
+  check_rings(options.rings, "smooth_vertices");
+  if (!(options.noise_weight >= 0 && options.noise_weight <= 2))
+    throw MeshError("smooth_vertices: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
+  SmoothWorkspace local_ws;
+  SmoothWorkspace::Impl& ws = workspace ? *workspace->impl : *local_ws.impl;
+  MoveScratch& s = ws.scratch;
+  s.stamps = &ws.stamps;
+  // Distinct live interior vertices, in the given order.
+  std::vector<Index> list;
+  ws.stamps.next(mesh.capacity<0>(), mesh.capacity<2>());
+  const MeshSource src;
+  for (VertexId v : vertices) {
+    if (!mesh.alive(v) || !ws.stamps.insert_vertex(v.index)) continue;
+    s.faces.clear();
+    src.for_each_face(mesh, v.index, [&](Index f) { s.faces.push_back(f); });
+    neighbour_table(mesh, v.index, s.faces, s.table, s.seen);
+    if (classify(mesh, v.index, s.seen, s.table, s.queue, s.reached) == kInterior) list.push_back(v.index);
+  }
+  std::vector<Vec3> moved(list.size());
+  std::vector<char> ok(list.size()), changed(list.size(), 0);
+  for (int it = 0; it < options.iterations; ++it) {
+    for (std::size_t i = 0; i < list.size(); ++i) ok[i] = vertex_move(mesh, src, list[i], options.rings, options.noise_weight, s, moved[i]);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (!ok[i]) continue;
+      Vec3& x = mesh.data(VertexId(list[i])).position;
+      if (moved[i] != x) {
+        x = moved[i];
+        changed[i] = 1;
+      }
+    }
+  }
+  return static_cast<std::size_t>(std::count(changed.begin(), changed.end(), 1));
+}
+
+}  // namespace gamer

@@ -1,0 +1,322 @@
+#pragma once
+// Internal pieces shared by smooth.cpp, edge_flip.cpp and normal_smooth.cpp: a flat vertex -> face
+// adjacency rebuilt once per iteration, vertex classification, visit stamps, the LST-damped vertex
+// move. Not part of the public API.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "gamer/geometry.h"
+#include "gamer/surface_mesh.h"
+
+namespace gamer::smooth_detail {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = 180.0 / kPi;
+// Loops over fewer elements than this run on one thread (a parallel region costs more).
+constexpr std::int64_t kParallelMin = 4096;
+
+// Visit marks over vertex and face handles sharing one counter: next() starts a new visit,
+// insert_*() is true the first time a handle is seen in it.
+struct StampStore {
+  std::vector<Index> vertex, face;
+  Index current = 0;
+  void next(std::size_t n_vertices, std::size_t n_faces) {
+    if (vertex.size() < n_vertices) vertex.resize(n_vertices, 0);
+    if (face.size() < n_faces) face.resize(n_faces, 0);
+    if (++current == 0) {  // wrapped: forget every old mark
+      std::fill(vertex.begin(), vertex.end(), 0);
+      std::fill(face.begin(), face.end(), 0);
+      current = 1;
+    }
+  }
+  bool insert_vertex(Index i) {
+    if (vertex[i] == current) return false;
+    vertex[i] = current;
+    return true;
+  }
+  bool insert_face(Index i) {
+    if (face[i] == current) return false;
+    face[i] = current;
+    return true;
+  }
+};
+
+// Vertex -> incident faces in CSR form, faces of a vertex in increasing handle order.
+struct VertexFaces {
+  std::vector<Index> offset;  // capacity<0>() + 1
+  std::vector<Index> face;
+  void build(const SurfaceMesh& m) {
+    const std::size_t nv = m.capacity<0>();
+    offset.assign(nv + 1, 0);
+    m.for_each<2>([&](FaceId f) {
+      for (Index v : m.vertices(f)) ++offset[v + 1];
+    });
+    for (std::size_t v = 0; v < nv; ++v) offset[v + 1] += offset[v];
+    face.resize(offset[nv]);
+    std::vector<Index> fill(offset.begin(), offset.end() - 1);
+    m.for_each<2>([&](FaceId f) {
+      for (Index v : m.vertices(f)) face[fill[v]++] = f.index;
+    });
+  }
+  const Index* begin(Index v) const { return face.data() + offset[v]; }
+  const Index* end(Index v) const { return face.data() + offset[v + 1]; }
+  Index count(Index v) const { return offset[v + 1] - offset[v]; }
+};
+
+// The other two vertices of face names n seen from v, in oriented order (v, first, second).
+inline void others(const Triangle& n, Index v, Index& first, Index& second) {
+  if (n[0] == v) {
+    first = n[1], second = n[2];
+  } else if (n[1] == v) {
+    first = n[2], second = n[0];
+  } else {
+    first = n[0], second = n[1];
+  }
+}
+
+enum VertexClass : std::uint8_t { kInterior = 0, kBoundary = 1, kNonManifold = 2, kIsolated = 3 };
+
+// Neighbour table of one vertex built from its faces: each neighbour with the third vertices of
+// the (up to two) faces of the edge to it.
+struct NeighbourEntry {
+  Index s;
+  Index opposite[2];
+  int count;
+};
+
+// Fills `table` from the faces of v (given as face handles, duplicates allowed and skipped via
+// `seen`, a scratch list). Returns the number of distinct faces.
+template <class FaceRange>
+std::size_t neighbour_table(const SurfaceMesh& m, Index v, const FaceRange& faces, std::vector<NeighbourEntry>& table,
+                            std::vector<Index>& seen) {
+  table.clear();
+  seen.clear();
+  auto add = [&](Index s, Index opp) {
+    for (auto& e : table)
+      if (e.s == s) {
+        if (e.count < 2) e.opposite[e.count] = opp;
+        ++e.count;
+        return;
+      }
+    table.push_back({s, {opp, kInvalidIndex}, 1});
+  };
+  for (Index f : faces) {
+    if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
+    seen.push_back(f);
+    Index a, b;
+    others(m.vertices(FaceId(f)), v, a, b);
+    add(a, b);
+    add(b, a);
+  }
+  return seen.size();
+}
+
+// Classifies a vertex from its neighbour table (faces already deduplicated): interior when every
+// edge has two faces and the faces form one closed fan, boundary for one open fan, otherwise
+// non-manifold (isolated when it has no face).
+inline VertexClass classify(const SurfaceMesh& m, Index v, const std::vector<Index>& faces,
+                            const std::vector<NeighbourEntry>& table, std::vector<Index>& queue,
+                            std::vector<char>& reached) {
+  if (faces.empty()) return kIsolated;
+  int ones = 0;
+  for (const auto& e : table) {
+    if (e.count > 2) return kNonManifold;
+    if (e.count == 1) ++ones;
+  }
+  if (ones != 0 && ones != 2) return kNonManifold;
+  // The faces must be connected through edges at v: walk from the first face.
+  queue.clear();
+  reached.assign(faces.size(), 0);
+  reached[0] = 1;
+  queue.push_back(0);
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    Index a, b;
+    others(m.vertices(FaceId(faces[queue[q]])), v, a, b);
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      if (reached[k]) continue;
+      Index c, d;
+      others(m.vertices(FaceId(faces[k])), v, c, d);
+      if (c == a || c == b || d == a || d == b) {
+        reached[k] = 1;
+        queue.push_back(static_cast<Index>(k));
+      }
+    }
+  }
+  if (queue.size() != faces.size()) return kNonManifold;
+  return ones ? kBoundary : kInterior;
+}
+
+// Per-thread scratch of the vertex move.
+struct MoveScratch {
+  std::vector<NeighbourEntry> table;
+  std::vector<Index> seen, ring, faces, queue;
+  std::vector<char> reached;
+  StampStore* stamps = nullptr;  // sized to the mesh; one per thread
+};
+
+// Adjacency through the CSR and precomputed unit face normals.
+struct CsrSource {
+  const VertexFaces* vf;
+  const std::vector<Vec3>* normals;
+  const std::vector<Vec3>* umbrellas;  // umbrella_vector() of every vertex slot
+  template <class F>
+  void for_each_face(const SurfaceMesh&, Index v, F&& f) const {
+    for (const Index* p = vf->begin(v); p != vf->end(v); ++p) f(*p);
+  }
+  Vec3 normal(const SurfaceMesh&, Index f) const { return (*normals)[f]; }
+  Vec3 umbrella(const SurfaceMesh&, Index v) const { return (*umbrellas)[v]; }
+};
+
+// Umbrella vector of v: mean of the other corners of its faces minus v (each neighbour of an
+// interior vertex is a corner of two faces, so this is the neighbour centroid); zero without faces.
+template <class FaceLoop>
+Vec3 umbrella_vector(const SurfaceMesh& m, Index v, FaceLoop&& loop) {
+  Vec3 sum = Vec3::Zero();
+  std::size_t corners = 0;
+  loop([&](Index f) {
+    Index a, b;
+    others(m.vertices(FaceId(f)), v, a, b);
+    sum += position(m, a) + position(m, b);
+    corners += 2;
+  });
+  return corners ? Vec3(sum / double(corners) - position(m, v)) : Vec3::Zero();
+}
+
+// Adjacency through the mesh's coface lists (faces may be reported twice), normals on the fly.
+struct MeshSource {
+  template <class F>
+  void for_each_face(const SurfaceMesh& m, Index v, F&& f) const {
+    m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId c) { f(c.index); }); });
+  }
+  Vec3 normal(const SurfaceMesh& m, Index f) const { return face_normal(m, FaceId(f)); }
+  Vec3 umbrella(const SurfaceMesh& m, Index v) const {
+    // Faces come twice through the edge lists; the mean is the same.
+    return umbrella_vector(m, v, [&](auto&& f) { for_each_face(m, v, f); });
+  }
+};
+
+// LST of v: sum of n n^T over the distinct faces incident to v and its neighbours up to rings-1
+// edges away. Starts a new visit of s.stamps.
+template <class Source>
+Eigen::Matrix3d lst(const SurfaceMesh& m, const Source& src, Index v, int rings, MoveScratch& s) {
+  StampStore& st = *s.stamps;
+  st.next(m.capacity<0>(), m.capacity<2>());
+  s.ring.clear();
+  s.ring.push_back(v);
+  st.insert_vertex(v);
+  std::size_t begin = 0;
+  for (int d = 1; d < rings; ++d) {
+    const std::size_t end = s.ring.size();
+    for (std::size_t i = begin; i < end; ++i)
+      src.for_each_face(m, s.ring[i], [&](Index f) {
+        for (Index u : m.vertices(FaceId(f)))
+          if (st.insert_vertex(u)) s.ring.push_back(u);
+      });
+    begin = end;
+  }
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (Index w : s.ring)
+    src.for_each_face(m, w, [&](Index f) {
+      if (!st.insert_face(f)) return;
+      const Vec3 n = src.normal(m, f);
+      xx += n.x() * n.x();
+      xy += n.x() * n.y();
+      xz += n.x() * n.z();
+      yy += n.y() * n.y();
+      yz += n.y() * n.z();
+      zz += n.z() * n.z();
+    });
+  Eigen::Matrix3d t;
+  t << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  return t;
+}
+
+// Angle-weighted target of v from its neighbour table (every entry must have two opposites).
+// Returns false when the weights vanish.
+inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<NeighbourEntry>& table, Vec3& target) {
+  const Vec3& x = position(m, v);
+  Vec3 sum = Vec3::Zero();
+  double wsum = 0;
+  for (const auto& e : table) {
+    const Vec3& ps = position(m, e.s);
+    Vec3 u = position(m, e.opposite[0]) - ps, w = position(m, e.opposite[1]) - ps;
+    const double lu = u.norm(), lw = w.norm();
+    if (!(lu > 0) || !(lw > 0)) continue;  // zero-length edge: no information
+    u /= lu;
+    w /= lw;
+    const double alpha = 1.0 + u.dot(w);
+    Vec3 bis = u + w;
+    Vec3 perp = u.cross(w).cross(bis);
+    const double lp = perp.norm();
+    if (lp > 1e-12 * bis.norm() && lp > 0) perp /= lp;
+    else perp = u;  // degenerate angle: GAMer's fallback
+    const Vec3 xi = x - (x - ps).dot(perp) * perp;
+    sum += alpha * xi;
+    wsum += alpha;
+  }
+  if (!(wsum > 0)) return false;
+  target = sum / wsum;
+  return true;
+}
+
+// The damped move of a free vertex v; false when v cannot move (not interior manifold, or no
+// information). new_position receives the moved position. noise_weight scales the normal part of
+// the bi-Laplacian term U(v) - mean U(s) added to the angle target (0: angle target only).
+template <class Source>
+bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, MoveScratch& s,
+                 Vec3& new_position) {
+  s.faces.clear();
+  src.for_each_face(m, v, [&](Index f) { s.faces.push_back(f); });
+  neighbour_table(m, v, s.faces, s.table, s.seen);
+  if (s.table.size() < 3) return false;
+  for (const auto& e : s.table)
+    if (e.count != 2) return false;
+  Vec3 target;
+  if (!angle_target(m, v, s.table, target)) return false;
+  const Vec3& x = position(m, v);
+  Vec3 d = target - x;
+  if (noise_weight != 0) {
+    Vec3 mean = Vec3::Zero();
+    for (const auto& e : s.table) mean += src.umbrella(m, e.s);
+    const Vec3 b = src.umbrella(m, v) - mean / double(s.table.size());
+    // Angle-weighted vertex normal from the faces of v.
+    Vec3 nv = Vec3::Zero();
+    for (Index f : s.seen) {
+      const Triangle& t = m.vertices(FaceId(f));
+      Index a, c;
+      others(t, v, a, c);
+      nv += corner_angle(x, position(m, a), position(m, c)) * src.normal(m, f);
+    }
+    const double ln = nv.norm();
+    if (ln > 0) {
+      nv /= ln;
+      d += noise_weight * nv.dot(b) * nv;
+    }
+  }
+  const SymmetricEigen eig = eigen_decreasing(lst(m, src, v, rings, s));
+  Vec3 moved = x;
+  for (int k = 0; k < 3; ++k) {
+    const Vec3 e = eig.vectors.col(k);
+    moved += (e.dot(d) / (1.0 + std::max(eig.values[k], 0.0))) * e;
+  }
+  if (!moved.allFinite()) return false;
+  new_position = moved;
+  return true;
+}
+
+// Largest cosine among the three corners of a triangle given squared side lengths opposite each
+// corner (the smallest angle has the largest cosine).
+inline double max_corner_cos(double a2, double b2, double c2) {
+  const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
+  if (!(a > 0 && b > 0 && c > 0)) return 1.0;
+  const double ca = (b2 + c2 - a2) / (2 * b * c);
+  const double cb = (a2 + c2 - b2) / (2 * a * c);
+  const double cc = (a2 + b2 - c2) / (2 * a * b);
+  return std::min(1.0, std::max(ca, std::max(cb, cc)));
+}
+
+}  // namespace gamer::smooth_detail
