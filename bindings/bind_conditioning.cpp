@@ -1,6 +1,267 @@
+// Surface conditioning in pygamer._core. Each area of conditioning has one bind_* function here;
+// bind_conditioning() calls them all. The Python-level functions with keyword options and array
+// checks are in pygamer/smoothing.py.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "array_convert.h"
 #include "bind.h"
+#include "gamer/edge_flip.h"
+#include "gamer/normal_smooth.h"
+#include "gamer/refine.h"
+#include "gamer/smooth.h"
+#include "gamer/transform.h"
+
+namespace py = pybind11;
 
 namespace gamer::bindings {
-// Filled in by the conditioning work; kept so module.cpp has one fixed list of areas.
-void bind_conditioning(pybind11::module_& /*m*/) {}
+namespace {
+
+using MaskArg = std::optional<py::array_t<bool, py::array::c_style | py::array::forcecast>>;
+using ProgressArg = std::optional<py::function>;
+
+// Per-row mask (rows of mesh.vertices) -> per-handle mask. The Python layer checked shape and dtype.
+std::optional<std::vector<bool>> handle_mask(const SurfaceMesh& mesh, const MaskArg& rows) {
+  if (!rows) return std::nullopt;
+  if (rows->ndim() != 1 || static_cast<std::size_t>(rows->shape(0)) != mesh.size<0>())
+    throw MeshError("mask must have shape (" + std::to_string(mesh.size<0>()) + ",) (one per vertex)");
+  std::vector<bool> mask(mesh.capacity<0>(), false);
+  const bool* p = rows->data();
+  mesh.for_each<0>([&](VertexId v) { mask[v.index] = *p++; });
+  return mask;
+}
+
+// A Python callable(fraction, message) -> bool-ish; only False cancels. Called with the GIL held.
+ProgressCallback python_progress(const ProgressArg& f) {
+  if (!f) return {};
+  py::function fn = *f;
+  return [fn](double fraction, const std::string& message) {
+    py::gil_scoped_acquire gil;
+    py::object r = fn(fraction, message);
+    return r.is_none() || r.cast<bool>();
+  };
+}
+
+py::dict smooth_stats_dict(const SmoothStats& s) {
+  py::dict d;
+  d["iterations"] = s.iterations;
+  d["free_vertices"] = s.free_vertices;
+  d["fixed_vertices"] = s.fixed_vertices;
+  d["ridge_vertices"] = s.ridge_vertices;
+  d["vertices_moved"] = s.vertices_moved;
+  d["flips"] = s.flips;
+  d["flips_per_iteration"] = s.flips_per_iteration;
+  d["max_displacement"] = s.max_displacement;
+  d["min_angle_before"] = s.min_angle_before;
+  d["max_angle_before"] = s.max_angle_before;
+  d["min_angle_after"] = s.min_angle_after;
+  d["max_angle_after"] = s.max_angle_after;
+  return d;
+}
+
+py::dict flip_stats_dict(const EdgeFlipStats& s) {
+  py::dict d;
+  d["edges_considered"] = s.edges_considered;
+  d["candidates"] = s.candidates;
+  d["flipped"] = s.flipped;
+  d["rejected_ridge"] = s.rejected_ridge;
+  return d;
+}
+
+py::dict normal_stats_dict(const NormalSmoothStats& s) {
+  py::dict d;
+  d["iterations"] = s.iterations;
+  d["free_vertices"] = s.free_vertices;
+  d["vertices_moved"] = s.vertices_moved;
+  d["max_displacement"] = s.max_displacement;
+  d["min_angle_before"] = s.min_angle_before;
+  d["max_angle_before"] = s.max_angle_before;
+  d["min_angle_after"] = s.min_angle_after;
+  d["max_angle_after"] = s.max_angle_after;
+  return d;
+}
+
+py::array_t<double> vec3_out(const Vec3& v) {
+  py::array_t<double> a(3);
+  for (int i = 0; i < 3; ++i) a.mutable_data()[i] = v[i];
+  return a;
+}
+
+void bind_smoothing(py::module_& m) {
+  py::class_<EdgeFlipOptions>(m, "EdgeFlipOptions", "Settings of the quality edge-flip pass (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("preserve_ridges", &EdgeFlipOptions::preserve_ridges,
+                     "Never flip an edge whose dihedral angle exceeds ridge_angle.")
+      .def_readwrite("ridge_angle", &EdgeFlipOptions::ridge_angle, "Degrees between face normals, in (0, 180).")
+      .def_readwrite("valence_weight", &EdgeFlipOptions::valence_weight,
+                     "Degrees of minimum angle worth one unit of valence excess (>= 0).")
+      .def_readwrite("keep_min_angle", &EdgeFlipOptions::keep_min_angle,
+                     "A flip may lower the local minimum angle only down to this (degrees, 0..60).")
+      .def_readwrite("max_area_growth", &EdgeFlipOptions::max_area_growth,
+                     "Relative area growth of the quad a flip may cause (>= 0).");
+
+  py::class_<SmoothOptions>(m, "SmoothOptions", "Settings of smooth_surface (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("iterations", &SmoothOptions::iterations, "Iterations (vertex pass + flip pass), >= 0.")
+      .def_readwrite("rings", &SmoothOptions::rings, "LST neighbourhood, 1..5.")
+      .def_readwrite("noise_weight", &SmoothOptions::noise_weight,
+                     "Weight of the normal-noise term added to the angle target, 0..2 (0 = GAMer's target).")
+      .def_readwrite("flip_edges", &SmoothOptions::flip_edges, "Run the edge-flip pass in every iteration.")
+      .def_readwrite("preserve_ridges", &SmoothOptions::preserve_ridges,
+                     "Keep sharp edges: no flips across them, their vertices fixed.")
+      .def_readwrite("ridge_angle", &SmoothOptions::ridge_angle,
+                     "Degrees between face normals above which an edge is sharp, (0, 180).")
+      .def_readwrite("flip", &SmoothOptions::flip, "Remaining flip settings (EdgeFlipOptions).");
+
+  py::class_<NormalSmoothOptions>(m, "NormalSmoothOptions", "Settings of normal_smooth (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("anisotropy", &NormalSmoothOptions::anisotropy, "k in exp(k n_i . n_j), >= 0.")
+      .def_readwrite("iterations", &NormalSmoothOptions::iterations, "Passes, >= 0.");
+
+  m.def("_check_smooth_options", [](const SmoothOptions& o) { check_options(o); });
+  m.def("_check_flip_options", [](const EdgeFlipOptions& o) { check_options(o); });
+  m.def("_check_normal_smooth_options", [](const NormalSmoothOptions& o) { check_options(o); });
+
+  m.def(
+      "_smooth_surface",
+      [](SurfaceMesh& mesh, const SmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {
+        const auto hm = handle_mask(mesh, mask);
+        const ProgressCallback cb = python_progress(progress);
+        SmoothStats s;
+        {
+          py::gil_scoped_release release;
+          s = smooth_surface(mesh, o, hm ? &*hm : nullptr, cb);
+        }
+        return smooth_stats_dict(s);
+      },
+      py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
+
+  m.def(
+      "_flip_edges",
+      [](SurfaceMesh& mesh, const EdgeFlipOptions& o, const MaskArg& mask) {
+        const auto hm = handle_mask(mesh, mask);
+        EdgeFlipStats s;
+        {
+          py::gil_scoped_release release;
+          s = flip_edges(mesh, o, hm ? &*hm : nullptr);
+        }
+        return flip_stats_dict(s);
+      },
+      py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
+
+  m.def(
+      "_normal_smooth",
+      [](SurfaceMesh& mesh, const NormalSmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {
+        const auto hm = handle_mask(mesh, mask);
+        const ProgressCallback cb = python_progress(progress);
+        NormalSmoothStats s;
+        {
+          py::gil_scoped_release release;
+          s = normal_smooth(mesh, o, hm ? &*hm : nullptr, cb);
+        }
+        return normal_stats_dict(s);
+      },
+      py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
+
+  m.def(
+      "_refine",
+      [](SurfaceMesh& mesh, const MaskArg& mask) {
+        const auto hm = handle_mask(mesh, mask);
+        RefineStats s;
+        {
+          py::gil_scoped_release release;
+          s = refine(mesh, hm ? &*hm : nullptr);
+        }
+        py::dict d;
+        d["vertices_before"] = s.vertices_before;
+        d["vertices_after"] = s.vertices_after;
+        d["faces_before"] = s.faces_before;
+        d["faces_after"] = s.faces_after;
+        d["faces_split"] = s.faces_split;
+        d["faces_closed"] = s.faces_closed;
+        return d;
+      },
+      py::arg("mesh"), py::arg("mask") = py::none());
+
+  m.def(
+      "_translate", [](SurfaceMesh& mesh, const std::array<double, 3>& o) { translate(mesh, Vec3(o[0], o[1], o[2])); },
+      py::arg("mesh"), py::arg("offset"));
+  m.def(
+      "_scale",
+      [](SurfaceMesh& mesh, const std::array<double, 3>& f, const std::array<double, 3>& c) {
+        scale(mesh, Vec3(f[0], f[1], f[2]), Vec3(c[0], c[1], c[2]));
+      },
+      py::arg("mesh"), py::arg("factors"), py::arg("center"));
+  m.def(
+      "_transform",
+      [](SurfaceMesh& mesh, const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+        if (a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) throw MeshError("matrix must have shape (4, 4)");
+        Eigen::Matrix4d mat;
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j) mat(i, j) = a.at(i, j);
+        transform(mesh, mat);
+      },
+      py::arg("mesh"), py::arg("matrix"));
+  m.def(
+      "center_radius",
+      [](const SurfaceMesh& mesh) {
+        const CenterRadius cr = center_radius(mesh);
+        return py::make_tuple(vec3_out(cr.center), cr.radius);
+      },
+      py::arg("mesh"),
+      "(center (3,) float64, radius): mean of the vertex positions and the largest distance of a vertex from it.");
+  m.def(
+      "centre", [](SurfaceMesh& mesh) { return vec3_out(centre(mesh)); }, py::arg("mesh"),
+      "Translates the vertex centroid to the origin; returns the offset applied, (3,) float64.");
+  m.def(
+      "orient_outward",
+      [](SurfaceMesh& mesh) {
+        OrientStats s;
+        {
+          py::gil_scoped_release release;
+          s = orient_outward(mesh);
+        }
+        py::dict d;
+        d["components"] = s.components;
+        d["closed_components"] = s.closed_components;
+        d["non_orientable_components"] = s.non_orientable_components;
+        d["faces_flipped"] = s.faces_flipped;
+        d["components_turned"] = s.components_turned;
+        return d;
+      },
+      py::arg("mesh"), R"doc(
+Consistent winding for every orientable component, then closed components with negative volume
+are turned over, so closed surfaces have outward normals and positive volume. Returns a dict:
+components, closed_components, non_orientable_components (left unchanged), faces_flipped,
+components_turned.)doc");
+  m.def(
+      "split_components",
+      [](const SurfaceMesh& mesh) {
+        std::vector<SurfaceMesh> pieces;
+        {
+          py::gil_scoped_release release;
+          pieces = split_components(mesh);
+        }
+        py::list out;
+        for (auto& p : pieces) out.append(py::cast(std::move(p)));
+        return out;
+      },
+      py::arg("mesh"), R"doc(
+Connected components (faces sharing a vertex) as a list of SurfaceMesh, largest (most faces) first.
+Markers, winding and domain settings are kept; isolated vertices are dropped.)doc");
+}
+
+}  // namespace
+
+void bind_conditioning(py::module_& m) {
+  bind_smoothing(m);
+  // Coarsening and hole filling: add their bind_* call here.
+}
+
 }  // namespace gamer::bindings

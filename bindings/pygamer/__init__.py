@@ -6,3 +6,6 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 """
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
+from .smoothing import (  # noqa: F401
+    EdgeFlipOptions, NormalSmoothOptions, SmoothOptions, center_radius, centre, flip_edges, normal_smooth,
+    orient_outward, refine, scale, smooth_surface, split_components, transform, translate)

@@ -198,6 +198,8 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
 
 }  // namespace flip_detail
 
+void check_options(const EdgeFlipOptions& options) { flip_detail::check_options(options, "flip_edges"); }
+
 EdgeFlipStats flip_edges(SurfaceMesh& mesh, const EdgeFlipOptions& options, const std::vector<bool>* mask) {
   flip_detail::check_options(options, "flip_edges");
   if (mask && mask->size() < mesh.capacity<0>())

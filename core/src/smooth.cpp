@@ -61,8 +61,7 @@ void face_normals(const SurfaceMesh& m, std::vector<Vec3>& normals) {
 
 }  // namespace
 
-SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, const std::vector<bool>* mask,
-                           const ProgressCallback& progress) {
+void check_options(const SmoothOptions& options) {
   if (options.iterations < 0)
     throw MeshError("smooth_surface: iterations must be >= 0, got " + std::to_string(options.iterations));
   check_rings(options.rings, "smooth_surface");
@@ -72,6 +71,14 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
   flip.preserve_ridges = options.preserve_ridges;
   flip.ridge_angle = options.ridge_angle;
   flip_detail::check_options(flip, "smooth_surface");
+}
+
+SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, const std::vector<bool>* mask,
+                           const ProgressCallback& progress) {
+  check_options(options);
+  EdgeFlipOptions flip = options.flip;
+  flip.preserve_ridges = options.preserve_ridges;
+  flip.ridge_angle = options.ridge_angle;
   if (mask && mask->size() < mesh.capacity<0>())
     throw MeshError("smooth_surface: mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex handles");

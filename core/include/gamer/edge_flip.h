@@ -48,6 +48,9 @@ struct EdgeFlipStats {
   std::size_t rejected_ridge = 0;    // edges skipped because of preserve_ridges
 };
 
+// Throws MeshError naming the first invalid field (what flip_edges checks first).
+void check_options(const EdgeFlipOptions& options);
+
 // One pass of independent quality flips over the whole mesh.
 // mask (optional): indexed by vertex handle (size >= mesh.capacity<0>()); true = selected. A flip
 // needs all four quad vertices selected. nullptr = everything selected.

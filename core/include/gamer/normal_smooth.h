@@ -32,6 +32,9 @@ struct NormalSmoothStats {
   double min_angle_after = 0, max_angle_after = 0;
 };
 
+// Throws MeshError naming the first invalid field (what normal_smooth checks first).
+void check_options(const NormalSmoothOptions& options);
+
 // mask (optional): indexed by vertex handle (size >= capacity<0>()); true = selected, may move.
 // progress: called after every pass; returning false restores the input and throws Cancelled.
 // Throws MeshError for invalid options or a mask of the wrong size, before changing anything.

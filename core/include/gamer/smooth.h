@@ -57,6 +57,9 @@ struct SmoothStats {
   double min_angle_after = 0, max_angle_after = 0;
 };
 
+// Throws MeshError naming the first invalid field (what smooth_surface checks first).
+void check_options(const SmoothOptions& options);
+
 // Smooths the whole surface (or the selected vertices).
 // mask (optional): indexed by vertex handle (size >= mesh.capacity<0>()); true = selected, may move.
 // progress (optional): called after every iteration with (fraction done, message); returning false

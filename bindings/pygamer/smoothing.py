@@ -1,0 +1,156 @@
+"""Surface conditioning: smoothing, edge flips, normal smoothing, refinement, transforms,
+orientation and components.
+
+Options are keyword arguments named like the fields of the C++ options structs
+(pygamer.SmoothOptions, EdgeFlipOptions, NormalSmoothOptions); their defaults live in C++ and are
+listed in each docstring. A mask is a (n_vertices,) bool array over the rows of mesh.vertices:
+True = selected (may change). A progress callback is called as progress(fraction, message);
+returning False cancels: the mesh is restored and pygamer.Cancelled is raised.
+Every function changes the mesh in place and returns a dict of what it did.
+"""
+import numpy as np
+
+from . import _core
+from ._core import EdgeFlipOptions, MeshError, NormalSmoothOptions, SmoothOptions, center_radius, centre  # noqa: F401
+from ._core import orient_outward, split_components  # noqa: F401
+
+
+def _fields(cls):
+    return [k for k in dir(cls()) if not k.startswith("_")]
+
+
+def _options(cls, where, overrides, check):
+    """An options object with the C++ defaults and the given overrides; ValueError if invalid."""
+    o = cls()
+    valid = _fields(cls)
+    for key, value in overrides.items():
+        if key not in valid:
+            raise TypeError(f"{where}() got an unexpected option {key!r} (valid: {', '.join(valid)})")
+        if key == "flip" and isinstance(value, dict):
+            value = _options(EdgeFlipOptions, where + " flip", value, None)
+        try:
+            setattr(o, key, value)
+        except TypeError as e:
+            raise TypeError(f"{where}(): option {key!r} has the wrong type ({type(value).__name__}): {e}") from None
+    if check is not None:
+        try:
+            check(o)
+        except MeshError as e:
+            raise ValueError(str(e)) from None
+    return o
+
+
+def _mask(mask, mesh, name="mask"):
+    """None, or a C-contiguous (n_vertices,) bool array."""
+    if mask is None:
+        return None
+    a = np.asarray(mask)
+    if a.ndim != 1 or a.shape[0] != mesh.n_vertices:
+        raise ValueError(f"{name} must have shape ({mesh.n_vertices},) (one per vertex), got shape {a.shape}")
+    if a.dtype != bool:
+        raise ValueError(f"{name} must be a bool array, got dtype {a.dtype} (use {name}.astype(bool))")
+    return np.ascontiguousarray(a)
+
+
+def _progress(progress):
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be callable(fraction, message) or None, got {type(progress).__name__}")
+    return progress
+
+
+def _mesh(mesh, where):
+    if not isinstance(mesh, _core.SurfaceMesh):
+        raise TypeError(f"{where}() needs a pygamer.SurfaceMesh, got {type(mesh).__name__}")
+    return mesh
+
+
+def _defaults(cls):
+    o = cls()
+    return ", ".join(f"{k}={getattr(o, k)!r}" for k in _fields(cls) if k != "flip")
+
+
+def smooth_surface(mesh, mask=None, progress=None, **options):
+    o = _options(SmoothOptions, "smooth_surface", options, _core._check_smooth_options)
+    return _core._smooth_surface(_mesh(mesh, "smooth_surface"), o, _mask(mask, mesh), _progress(progress))
+
+
+smooth_surface.__doc__ = f"""Angle-weighted vertex smoothing damped by the local structure tensor, with
+quality edge flips in every iteration (GAMer's smooth; Yu et al. 2008).
+
+Options (C++ defaults): {_defaults(SmoothOptions)}; flip: dict or EdgeFlipOptions with
+{_defaults(EdgeFlipOptions)} (its ridge fields come from preserve_ridges / ridge_angle).
+ridge_angle is in degrees. Boundary, non-manifold and unselected vertices do not move; with
+preserve_ridges neither do vertices on edges sharper than ridge_angle, and those edges are never
+flipped. Returns a dict: iterations, free_vertices, fixed_vertices, ridge_vertices, vertices_moved,
+flips, flips_per_iteration, max_displacement, min/max_angle_before/after (degrees).
+Raises ValueError for invalid options or mask, TypeError for unknown options."""
+
+
+def flip_edges(mesh, mask=None, **options):
+    o = _options(EdgeFlipOptions, "flip_edges", options, _core._check_flip_options)
+    return _core._flip_edges(_mesh(mesh, "flip_edges"), o, _mask(mask, mesh))
+
+
+flip_edges.__doc__ = f"""One pass of independent quality edge flips (the flip step of smooth_surface).
+
+Options (C++ defaults): {_defaults(EdgeFlipOptions)}. A flip needs all four vertices of its quad
+selected by the mask. Returns a dict: edges_considered, candidates, flipped, rejected_ridge."""
+
+
+def normal_smooth(mesh, mask=None, progress=None, **options):
+    o = _options(NormalSmoothOptions, "normal_smooth", options, _core._check_normal_smooth_options)
+    return _core._normal_smooth(_mesh(mesh, "normal_smooth"), o, _mask(mask, mesh), _progress(progress))
+
+
+normal_smooth.__doc__ = f"""Anisotropic normal smoothing (GAMer's normalSmooth): face normals averaged with
+weights exp(k n_i . n_j), vertices rotated towards them, area-weighted.
+
+Options (C++ defaults): {_defaults(NormalSmoothOptions)}. Boundary, non-manifold and unselected
+vertices do not move. Returns a dict: iterations, free_vertices, vertices_moved, max_displacement,
+min/max_angle_before/after (degrees)."""
+
+
+def refine(mesh, mask=None):
+    """1 -> 4 midpoint subdivision; every child keeps its parent's marker. With a mask only faces whose
+    three vertices are selected are split 1 -> 4, their neighbours just enough to stay conforming.
+    Returns a dict: vertices_before/after, faces_before/after, faces_split, faces_closed."""
+    return _core._refine(_mesh(mesh, "refine"), _mask(mask, mesh))
+
+
+def _vector3(value, name):
+    a = np.asarray(value, dtype=float)
+    if a.shape != (3,):
+        raise ValueError(f"{name} must have 3 components, got shape {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"{name} must be finite, got {a.tolist()}")
+    return a.tolist()
+
+
+def translate(mesh, offset):
+    """Moves every vertex by offset (3 floats)."""
+    _core._translate(_mesh(mesh, "translate"), _vector3(offset, "offset"))
+
+
+def scale(mesh, factor, center=(0.0, 0.0, 0.0)):
+    """Scales about center by a factor (a number, or 3 per-axis factors, none zero). A mirroring scale
+    flips every face so the winding stays outward."""
+    f = np.asarray(factor, dtype=float)
+    if f.ndim == 0:
+        f = np.full(3, float(f))
+    f = _vector3(f, "factor")
+    if 0.0 in f:
+        raise ValueError(f"factor must not be 0, got {f}")
+    _core._scale(_mesh(mesh, "scale"), f, _vector3(center, "center"))
+
+
+def transform(mesh, matrix):
+    """Applies a 4x4 matrix to column vectors [x, y, z, 1] (divided by w when the last row is
+    projective). A matrix with negative determinant flips every face so the winding stays outward.
+    Raises ValueError for a wrong shape or non-finite entries, MeshError for a singular matrix or a
+    vertex that maps to w <= 0."""
+    a = np.asarray(matrix, dtype=float)
+    if a.shape != (4, 4):
+        raise ValueError(f"matrix must have shape (4, 4), got shape {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError("matrix must be finite")
+    _core._transform(_mesh(mesh, "transform"), np.ascontiguousarray(a))
