@@ -122,7 +122,9 @@ void bind_smoothing(py::module_& m) {
   py::class_<NormalSmoothOptions>(m, "NormalSmoothOptions", "Settings of normal_smooth (defaults in C++).")
       .def(py::init<>())
       .def_readwrite("anisotropy", &NormalSmoothOptions::anisotropy, "k in exp(k n_i . n_j), >= 0.")
-      .def_readwrite("iterations", &NormalSmoothOptions::iterations, "Passes, >= 0.");
+      .def_readwrite("iterations", &NormalSmoothOptions::iterations, "Passes, >= 0.")
+      .def_readwrite("guard", &NormalSmoothOptions::guard,
+                     "A move may not shrink the smallest angle around its vertex nor grow its faces' area by over 1 percent (else halved or dropped).");
 
   m.def("_check_smooth_options", [](const SmoothOptions& o) { check_options(o); });
   m.def("_check_flip_options", [](const EdgeFlipOptions& o) { check_options(o); });

@@ -17,6 +17,19 @@ namespace gamer {
 
 using namespace smooth_detail;
 
+namespace {
+// Total area of the faces of v with v placed at x.
+double local_area(const SurfaceMesh& m, Index v, const Vec3& x, const std::vector<Index>& faces) {
+  double a = 0;
+  for (Index f : faces) {
+    Index p, q;
+    others(m.vertices(FaceId(f)), v, p, q);
+    a += (position(m, p) - x).cross(position(m, q) - x).norm();
+  }
+  return 0.5 * a;
+}
+}  // namespace
+
 void check_options(const NormalSmoothOptions& options) {
   if (!(options.anisotropy >= 0) || !std::isfinite(options.anisotropy))
     throw MeshError("normal_smooth: anisotropy must be finite and >= 0, got " + std::to_string(options.anisotropy));
@@ -93,7 +106,10 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
         const double l = sum.norm();
         average[i] = l > 0 ? Vec3(sum / l) : ni;
       }
-#pragma omp parallel for schedule(dynamic, 1024) if (nm > kParallelMin)
+#pragma omp parallel if (nm > kParallelMin)
+      {
+      std::vector<Index> faces;
+#pragma omp for schedule(dynamic, 1024)
       for (std::int64_t i = 0; i < nm; ++i) {
         const Index v = movable[i];
         const Vec3& x = position(cm, v);
@@ -125,6 +141,20 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
           moved[i] = acc / wsum;
           ok[i] = moved[i].allFinite();
         }
+        if (ok[i] && options.guard) {
+          // Quality guard as in smooth_surface: the smallest angle around v must not get smaller.
+          faces.assign(vf.begin(v), vf.end(v));
+          const double before = local_max_cos(cm, v, x, faces), area0 = local_area(cm, v, x, faces);
+          ok[i] = false;
+          for (int attempt = 0; attempt < 3 && !ok[i]; ++attempt) {
+            if (local_max_cos(cm, v, moved[i], faces) <= before + 1e-12 &&
+                local_area(cm, v, moved[i], faces) <= 1.01 * area0)
+              ok[i] = true;
+            else
+              moved[i] = x + 0.5 * (moved[i] - x);
+          }
+        }
+      }
       }
       for (std::int64_t i = 0; i < nm; ++i) {
         if (!ok[i]) continue;

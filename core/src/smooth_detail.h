@@ -263,6 +263,29 @@ inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<Neighb
   return true;
 }
 
+// Largest cosine among the three corners of a triangle given squared side lengths opposite each
+// corner (the smallest angle has the largest cosine).
+inline double max_corner_cos(double a2, double b2, double c2) {
+  const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
+  if (!(a > 0 && b > 0 && c > 0)) return 1.0;
+  const double ca = (b2 + c2 - a2) / (2 * b * c);
+  const double cb = (a2 + c2 - b2) / (2 * a * c);
+  const double cc = (a2 + b2 - c2) / (2 * a * b);
+  return std::min(1.0, std::max(ca, std::max(cb, cc)));
+}
+
+// Largest corner cosine (smallest angle) over the faces of v (deduplicated list) with v placed at x.
+inline double local_max_cos(const SurfaceMesh& m, Index v, const Vec3& x, const std::vector<Index>& faces) {
+  double worst = -1;
+  for (Index f : faces) {
+    Index a, b;
+    others(m.vertices(FaceId(f)), v, a, b);
+    const Vec3 &pa = position(m, a), &pb = position(m, b);
+    worst = std::max(worst, max_corner_cos((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()));
+  }
+  return worst;
+}
+
 // The damped move of a free vertex v; false when v cannot move (not interior manifold, or no
 // information). new_position receives the moved position. noise_weight scales the normal part of
 // the bi-Laplacian term U(v) - mean U(s) added to the angle target (0: angle target only).
@@ -304,19 +327,17 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
     moved += (e.dot(d) / (1.0 + std::max(eig.values[k], 0.0))) * e;
   }
   if (!moved.allFinite()) return false;
-  new_position = moved;
-  return true;
-}
-
-// Largest cosine among the three corners of a triangle given squared side lengths opposite each
-// corner (the smallest angle has the largest cosine).
-inline double max_corner_cos(double a2, double b2, double c2) {
-  const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
-  if (!(a > 0 && b > 0 && c > 0)) return 1.0;
-  const double ca = (b2 + c2 - a2) / (2 * b * c);
-  const double cb = (a2 + c2 - b2) / (2 * a * c);
-  const double cc = (a2 + b2 - c2) / (2 * a * b);
-  return std::min(1.0, std::max(ca, std::max(cb, cc)));
+  // Quality guard: the smallest angle of the faces around v (neighbours where they are now) must not
+  // get smaller; otherwise try half and a quarter of the move, else stay.
+  const double before = local_max_cos(m, v, x, s.seen);
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (local_max_cos(m, v, moved, s.seen) <= before + 1e-12) {
+      new_position = moved;
+      return true;
+    }
+    moved = x + 0.5 * (moved - x);
+  }
+  return false;
 }
 
 }  // namespace gamer::smooth_detail

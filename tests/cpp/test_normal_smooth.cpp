@@ -48,7 +48,8 @@ TEST(NormalSmooth, NoisySphereGetsSmootherAndKeepsItsShape) {
   expect_topology_kept(m, topo);
   EXPECT_EQ(st.iterations, 1);
   EXPECT_EQ(st.free_vertices, m.size<0>());
-  EXPECT_GT(st.vertices_moved, m.size<0>() * 9 / 10);
+  EXPECT_GT(st.vertices_moved, m.size<0>() / 2);
+  EXPECT_GE(st.min_angle_after, st.min_angle_before);  // the guard
   EXPECT_LT(mean_normal_jump(m), 0.7 * jump);
   EXPECT_LT(rms_sphere_deviation(m), 0.8 * dev);
   EXPECT_NEAR(signed_volume(m), 4.0 / 3.0 * kPi, 0.005 * 4.0 / 3.0 * kPi);
@@ -123,6 +124,7 @@ TEST(NormalSmooth, AnisotropyKeepsCreasesBetter) {
     SurfaceMesh m = surface_from_arrays(a);
     NormalSmoothOptions o;
     o.anisotropy = k;
+    o.guard = false;  // the weighting alone
     normal_smooth(m, o);
     double sum = 0;
     m.for_each<0>([&](VertexId v) {

@@ -310,10 +310,12 @@ TEST(Smooth, LocalSmoothingMatchesTheWholeMeshStep) {
   SmoothWorkspace ws;
   std::vector<VertexId> with_repeats = pick;
   with_repeats.push_back(VertexId(5));
-  EXPECT_EQ(smooth_vertices(local, with_repeats, {}, &ws), pick.size());
+  std::size_t moved_whole = 0;
+  for (VertexId v : pick) moved_whole += position(whole, v) != position(m, v);
+  EXPECT_GT(moved_whole, 0u);
+  EXPECT_EQ(smooth_vertices(local, with_repeats, {}, &ws), moved_whole);
   m.for_each<0>([&](VertexId v) {
     if (mask[v.index]) {
-      EXPECT_GT((position(local, v) - position(m, v)).norm(), 1e-6);
       EXPECT_LT((position(local, v) - position(whole, v)).norm(), 1e-12);
     } else {
       EXPECT_EQ(position(local, v), position(m, v));

@@ -159,7 +159,8 @@ def test_normal_smooth():
     m.validate()
     rms1 = np.sqrt(np.mean((np.linalg.norm(m.vertices, axis=1) - 1) ** 2))
     assert rms1 < 0.8 * rms0
-    assert stats["iterations"] == 1 and stats["vertices_moved"] > 0.9 * m.n_vertices
+    assert stats["iterations"] == 1 and stats["vertices_moved"] > 0.5 * m.n_vertices
+    assert stats["min_angle_after"] >= stats["min_angle_before"]
     assert abs(volume(m) / (4 / 3 * math.pi) - 1) < 0.005
     with pytest.raises(ValueError, match="anisotropy"):
         pygamer.normal_smooth(m, anisotropy=-2.0)

@@ -9,6 +9,9 @@
 // does not depend on the number of threads or on vertex order); the rotation angle is that of the
 // averaged normal projected onto the plane the face normal can turn in; the mask is honoured;
 // neighbours across an inconsistently oriented edge count with their normal reversed.
+// With guard, a move that would make the smallest angle of the vertex's faces smaller, or their
+// area more than 1 % larger, is halved (twice) or dropped, so slivers are not made worse and
+// sliver normals (which can point anywhere) cannot throw a vertex off the surface.
 // Fixed vertices: boundary, non-manifold, isolated and unselected ones.
 #include <cstddef>
 #include <vector>
@@ -21,6 +24,9 @@ namespace gamer {
 struct NormalSmoothOptions {
   double anisotropy = 1.0;  // k in e^{k n_i.n_j}; 0 = plain average; >= 0
   int iterations = 1;       // passes, >= 0
+  bool guard = true;        // a move may not shrink the smallest angle around its vertex nor grow
+                            // its faces' area by over 1 % (else half, a quarter, or no move);
+                            // false = as the original
 };
 
 struct NormalSmoothStats {

@@ -16,6 +16,12 @@
 //   rings-1 edges away (geometry.h local_structure_tensor), and scaled by 1 / (1 + lambda_k):
 //   x' = x + sum_k (e_k . d) / (1 + lambda_k) e_k. Motion across the surface (large lambda) is damped,
 //   motion along it is not, so the shape and the volume are kept.
+//   Additions to the original: (1) noise term: noise_weight * (n . B) n is added to d before damping,
+//   with n the angle-weighted vertex normal and B = U(x) - mean over neighbours s of U(s), U the
+//   umbrella vector (neighbour centroid minus vertex); this discrete bi-Laplacian removes normal
+//   noise (spikes) but leaves constant curvature alone, so spheres and cylinders do not shrink.
+//   (2) quality guard: if the move would make the smallest angle of the faces around x smaller
+//   (neighbours where they are), it is halved, then halved again, else dropped.
 // Fixed vertices: boundary vertices (on an edge with one face), non-manifold vertices (on an edge
 // with three or more faces, or a pinch / bow-tie), isolated vertices, vertices not selected by the
 // mask, and with preserve_ridges every vertex on a sharp edge of the input (dihedral angle above

@@ -1,0 +1,58 @@
+// Real cell meshes (shared/data/cell_meshes) through smooth 10 + normal smooth: no error, valid
+// storage, no new non-manifold simplex, orientation and marker regions kept, and for closed,
+// consistently oriented inputs the enclosed volume within 1 %. Prints before/after statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "gamer/geometry.h"
+#include "gamer/io.h"
+#include "gamer/normal_smooth.h"
+#include "gamer/smooth.h"
+#include "mesh_checks.h"
+
+using namespace gamer;
+using namespace gamer::testing;
+
+namespace {
+
+std::string data_dir() {
+  const char* env = std::getenv("GAMER_DATA_DIR");
+  return env ? env : GAMER_DATA_DIR;
+}
+
+class RealMesh : public ::testing::TestWithParam<const char*> {};
+
+}  // namespace
+
+TEST_P(RealMesh, SmoothTenAndNormalSmoothKeepShapeAndTopology) {
+  const std::string path = data_dir() + "/cell_meshes/" + GetParam();
+  SurfaceMesh m = surface_from_arrays(read_surface(path));
+  const TopologySnapshot topo = snapshot(m);
+  const bool closed = m.boundary_facets().empty() && topo.nonmanifold_edges == 0 && topo.inconsistent == 0;
+  const double v0 = signed_volume(m), area0 = surface_area(m);
+  const AngleRange a0 = angle_range_degrees(m);
+  SmoothOptions o;
+  o.iterations = 10;
+  const SmoothStats st = smooth_surface(m, o);
+  const NormalSmoothStats ns = normal_smooth(m);
+  expect_topology_kept(m, topo);
+  const double v1 = signed_volume(m);
+  if (closed) {
+    EXPECT_LT(std::abs(v1 / v0 - 1), 0.01) << path;
+  }
+  EXPECT_GT(st.min_angle_after, a0.min) << path;
+  std::printf("%s: V %zu F %zu closed %d | min angle %.2f -> %.2f (after normal smooth %.2f), max %.2f -> %.2f, "
+              "flips %zu, moved %zu/%zu, volume %.6g -> %.6g (%+.3f%%), area %.6g -> %.6g\n",
+              GetParam(), m.size<0>(), m.size<2>(), int(closed), a0.min, st.min_angle_after, ns.min_angle_after,
+              a0.max, ns.max_angle_after, st.flips, st.vertices_moved, m.size<0>(), v0, v1, 100 * (v1 / v0 - 1), area0,
+              surface_area(m));
+}
+
+INSTANTIATE_TEST_SUITE_P(CellMeshes, RealMesh,
+                         ::testing::Values("cru_ttubule/single-TT.off", "cru_ttubule/complex-myocardial-surfacemesh.off",
+                                           "cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj", "d001_dendrite.obj",
+                                           "spines/mushroom_spine.stl", "spines/mushroom_spine_apparatus.stl",
+                                           "bouton_1_scholl.obj"));
