@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -94,6 +95,8 @@ long peak_rss_mb() {
   return -1;
 }
 
+double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -105,8 +108,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) sizes.push_back(std::atol(argv[i]));
   if (sizes.empty()) sizes = {100000, 1000000, 5000000};
   std::printf("threads %d\n", omp_get_max_threads());
-  std::printf("%10s %10s %12s %12s %10s %10s %8s %10s\n", "faces", "vertices", "smooth6 [s]", "nsmooth [s]",
-              "min0", "min6", "flips", "VmHWM MB");
+  std::printf("%10s %10s %12s %12s %12s %12s %8s %8s %8s %10s\n", "faces", "vertices", "smooth6 [s]", "cpu [s]",
+              "nsmooth [s]", "cpu [s]", "min0", "min6", "flips", "VmHWM MB");
   std::vector<std::pair<double, double>> points;
   for (long target : sizes) {
     const int k = std::max(1, int(std::lround(std::sqrt(double(target) / 20.0))));
@@ -118,13 +121,15 @@ int main(int argc, char** argv) {
     SmoothOptions o;
     o.iterations = 6;
     auto t0 = std::chrono::steady_clock::now();
+    double c0 = cpu_seconds();
     const SmoothStats st = smooth_surface(mesh, o);
-    const double ts = seconds_since(t0);
+    const double ts = seconds_since(t0), cs = cpu_seconds() - c0;
     t0 = std::chrono::steady_clock::now();
+    c0 = cpu_seconds();
     normal_smooth(copy);
-    const double tn = seconds_since(t0);
-    std::printf("%10zu %10zu %12.3f %12.4f %10.2f %10.2f %8zu %10ld\n", mesh.size<2>(), mesh.size<0>(), ts, tn,
-                st.min_angle_before, st.min_angle_after, st.flips, peak_rss_mb());
+    const double tn = seconds_since(t0), cn = cpu_seconds() - c0;
+    std::printf("%10zu %10zu %12.3f %12.3f %12.4f %12.4f %8.2f %8.2f %8zu %10ld\n", mesh.size<2>(), mesh.size<0>(), ts,
+                cs, tn, cn, st.min_angle_before, st.min_angle_after, st.flips, peak_rss_mb());
     std::fflush(stdout);
     points.emplace_back(std::log(double(mesh.size<2>())), std::log(ts));
   }

@@ -27,19 +27,29 @@ SmoothWorkspace::SmoothWorkspace(SmoothWorkspace&&) noexcept = default;
 SmoothWorkspace& SmoothWorkspace::operator=(SmoothWorkspace&&) noexcept = default;
 
 AngleRange angle_range_degrees(const SurfaceMesh& mesh) {
+  // Through corner cosines (law of cosines): one acos at the end instead of three atan2 per face.
   const std::int64_t nf = static_cast<std::int64_t>(mesh.capacity<2>());
-  double lo = 180, hi = 0;
-#pragma omp parallel for schedule(static) reduction(min : lo) reduction(max : hi) if (nf > kParallelMin)
+  double max_cos = -1, min_cos = 1;
+#pragma omp parallel for schedule(static) reduction(max : max_cos) reduction(min : min_cos) if (nf > kParallelMin)
   for (std::int64_t i = 0; i < nf; ++i) {
     const FaceId f(static_cast<Index>(i));
     if (!mesh.alive(f)) continue;
-    for (double a : face_angles(mesh, f)) {
-      lo = std::min(lo, a * kDeg);
-      hi = std::max(hi, a * kDeg);
+    const auto p = corners(mesh, f);
+    const double a2 = (p[1] - p[2]).squaredNorm(), b2 = (p[2] - p[0]).squaredNorm(), c2 = (p[0] - p[1]).squaredNorm();
+    const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
+    if (!(a > 0 && b > 0 && c > 0)) {  // degenerate: a zero angle (and a straight one)
+      max_cos = 1;
+      min_cos = -1;
+      continue;
+    }
+    const double cs[3] = {(b2 + c2 - a2) / (2 * b * c), (a2 + c2 - b2) / (2 * a * c), (a2 + b2 - c2) / (2 * a * b)};
+    for (double x : cs) {
+      max_cos = std::max(max_cos, std::min(1.0, x));
+      min_cos = std::min(min_cos, std::max(-1.0, x));
     }
   }
   if (mesh.size<2>() == 0) return {};
-  return {lo, hi};
+  return {std::acos(max_cos) * kDeg, std::acos(min_cos) * kDeg};
 }
 
 namespace {

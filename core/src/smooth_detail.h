@@ -302,25 +302,15 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
   if (!angle_target(m, v, s.table, target)) return false;
   const Vec3& x = position(m, v);
   Vec3 d = target - x;
+  const SymmetricEigen eig = eigen_decreasing(lst(m, src, v, rings, s));
   if (noise_weight != 0) {
+    // Normal part of the bi-Laplacian along the dominant LST direction (the surface normal).
     Vec3 mean = Vec3::Zero();
     for (const auto& e : s.table) mean += src.umbrella(m, e.s);
     const Vec3 b = src.umbrella(m, v) - mean / double(s.table.size());
-    // Angle-weighted vertex normal from the faces of v.
-    Vec3 nv = Vec3::Zero();
-    for (Index f : s.seen) {
-      const Triangle& t = m.vertices(FaceId(f));
-      Index a, c;
-      others(t, v, a, c);
-      nv += corner_angle(x, position(m, a), position(m, c)) * src.normal(m, f);
-    }
-    const double ln = nv.norm();
-    if (ln > 0) {
-      nv /= ln;
-      d += noise_weight * nv.dot(b) * nv;
-    }
+    const Vec3 nv = eig.vectors.col(0);
+    d += noise_weight * nv.dot(b) * nv;
   }
-  const SymmetricEigen eig = eigen_decreasing(lst(m, src, v, rings, s));
   Vec3 moved = x;
   for (int k = 0; k < 3; ++k) {
     const Vec3 e = eig.vectors.col(k);
