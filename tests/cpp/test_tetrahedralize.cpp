@@ -386,6 +386,19 @@ TEST(TetrahedralizeErrors, DegenerateAndBadIndices) {
   opt.min_dihedral_angle = 80;
   EXPECT_NE(error_of({make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)}, opt).find("min_dihedral_angle"),
             std::string::npos);
+  opt = TetOptions();
+  opt.optimization_level = 11;
+  EXPECT_NE(error_of({make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)}, opt).find("optimization_level"),
+            std::string::npos);
+  opt = TetOptions();
+  opt.max_volume = 0.0;
+  EXPECT_NE(error_of({make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)}, opt).find("max_volume must be > 0"),
+            std::string::npos);
+  std::vector<Domain> ds{make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)};
+  ds[0].max_volume = -1.0;
+  EXPECT_NE(error_of(ds).find("domain 0: max_volume must be > 0"), std::string::npos);
+  EXPECT_NE(error_of({make_domain(SurfaceArrays{}, 1)}).find("domain 0 has no faces"), std::string::npos);
+  EXPECT_THROW(find_region_points({make_domain(SurfaceArrays{}, 1)}), MeshError);
 }
 
 TEST(TetrahedralizeErrors, InputThatCrashesTetGen) {
