@@ -1,0 +1,166 @@
+// Exact Euclidean distance transform and cavity search on sample grids (see grid_tools.h).
+#include "grid_tools.h"
+
+#include <algorithm>
+#include <deque>
+#include <limits>
+
+#include <Eigen/Geometry>
+
+namespace gamer::detail {
+
+namespace {
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Lower envelope of parabolas (q - v)^2 + f(v) over one line (Felzenszwalb & Huttenlocher, Alg. 1).
+void dt_line(int n, const float* f, const std::int64_t* src, float* d, std::int64_t* out, int* v, double* z) {
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == kInf) continue;
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -std::numeric_limits<double>::infinity();
+      z[1] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double s;
+    while (true) {
+      const int p = v[k];
+      s = ((double(f[q]) + double(q) * q) - (double(f[p]) + double(p) * p)) / (2.0 * q - 2.0 * p);
+      if (s <= z[k]) {
+        if (--k < 0) break;
+      } else {
+        break;
+      }
+    }
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -std::numeric_limits<double>::infinity();
+      z[1] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = std::numeric_limits<double>::infinity();
+  }
+  if (k < 0) {
+    for (int q = 0; q < n; ++q) {
+      d[q] = kInf;
+      out[q] = -1;
+    }
+    return;
+  }
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[j + 1] < q) ++j;
+    const double dq = double(q) - v[j];
+    d[q] = float(dq * dq + f[v[j]]);
+    out[q] = src[v[j]];
+  }
+}
+}  // namespace
+
+void distance_transform(const std::array<int, 3>& dims, const std::vector<std::uint8_t>& source,
+                        std::vector<float>& dist2, std::vector<std::int64_t>& nearest) {
+  const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+  const std::size_t n = std::size_t(nx * ny * nz);
+  dist2.assign(n, kInf);
+  nearest.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (source[i]) {
+      dist2[i] = 0;
+      nearest[i] = std::int64_t(i);
+    }
+  const std::int64_t strides[3] = {1, nx, nx * ny};
+  for (int axis = 0; axis < 3; ++axis) {
+    const std::int64_t len = dims[axis], stride = strides[axis];
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const std::int64_t n1 = dims[a1], n2 = dims[a2];
+    const std::int64_t lines = n1 * n2;
+#pragma omp parallel
+    {
+      std::vector<float> f(len), d(len);
+      std::vector<std::int64_t> s(len), o(len);
+      std::vector<int> v(len);
+      std::vector<double> z(len + 1);
+#pragma omp for schedule(static)
+      for (std::int64_t l = 0; l < lines; ++l) {
+        const std::int64_t i1 = l % n1, i2 = l / n1;
+        const std::int64_t start = i1 * strides[a1] + i2 * strides[a2];
+        for (std::int64_t q = 0; q < len; ++q) {
+          f[q] = dist2[start + q * stride];
+          s[q] = nearest[start + q * stride];
+        }
+        dt_line(int(len), f.data(), s.data(), d.data(), o.data(), v.data(), z.data());
+        for (std::int64_t q = 0; q < len; ++q) {
+          dist2[start + q * stride] = d[q];
+          nearest[start + q * stride] = o[q];
+        }
+      }
+    }
+  }
+}
+
+std::vector<std::size_t> find_cavities(const std::array<int, 3>& dims, std::vector<std::uint8_t>& inside,
+                                       bool fill, std::vector<std::uint8_t>* cavity_mask) {
+  const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+  const std::size_t n = std::size_t(nx * ny * nz);
+  // 0 = unvisited, 1 = reached from the border (or inside), 2+ = cavity
+  std::vector<std::uint8_t> mark(n, 0);
+  static const int nb[14][3] = {{1, 0, 0},  {-1, 0, 0},  {0, 1, 0},  {0, -1, 0}, {0, 0, 1},
+                                {0, 0, -1}, {1, 1, 0},   {-1, -1, 0}, {1, 0, 1},  {-1, 0, -1},
+                                {0, 1, 1},  {0, -1, -1}, {1, 1, 1},  {-1, -1, -1}};
+  std::vector<std::int64_t> stack;
+  auto flood = [&](std::int64_t seed, std::uint8_t value) {
+    std::size_t count = 0;
+    stack.clear();
+    stack.push_back(seed);
+    mark[seed] = value;
+    while (!stack.empty()) {
+      const std::int64_t i = stack.back();
+      stack.pop_back();
+      ++count;
+      const std::int64_t x = i % nx, y = (i / nx) % ny, z = i / (nx * ny);
+      for (const auto& d : nb) {
+        const std::int64_t X = x + d[0], Y = y + d[1], Z = z + d[2];
+        if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= nz) continue;
+        const std::int64_t j = X + nx * (Y + ny * Z);
+        if (mark[j] || inside[j]) continue;
+        mark[j] = value;
+        stack.push_back(j);
+      }
+    }
+    return count;
+  };
+  for (std::int64_t z = 0; z < nz; ++z)
+    for (std::int64_t y = 0; y < ny; ++y)
+      for (std::int64_t x = 0; x < nx; ++x) {
+        if (x != 0 && y != 0 && z != 0 && x != nx - 1 && y != ny - 1 && z != nz - 1) continue;
+        const std::int64_t i = x + nx * (y + ny * z);
+        if (!inside[i] && !mark[i]) flood(i, 1);
+      }
+  std::vector<std::size_t> counts;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!inside[i] && !mark[i]) counts.push_back(flood(std::int64_t(i), 2));
+  if (cavity_mask) {
+    cavity_mask->assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) (*cavity_mask)[i] = mark[i] == 2;
+  }
+  if (fill)
+    for (std::size_t i = 0; i < n; ++i)
+      if (mark[i] == 2) inside[i] = 1;
+  std::sort(counts.rbegin(), counts.rend());
+  return counts;
+}
+
+double surface_area(const SurfaceArrays& s) {
+  double a = 0;
+  for (const auto& f : s.faces)
+    a += 0.5 * (s.vertices[f[1]] - s.vertices[f[0]]).cross(s.vertices[f[2]] - s.vertices[f[0]]).norm();
+  return a;
+}
+
+}  // namespace gamer::detail
