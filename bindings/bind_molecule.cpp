@@ -1,6 +1,431 @@
+// pygamer bindings of molecules, volumes, contouring and enclosing domains: arrays in, arrays out.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+
 #include "bind.h"
+#include "gamer/contour.h"
+#include "gamer/enclosing_domain.h"
+#include "gamer/error.h"
+#include "gamer/molecular_surface.h"
+#include "gamer/molecule.h"
+#include "gamer/volume.h"
+
+namespace py = pybind11;
 
 namespace gamer::bindings {
-// Filled in by the molecule work; kept so module.cpp has one fixed list of areas.
-void bind_molecule(pybind11::module_& /*m*/) {}
+namespace {
+
+py::array_t<double> vertices_array(const std::vector<Vec3>& v) {
+  py::array_t<double> a({py::ssize_t(v.size()), py::ssize_t(3)});
+  auto r = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int q = 0; q < 3; ++q) r(i, q) = v[i][q];
+  return a;
+}
+
+py::array_t<std::int32_t> faces_array(const std::vector<Triangle>& f) {
+  py::array_t<std::int32_t> a({py::ssize_t(f.size()), py::ssize_t(3)});
+  auto r = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < f.size(); ++i)
+    for (int q = 0; q < 3; ++q) r(i, q) = std::int32_t(f[i][q]);
+  return a;
+}
+
+py::array_t<std::int32_t> int_array(const std::vector<int>& v) {
+  py::array_t<std::int32_t> a(py::ssize_t(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+std::vector<Vec3> to_vec3(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != 3)
+    throw py::value_error(std::string(what) + " must have shape (n, 3), got ndim " + std::to_string(a.ndim()));
+  std::vector<Vec3> v(a.shape(0));
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) v[i] = Vec3(r(i, 0), r(i, 1), r(i, 2));
+  return v;
+}
+
+std::vector<Triangle> to_faces(const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& a,
+                               std::size_t nv, const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != 3) throw py::value_error(std::string(what) + " must have shape (m, 3)");
+  std::vector<Triangle> f(a.shape(0));
+  auto r = a.unchecked<2>();
+  for (py::ssize_t i = 0; i < a.shape(0); ++i)
+    for (int q = 0; q < 3; ++q) {
+      const auto v = r(i, q);
+      if (v < 0 || std::size_t(v) >= nv)
+        throw py::value_error(std::string(what) + ": face " + std::to_string(i) + " has vertex index " +
+                              std::to_string(v) + " out of range [0, " + std::to_string(nv) + ")");
+      f[i][q] = Index(v);
+    }
+  return f;
+}
+
+Vec3 to_vec3_1(const std::vector<double>& v, const char* what) {
+  if (v.size() != 3) throw py::value_error(std::string(what) + " must have 3 values (x, y, z)");
+  return Vec3(v[0], v[1], v[2]);
+}
+
+// (nz, ny, nx) array -> grid (x fastest).
+ScalarGrid to_grid(const py::array_t<float, py::array::c_style | py::array::forcecast>& a, const std::vector<double>& spacing,
+                   const std::vector<double>& origin) {
+  if (a.ndim() != 3) throw py::value_error("volume must be a 3D array indexed [z, y, x], got ndim " + std::to_string(a.ndim()));
+  ScalarGrid g;
+  g.dims = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
+  g.spacing = to_vec3_1(spacing, "spacing");
+  g.origin = to_vec3_1(origin, "origin");
+  g.values.resize(g.size());
+  std::memcpy(g.values.data(), a.data(), g.size() * sizeof(float));
+  return g;
+}
+
+py::dict molecular_stats(const MolecularSurfaceStats& s) {
+  py::dict d;
+  d["grid_dims"] = py::make_tuple(s.grid_dims[0], s.grid_dims[1], s.grid_dims[2]);
+  d["spacing"] = s.spacing;
+  d["grid_origin"] = py::make_tuple(s.grid_origin.x(), s.grid_origin.y(), s.grid_origin.z());
+  d["atoms"] = s.atoms;
+  d["vertices"] = s.vertices;
+  d["faces"] = s.faces;
+  d["components"] = s.components;
+  d["cavity_volumes"] = s.cavity_volumes;
+  d["cavities_kept"] = s.cavities_kept;
+  d["volume"] = s.volume;
+  d["area"] = s.area;
+  d["seconds"] = s.seconds;
+  return d;
+}
+
+py::dict volume_stats(const VolumeSurfaceStats& s) {
+  py::dict d;
+  d["dims"] = py::make_tuple(s.dims[0], s.dims[1], s.dims[2]);
+  d["spacing"] = py::make_tuple(s.spacing.x(), s.spacing.y(), s.spacing.z());
+  d["inside_voxels"] = s.inside_voxels;
+  d["voxel_volume"] = s.voxel_volume;
+  d["vertices"] = s.vertices;
+  d["faces"] = s.faces;
+  d["components"] = s.components;
+  d["cavity_volumes"] = s.cavity_volumes;
+  d["volume"] = s.volume;
+  d["seconds"] = s.seconds;
+  return d;
+}
+
+py::dict volume_dict(Volume&& v) {
+  py::dict d;
+  py::array_t<float> data({py::ssize_t(v.grid.dims[2]), py::ssize_t(v.grid.dims[1]), py::ssize_t(v.grid.dims[0])});
+  std::memcpy(data.mutable_data(), v.grid.values.data(), v.grid.size() * sizeof(float));
+  d["data"] = data;
+  d["spacing"] = py::make_tuple(v.grid.spacing.x(), v.grid.spacing.y(), v.grid.spacing.z());
+  d["origin"] = py::make_tuple(v.grid.origin.x(), v.grid.origin.y(), v.grid.origin.z());
+  d["unit"] = v.unit;
+  d["format"] = v.format;
+  d["dtype"] = v.dtype;
+  d["path"] = v.path;
+  return d;
+}
+
+ProgressCallback wrap_progress(const py::object& cb) {
+  if (cb.is_none()) return {};
+  return [cb](double f, const std::string& msg) {
+    py::gil_scoped_acquire gil;
+    py::object r = cb(f, msg);
+    return r.is_none() ? true : r.cast<bool>();
+  };
+}
+
+py::tuple surface_tuple(const SurfaceArrays& s) {
+  return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), int_array(s.markers));
+}
+
+}  // namespace
+
+void bind_molecule(py::module_& m) {
+  m.def(
+      "read_molecule",
+      [](const std::string& path, bool hetatm, bool water, bool all_altlocs, int model, std::vector<std::string> chains,
+         bool hydrogens, bool assign, bool keep_file_radii, double default_radius,
+         std::vector<std::pair<std::string, double>> radius_overrides) {
+        MoleculeReadOptions o;
+        o.hetatm = hetatm;
+        o.water = water;
+        o.all_altlocs = all_altlocs;
+        o.model = model;
+        o.chains = std::move(chains);
+        o.hydrogens = hydrogens;
+        Molecule mol;
+        std::size_t fallback = 0;
+        {
+          py::gil_scoped_release release;
+          mol = read_molecule(path, o);
+          if (assign) {
+            RadiusOptions ro;
+            ro.keep_file_radii = keep_file_radii;
+            ro.default_radius = default_radius;
+            ro.overrides = radius_overrides;
+            fallback = assign_radii(mol, ro);
+          }
+        }
+        const std::size_t n = mol.atoms.size();
+        py::array_t<double> xyz({py::ssize_t(n), py::ssize_t(3)}), radius(n), charge(n), occupancy(n);
+        py::array_t<std::int32_t> resseq(n), serial(n), line(n);
+        py::array_t<bool> het(n);
+        py::list element, name, resname, chain;
+        for (std::size_t i = 0; i < n; ++i) {
+          const Atom& a = mol.atoms[i];
+          for (int q = 0; q < 3; ++q) xyz.mutable_at(i, q) = a.position[q];
+          radius.mutable_at(i) = a.radius;
+          charge.mutable_at(i) = a.charge;
+          occupancy.mutable_at(i) = a.occupancy;
+          resseq.mutable_at(i) = a.resseq;
+          serial.mutable_at(i) = a.serial;
+          line.mutable_at(i) = std::int32_t(a.line);
+          het.mutable_at(i) = a.hetatm;
+          element.append(a.element);
+          name.append(a.name);
+          resname.append(a.resname);
+          chain.append(a.chain);
+        }
+        py::dict d;
+        d["xyz"] = xyz;
+        d["radius"] = radius;
+        d["charge"] = charge;
+        d["occupancy"] = occupancy;
+        d["element"] = element;
+        d["name"] = name;
+        d["resname"] = resname;
+        d["chain"] = chain;
+        d["resseq"] = resseq;
+        d["serial"] = serial;
+        d["line"] = line;
+        d["hetatm"] = het;
+        d["format"] = mol.format;
+        d["path"] = mol.path;
+        d["has_radii"] = mol.has_radii;
+        d["default_radius_atoms"] = fallback;
+        return d;
+      },
+      py::arg("path"), py::arg("hetatm") = false, py::arg("water") = false, py::arg("all_altlocs") = false,
+      py::arg("model") = 1, py::arg("chains") = std::vector<std::string>{}, py::arg("hydrogens") = true,
+      py::arg("assign_radii") = true, py::arg("keep_file_radii") = true, py::arg("default_radius") = 1.8,
+      py::arg("radius_overrides") = std::vector<std::pair<std::string, double>>{},
+      "Read a PDB/PQR/mmCIF file. Returns a dict of arrays: xyz (n,3), radius, charge, occupancy, resseq, "
+      "serial, line, hetatm, and lists element, name, resname, chain.");
+
+  m.def("element_radius", &element_radius, py::arg("element"), py::arg("default_radius") = 1.8,
+        "van der Waals radius (A) of an element from GAMer's table (Bondi 1964, Mantina 2009).");
+
+  m.def(
+      "molecular_surface",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& xyz,
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& radius, const std::string& method,
+         double spacing, double probe_radius, double blobbyness, double isovalue, bool keep_cavities, int marker,
+         const py::object& progress) {
+        auto c = to_vec3(xyz, "xyz");
+        if (radius.ndim() != 1 || std::size_t(radius.shape(0)) != c.size())
+          throw py::value_error("radius must have shape (n,) with n = " + std::to_string(c.size()));
+        std::vector<double> r(radius.data(), radius.data() + radius.shape(0));
+        MolecularSurfaceOptions o;
+        o.method = parse_surface_method(method);
+        o.spacing = spacing;
+        o.probe_radius = probe_radius;
+        o.blobbyness = blobbyness;
+        o.isovalue = isovalue;
+        o.keep_cavities = keep_cavities;
+        o.marker = marker;
+        o.progress = wrap_progress(progress);
+        MolecularSurfaceStats st;
+        SurfaceArrays s;
+        {
+          py::gil_scoped_release release;
+          s = molecular_surface(c, r, o, &st);
+        }
+        return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), molecular_stats(st));
+      },
+      py::arg("xyz"), py::arg("radius"), py::arg("method") = "ses", py::arg("spacing") = 0.5,
+      py::arg("probe_radius") = 1.4, py::arg("blobbyness") = -0.2, py::arg("isovalue") = 1.0,
+      py::arg("keep_cavities") = false, py::arg("marker") = 0, py::arg("progress") = py::none(),
+      "Closed, oriented molecular surface (method 'ses', 'sas' or 'gaussian'). Returns (V, F, stats).");
+
+  m.def(
+      "read_volume",
+      [](const std::string& path) {
+        Volume v;
+        {
+          py::gil_scoped_release release;
+          v = read_volume(path);
+        }
+        return volume_dict(std::move(v));
+      },
+      py::arg("path"),
+      "Read an MRC/CCP4 map, TIFF stack or .npy file. Returns a dict: data (nz, ny, nx) float32, spacing, "
+      "origin (x, y, z), unit, format, dtype.");
+
+  m.def(
+      "read_raw",
+      [](const std::string& path, std::vector<int> dims, const std::string& dtype, bool big_endian,
+         std::uint64_t header_bytes, std::vector<double> spacing, std::vector<double> origin) {
+        if (dims.size() != 3) throw py::value_error("dims must be (nx, ny, nz)");
+        RawOptions o;
+        o.dims = {dims[0], dims[1], dims[2]};
+        o.dtype = dtype;
+        o.big_endian = big_endian;
+        o.header_bytes = header_bytes;
+        o.spacing = to_vec3_1(spacing, "spacing");
+        o.origin = to_vec3_1(origin, "origin");
+        Volume v;
+        {
+          py::gil_scoped_release release;
+          v = read_raw(path, o);
+        }
+        return volume_dict(std::move(v));
+      },
+      py::arg("path"), py::arg("dims"), py::arg("dtype") = "uint8", py::arg("big_endian") = false,
+      py::arg("header_bytes") = 0, py::arg("spacing") = std::vector<double>{1, 1, 1},
+      py::arg("origin") = std::vector<double>{0, 0, 0}, "Read raw samples; dims = (nx, ny, nz).");
+
+  m.def(
+      "volume_surface",
+      [](const py::array_t<float, py::array::c_style | py::array::forcecast>& data, std::vector<double> spacing,
+         std::vector<double> origin, const std::string& mode, double isovalue, bool inside_above, double smooth_sigma,
+         bool keep_cavities, int marker, const py::object& progress) {
+        ScalarGrid g = to_grid(data, spacing, origin);
+        VolumeSurfaceOptions o;
+        if (mode == "isovalue") o.mode = VolumeMode::kIsovalue;
+        else if (mode == "mask") o.mode = VolumeMode::kMask;
+        else throw py::value_error("mode must be 'isovalue' or 'mask' (labels: volume_label_surfaces), got '" + mode + "'");
+        o.isovalue = isovalue;
+        o.inside_above = inside_above;
+        o.smooth_sigma = smooth_sigma;
+        o.keep_cavities = keep_cavities;
+        o.marker = marker;
+        o.progress = wrap_progress(progress);
+        VolumeSurfaceStats st;
+        SurfaceArrays s;
+        {
+          py::gil_scoped_release release;
+          s = volume_surface(g, o, &st);
+        }
+        return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), volume_stats(st));
+      },
+      py::arg("data"), py::arg("spacing") = std::vector<double>{1, 1, 1}, py::arg("origin") = std::vector<double>{0, 0, 0},
+      py::arg("mode") = "isovalue", py::arg("isovalue") = 0.5, py::arg("inside_above") = true,
+      py::arg("smooth_sigma") = 0.0, py::arg("keep_cavities") = true, py::arg("marker") = 0,
+      py::arg("progress") = py::none(),
+      "Closed, oriented surface of a volume indexed [z, y, x]: grey level at isovalue or binary mask. "
+      "Returns (V, F, stats).");
+
+  m.def(
+      "volume_label_surfaces",
+      [](const py::array_t<float, py::array::c_style | py::array::forcecast>& data, std::vector<double> spacing,
+         std::vector<double> origin, std::vector<int> labels) {
+        ScalarGrid g = to_grid(data, spacing, origin);
+        VolumeSurfaceOptions o;
+        o.mode = VolumeMode::kLabels;
+        o.labels = std::move(labels);
+        VolumeSurfaceStats st;
+        LabelSurface ls;
+        {
+          py::gil_scoped_release release;
+          ls = volume_label_surfaces(g, o, &st);
+        }
+        py::array_t<std::int32_t> pairs({py::ssize_t(ls.face_labels.size()), py::ssize_t(2)});
+        for (std::size_t f = 0; f < ls.face_labels.size(); ++f) {
+          pairs.mutable_at(f, 0) = ls.face_labels[f][0];
+          pairs.mutable_at(f, 1) = ls.face_labels[f][1];
+        }
+        return py::make_tuple(vertices_array(ls.surface.vertices), faces_array(ls.surface.faces), pairs, ls.labels,
+                              volume_stats(st));
+      },
+      py::arg("data"), py::arg("spacing") = std::vector<double>{1, 1, 1}, py::arg("origin") = std::vector<double>{0, 0, 0},
+      py::arg("labels") = std::vector<int>{},
+      "Interfaces of a label image: (V, F, face_labels (m,2) with first > second and the normal pointing from "
+      "the first label into the second, labels, stats).");
+
+  m.def(
+      "label_surface",
+      [](const py::array_t<double, py::array::c_style | py::array::forcecast>& V,
+         const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& F,
+         const py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>& face_labels, int label) {
+        LabelSurface ls;
+        ls.surface.vertices = to_vec3(V, "V");
+        ls.surface.faces = to_faces(F, ls.surface.vertices.size(), "F");
+        if (face_labels.ndim() != 2 || face_labels.shape(1) != 2 || std::size_t(face_labels.shape(0)) != ls.surface.faces.size())
+          throw py::value_error("face_labels must have shape (m, 2) with m = len(F)");
+        for (py::ssize_t f = 0; f < face_labels.shape(0); ++f) ls.face_labels.push_back({face_labels.at(f, 0), face_labels.at(f, 1)});
+        return surface_tuple(label_surface(ls, label));
+      },
+      py::arg("V"), py::arg("F"), py::arg("face_labels"), py::arg("label"),
+      "One label's closed outward surface out of volume_label_surfaces: (V, F, markers = label on the other side).");
+
+  m.def(
+      "contour_grid",
+      [](const py::array_t<float, py::array::c_style | py::array::forcecast>& data, double isovalue,
+         std::vector<double> spacing, std::vector<double> origin, bool inside_above) {
+        ScalarGrid g = to_grid(data, spacing, origin);
+        SurfaceArrays s;
+        {
+          py::gil_scoped_release release;
+          s = contour_grid(g, ContourOptions{isovalue, inside_above});
+        }
+        return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces));
+      },
+      py::arg("data"), py::arg("isovalue") = 0.0, py::arg("spacing") = std::vector<double>{1, 1, 1},
+      py::arg("origin") = std::vector<double>{0, 0, 0}, py::arg("inside_above") = true,
+      "Marching-tetrahedra isosurface of a [z, y, x] array: (V, F), closed and outward.");
+
+  auto enclosing = [](const py::list& surfaces, EnclosingShape shape, double margin, bool relative, double edge_length,
+                      int marker) {
+    std::vector<SurfaceArrays> in;
+    for (const auto& item : surfaces) {
+      auto t = item.cast<py::tuple>();
+      if (t.size() < 2) throw py::value_error("each surface must be a (V, F) pair");
+      SurfaceArrays s;
+      s.vertices = to_vec3(t[0].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>(), "V");
+      s.faces = to_faces(t[1].cast<py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>>(),
+                         s.vertices.size(), "F");
+      in.push_back(std::move(s));
+    }
+    EnclosingDomainOptions o;
+    o.shape = shape;
+    o.margin = margin;
+    o.relative = relative;
+    o.edge_length = edge_length;
+    o.marker = marker;
+    EnclosingDomainStats st;
+    SurfaceArrays s;
+    {
+      py::gil_scoped_release release;
+      s = enclosing_domain(in, o, &st);
+    }
+    py::dict d;
+    d["lo"] = py::make_tuple(st.lo.x(), st.lo.y(), st.lo.z());
+    d["hi"] = py::make_tuple(st.hi.x(), st.hi.y(), st.hi.z());
+    d["centre"] = py::make_tuple(st.centre.x(), st.centre.y(), st.centre.z());
+    d["radius"] = st.radius;
+    d["margin"] = st.margin;
+    d["edge_length"] = st.edge_length;
+    d["mean_edge"] = st.mean_edge;
+    return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), int_array(s.markers), d);
+  };
+  m.def(
+      "enclosing_box",
+      [enclosing](const py::list& surfaces, double margin, bool relative, double edge_length, int marker) {
+        return enclosing(surfaces, EnclosingShape::kBox, margin, relative, edge_length, marker);
+      },
+      py::arg("surfaces"), py::arg("margin") = 0.5, py::arg("relative") = true, py::arg("edge_length") = 0.0,
+      py::arg("marker") = 1, "Box around a list of (V, F) surfaces: (V, F, markers, stats).");
+  m.def(
+      "enclosing_sphere",
+      [enclosing](const py::list& surfaces, double margin, bool relative, double edge_length, int marker) {
+        return enclosing(surfaces, EnclosingShape::kSphere, margin, relative, edge_length, marker);
+      },
+      py::arg("surfaces"), py::arg("margin") = 0.5, py::arg("relative") = true, py::arg("edge_length") = 0.0,
+      py::arg("marker") = 1, "Geodesic sphere around a list of (V, F) surfaces: (V, F, markers, stats).");
+}
+
 }  // namespace gamer::bindings
