@@ -105,7 +105,37 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
            std::size_t* junctions) {
   const Tables& T = tables();
   const std::size_t plane = std::size_t(NX) * NY;
-  std::vector<std::size_t> count_in(NZ, 0), count_out(NZ, 0), count_inside(NZ, 0);
+  std::vector<std::size_t> count_in(NZ, 0), count_out(NZ, 0), count_inside(NZ, 0), count_faces(NZ, 0);
+  // Triangles of a cube layer with two-label tetrahedra only (junction tetrahedra are added later).
+  auto layer_face_count = [&](const L* s0, const L* s1) {
+    std::size_t nf = 0;
+    for (int Y = 0; Y + 1 < NY; ++Y)
+      for (int X = 0; X + 1 < NX; ++X) {
+        L c[8];
+        for (int k = 0; k < 8; ++k) {
+          const std::size_t p = std::size_t(Y + ((k >> 1) & 1)) * NX + X + (k & 1);
+          c[k] = (k & 4) ? s1[p] : s0[p];
+        }
+        bool uniform = true;
+        for (int k = 1; k < 8; ++k) uniform &= c[k] == c[0];
+        if (uniform) continue;
+        for (int t = 0; t < 6; ++t) {
+          const int* tv = T.tet[t];
+          const L lv[4] = {c[tv[0]], c[tv[1]], c[tv[2]], c[tv[3]]};
+          const L hi = std::max(std::max(lv[0], lv[1]), std::max(lv[2], lv[3]));
+          const L lo = std::min(std::min(lv[0], lv[1]), std::min(lv[2], lv[3]));
+          if (hi == lo) continue;
+          int m = 0;
+          bool two = true;
+          for (int v = 0; v < 4; ++v) {
+            two &= (lv[v] == hi || lv[v] == lo);
+            m |= (lv[v] == hi) << v;
+          }
+          if (two) nf += T.ntri[t][m];
+        }
+      }
+    return nf;
+  };
 
   // Pass 1: count crossing edges that start in each slice (in-plane: dirs 1,2,3; upward: 4..7).
 #pragma omp parallel
@@ -139,6 +169,7 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
       count_in[Z] = cin;
       count_out[Z] = cout;
       count_inside[Z] = cins;
+      if (Z + 1 < NZ) count_faces[Z] = layer_face_count(s0.data(), s1.data());
     }
   }
   std::vector<std::size_t> base(NZ + 1, 0);
@@ -148,11 +179,14 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
   if (nedge_vertices >= std::size_t(kInvalidIndex) - 1)
     throw MeshError("contour: the surface would have " + std::to_string(nedge_vertices) +
                     " vertices, more than 32-bit indices allow; use a coarser grid");
-  out.vertices.assign(nedge_vertices, Vec3::Zero());
+  out.vertices.resize(nedge_vertices);  // Eigen vectors are not initialised: every entry is written below
 
-  std::vector<std::vector<Triangle>> layer_faces(std::max(NZ - 1, 0));
-  std::vector<std::vector<std::array<int, 2>>> layer_labels(face_labels ? layer_faces.size() : 0);
-  std::vector<std::vector<JunctionTet<L>>> layer_junctions(layer_faces.size());
+  // Triangles go straight to their final place: layer Z starts at face_base[Z].
+  std::vector<std::size_t> face_base(NZ + 1, 0);
+  for (int Z = 0; Z < NZ; ++Z) face_base[Z + 1] = face_base[Z] + count_faces[Z];
+  out.faces.resize(face_base[NZ]);
+  if (face_labels) face_labels->resize(face_base[NZ]);
+  std::vector<std::vector<JunctionTet<L>>> layer_junctions(std::max(NZ - 1, 0));
 
   // Pass 2: per cube layer Z (samples in slices Z and Z+1): vertex ids, positions, triangles.
 #pragma omp parallel
@@ -199,8 +233,7 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
         }
       number_inplane(s1, in1, Index(base[Z + 1]), Z + 1, false);
 
-      auto& faces = layer_faces[Z];
-      auto* flabels = face_labels ? &layer_labels[Z] : nullptr;
+      std::size_t next_face = face_base[Z];
       auto& junction = layer_junctions[Z];
       for (int Y = 0; Y + 1 < NY; ++Y)
         for (int X = 0; X + 1 < NX; ++X) {
@@ -250,27 +283,14 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
                 const auto& e = kTetEdges[T.tri[t][m][i][k]];
                 f[k] = edge_id(tv[e[0]], tv[e[1]]);
               }
-              faces.push_back(f);
-              if (flabels) flabels->push_back({int(hi), int(lo)});
+              if (face_labels) (*face_labels)[next_face] = {int(hi), int(lo)};
+              out.faces[next_face++] = f;
             }
           }
         }
     }
   }
 
-  std::size_t nfaces = 0;
-  for (const auto& f : layer_faces) nfaces += f.size();
-  out.faces.clear();
-  out.faces.reserve(nfaces);
-  for (auto& f : layer_faces) {
-    out.faces.insert(out.faces.end(), f.begin(), f.end());
-    std::vector<Triangle>().swap(f);
-  }
-  if (face_labels) {
-    face_labels->clear();
-    face_labels->reserve(nfaces);
-    for (const auto& f : layer_labels) face_labels->insert(face_labels->end(), f.begin(), f.end());
-  }
 
   // Junction tetrahedra (three or four labels): cone every face curve to the tetrahedron's centroid;
   // faces with three labels get a centroid vertex shared with the neighbouring tetrahedron.

@@ -1,6 +1,10 @@
 // Exact Euclidean distance transform and cavity search on sample grids (see grid_tools.h).
 #include "grid_tools.h"
 
+#include <string>
+
+#include "gamer/error.h"
+
 #include <algorithm>
 #include <deque>
 #include <limits>
@@ -106,52 +110,71 @@ void distance_transform(const std::array<int, 3>& dims, const std::vector<std::u
 
 std::vector<std::size_t> find_cavities(const std::array<int, 3>& dims, std::vector<std::uint8_t>& inside,
                                        bool fill, std::vector<std::uint8_t>* cavity_mask) {
+  // Padded copy (one layer of "exterior" around the grid): 0 = unvisited outside, 1 = inside or
+  // reached from the exterior, 2 = cavity. Neighbour offsets need no bounds checks.
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+  const std::int64_t px = nx + 2, py = ny + 2, pz = nz + 2;
   const std::size_t n = std::size_t(nx * ny * nz);
-  // 0 = unvisited, 1 = reached from the border (or inside), 2+ = cavity
-  std::vector<std::uint8_t> mark(n, 0);
-  static const int nb[14][3] = {{1, 0, 0},  {-1, 0, 0},  {0, 1, 0},  {0, -1, 0}, {0, 0, 1},
-                                {0, 0, -1}, {1, 1, 0},   {-1, -1, 0}, {1, 0, 1},  {-1, 0, -1},
-                                {0, 1, 1},  {0, -1, -1}, {1, 1, 1},  {-1, -1, -1}};
-  std::vector<std::int64_t> stack;
+  if (px * py * pz >= (std::int64_t(1) << 32))
+    throw MeshError("cavity search: grid of " + std::to_string(n) + " samples is too large (limit 2^32 with padding)");
+  std::vector<std::uint8_t> mark(std::size_t(px * py * pz), 1);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t z = 0; z < nz; ++z)
+    for (std::int64_t y = 0; y < ny; ++y) {
+      const std::uint8_t* src = &inside[std::size_t(nx * (y + ny * z))];
+      std::uint8_t* dst = &mark[std::size_t(1 + px * (y + 1 + py * (z + 1)))];
+      for (std::int64_t x = 0; x < nx; ++x) dst[x] = src[x] ? 1 : 0;
+    }
+  const std::int64_t off[14] = {1, -1, px, -px, px * py, -px * py, 1 + px, -1 - px, 1 + px * py, -1 - px * py,
+                                px + px * py, -px - px * py, 1 + px + px * py, -1 - px - px * py};
+  std::vector<std::uint32_t> stack;
   auto flood = [&](std::int64_t seed, std::uint8_t value) {
     std::size_t count = 0;
     stack.clear();
-    stack.push_back(seed);
+    stack.push_back(std::uint32_t(seed));
     mark[seed] = value;
     while (!stack.empty()) {
       const std::int64_t i = stack.back();
       stack.pop_back();
       ++count;
-      const std::int64_t x = i % nx, y = (i / nx) % ny, z = i / (nx * ny);
-      for (const auto& d : nb) {
-        const std::int64_t X = x + d[0], Y = y + d[1], Z = z + d[2];
-        if (X < 0 || Y < 0 || Z < 0 || X >= nx || Y >= ny || Z >= nz) continue;
-        const std::int64_t j = X + nx * (Y + ny * Z);
-        if (mark[j] || inside[j]) continue;
-        mark[j] = value;
-        stack.push_back(j);
+      for (std::int64_t d : off) {
+        const std::int64_t j = i + d;
+        if (mark[j] == 0) {
+          mark[j] = value;
+          stack.push_back(std::uint32_t(j));
+        }
       }
     }
     return count;
   };
+  // Exterior: unvisited samples next to the padding layer, i.e. on the grid border.
+  auto padded = [&](std::int64_t x, std::int64_t y, std::int64_t z) { return (x + 1) + px * ((y + 1) + py * (z + 1)); };
+  for (std::int64_t z = 0; z < nz; ++z)
+    for (std::int64_t y = 0; y < ny; ++y) {
+      const bool face = z == 0 || z == nz - 1 || y == 0 || y == ny - 1;
+      for (std::int64_t x = 0; x < nx; x += (face || x == nx - 1) ? 1 : nx - 1) {
+        const std::int64_t i = padded(x, y, z);
+        if (mark[i] == 0) flood(i, 1);
+      }
+    }
+  std::vector<std::size_t> counts;
   for (std::int64_t z = 0; z < nz; ++z)
     for (std::int64_t y = 0; y < ny; ++y)
       for (std::int64_t x = 0; x < nx; ++x) {
-        if (x != 0 && y != 0 && z != 0 && x != nx - 1 && y != ny - 1 && z != nz - 1) continue;
-        const std::int64_t i = x + nx * (y + ny * z);
-        if (!inside[i] && !mark[i]) flood(i, 1);
+        const std::int64_t i = padded(x, y, z);
+        if (mark[i] == 0) counts.push_back(flood(i, 2));
       }
-  std::vector<std::size_t> counts;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!inside[i] && !mark[i]) counts.push_back(flood(std::int64_t(i), 2));
-  if (cavity_mask) {
-    cavity_mask->assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i) (*cavity_mask)[i] = mark[i] == 2;
+  if (cavity_mask || fill) {
+    if (cavity_mask) cavity_mask->assign(n, 0);
+    for (std::int64_t z = 0; z < nz; ++z)
+      for (std::int64_t y = 0; y < ny; ++y)
+        for (std::int64_t x = 0; x < nx; ++x) {
+          if (mark[padded(x, y, z)] != 2) continue;
+          const std::size_t i = std::size_t(x + nx * (y + ny * z));
+          if (cavity_mask) (*cavity_mask)[i] = 1;
+          if (fill) inside[i] = 1;
+        }
   }
-  if (fill)
-    for (std::size_t i = 0; i < n; ++i)
-      if (mark[i] == 2) inside[i] = 1;
   std::sort(counts.rbegin(), counts.rend());
   return counts;
 }
