@@ -1,5 +1,7 @@
 // Benchmarks of the molecular surfaces (issue targets: 2JHO SES at 0.5 A <= 1 s; Gaussian surface of
 // an 8,000-atom structure <= 0.5 s). Usage: bench_molecule [data_dir] [spacing_study]
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -10,18 +12,27 @@
 
 using namespace gamer;
 
+// User + system CPU seconds of the process: on a shared, loaded machine wall time overstates the cost.
+static double cpu_seconds() {
+  rusage u;
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+
 static double run(const char* label, const std::vector<Vec3>& c, const std::vector<double>& r,
                   const MolecularSurfaceOptions& o, int repeats = 3) {
-  double best = 1e30;
+  double best = 1e30, best_cpu = 1e30;
   MolecularSurfaceStats st;
   for (int k = 0; k < repeats; ++k) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
     molecular_surface(c, r, o, &st);
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    best_cpu = std::min(best_cpu, cpu_seconds() - c0);
   }
-  std::printf("%-44s atoms %6zu grid %4dx%4dx%4d  V %7zu F %7zu  vol %10.1f  area %9.1f  comps %d  cavities %zu  best %.3f s\n",
+  std::printf("%-44s atoms %6zu grid %4dx%4dx%4d  V %7zu F %7zu  vol %10.1f  area %9.1f  comps %d  cavities %zu  best wall %.3f s, cpu %.3f s\n",
               label, c.size(), st.grid_dims[0], st.grid_dims[1], st.grid_dims[2], st.vertices, st.faces, st.volume,
-              st.area, st.components, st.cavity_volumes.size(), best);
+              st.area, st.components, st.cavity_volumes.size(), best, best_cpu);
   return best;
 }
 

@@ -179,6 +179,19 @@ std::vector<std::size_t> find_cavities(const std::array<int, 3>& dims, std::vect
   return counts;
 }
 
+std::vector<double> inward_component_volumes(const SurfaceArrays& s) {
+  int n = 0;
+  const auto comp = face_components(s, &n);
+  std::vector<double> vol(n, 0.0);
+  for (std::size_t f = 0; f < s.faces.size(); ++f)
+    vol[comp[f]] += s.vertices[s.faces[f][0]].dot(s.vertices[s.faces[f][1]].cross(s.vertices[s.faces[f][2]])) / 6.0;
+  std::vector<double> out;
+  for (double v : vol)
+    if (v < 0) out.push_back(-v);
+  std::sort(out.rbegin(), out.rend());
+  return out;
+}
+
 double surface_area(const SurfaceArrays& s) {
   double a = 0;
   for (const auto& f : s.faces)

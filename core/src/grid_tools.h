@@ -20,6 +20,10 @@ void distance_transform(const std::array<int, 3>& dims, const std::vector<std::u
 std::vector<std::size_t> find_cavities(const std::array<int, 3>& dims, std::vector<std::uint8_t>& inside,
                                        bool fill, std::vector<std::uint8_t>* cavity = nullptr);
 
+// |signed volume| of every closed component with negative signed volume (inward-facing: the boundary
+// of a cavity), largest first.
+std::vector<double> inward_component_volumes(const SurfaceArrays& s);
+
 // Surface area of a triangle surface.
 double surface_area(const SurfaceArrays& s);
 

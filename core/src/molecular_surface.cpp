@@ -98,14 +98,16 @@ SurfaceArrays molecular_surface(const std::vector<Vec3>& c, const std::vector<do
       break;
   }
   report(0.6, "cavities");
-  std::vector<std::uint8_t> inside(g.size());
   const float fiso = float(iso);
-  for (std::size_t i = 0; i < g.size(); ++i) inside[i] = g.values[i] >= fiso;
-  std::vector<std::uint8_t> cavity;
-  const auto counts = detail::find_cavities(g.dims, inside, false, o.keep_cavities ? nullptr : &cavity);
-  if (!o.keep_cavities)
+  std::vector<std::size_t> counts;
+  if (!o.keep_cavities) {
+    std::vector<std::uint8_t> inside(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) inside[i] = g.values[i] >= fiso;
+    std::vector<std::uint8_t> cavity;
+    counts = detail::find_cavities(g.dims, inside, false, &cavity);
     for (std::size_t i = 0; i < g.size(); ++i)
       if (cavity[i]) g.values[i] = fiso;  // == isovalue counts as inside
+  }
   report(0.7, "contouring");
   ContourOptions co;
   co.isovalue = iso;
@@ -121,7 +123,11 @@ SurfaceArrays molecular_surface(const std::vector<Vec3>& c, const std::vector<do
     stats->faces = s.faces.size();
     stats->components = cs.components;
     stats->cavity_volumes.clear();
-    for (auto n : counts) stats->cavity_volumes.push_back(double(n) * h * h * h);
+    if (o.keep_cavities) {
+      stats->cavity_volumes = detail::inward_component_volumes(s);  // exact, from the cavity surfaces
+    } else {
+      for (auto n : counts) stats->cavity_volumes.push_back(double(n) * h * h * h);
+    }
     stats->cavities_kept = o.keep_cavities;
     stats->volume = signed_volume(s);
     stats->area = detail::surface_area(s);

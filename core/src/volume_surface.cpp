@@ -81,9 +81,11 @@ SurfaceArrays volume_surface(const ScalarGrid& input, const VolumeSurfaceOptions
     m.origin = input.origin;
     m.values.resize(n);
     for (std::size_t i = 0; i < n; ++i) m.values[i] = input.values[i] != 0;
-    report(0.2, "cavities");
-    const auto counts = detail::find_cavities(m.dims, m.values, !o.keep_cavities);
-    for (auto c : counts) cavities.push_back(double(c) * voxel);
+    if (!o.keep_cavities) {
+      report(0.2, "cavities");
+      const auto counts = detail::find_cavities(m.dims, m.values, true);
+      for (auto c : counts) cavities.push_back(double(c) * voxel);
+    }
     report(0.4, "contouring");
     s = contour_mask(m, &cs);
   } else {
@@ -104,25 +106,28 @@ SurfaceArrays volume_surface(const ScalarGrid& input, const VolumeSurfaceOptions
       g = &work;
     }
     const float fiso = float(iso);
-    std::vector<std::uint8_t> inside(n);
-    for (std::size_t i = 0; i < n; ++i) inside[i] = above ? g->values[i] >= fiso : g->values[i] <= fiso;
-    report(0.3, "cavities");
-    std::vector<std::uint8_t> cav;
-    const auto counts = detail::find_cavities(g->dims, inside, false, o.keep_cavities ? nullptr : &cav);
-    for (auto c : counts) cavities.push_back(double(c) * voxel);
-    if (!o.keep_cavities && !counts.empty()) {
-      if (g == &input) {
-        work = input;
-        g = &work;
+    if (!o.keep_cavities) {
+      std::vector<std::uint8_t> inside(n);
+      for (std::size_t i = 0; i < n; ++i) inside[i] = above ? g->values[i] >= fiso : g->values[i] <= fiso;
+      report(0.3, "cavities");
+      std::vector<std::uint8_t> cav;
+      const auto counts = detail::find_cavities(g->dims, inside, false, &cav);
+      for (auto c : counts) cavities.push_back(double(c) * voxel);
+      if (!counts.empty()) {
+        if (g == &input) {
+          work = input;
+          g = &work;
+        }
+        for (std::size_t i = 0; i < n; ++i)
+          if (cav[i]) work.values[i] = fiso;
       }
-      for (std::size_t i = 0; i < n; ++i)
-        if (cav[i]) work.values[i] = fiso;
     }
-    std::vector<std::uint8_t>().swap(inside);
     report(0.4, "contouring");
     s = contour_grid(*g, ContourOptions{iso, above}, &cs);
   }
   inside_count = cs.inside_samples;
+  // Kept cavities: their surfaces are the inward-facing components; their volumes are exact.
+  if (o.keep_cavities) cavities = detail::inward_component_volumes(s);
   if (o.marker != kUnmarked) s.markers.assign(s.faces.size(), o.marker);
   if (stats) {
     stats->dims = input.dims;

@@ -17,7 +17,8 @@
 // tetrahedra (gamer/contour.h), so the surface is closed, manifold and outward-oriented for any input.
 // Cavities: components of the outside region that do not reach the grid border. keep_cavities = false
 // fills them before contouring (one surface per connected molecule); true keeps their inward-facing
-// surfaces. Their volumes are reported either way (sample count x spacing^3).
+// surfaces. Their volumes are reported either way: kept, the |signed volume| of each inward-facing
+// cavity surface; filled, the number of filled samples x spacing^3.
 #include <string>
 #include <vector>
 
@@ -48,7 +49,7 @@ struct MolecularSurfaceStats {
   std::size_t vertices = 0;
   std::size_t faces = 0;
   int components = 0;                  // connected components of the surface (cavity surfaces included)
-  std::vector<double> cavity_volumes;  // A^3 per internal cavity (voxel estimate), largest first
+  std::vector<double> cavity_volumes;  // A^3 per internal cavity, largest first (see above)
   bool cavities_kept = false;
   double volume = 0.0;                 // signed volume enclosed by the output surface, A^3
   double area = 0.0;                   // surface area, A^2

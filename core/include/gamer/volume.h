@@ -78,7 +78,9 @@ struct VolumeSurfaceStats {
   double voxel_volume = 0.0;      // inside_voxels * sx * sy * sz
   std::size_t vertices = 0, faces = 0;
   int components = 0;
-  std::vector<double> cavity_volumes;  // enclosed outside regions (voxel count x voxel volume)
+  // Enclosed outside regions, largest first: kept, |signed volume| of each inward-facing component;
+  // filled (keep_cavities = false), filled voxel count x voxel volume.
+  std::vector<double> cavity_volumes;
   double volume = 0.0;                 // signed volume of the surface
   double seconds = 0.0;
 };
