@@ -103,6 +103,7 @@ class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
 
     def draw(self, context):
         boundary_panel.draw_domains(self.layout, context)
+        self.layout.operator("gamer.add_enclosing_domain", icon='CUBE')
         _placeholder(self.layout, "Arrives in a later release:", "TetGen quality settings",
                      "and export")
 

@@ -6,3 +6,5 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 """
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
+from .molecules import (enclosing_box, enclosing_sphere, label_surfaces, molecular_surface,  # noqa: F401
+                        read_molecule, read_volume, volume_surface)

@@ -1,0 +1,366 @@
+"""File > Import operators: molecules and volumes as GAMer surfaces (docs/blender-import.md).
+
+import_scene.gamer_molecule  "Molecule as GAMer surface (.pdb/.pqr/.cif)"
+import_scene.gamer_volume    "Volume as GAMer surface (.mrc/.map/.tif/.tiff/.npy)"
+
+Thin: the dialog's options go to pygamer.molecular_surface / volume_surface / label_surfaces
+(whose C++ defaults the property defaults repeat; tests/blender/test_import_molecule.py checks
+they agree), the result becomes a new mesh object through mesh_io.new_object, progress goes to
+the window manager's progress indicator. Coordinates are the file's (Angstrom for molecules, the
+volume's unit for volumes): the object sits at the world origin with an identity transform, so
+several imports of one structure line up. On any failure an ERROR report names the file (and
+line) and nothing is added to the scene.
+"""
+import os
+
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, \
+    IntProperty, StringProperty
+from bpy.types import Operator
+from bpy_extras.io_utils import ImportHelper
+
+from . import _pygamer, mesh_io
+
+MOLECULE_METHODS = (
+    ('SES', "Solvent Excluded (SES)",
+     "Connolly surface: where a probe sphere rolling over the atoms cannot reach"),
+    ('SAS', "Solvent Accessible (SAS)", "Surface traced by the probe centre (atoms inflated by "
+     "the probe radius)"),
+    ('GAUSSIAN', "Gaussian", "Blobby surface: level set of a sum of Gaussians, one per atom"),
+)
+
+VOLUME_MODES = (
+    ('ISOVALUE', "Grey Level", "Contour grey levels at the isovalue (interpolated surface)"),
+    ('THRESHOLD', "Threshold Mask", "Binarize at the isovalue, then mesh the mask (enclosed "
+     "volume = voxel count x voxel volume)"),
+    ('MASK', "Binary Mask", "Inside where the value is not 0 (segmented volumes)"),
+    ('LABELS', "Labels", "One closed surface per integer label (one object each); touching "
+     "labels share their interface triangles"),
+)
+
+
+def typed(value):
+    """The decimal the user typed into a float property. Blender stores FloatProperty values as
+    float32 (1.2 -> 1.2000000477); the shortest decimal with the same float32 is the typed one,
+    so a grid spacing of 1.2 reaches pygamer as exactly 1.2."""
+    return float(str(np.float32(value)))
+
+
+def typed3(values):
+    return tuple(typed(v) for v in values)
+
+
+class _Progress:
+    """pygamer progress callback -> window_manager.progress_*; never cancels."""
+
+    def __init__(self, context):
+        self.wm = context.window_manager
+        self.last = ""
+
+    def __enter__(self):
+        self.wm.progress_begin(0.0, 1.0)
+        return self
+
+    def __call__(self, fraction, message):
+        self.wm.progress_update(float(fraction))
+        self.last = message
+        return True
+
+    def __exit__(self, *exc):
+        self.wm.progress_end()
+        return False
+
+
+def _select_only(context, objects):
+    for other in context.view_layer.objects:
+        other.select_set(False)
+    for obj in objects:
+        obj.select_set(True)
+    if objects:
+        context.view_layer.objects.active = objects[0]
+
+
+def _add_objects(context, parts):
+    """Creates one object per (name, mesh) and selects them; on failure removes what it added."""
+    added = []
+    try:
+        for name, mesh in parts:
+            markers = mesh.markers
+            obj = mesh_io.new_object(name, mesh.vertices, mesh.faces,
+                                     markers if markers.any() else None,
+                                     collection=context.collection)
+            added.append(obj)
+    except Exception:
+        for obj in added:
+            me = obj.data
+            bpy.data.objects.remove(obj)
+            bpy.data.meshes.remove(me)
+        raise
+    _select_only(context, added)
+    return added
+
+
+def _errors(pygamer):
+    return (pygamer.MeshError, OSError, ValueError, TypeError, mesh_io.MeshIOError)
+
+
+def _cavity_text(stats):
+    cav = stats.get("cavity_volumes") or []
+    if not cav:
+        return "no cavities"
+    return f"{len(cav)} cavit{'y' if len(cav) == 1 else 'ies'} " \
+        f"({', '.join(f'{c:.4g}' for c in cav[:3])}{', ...' if len(cav) > 3 else ''})"
+
+
+class GAMER_OT_import_molecule(Operator, ImportHelper):
+    """Import a PDB, PQR or mmCIF structure as a closed molecular surface mesh (Angstrom)"""
+    bl_idname = "import_scene.gamer_molecule"
+    bl_label = "Import Molecule as GAMer Surface"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    filename_ext = ".pdb"
+    filter_glob: StringProperty(default="*.pdb;*.ent;*.pqr;*.cif;*.mmcif", options={'HIDDEN'})
+
+    method: EnumProperty(name="Surface", description="Which molecular surface to build",
+                         items=MOLECULE_METHODS, default='SES')
+    spacing: FloatProperty(
+        name="Grid Spacing", description="Grid spacing in Angstrom, used exactly (smaller: finer "
+        "mesh, more time and memory)", default=0.5, min=0.05, soft_min=0.2, max=10.0,
+        soft_max=3.0, precision=2, step=10)
+    probe_radius: FloatProperty(
+        name="Probe Radius", description="Radius of the solvent probe in Angstrom (SES and SAS; "
+        "1.4 = water)", default=1.4, min=0.0, max=20.0, soft_max=5.0, precision=2, step=10)
+    blobbyness: FloatProperty(
+        name="Blobbyness", description="Gaussian decay (Gaussian surface; negative, closer to 0 "
+        "is blobbier)", default=-0.2, min=-10.0, max=-0.001, precision=3, step=5)
+    isovalue: FloatProperty(
+        name="Isovalue", description="Gaussian density level of the surface (1.0: an isolated "
+        "atom gives its van der Waals sphere)", default=1.0, min=0.001, max=100.0, soft_max=5.0,
+        precision=3, step=10)
+    keep_cavities: BoolProperty(
+        name="Keep Cavities", description="Keep the surfaces of internal cavities (off: fill "
+        "them); their volumes are reported either way", default=False)
+    chains: StringProperty(
+        name="Chains", description="Chain ids to keep, e.g. \"AB\" or \"A,B\" (empty: all "
+        "chains)", default="")
+    hetatm: BoolProperty(
+        name="HETATM Records", description="Also read HETATM records (ligands, ions)",
+        default=False)
+    water: BoolProperty(
+        name="Waters", description="With HETATM records: also keep water molecules",
+        default=False)
+    hydrogens: BoolProperty(
+        name="Hydrogens", description="Keep hydrogen atoms", default=True)
+    model: IntProperty(
+        name="Model", description="Which MODEL to read, counted from 1 (0: all models)",
+        default=1, min=0, max=100000)
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        box = layout.box()
+        box.label(text="Surface", icon='MESH_ICOSPHERE')
+        box.prop(self, "method", text="Type")
+        box.prop(self, "spacing")
+        col = box.column()
+        col.active = self.method != 'GAUSSIAN'
+        col.prop(self, "probe_radius")
+        col = box.column()
+        col.active = self.method == 'GAUSSIAN'
+        col.prop(self, "blobbyness")
+        col.prop(self, "isovalue")
+        box.prop(self, "keep_cavities")
+        box = layout.box()
+        box.label(text="Atoms", icon='FILE_TEXT')
+        box.prop(self, "chains")
+        box.prop(self, "model")
+        box.prop(self, "hetatm")
+        row = box.row()
+        row.active = self.hetatm
+        row.prop(self, "water")
+        box.prop(self, "hydrogens")
+
+    def surface_options(self):
+        """The pygamer.molecular_surface keyword arguments of this dialog."""
+        return dict(method=self.method.lower(), spacing=typed(self.spacing),
+                    probe_radius=typed(self.probe_radius), blobbyness=typed(self.blobbyness),
+                    isovalue=typed(self.isovalue), keep_cavities=self.keep_cavities,
+                    hetatm=self.hetatm, water=self.water, hydrogens=self.hydrogens,
+                    model=self.model, chains=self.chains.strip() or None)
+
+    def execute(self, context):
+        name = os.path.basename(self.filepath)
+        try:
+            pygamer = _pygamer.load()
+        except _pygamer.PygamerUnavailable as exc:
+            self.report({'ERROR'}, f"Import molecule: {exc}")
+            return {'CANCELLED'}
+        try:
+            with _Progress(context) as progress:
+                mesh, stats = pygamer.molecular_surface(self.filepath, progress=progress,
+                                                        **self.surface_options())
+            obj, = _add_objects(context, [(os.path.splitext(name)[0], mesh)])
+        except _errors(pygamer) as exc:
+            self.report({'ERROR'}, f"Import molecule: {exc}")
+            return {'CANCELLED'}
+        self.report({'INFO'}, (
+            f"{obj.name}: {self.method} surface of {stats['atoms']} atoms from {name}, "
+            f"{mesh.n_vertices} vertices, {mesh.n_faces} triangles, volume "
+            f"{stats['volume']:.6g} A^3, area {stats['area']:.6g} A^2, {_cavity_text(stats)} "
+            f"{'kept' if self.keep_cavities else 'filled'}, grid {stats['spacing']:g} A, "
+            f"{stats['seconds']:.2f} s"))
+        return {'FINISHED'}
+
+
+class GAMER_OT_import_volume(Operator, ImportHelper):
+    """Import a volume (MRC/CCP4 map, TIFF stack, NumPy array) as closed surface mesh(es) in the
+    volume's units"""
+    bl_idname = "import_scene.gamer_volume"
+    bl_label = "Import Volume as GAMer Surface"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    filename_ext = ".mrc"
+    filter_glob: StringProperty(default="*.mrc;*.map;*.ccp4;*.rec;*.st;*.tif;*.tiff;*.npy",
+                                options={'HIDDEN'})
+
+    mode: EnumProperty(name="Mode", description="How the volume's values define the inside",
+                       items=VOLUME_MODES, default='ISOVALUE')
+    isovalue: FloatProperty(
+        name="Isovalue", description="Grey level of the surface (Grey Level) or threshold "
+        "(Threshold Mask), in the file's value units", default=0.5, soft_min=-1e6, soft_max=1e6,
+        precision=3)
+    inside_above: BoolProperty(
+        name="Inside Above", description="The inside is at or above the isovalue (off: at or "
+        "below; dark objects on a bright background)", default=True)
+    smooth_sigma: FloatProperty(
+        name="Pre-smoothing", description="Gaussian pre-smoothing, standard deviation in the "
+        "volume's length unit (0: none; not for labels)", default=0.0, min=0.0, soft_max=10.0,
+        precision=3, step=10)
+    keep_cavities: BoolProperty(
+        name="Keep Cavities", description="Keep the surfaces of internal cavities (off: fill "
+        "them)", default=True)
+    labels: StringProperty(
+        name="Labels", description="Labels to mesh, e.g. \"1 3 4\" (empty: every non-zero "
+        "label)", default="")
+    override_voxel_size: BoolProperty(
+        name="Override Voxel Size", description="Use the voxel size below instead of the file's",
+        default=False)
+    voxel_size: FloatVectorProperty(
+        name="Voxel Size", description="Voxel size (x, y, z) in the length unit of the mesh",
+        size=3, default=(1.0, 1.0, 1.0), min=1e-9, soft_min=1e-4, precision=4)
+    override_origin: BoolProperty(
+        name="Override Origin", description="Use the origin below instead of the file's",
+        default=False)
+    origin: FloatVectorProperty(
+        name="Origin", description="Position (x, y, z) of the first voxel's centre",
+        size=3, default=(0.0, 0.0, 0.0), precision=4, subtype='TRANSLATION')
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        box = layout.box()
+        box.label(text="Surface", icon='MESH_ICOSPHERE')
+        box.prop(self, "mode")
+        col = box.column()
+        col.active = self.mode in ('ISOVALUE', 'THRESHOLD')
+        col.prop(self, "isovalue")
+        col.prop(self, "inside_above")
+        col = box.column()
+        col.active = self.mode != 'LABELS'
+        col.prop(self, "smooth_sigma")
+        col.prop(self, "keep_cavities")
+        row = box.row()
+        row.active = self.mode == 'LABELS'
+        row.prop(self, "labels")
+        box = layout.box()
+        box.label(text="Voxels", icon='LIGHTPROBE_GRID')
+        box.prop(self, "override_voxel_size")
+        row = box.row()
+        row.active = self.override_voxel_size
+        row.prop(self, "voxel_size", text="")
+        box.prop(self, "override_origin")
+        row = box.row()
+        row.active = self.override_origin
+        row.prop(self, "origin", text="")
+
+    def read_options(self):
+        """The voxel-size / origin overrides as pygamer keyword arguments."""
+        return dict(spacing=typed3(self.voxel_size) if self.override_voxel_size else None,
+                    origin=typed3(self.origin) if self.override_origin else None)
+
+    def surface_options(self):
+        """The pygamer.volume_surface keyword arguments of this dialog (not for labels)."""
+        return dict(mode=self.mode.lower(), isovalue=typed(self.isovalue),
+                    inside_above=self.inside_above, smooth_sigma=typed(self.smooth_sigma),
+                    keep_cavities=self.keep_cavities, **self.read_options())
+
+    def label_list(self):
+        text = self.labels.replace(",", " ").split()
+        try:
+            return [int(t) for t in text] or None
+        except ValueError:
+            raise ValueError(f"labels must be integers separated by spaces or commas, got "
+                             f"'{self.labels}'") from None
+
+    def execute(self, context):
+        name = os.path.basename(self.filepath)
+        stem = os.path.splitext(name)[0]
+        try:
+            pygamer = _pygamer.load()
+        except _pygamer.PygamerUnavailable as exc:
+            self.report({'ERROR'}, f"Import volume: {exc}")
+            return {'CANCELLED'}
+        try:
+            if self.mode == 'LABELS':
+                meshes, stats = pygamer.label_surfaces(self.filepath, self.label_list(),
+                                                       **self.read_options())
+                if not meshes:
+                    raise ValueError(f"{self.filepath}: no non-zero labels to mesh")
+                parts = [(f"{stem}_label{k}", m) for k, m in sorted(meshes.items())]
+            else:
+                with _Progress(context) as progress:
+                    mesh, stats = pygamer.volume_surface(self.filepath, progress=progress,
+                                                         **self.surface_options())
+                if mesh.n_faces == 0:
+                    raise ValueError(
+                        f"{self.filepath}: no voxel is inside at this setting (mode "
+                        f"{self.mode.lower()}, isovalue {self.isovalue:g}); nothing imported")
+                parts = [(stem, mesh)]
+            objects = _add_objects(context, parts)
+        except _errors(pygamer) as exc:
+            self.report({'ERROR'}, f"Import volume: {exc}")
+            return {'CANCELLED'}
+        dims = "x".join(str(d) for d in stats["dims"])
+        spacing = ", ".join(f"{s:g}" for s in stats["spacing"])
+        faces = sum(len(o.data.polygons) for o in objects)
+        what = (f"{len(objects)} label surfaces" if self.mode == 'LABELS' else
+                f"volume {stats['volume']:.6g}, {stats['inside_voxels']} voxels inside "
+                f"({stats['voxel_volume']:.6g}), {_cavity_text(stats)}")
+        self.report({'INFO'}, f"{objects[0].name}: {name} ({dims} voxels of {spacing}), "
+                              f"{faces} triangles, {what}")
+        return {'FINISHED'}
+
+
+def _menu_import(self, context):
+    self.layout.operator(GAMER_OT_import_molecule.bl_idname,
+                         text="Molecule as GAMer surface (.pdb/.pqr/.cif)")
+    self.layout.operator(GAMER_OT_import_volume.bl_idname,
+                         text="Volume as GAMer surface (.mrc/.map/.tif/.tiff/.npy)")
+
+
+_classes = (GAMER_OT_import_molecule, GAMER_OT_import_volume)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+    bpy.types.TOPBAR_MT_file_import.append(_menu_import)
+
+
+def unregister():
+    bpy.types.TOPBAR_MT_file_import.remove(_menu_import)
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)
