@@ -1,6 +1,7 @@
 #!/bin/sh
-# Regenerates docs/images/import-molecule.png: the File > Import > Molecule as GAMer surface dialog
-# in Blender under a virtual X server (xvfb-run, Debian package xvfb).
+# Regenerates docs/images/import-molecule.png: 2JHO imported with File > Import > Molecule as GAMer
+# surface (SES, 0.5 A) plus Add Enclosing Domain, in Blender under a virtual X server (xvfb-run,
+# Debian package xvfb).
 # Usage: tests/blender/make_import_screenshot.sh [OUT.png] [PDB]
 set -eu
 SRC=$(cd "$(dirname "$0")/../.." && pwd)

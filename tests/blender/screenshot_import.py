@@ -1,8 +1,11 @@
-"""Opens File > Import > Molecule as GAMer surface in a real Blender window and saves a screenshot
-of the import dialog (for docs/images/import-molecule.png). Not a test: make_import_screenshot.sh
-runs it in a virtual X server (xvfb-run):
+"""Imports a molecule through File > Import > Molecule as GAMer surface in a real Blender window,
+adds an enclosing box around it (shown as wireframe) and saves a screenshot (for
+docs/images/import-molecule.png). Not a test: make_import_screenshot.sh runs it in a virtual X
+server (xvfb-run):
 
     blender --factory-startup -P screenshot_import.py -- OUT.png PDB
+
+(The file browser itself does not open from a timer under xvfb, so the picture shows the result.)
 """
 import os
 import sys
@@ -17,28 +20,46 @@ sys.path.insert(0, SRC)
 import blendgamer  # noqa: E402
 
 blendgamer.register()
-prefs = bpy.context.preferences
-prefs.view.show_splash = False
-prefs.view.filebrowser_display_type = 'SCREEN'     # the browser fills the main window
+bpy.context.preferences.view.show_splash = False
 
 
-def open_dialog():
+def view3d():
     win = bpy.context.window_manager.windows[0]
-    area = max(win.screen.areas, key=lambda a: a.width * a.height)
-    with bpy.context.temp_override(window=win, area=area):
-        bpy.ops.import_scene.gamer_molecule('INVOKE_DEFAULT', filepath=PDB)
+    area = max((a for a in win.screen.areas if a.type == 'VIEW_3D'),
+               key=lambda a: a.width * a.height)
+    return win, area, next(r for r in area.regions if r.type == 'WINDOW')
+
+
+def run():
+    for obj in list(bpy.data.objects):          # the startup cube, camera and light
+        bpy.data.objects.remove(obj)
+    win, area, region = view3d()
+    with bpy.context.temp_override(window=win, area=area, region=region):
+        bpy.ops.import_scene.gamer_molecule(filepath=PDB, method='SES', spacing=0.5)
+        molecule = bpy.context.active_object
+        bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=True, margin=0.3,
+                                          edge_length=4.0)
+        box = bpy.context.active_object
+        box.display_type = 'WIRE'
+        bpy.ops.view3d.view_selected()
+        for other in bpy.context.view_layer.objects:
+            other.select_set(False)
+        molecule.select_set(True)
+        bpy.context.view_layer.objects.active = molecule
+    area.spaces.active.shading.type = 'SOLID'
+    for a in win.screen.areas:
+        a.tag_redraw()
     return None
 
 
 def shoot():
-    win = bpy.context.window_manager.windows[-1]
-    area = max(win.screen.areas, key=lambda a: a.width * a.height)
-    with bpy.context.temp_override(window=win, area=area):
+    win, area, _ = view3d()
+    with bpy.context.temp_override(window=win):
         bpy.ops.screen.screenshot(filepath=OUT)
     print("SCREENSHOT", OUT)
     bpy.ops.wm.quit_blender()
     return None
 
 
-bpy.app.timers.register(open_dialog, first_interval=1.0)
-bpy.app.timers.register(shoot, first_interval=3.5)
+bpy.app.timers.register(run, first_interval=1.0)
+bpy.app.timers.register(shoot, first_interval=5.0)
