@@ -88,3 +88,18 @@ def test_errors_leave_the_scene_unchanged():
     _select(a)
     a.select_set(False)
     assert not bpy.ops.gamer.add_enclosing_domain.poll()
+
+
+def test_refused_in_a_file_of_a_newer_add_on():
+    from blendgamer import metadata
+    a = _ball_object("A", (0, 0, 0))
+    _select(a)
+    assert bpy.ops.gamer.add_enclosing_domain.poll()
+    metadata._state["newer"] = "this file was written by a newer GAMer add-on"
+    try:
+        assert not bpy.ops.gamer.add_enclosing_domain.poll()
+        with pytest.raises(RuntimeError):
+            bpy.ops.gamer.add_enclosing_domain()
+    finally:
+        metadata._state["newer"] = None
+    assert "Enclosing Box" not in bpy.data.objects
