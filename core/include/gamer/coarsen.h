@@ -1,0 +1,98 @@
+#pragma once
+// Coarsening by vertex removal (GAMer 2: Lee et al., Biophys. J. 2020, and its documentation,
+// "Mesh decimation"; GAMer 1: Yu, Holst, Cheng, McCammon, J. Struct. Biol. 2008).
+//
+// A free vertex v is removed when its criterion is below `rate`:
+//   dense:    (longest edge at v / mean edge length of the mesh)^dense_weight
+//   flat:     (lambda2 / lambda1)^flat_weight, eigenvalues (decreasing) of the local structure
+//             tensor at v over `rings` rings (0 on a plane, ~1 on a sphere or saddle)
+//   combined: the product of the factors whose weight is > 0 (GAMer's `coarse`).
+// The mean edge length is taken once per pass, as in GAMer. Each pass removes an independent set
+// (no two removed vertices share an edge), chosen greedily in increasing criterion order (ties by
+// vertex handle), so the result does not depend on storage order beyond handles. The hole left by
+// v (its link polygon) is re-triangulated without new vertices by triangulate_polygon
+// (max-min-angle dynamic programme) among valid triangulations only: no triangle folds against
+// the removed faces or v's normal, no chord duplicates an existing edge (which would also make it
+// non-manifold), no triangle duplicates an existing face. After each pass the vertices around the
+// holes get a few iterations of tangential Laplacian relaxation (uniform weights, Gauss-Seidel in
+// handle order, half a step, moved along the surface only; vertices on a ridge -- a face normal
+// more than 25 degrees from their mean normal -- or on a marker interface do not move, and a move
+// that would turn a face by more than 60 degrees or shrink it below 10 % of its area is undone).
+//
+// What is never removed (and why, reported per vertex among the candidates whose criterion was met):
+//   boundary (on an edge with one face), nonmanifold (an edge with 3+ faces, or a pinched star),
+//   marker_interface (incident faces carry different markers: removal would merge regions; a kept
+//   interface vertex keeps both sides' markers exact), masked (mask false), and
+//   no_valid_triangulation (every triangulation of the link folds or duplicates an edge/face).
+// Differences from GAMer, on purpose: GAMer copies an arbitrary incident face's marker into the
+// new faces (markers bleed across interfaces) and throws "Hole ring is not closed" on boundary and
+// non-manifold vertices; it re-triangulates by valence order without fold checks.
+#include <cstdint>
+#include <vector>
+
+#include "gamer/surface_mesh.h"
+
+namespace gamer {
+
+enum class KeepReason : std::uint8_t {
+  boundary = 0,
+  nonmanifold = 1,
+  marker_interface = 2,
+  masked = 3,
+  no_valid_triangulation = 4,
+  inconsistent_orientation = 5,  // two incident faces disagree on orientation
+};
+const char* to_string(KeepReason r);
+
+struct CoarsenOptions {
+  double rate = 1.6;          // remove v when its criterion is below this
+  double dense_weight = 10;   // exponent of (longest incident edge / mean edge length); 0 = not used
+  double flat_weight = 0.5;   // exponent of lambda2/lambda1 of the LST; 0 = not used
+  int rings = 2;              // LST neighbourhood, 1..5 (flat criterion only)
+  int iterations = 1;         // passes; each pass re-evaluates the criterion
+  int relax_iterations = 2;   // tangential relaxation iterations around the holes after each pass; 0 = none
+  ProgressCallback progress;  // called once per pass; returning false throws Cancelled (mesh unchanged)
+};
+
+// GAMer's coarse_dense: defaults rate 1.6, weight 10.
+struct CoarsenDenseOptions {
+  double rate = 1.6;
+  double weight = 10;
+  int iterations = 1;
+  int relax_iterations = 2;
+  ProgressCallback progress;
+};
+// GAMer's coarse_flat: defaults rate 0.016, weight 0.5.
+struct CoarsenFlatOptions {
+  double rate = 0.016;
+  double weight = 0.5;
+  int rings = 2;
+  int iterations = 1;
+  int relax_iterations = 2;
+  ProgressCallback progress;
+};
+
+struct CoarsenStats {
+  std::size_t vertices_before = 0, vertices_after = 0;
+  std::size_t faces_before = 0, faces_after = 0;
+  std::vector<std::size_t> removed_per_pass;
+  double min_angle_before_deg = 0, min_angle_after_deg = 0;  // over the whole mesh
+  // Vertices whose criterion was met (in the last pass that met it) but that were kept, with the
+  // reason; handles of the mesh after the call (kept vertices keep their handles), sorted.
+  std::vector<Index> kept;
+  std::vector<KeepReason> kept_reasons;
+};
+
+// mask: nullptr, or one entry per vertex slot (capacity<0>()); false = the vertex is "masked":
+// never removed, never moved. Throws MeshError for bad options (rate <= 0 or not finite, negative
+// weights, rings outside 1..5, iterations < 0, a mask of the wrong size).
+CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& options = {}, const std::vector<bool>* mask = nullptr);
+CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& options = {},
+                           const std::vector<bool>* mask = nullptr);
+CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& options = {},
+                          const std::vector<bool>* mask = nullptr);
+
+// Smallest interior angle of any face, in degrees (180 for an empty mesh).
+double min_face_angle_deg(const SurfaceMesh& mesh);
+
+}  // namespace gamer

@@ -1,0 +1,331 @@
+#include "gamer/coarsen.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "gamer/error.h"
+#include "gamer/geometry.h"
+#include "gamer/polygon_triangulation.h"
+
+namespace gamer {
+
+const char* to_string(KeepReason r) {
+  switch (r) {
+    case KeepReason::boundary: return "boundary";
+    case KeepReason::nonmanifold: return "nonmanifold";
+    case KeepReason::marker_interface: return "marker_interface";
+    case KeepReason::masked: return "masked";
+    case KeepReason::no_valid_triangulation: return "no_valid_triangulation";
+    case KeepReason::inconsistent_orientation: return "inconsistent_orientation";
+  }
+  return "unknown";
+}
+
+double min_face_angle_deg(const SurfaceMesh& mesh) {
+  // The smallest angle of a triangle is opposite its shortest side (law of sines), so one
+  // atan2 per face suffices.
+  double best = M_PI;
+  mesh.for_each<2>([&](FaceId f) {
+    const auto p = corners(mesh, f);
+    const double l0 = (p[1] - p[2]).squaredNorm(), l1 = (p[2] - p[0]).squaredNorm(), l2 = (p[0] - p[1]).squaredNorm();
+    const int k = (l0 <= l1 && l0 <= l2) ? 0 : (l1 <= l2 ? 1 : 2);
+    best = std::min(best, corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]));
+  });
+  return best * 180.0 / M_PI;
+}
+
+namespace {
+
+constexpr std::uint8_t kNoReason = 255;
+
+// The star of a vertex, checked to be a closed, consistently oriented disc with one marker.
+struct StarInfo {
+  std::vector<Index> link;   // link polygon in the faces' traversal order: faces (v, link[i], link[i+1])
+  std::vector<FaceId> faces; // faces[i] = (v, link[i], link[i+1])
+  int marker = kUnmarked;
+  std::vector<Index> from, to;
+  std::vector<FaceId> raw;
+};
+
+// Returns kNoReason when v may be removed (and fills s), else the reason.
+std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
+  s.from.clear();
+  s.to.clear();
+  s.raw.clear();
+  bool boundary = false, nonmanifold = false;
+  std::size_t degree = 0;
+  m.for_each_up(v, [&](EdgeId e) {
+    ++degree;
+    const std::size_t c = m.up_count(e);
+    if (c == 1) boundary = true;
+    if (c > 2) nonmanifold = true;
+  });
+  if (nonmanifold) return static_cast<std::uint8_t>(KeepReason::nonmanifold);
+  if (boundary || degree == 0) return static_cast<std::uint8_t>(KeepReason::boundary);
+  // Each face (v, a, b) once: reached through edge v-a where a follows v in the face.
+  m.for_each_up(v, [&](EdgeId e) {
+    const Index a = m.other_vertex(e, v).index;
+    m.for_each_up(e, [&](FaceId f) {
+      const auto& n = m.vertices(f);
+      const int i = n[0] == v.index ? 0 : (n[1] == v.index ? 1 : 2);
+      if (n[(i + 1) % 3] != a) return;
+      s.from.push_back(a);
+      s.to.push_back(n[(i + 2) % 3]);
+      s.raw.push_back(f);
+    });
+  });
+  if (s.from.size() != degree) return static_cast<std::uint8_t>(KeepReason::inconsistent_orientation);
+  for (std::size_t i = 0; i < degree; ++i)
+    for (std::size_t j = i + 1; j < degree; ++j)
+      if (s.from[i] == s.from[j]) return static_cast<std::uint8_t>(KeepReason::inconsistent_orientation);
+  const int marker = m.data(s.raw[0]).marker;
+  for (FaceId f : s.raw)
+    if (m.data(f).marker != marker) return static_cast<std::uint8_t>(KeepReason::marker_interface);
+  // Walk the cycle.
+  s.link.clear();
+  s.faces.clear();
+  Index cur = s.from[0];
+  for (std::size_t step = 0; step < degree; ++step) {
+    std::size_t k = 0;
+    while (k < degree && s.from[k] != cur) ++k;
+    if (k == degree) return static_cast<std::uint8_t>(KeepReason::nonmanifold);
+    s.link.push_back(cur);
+    s.faces.push_back(s.raw[k]);
+    cur = s.to[k];
+    if (cur == s.from[0] && step + 1 < degree) return static_cast<std::uint8_t>(KeepReason::nonmanifold);  // pinched
+  }
+  if (cur != s.from[0]) return static_cast<std::uint8_t>(KeepReason::nonmanifold);
+  s.marker = marker;
+  return kNoReason;
+}
+
+// Tangential Laplacian relaxation (uniform weights) of the given vertices, Gauss-Seidel in the
+// given (sorted) order, so it is deterministic. A move is taken only if every incident face keeps
+// its normal within 60 degrees of the old one and at least 10 % of its area.
+void relax(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, const std::vector<bool>* mask) {
+  std::vector<FaceId> faces;
+  std::vector<Vec3> old_normals;
+  std::vector<double> old_areas;
+  for (int it = 0; it < iterations; ++it) {
+    for (Index vi : verts) {
+      const VertexId v(vi);
+      if (!m.alive(v)) continue;
+      if (mask && !(*mask)[vi]) continue;
+      bool free = true;
+      Vec3 c = Vec3::Zero();
+      int k = 0;
+      m.for_each_up(v, [&](EdgeId e) {
+        if (m.up_count(e) != 2) free = false;
+        c += position(m, m.other_vertex(e, v));
+        ++k;
+      });
+      if (!free || k < 3) continue;
+      faces.clear();
+      m.for_each_up(v, [&](EdgeId e) {
+        m.for_each_up(e, [&](FaceId f) {
+          if (std::find(faces.begin(), faces.end(), f) == faces.end()) faces.push_back(f);
+        });
+      });
+      Vec3 nsum = Vec3::Zero();
+      old_normals.clear();
+      old_areas.clear();
+      for (FaceId f : faces) {
+        const Vec3 a = face_area_vector(m, f);
+        nsum += a;
+        old_areas.push_back(a.norm());
+        old_normals.push_back(a.normalized());
+      }
+      if (nsum.squaredNorm() == 0) continue;
+      const Vec3 n = nsum.normalized();
+      // Keep feature lines and marker interfaces exactly: skip vertices on a ridge (a face normal
+      // more than 25 degrees from the mean normal) or between faces of different markers.
+      bool feature = false;
+      for (std::size_t i = 0; i < faces.size(); ++i)
+        if (old_normals[i].dot(n) < std::cos(25.0 * M_PI / 180.0) ||
+            m.data(faces[i]).marker != m.data(faces[0]).marker)
+          feature = true;
+      if (feature) continue;
+      const Vec3 x = position(m, v);
+      Vec3 d = c / k - x;
+      d -= d.dot(n) * n;
+      const Vec3 target = x + 0.5 * d;
+      m.data(v).position = target;
+      bool ok = true;
+      for (std::size_t i = 0; i < faces.size() && ok; ++i) {
+        const Vec3 a = face_area_vector(m, faces[i]);
+        const double len = a.norm();
+        if (!(len > 0.1 * old_areas[i]) || a.dot(old_normals[i]) < 0.5 * len) ok = false;
+      }
+      if (!ok) m.data(v).position = x;
+    }
+  }
+}
+
+void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int relax_iterations) {
+  if (!(rate > 0) || !std::isfinite(rate)) throw MeshError("coarsen: rate must be a positive number, got " + std::to_string(rate));
+  if (!(dense_w >= 0) || !std::isfinite(dense_w))
+    throw MeshError("coarsen: the dense weight must be >= 0, got " + std::to_string(dense_w));
+  if (!(flat_w >= 0) || !std::isfinite(flat_w))
+    throw MeshError("coarsen: the flat weight must be >= 0, got " + std::to_string(flat_w));
+  if (dense_w == 0 && flat_w == 0) throw MeshError("coarsen: at least one of the dense and flat weights must be > 0");
+  if (rings < 1 || rings > 5) throw MeshError("coarsen: rings must be in 1..5, got " + std::to_string(rings));
+  if (iterations < 0) throw MeshError("coarsen: iterations must be >= 0, got " + std::to_string(iterations));
+  if (relax_iterations < 0)
+    throw MeshError("coarsen: relax_iterations must be >= 0, got " + std::to_string(relax_iterations));
+}
+
+}  // namespace
+
+CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vector<bool>* mask) {
+  check_options(o.rate, o.dense_weight, o.flat_weight, o.rings, o.iterations, o.relax_iterations);
+  if (mask && mask->size() != mesh.capacity<0>())
+    throw MeshError("coarsen: the mask has " + std::to_string(mask->size()) + " entries for " +
+                    std::to_string(mesh.capacity<0>()) + " vertex slots");
+  CoarsenStats stats;
+  stats.vertices_before = mesh.size<0>();
+  stats.faces_before = mesh.size<2>();
+  stats.min_angle_before_deg = min_face_angle_deg(mesh);
+
+  SurfaceMesh backup;
+  if (o.progress) backup = mesh;
+  const std::size_t cap = mesh.capacity<0>();  // coarsening never adds vertices
+  std::vector<std::uint8_t> reason(cap, kNoReason);
+  std::vector<double> crit(cap, 0.0);
+  std::vector<Index> candidates, affected;
+  std::vector<Index> blocked(cap, 0);
+  Index stamp = 0;
+  StarInfo star;
+  SurfaceMesh::VisitMarks marks;
+  PolygonTriangulationScratch scratch;
+  PolygonInput poly;
+  PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
+
+  for (int pass = 0; pass < o.iterations; ++pass) {
+    if (o.progress && !o.progress(double(pass) / o.iterations, "coarsen pass " + std::to_string(pass + 1))) {
+      mesh = std::move(backup);
+      throw Cancelled();
+    }
+    const double mean = mean_edge_length(mesh);
+    if (!(mean > 0)) break;
+    candidates.clear();
+    mesh.for_each<0>([&](VertexId v) {
+      double c = 1.0;
+      if (o.dense_weight > 0) {
+        double longest = 0;
+        mesh.for_each_up(v, [&](EdgeId e) { longest = std::max(longest, edge_length(mesh, e)); });
+        if (longest == 0) return;  // isolated vertex
+        c *= std::pow(longest / mean, o.dense_weight);
+      }
+      if (o.flat_weight > 0) {
+        if (mesh.up_count(v) == 0) return;
+        const SymmetricEigen eig = eigen_decreasing(local_structure_tensor(mesh, v, o.rings, &marks));
+        if (!(eig.values[0] > 0)) return;
+        c *= std::pow(std::max(eig.values[1], 0.0) / eig.values[0], o.flat_weight);
+      }
+      if (c < o.rate) {
+        crit[v.index] = c;
+        candidates.push_back(v.index);
+      }
+    });
+    std::sort(candidates.begin(), candidates.end(), [&](Index a, Index b) {
+      return crit[a] != crit[b] ? crit[a] < crit[b] : a < b;
+    });
+    ++stamp;
+    affected.clear();
+    std::size_t removed = 0;
+    for (Index vi : candidates) {
+      const VertexId v(vi);
+      if (mask && !(*mask)[vi]) {
+        reason[vi] = static_cast<std::uint8_t>(KeepReason::masked);
+        continue;
+      }
+      const std::uint8_t why = analyse_star(mesh, v, star);
+      if (why != kNoReason) {
+        reason[vi] = why;
+        continue;
+      }
+      if (blocked[vi] == stamp) continue;  // a neighbour was removed in this pass: try next pass
+      const std::size_t n = star.link.size();
+      poly.points.resize(n);
+      poly.edge_normals.resize(n);
+      Vec3 ref = Vec3::Zero();
+      for (std::size_t i = 0; i < n; ++i) {
+        poly.points[i] = position(mesh, star.link[i]);
+        const Vec3 a = face_area_vector(mesh, star.faces[i]);
+        ref += a;
+        const double len = a.norm();
+        poly.edge_normals[i] = len > 0 ? Vec3(a / len) : Vec3::Zero();
+      }
+      poly.reference_normal = ref.squaredNorm() > 0 ? Vec3(ref.normalized()) : Vec3::Zero();
+      poly.chord_allowed = [&](int i, int j) {
+        return !mesh.find<1>({star.link[i], star.link[j]}).valid();
+      };
+      if (n == 3)
+        poly.triangle_allowed = [&](int i, int j, int k) {
+          return !mesh.find<2>({star.link[i], star.link[j], star.link[k]}).valid();
+        };
+      else
+        poly.triangle_allowed = nullptr;
+      const PolygonTriangulation tri = triangulate_polygon(poly, popt, &scratch);
+      if (!tri.ok) {
+        reason[vi] = static_cast<std::uint8_t>(KeepReason::no_valid_triangulation);
+        continue;
+      }
+      // Remove v and its star, then fill the link polygon with the common marker.
+      mesh.for_each_up(v, [&](EdgeId e) { blocked[mesh.other_vertex(e, v).index] = stamp; });
+      mesh.remove(v);
+      for (const auto& t : tri.triangles)
+        mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
+      reason[vi] = kNoReason;
+      affected.insert(affected.end(), star.link.begin(), star.link.end());
+      ++removed;
+    }
+    stats.removed_per_pass.push_back(removed);
+    if (o.relax_iterations > 0 && !affected.empty()) {
+      std::sort(affected.begin(), affected.end());
+      affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
+      relax(mesh, affected, o.relax_iterations, mask);
+    }
+    if (removed == 0) break;
+  }
+  if (o.progress) o.progress(1.0, "coarsen done");
+
+  for (Index i = 0; i < cap; ++i)
+    if (reason[i] != kNoReason && mesh.alive(VertexId(i))) {
+      stats.kept.push_back(i);
+      stats.kept_reasons.push_back(static_cast<KeepReason>(reason[i]));
+    }
+  stats.vertices_after = mesh.size<0>();
+  stats.faces_after = mesh.size<2>();
+  stats.min_angle_after_deg = min_face_angle_deg(mesh);
+  return stats;
+}
+
+CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& d, const std::vector<bool>* mask) {
+  CoarsenOptions o;
+  o.rate = d.rate;
+  o.dense_weight = d.weight;
+  o.flat_weight = 0;
+  o.iterations = d.iterations;
+  o.relax_iterations = d.relax_iterations;
+  o.progress = d.progress;
+  if (!(d.weight > 0)) throw MeshError("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
+  return coarsen(mesh, o, mask);
+}
+
+CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& f, const std::vector<bool>* mask) {
+  CoarsenOptions o;
+  o.rate = f.rate;
+  o.dense_weight = 0;
+  o.flat_weight = f.weight;
+  o.rings = f.rings;
+  o.iterations = f.iterations;
+  o.relax_iterations = f.relax_iterations;
+  o.progress = f.progress;
+  if (!(f.weight > 0)) throw MeshError("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
+  return coarsen(mesh, o, mask);
+}
+
+}  // namespace gamer
