@@ -24,16 +24,25 @@ const char* to_string(KeepReason r) {
 }
 
 double min_face_angle_deg(const SurfaceMesh& mesh) {
-  // The smallest angle of a triangle is opposite its shortest side (law of sines), so one
-  // atan2 per face suffices.
-  double best = M_PI;
+  // The smallest angle of a triangle is opposite its shortest side (law of sines); its cosine
+  // follows from the law of cosines, and the smallest angle of the mesh has the largest cosine,
+  // so one acos at the end suffices.
+  double best_cos = -1.0;
+  bool any = false;
   mesh.for_each<2>([&](FaceId f) {
     const auto p = corners(mesh, f);
-    const double l0 = (p[1] - p[2]).squaredNorm(), l1 = (p[2] - p[0]).squaredNorm(), l2 = (p[0] - p[1]).squaredNorm();
-    const int k = (l0 <= l1 && l0 <= l2) ? 0 : (l1 <= l2 ? 1 : 2);
-    best = std::min(best, corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]));
+    const double a = (p[1] - p[2]).squaredNorm(), b = (p[2] - p[0]).squaredNorm(), c = (p[0] - p[1]).squaredNorm();
+    double s, u, w;
+    if (a <= b && a <= c) s = a, u = b, w = c;
+    else if (b <= c) s = b, u = a, w = c;
+    else s = c, u = a, w = b;
+    const double denom = 2.0 * std::sqrt(u * w);
+    const double cosine = denom > 0 ? (u + w - s) / denom : 1.0;  // degenerate: angle 0
+    best_cos = std::max(best_cos, cosine);
+    any = true;
   });
-  return best * 180.0 / M_PI;
+  if (!any) return 180.0;
+  return std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180.0 / M_PI;
 }
 
 namespace {
@@ -104,6 +113,7 @@ std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
 // Tangential Laplacian relaxation (uniform weights) of the given vertices, Gauss-Seidel in the
 // given (sorted) order, so it is deterministic. A move is taken only if every incident face keeps
 // its normal within 60 degrees of the old one and at least 10 % of its area.
+constexpr double kRidgeCos = 0.90630778703665;  // cos 25 degrees
 void relax(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, const std::vector<bool>* mask) {
   std::vector<FaceId> faces;
   std::vector<Vec3> old_normals;
@@ -123,11 +133,15 @@ void relax(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, cons
       });
       if (!free || k < 3) continue;
       faces.clear();
-      m.for_each_up(v, [&](EdgeId e) {
+      m.for_each_up(v, [&](EdgeId e) {  // each face once: through the edge v-a with a after v
+        const Index a = m.other_vertex(e, v).index;
         m.for_each_up(e, [&](FaceId f) {
-          if (std::find(faces.begin(), faces.end(), f) == faces.end()) faces.push_back(f);
+          const auto& t = m.vertices(f);
+          const int i = t[0] == vi ? 0 : (t[1] == vi ? 1 : 2);
+          if (t[(i + 1) % 3] == a) faces.push_back(f);
         });
       });
+      if (faces.size() != static_cast<std::size_t>(k)) continue;  // not a consistently oriented disc
       Vec3 nsum = Vec3::Zero();
       old_normals.clear();
       old_areas.clear();
@@ -143,7 +157,7 @@ void relax(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, cons
       // more than 25 degrees from the mean normal) or between faces of different markers.
       bool feature = false;
       for (std::size_t i = 0; i < faces.size(); ++i)
-        if (old_normals[i].dot(n) < std::cos(25.0 * M_PI / 180.0) ||
+        if (old_normals[i].dot(n) < kRidgeCos ||
             m.data(faces[i]).marker != m.data(faces[0]).marker)
           feature = true;
       if (feature) continue;

@@ -10,6 +10,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double angle_between_units(const Vec3& a, const Vec3& b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
 
+// Cosine of the smallest angle (opposite the shortest side, law of cosines): a decreasing
+// function of the smallest angle, one square root instead of three atan2.
+double cos_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double la = (b - c).squaredNorm(), lb = (c - a).squaredNorm(), lc = (a - b).squaredNorm();
+  double s, u, w;  // shortest, the other two
+  if (la <= lb && la <= lc) s = la, u = lb, w = lc;
+  else if (lb <= lc) s = lb, u = la, w = lc;
+  else s = lc, u = la, w = lb;
+  return (u + w - s) / (2.0 * std::sqrt(u * w));
+}
+
 double triangle_min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   auto ang = [](const Vec3& p, const Vec3& q, const Vec3& r) {
     const Vec3 u = q - p, w = r - p;
@@ -78,9 +89,9 @@ PolygonTriangulation triangulate_polygon(const PolygonInput& in, const PolygonTr
           cand_p = d;
           cand_s = s.secondary[at(i, m)] + s.secondary[at(m, j)] + 0.5 * a2;
         } else {
-          const double ma = triangle_min_angle(p[i], p[m], p[j]);
-          cand_p = std::max({pl, pr, -ma});
-          cand_s = s.secondary[at(i, m)] + s.secondary[at(m, j)] - ma;
+          const double cm = cos_min_angle(p[i], p[m], p[j]);  // maximise the angle = minimise its cosine
+          cand_p = std::max({pl, pr, cm});
+          cand_s = s.secondary[at(i, m)] + s.secondary[at(m, j)] + cm;
         }
         constexpr double tol = 1e-12;
         if (cand_p < best_p - tol || (cand_p <= best_p + tol && cand_s < best_s)) {

@@ -4,7 +4,9 @@
 // filling by Liepa, "Filling holes in meshes", SGP 2003). O(n^3) time, O(n^2) memory.
 //
 // Two objectives, both lexicographic pairs (smaller is better):
-//   * max_min_angle: (-smallest interior angle, -sum of the triangles' smallest angles). Best for
+//   * max_min_angle: (cosine of the smallest interior angle, sum over the triangles of the cosine
+//     of their smallest angle) -- the cosine is decreasing on [0, pi], so this maximises the
+//     smallest angle, then prefers triangulations whose other triangles are good too. Best for
 //     the small, nearly planar link polygons of vertex removal (coarsening).
 //   * min_dihedral: (largest dihedral angle between adjacent triangles, including the ones across
 //     the polygon edges to the outside faces, total area): Liepa's weight, best for holes, whose
