@@ -6,3 +6,4 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 """
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
+from .coarsen import KEEP_REASONS, coarsen, coarsen_dense, coarsen_flat, fill_holes  # noqa: F401

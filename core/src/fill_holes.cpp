@@ -199,6 +199,41 @@ void fair_patch(Patch& p) {
     }
 }
 
+// Tangential relaxation of the inserted vertices (uniform umbrella, half steps, the move's normal
+// component removed), undone where a patch face would turn by more than 60 degrees: evens out
+// the triangles that fairing leaves thin without moving the patch off its faired surface.
+void smooth_new_vertices(Patch& p, int iterations) {
+  SurfaceMesh& m = p.m;
+  for (int it = 0; it < iterations; ++it)
+    for (Index u : p.new_vertices) {
+      const VertexId v(u);
+      const auto nb = m.neighbours(v);
+      if (nb.size() < 3) continue;
+      Vec3 c = Vec3::Zero();
+      for (VertexId q : nb) c += position(m, q);
+      c /= double(nb.size());
+      const std::vector<FaceId> faces = incident_faces(m, v);
+      std::vector<Vec3> before;
+      Vec3 nsum = Vec3::Zero();
+      for (FaceId f : faces) {
+        before.push_back(face_area_vector(m, f));
+        nsum += before.back();
+      }
+      if (nsum.squaredNorm() == 0) continue;
+      const Vec3 n = nsum.normalized(), x = position(m, v);
+      Vec3 d = c - x;
+      d -= d.dot(n) * n;
+      m.data(v).position = x + 0.5 * d;
+      for (std::size_t i = 0; i < faces.size(); ++i) {
+        const Vec3 a = face_area_vector(m, faces[i]);
+        if (!(a.dot(before[i]) > 0.5 * a.norm() * before[i].norm())) {
+          m.data(v).position = x;
+          break;
+        }
+      }
+    }
+}
+
 }  // namespace
 
 FillHolesStats fill_holes(SurfaceMesh& mesh, const FillHolesOptions& o) {
@@ -327,6 +362,10 @@ FillHolesStats fill_holes(SurfaceMesh& mesh, const FillHolesOptions& o) {
       if (o.fair && !patch.new_vertices.empty()) {
         fair_patch(patch);
         relax_patch(patch, 8);
+        for (int k = 0; k < 3; ++k) {
+          smooth_new_vertices(patch, 2);
+          relax_patch(patch, 8);
+        }
       }
     }
     const auto faces = patch.live_faces();

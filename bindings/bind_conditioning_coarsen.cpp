@@ -1,0 +1,161 @@
+// pygamer._core: coarsen / coarsen_dense / coarsen_flat and fill_holes. The Python wrappers in
+// pygamer/coarsen.py take keyword arguments, validate the mask and fill these option structs, whose
+// defaults live here in C++ only. Vertex rows in and out are rows of mesh.vertices (handles in
+// handle order, gaps skipped), as everywhere in pygamer.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+
+#include "array_convert.h"
+#include "bind.h"
+#include "gamer/coarsen.h"
+#include "gamer/fill_holes.h"
+
+namespace py = pybind11;
+
+namespace gamer::bindings {
+namespace {
+
+std::vector<Index> handle_rows(const SurfaceMesh& m) {
+  std::vector<Index> row(m.capacity<0>(), kInvalidIndex);
+  Index next = 0;
+  m.for_each<0>([&](VertexId v) { row[v.index] = next++; });
+  return row;
+}
+
+// (n_vertices,) bool by row -> one entry per vertex slot.
+std::vector<bool> mask_by_handle(const SurfaceMesh& m, const py::array_t<bool, py::array::c_style>& mask) {
+  if (mask.ndim() != 1 || static_cast<std::size_t>(mask.shape(0)) != m.size<0>())
+    throw MeshError("mask must have shape (" + std::to_string(m.size<0>()) + ",) (one entry per vertex)");
+  std::vector<bool> out(m.capacity<0>(), false);
+  const bool* p = mask.data();
+  std::size_t r = 0;
+  m.for_each<0>([&](VertexId v) { out[v.index] = p[r++]; });
+  return out;
+}
+
+py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s) {
+  const std::vector<Index> row = handle_rows(m);
+  std::vector<Index> kept(s.kept.size());
+  std::vector<int> codes(s.kept.size());
+  py::list names;
+  for (std::size_t i = 0; i < s.kept.size(); ++i) {
+    kept[i] = row[s.kept[i]];
+    codes[i] = static_cast<int>(s.kept_reasons[i]);
+    names.append(to_string(s.kept_reasons[i]));
+  }
+  py::dict d;
+  d["vertices_before"] = s.vertices_before;
+  d["vertices_after"] = s.vertices_after;
+  d["faces_before"] = s.faces_before;
+  d["faces_after"] = s.faces_after;
+  d["removed_per_pass"] = s.removed_per_pass;
+  d["min_angle_before_deg"] = s.min_angle_before_deg;
+  d["min_angle_after_deg"] = s.min_angle_after_deg;
+  d["kept"] = index_array(kept);
+  d["kept_reason_codes"] = int_array(codes);
+  d["kept_reasons"] = py::module_::import("numpy").attr("array")(names, "U24");
+  return d;
+}
+
+py::dict fill_dict(const SurfaceMesh& m, const FillHolesStats& s) {
+  const std::vector<Index> row = handle_rows(m);
+  auto rows = [&](const std::vector<Index>& vs) {
+    std::vector<Index> out(vs.size());
+    for (std::size_t i = 0; i < vs.size(); ++i) out[i] = row[vs[i]];
+    return index_array(out);
+  };
+  py::list holes;
+  for (const HoleReport& h : s.holes) {
+    py::dict hd;
+    hd["status"] = to_string(h.status);
+    hd["loop"] = rows(h.loop);
+    hd["faces_added"] = h.faces_added;
+    hd["vertices_added"] = h.vertices_added;
+    holes.append(hd);
+  }
+  py::dict d;
+  d["holes_found"] = s.holes_found;
+  d["holes_filled"] = s.holes_filled;
+  d["faces_added"] = s.faces_added;
+  d["vertices_added"] = s.vertices_added;
+  d["min_angle_new_deg"] = s.min_angle_new_deg;
+  d["holes"] = holes;
+  d["unfilled_vertices"] = rows(s.unfilled_vertices);
+  return d;
+}
+
+template <class Options, class Fn>
+py::dict run_coarsen(SurfaceMesh& mesh, const Options& o, const std::optional<py::array_t<bool, py::array::c_style>>& mask,
+                     Fn fn) {
+  std::vector<bool> by_handle;
+  if (mask) by_handle = mask_by_handle(mesh, *mask);
+  CoarsenStats s;
+  {
+    py::gil_scoped_release release;
+    s = fn(mesh, o, mask ? &by_handle : nullptr);
+  }
+  return coarsen_dict(mesh, s);
+}
+
+}  // namespace
+
+void bind_coarsening(py::module_& m) {
+  py::class_<CoarsenOptions>(m, "CoarsenOptions", "Options of coarsen (combined dense x flat criterion).")
+      .def(py::init<>())
+      .def_readwrite("rate", &CoarsenOptions::rate)
+      .def_readwrite("dense_weight", &CoarsenOptions::dense_weight)
+      .def_readwrite("flat_weight", &CoarsenOptions::flat_weight)
+      .def_readwrite("rings", &CoarsenOptions::rings)
+      .def_readwrite("iterations", &CoarsenOptions::iterations)
+      .def_readwrite("relax_iterations", &CoarsenOptions::relax_iterations);
+  py::class_<CoarsenDenseOptions>(m, "CoarsenDenseOptions", "Options of coarsen_dense.")
+      .def(py::init<>())
+      .def_readwrite("rate", &CoarsenDenseOptions::rate)
+      .def_readwrite("weight", &CoarsenDenseOptions::weight)
+      .def_readwrite("iterations", &CoarsenDenseOptions::iterations)
+      .def_readwrite("relax_iterations", &CoarsenDenseOptions::relax_iterations);
+  py::class_<CoarsenFlatOptions>(m, "CoarsenFlatOptions", "Options of coarsen_flat.")
+      .def(py::init<>())
+      .def_readwrite("rate", &CoarsenFlatOptions::rate)
+      .def_readwrite("weight", &CoarsenFlatOptions::weight)
+      .def_readwrite("rings", &CoarsenFlatOptions::rings)
+      .def_readwrite("iterations", &CoarsenFlatOptions::iterations)
+      .def_readwrite("relax_iterations", &CoarsenFlatOptions::relax_iterations);
+  py::class_<FillHolesOptions>(m, "FillHolesOptions", "Options of fill_holes.")
+      .def(py::init<>())
+      .def_readwrite("max_hole_edges", &FillHolesOptions::max_hole_edges)
+      .def_readwrite("marker", &FillHolesOptions::marker)
+      .def_readwrite("refine", &FillHolesOptions::refine)
+      .def_readwrite("fair", &FillHolesOptions::fair)
+      .def_readwrite("density", &FillHolesOptions::density);
+
+  using Mask = std::optional<py::array_t<bool, py::array::c_style>>;
+  m.def("_coarsen", [](SurfaceMesh& mesh, const CoarsenOptions& o, const Mask& mask) {
+    return run_coarsen(mesh, o, mask, [](SurfaceMesh& s, const CoarsenOptions& op, const std::vector<bool>* k) {
+      return coarsen(s, op, k);
+    });
+  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
+  m.def("_coarsen_dense", [](SurfaceMesh& mesh, const CoarsenDenseOptions& o, const Mask& mask) {
+    return run_coarsen(mesh, o, mask, [](SurfaceMesh& s, const CoarsenDenseOptions& op, const std::vector<bool>* k) {
+      return coarsen_dense(s, op, k);
+    });
+  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
+  m.def("_coarsen_flat", [](SurfaceMesh& mesh, const CoarsenFlatOptions& o, const Mask& mask) {
+    return run_coarsen(mesh, o, mask, [](SurfaceMesh& s, const CoarsenFlatOptions& op, const std::vector<bool>* k) {
+      return coarsen_flat(s, op, k);
+    });
+  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
+  m.def("_fill_holes", [](SurfaceMesh& mesh, const FillHolesOptions& o) {
+    FillHolesStats s;
+    {
+      py::gil_scoped_release release;
+      s = fill_holes(mesh, o);
+    }
+    return fill_dict(mesh, s);
+  }, py::arg("mesh"), py::arg("options"));
+}
+
+}  // namespace gamer::bindings

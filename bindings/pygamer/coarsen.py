@@ -1,0 +1,97 @@
+"""Coarsening (vertex removal) and hole filling. Defaults live in C++ (pygamer._core.*Options)."""
+import numpy as np
+
+from . import _core
+
+#: Why a vertex whose criterion was met was kept (the strings of stats["kept_reasons"]).
+KEEP_REASONS = ("boundary", "nonmanifold", "marker_interface", "masked", "no_valid_triangulation",
+                "inconsistent_orientation")
+
+
+def _mesh(mesh):
+    if not isinstance(mesh, _core.SurfaceMesh):
+        raise TypeError(f"mesh must be a pygamer.SurfaceMesh, got {type(mesh).__name__}")
+    return mesh
+
+
+def _mask(mesh, mask):
+    """None, or (n_vertices,) bool: True where the operation may change the vertex."""
+    if mask is None:
+        return None
+    a = np.asarray(mask)
+    if a.dtype != bool:
+        raise ValueError(f"mask must be a boolean array (True = may change), got dtype {a.dtype}")
+    if a.ndim != 1 or a.shape[0] != mesh.n_vertices:
+        raise ValueError(f"mask must have shape ({mesh.n_vertices},) (one entry per vertex), got shape {a.shape}")
+    return np.ascontiguousarray(a)
+
+
+def _options(cls, given):
+    o = cls()
+    for name, value in given.items():
+        if value is None:
+            continue
+        if not hasattr(o, name):
+            raise TypeError(f"unknown option {name!r}")
+        setattr(o, name, value)
+    return o
+
+
+def coarsen_dense(mesh, rate=None, weight=None, iterations=None, relax_iterations=None, mask=None):
+    """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
+
+    Defaults (C++): rate 1.6, weight 10, iterations 1, relax_iterations 2. mask: optional
+    (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode selection);
+    False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
+    vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
+    kept (int32 rows of vertices whose criterion was met but that were kept), kept_reasons (str
+    array, see KEEP_REASONS) and kept_reason_codes (int32).
+    """
+    _mesh(mesh)
+    o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
+                                                 relax_iterations=relax_iterations))
+    return _core._coarsen_dense(mesh, o, _mask(mesh, mask))
+
+
+def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, relax_iterations=None, mask=None):
+    """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
+
+    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, relax_iterations 2. mask and the
+    returned stats as in coarsen_dense.
+    """
+    _mesh(mesh)
+    o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
+                                                relax_iterations=relax_iterations))
+    return _core._coarsen_flat(mesh, o, _mask(mesh, mask))
+
+
+def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, iterations=None,
+            relax_iterations=None, mask=None):
+    """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
+
+    Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1; a weight of
+    0 leaves its factor out. mask and the returned stats as in coarsen_dense.
+    """
+    _mesh(mesh)
+    o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
+                                            rings=rings, iterations=iterations, relax_iterations=relax_iterations))
+    return _core._coarsen(mesh, o, _mask(mesh, mask))
+
+
+def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, density=None):
+    """Close boundary loops (Liepa 2003: triangulate, refine to the surrounding edge length, fair).
+
+    Defaults (C++): max_hole_edges 1000 (larger loops are left open), marker 0 (new faces are
+    unmarked), refine True, fair True, density sqrt(2). Loops through a non-manifold boundary vertex
+    are reported and left open. Returns a dict: holes_found, holes_filled, faces_added,
+    vertices_added, min_angle_new_deg, holes (list of dicts: status in "filled", "too_large",
+    "nonmanifold", "no_valid_triangulation"; loop = int32 vertex rows; faces_added; vertices_added)
+    and unfilled_vertices (int32 rows of every loop left open).
+    """
+    _mesh(mesh)
+    if max_hole_edges is not None and (isinstance(max_hole_edges, bool) or int(max_hole_edges) != max_hole_edges
+                                       or max_hole_edges < 0):
+        raise ValueError(f"max_hole_edges must be a non-negative integer, got {max_hole_edges!r}")
+    o = _options(_core.FillHolesOptions, dict(max_hole_edges=max_hole_edges, marker=marker, refine=refine,
+                                              fair=fair, density=density))
+    return _core._fill_holes(mesh, o)
