@@ -110,20 +110,20 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("flat_weight", &CoarsenOptions::flat_weight)
       .def_readwrite("rings", &CoarsenOptions::rings)
       .def_readwrite("iterations", &CoarsenOptions::iterations)
-      .def_readwrite("relax_iterations", &CoarsenOptions::relax_iterations);
+      .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations);
   py::class_<CoarsenDenseOptions>(m, "CoarsenDenseOptions", "Options of coarsen_dense.")
       .def(py::init<>())
       .def_readwrite("rate", &CoarsenDenseOptions::rate)
       .def_readwrite("weight", &CoarsenDenseOptions::weight)
       .def_readwrite("iterations", &CoarsenDenseOptions::iterations)
-      .def_readwrite("relax_iterations", &CoarsenDenseOptions::relax_iterations);
+      .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations);
   py::class_<CoarsenFlatOptions>(m, "CoarsenFlatOptions", "Options of coarsen_flat.")
       .def(py::init<>())
       .def_readwrite("rate", &CoarsenFlatOptions::rate)
       .def_readwrite("weight", &CoarsenFlatOptions::weight)
       .def_readwrite("rings", &CoarsenFlatOptions::rings)
       .def_readwrite("iterations", &CoarsenFlatOptions::iterations)
-      .def_readwrite("relax_iterations", &CoarsenFlatOptions::relax_iterations);
+      .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations);
   py::class_<FillHolesOptions>(m, "FillHolesOptions", "Options of fill_holes.")
       .def(py::init<>())
       .def_readwrite("max_hole_edges", &FillHolesOptions::max_hole_edges)

@@ -37,10 +37,10 @@ def _options(cls, given):
     return o
 
 
-def coarsen_dense(mesh, rate=None, weight=None, iterations=None, relax_iterations=None, mask=None):
+def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None):
     """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
 
-    Defaults (C++): rate 1.6, weight 10, iterations 1, relax_iterations 2. mask: optional
+    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 2. mask: optional
     (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode selection);
     False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
     vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
@@ -49,24 +49,24 @@ def coarsen_dense(mesh, rate=None, weight=None, iterations=None, relax_iteration
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
-                                                 relax_iterations=relax_iterations))
+                                                 smooth_iterations=smooth_iterations))
     return _core._coarsen_dense(mesh, o, _mask(mesh, mask))
 
 
-def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, relax_iterations=None, mask=None):
+def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None):
     """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
 
-    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, relax_iterations 2. mask and the
+    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 2. mask and the
     returned stats as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
-                                                relax_iterations=relax_iterations))
+                                                smooth_iterations=smooth_iterations))
     return _core._coarsen_flat(mesh, o, _mask(mesh, mask))
 
 
 def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, iterations=None,
-            relax_iterations=None, mask=None):
+            smooth_iterations=None, mask=None):
     """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
 
     Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1; a weight of
@@ -74,7 +74,7 @@ def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, it
     """
     _mesh(mesh)
     o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
-                                            rings=rings, iterations=iterations, relax_iterations=relax_iterations))
+                                            rings=rings, iterations=iterations, smooth_iterations=smooth_iterations))
     return _core._coarsen(mesh, o, _mask(mesh, mask))
 
 

@@ -8,6 +8,7 @@
 #include "gamer/error.h"
 #include "gamer/geometry.h"
 #include "gamer/polygon_triangulation.h"
+#include "gamer/smooth.h"
 
 namespace gamer {
 
@@ -110,74 +111,80 @@ std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
   return kNoReason;
 }
 
-// Tangential Laplacian relaxation (uniform weights) of the given vertices, Gauss-Seidel in the
-// given (sorted) order, so it is deterministic. A move is taken only if every incident face keeps
-// its normal within 60 degrees of the old one and at least 10 % of its area.
 constexpr double kRidgeCos = 0.90630778703665;  // cos 25 degrees
-void relax(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, const std::vector<bool>* mask) {
-  std::vector<FaceId> faces;
-  std::vector<Vec3> old_normals;
-  std::vector<double> old_areas;
-  for (int it = 0; it < iterations; ++it) {
-    for (Index vi : verts) {
-      const VertexId v(vi);
-      if (!m.alive(v)) continue;
-      if (mask && !(*mask)[vi]) continue;
-      bool free = true;
-      Vec3 c = Vec3::Zero();
-      int k = 0;
-      m.for_each_up(v, [&](EdgeId e) {
-        if (m.up_count(e) != 2) free = false;
-        c += position(m, m.other_vertex(e, v));
-        ++k;
+
+// Local smoothing after a pass: GAMer smooths the old 1-ring of each removed vertex with its
+// LST-damped angle-weighted move; smooth_vertices (smooth.h) is that move without flips. Masked
+// vertices are left out. A face that the move would fold (its normal turning by more than 90
+// degrees) gets its corners put back, so the no-fold guarantee of the re-triangulation survives.
+void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, int rings,
+                     const std::vector<bool>* mask, SmoothWorkspace& ws) {
+  std::vector<VertexId> list;
+  std::vector<Vec3> normal_of;  // area-weighted normal before smoothing, per listed vertex
+  list.reserve(verts.size());
+  for (Index vi : verts) {
+    const VertexId v(vi);
+    if (!m.alive(v) || (mask && !(*mask)[vi])) continue;
+    // Feature vertices stay: on a ridge or corner (a face normal more than 25 degrees from the
+    // mean normal) or on a marker interface, so sharp edges and interface curves are kept exactly.
+    Vec3 sum = Vec3::Zero();
+    bool feature = false;
+    int marker = 0, count = 0;
+    m.for_each_up(v, [&](EdgeId e) {
+      m.for_each_up(e, [&](FaceId f) {
+        sum += face_area_vector(m, f);
+        if (count++ == 0) marker = m.data(f).marker;
+        else if (m.data(f).marker != marker) feature = true;
       });
-      if (!free || k < 3) continue;
-      faces.clear();
-      m.for_each_up(v, [&](EdgeId e) {  // each face once: through the edge v-a with a after v
-        const Index a = m.other_vertex(e, v).index;
-        m.for_each_up(e, [&](FaceId f) {
-          const auto& t = m.vertices(f);
-          const int i = t[0] == vi ? 0 : (t[1] == vi ? 1 : 2);
-          if (t[(i + 1) % 3] == a) faces.push_back(f);
-        });
+    });
+    if (feature || !(sum.squaredNorm() > 0)) continue;
+    const Vec3 n = sum.normalized();
+    m.for_each_up(v, [&](EdgeId e) {
+      m.for_each_up(e, [&](FaceId f) {
+        if (face_normal(m, f).dot(n) < kRidgeCos) feature = true;
       });
-      if (faces.size() != static_cast<std::size_t>(k)) continue;  // not a consistently oriented disc
-      Vec3 nsum = Vec3::Zero();
-      old_normals.clear();
-      old_areas.clear();
-      for (FaceId f : faces) {
-        const Vec3 a = face_area_vector(m, f);
-        nsum += a;
-        old_areas.push_back(a.norm());
-        old_normals.push_back(a.normalized());
-      }
-      if (nsum.squaredNorm() == 0) continue;
-      const Vec3 n = nsum.normalized();
-      // Keep feature lines and marker interfaces exactly: skip vertices on a ridge (a face normal
-      // more than 25 degrees from the mean normal) or between faces of different markers.
-      bool feature = false;
-      for (std::size_t i = 0; i < faces.size(); ++i)
-        if (old_normals[i].dot(n) < kRidgeCos ||
-            m.data(faces[i]).marker != m.data(faces[0]).marker)
-          feature = true;
-      if (feature) continue;
-      const Vec3 x = position(m, v);
-      Vec3 d = c / k - x;
-      d -= d.dot(n) * n;
-      const Vec3 target = x + 0.5 * d;
-      m.data(v).position = target;
-      bool ok = true;
-      for (std::size_t i = 0; i < faces.size() && ok; ++i) {
-        const Vec3 a = face_area_vector(m, faces[i]);
-        const double len = a.norm();
-        if (!(len > 0.1 * old_areas[i]) || a.dot(old_normals[i]) < 0.5 * len) ok = false;
-      }
-      if (!ok) m.data(v).position = x;
-    }
+    });
+    if (feature) continue;
+    list.push_back(v);
+    normal_of.push_back(n);
   }
+  if (list.empty()) return;
+  std::vector<Vec3> old_pos(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) old_pos[i] = position(m, list[i]);
+  std::vector<FaceId> faces;
+  for (VertexId v : list)
+    m.for_each_up(v, [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { faces.push_back(f); }); });
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  std::vector<Vec3> old_normal(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) old_normal[i] = face_area_vector(m, faces[i]);
+  VertexSmoothOptions so;
+  so.iterations = iterations;
+  so.rings = rings;
+  smooth_vertices(m, list, so, &ws);
+  // Keep only the tangential part of each move: the hole's surroundings slide along the surface
+  // (a flat side stays exactly flat) and the volume is kept.
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Vec3 d = position(m, list[i]) - old_pos[i];
+    m.data(list[i]).position = old_pos[i] + (d - d.dot(normal_of[i]) * normal_of[i]);
+  }
+  auto revert = [&](Index v) {
+    auto it = std::lower_bound(list.begin(), list.end(), VertexId(v));
+    if (it != list.end() && *it == VertexId(v)) m.data(*it).position = old_pos[it - list.begin()];
+  };
+  for (int round = 0; round < 3; ++round) {
+    bool any = false;
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      if (!(face_area_vector(m, faces[i]).dot(old_normal[i]) > 0)) {
+        for (Index v : m.vertices(faces[i])) revert(v);
+        any = true;
+      }
+    if (!any) return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position = old_pos[i];  // give up: undo all
 }
 
-void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int relax_iterations) {
+void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int smooth_iterations) {
   if (!(rate > 0) || !std::isfinite(rate)) throw MeshError("coarsen: rate must be a positive number, got " + std::to_string(rate));
   if (!(dense_w >= 0) || !std::isfinite(dense_w))
     throw MeshError("coarsen: the dense weight must be >= 0, got " + std::to_string(dense_w));
@@ -186,14 +193,14 @@ void check_options(double rate, double dense_w, double flat_w, int rings, int it
   if (dense_w == 0 && flat_w == 0) throw MeshError("coarsen: at least one of the dense and flat weights must be > 0");
   if (rings < 1 || rings > 5) throw MeshError("coarsen: rings must be in 1..5, got " + std::to_string(rings));
   if (iterations < 0) throw MeshError("coarsen: iterations must be >= 0, got " + std::to_string(iterations));
-  if (relax_iterations < 0)
-    throw MeshError("coarsen: relax_iterations must be >= 0, got " + std::to_string(relax_iterations));
+  if (smooth_iterations < 0)
+    throw MeshError("coarsen: smooth_iterations must be >= 0, got " + std::to_string(smooth_iterations));
 }
 
 }  // namespace
 
 CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vector<bool>* mask) {
-  check_options(o.rate, o.dense_weight, o.flat_weight, o.rings, o.iterations, o.relax_iterations);
+  check_options(o.rate, o.dense_weight, o.flat_weight, o.rings, o.iterations, o.smooth_iterations);
   if (mask && mask->size() != mesh.capacity<0>())
     throw MeshError("coarsen: the mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex slots");
@@ -214,6 +221,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   SurfaceMesh::VisitMarks marks;
   PolygonTriangulationScratch scratch;
   PolygonInput poly;
+  SmoothWorkspace smooth_ws;
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
 
   for (int pass = 0; pass < o.iterations; ++pass) {
@@ -297,10 +305,10 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       ++removed;
     }
     stats.removed_per_pass.push_back(removed);
-    if (o.relax_iterations > 0 && !affected.empty()) {
+    if (o.smooth_iterations > 0 && !affected.empty()) {
       std::sort(affected.begin(), affected.end());
       affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
-      relax(mesh, affected, o.relax_iterations, mask);
+      smooth_affected(mesh, affected, o.smooth_iterations, o.rings, mask, smooth_ws);
     }
     if (removed == 0) break;
   }
@@ -323,7 +331,7 @@ CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& d, cons
   o.dense_weight = d.weight;
   o.flat_weight = 0;
   o.iterations = d.iterations;
-  o.relax_iterations = d.relax_iterations;
+  o.smooth_iterations = d.smooth_iterations;
   o.progress = d.progress;
   if (!(d.weight > 0)) throw MeshError("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
   return coarsen(mesh, o, mask);
@@ -336,7 +344,7 @@ CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& f, const 
   o.flat_weight = f.weight;
   o.rings = f.rings;
   o.iterations = f.iterations;
-  o.relax_iterations = f.relax_iterations;
+  o.smooth_iterations = f.smooth_iterations;
   o.progress = f.progress;
   if (!(f.weight > 0)) throw MeshError("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
   return coarsen(mesh, o, mask);

@@ -13,11 +13,14 @@
 // v (its link polygon) is re-triangulated without new vertices by triangulate_polygon
 // (max-min-angle dynamic programme) among valid triangulations only: no triangle folds against
 // the removed faces or v's normal, no chord duplicates an existing edge (which would also make it
-// non-manifold), no triangle duplicates an existing face. After each pass the vertices around the
-// holes get a few iterations of tangential Laplacian relaxation (uniform weights, Gauss-Seidel in
-// handle order, half a step, moved along the surface only; vertices on a ridge -- a face normal
-// more than 25 degrees from their mean normal -- or on a marker interface do not move, and a move
-// that would turn a face by more than 60 degrees or shrink it below 10 % of its area is undone).
+// non-manifold), no triangle duplicates an existing face. After each pass the link vertices of
+// the removed vertices get `smooth_iterations` Jacobi steps of the LST-damped angle-weighted vertex
+// move (smooth.h smooth_vertices, as GAMer smooths the old 1-ring after each removal), of which
+// only the part tangent to the surface (the vertex's area-weighted normal before the move) is
+// kept, so flat regions stay exactly flat. Masked vertices, vertices on a ridge or corner (a face
+// normal more than 25 degrees from their mean normal) and marker-interface vertices do not move
+// (sharp edges and interface curves are kept exactly); a face the move would fold has its corners
+// put back.
 //
 // What is never removed (and why, reported per vertex among the candidates whose criterion was met):
 //   boundary (on an edge with one face), nonmanifold (an edge with 3+ faces, or a pinched star),
@@ -50,7 +53,7 @@ struct CoarsenOptions {
   double flat_weight = 0.5;   // exponent of lambda2/lambda1 of the LST; 0 = not used
   int rings = 2;              // LST neighbourhood, 1..5 (flat criterion only)
   int iterations = 1;         // passes; each pass re-evaluates the criterion
-  int relax_iterations = 2;   // tangential relaxation iterations around the holes after each pass; 0 = none
+  int smooth_iterations = 1;   // local smoothing steps of the holes' link vertices after each pass; 0 = none
   ProgressCallback progress;  // called once per pass; returning false throws Cancelled (mesh unchanged)
 };
 
@@ -59,7 +62,7 @@ struct CoarsenDenseOptions {
   double rate = 1.6;
   double weight = 10;
   int iterations = 1;
-  int relax_iterations = 2;
+  int smooth_iterations = 1;
   ProgressCallback progress;
 };
 // GAMer's coarse_flat: defaults rate 0.016, weight 0.5.
@@ -68,7 +71,7 @@ struct CoarsenFlatOptions {
   double weight = 0.5;
   int rings = 2;
   int iterations = 1;
-  int relax_iterations = 2;
+  int smooth_iterations = 1;
   ProgressCallback progress;
 };
 
