@@ -119,6 +119,15 @@ def read_markers(me):
             f"mesh '{me.name}' has an attribute '{MARKER_ATTRIBUTE}' of type {attr.data_type} on "
             f"the {attr.domain} domain; GAMer markers must be INT on the FACE domain (rename or "
             "remove that attribute)")
+    if me.is_editmode:
+        # In Edit Mode the attribute arrays read as empty (even after update_from_editmode):
+        # the values live in the edit mesh.
+        import bmesh
+        bm = bmesh.from_edit_mesh(me)
+        layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
+        if layer is None:
+            return np.zeros(n_poly, dtype=np.int32)
+        return np.fromiter((f[layer] for f in bm.faces), dtype=np.int32, count=len(bm.faces))
     return _get(attr.data, "value", n_poly, np.int32)
 
 
@@ -282,6 +291,13 @@ def edge_indices(obj, pairs):
     return np.unique(order[pos[hit]])
 
 
+def hidden_masks(obj):
+    """(vertex_hidden (n,) bool, edge_hidden (len(mesh.edges),) bool) of a mesh object."""
+    me = _mesh_of(obj)
+    return (_get(me.vertices, "hide", len(me.vertices), bool),
+            _get(me.edges, "hide", len(me.edges), bool))
+
+
 def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
     """Sets the Blender selection flags from boolean masks (None leaves that domain alone).
 
@@ -301,3 +317,14 @@ def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
                               f"got {mask.shape}")
         coll.foreach_set("select", mask)
     me.update()
+
+
+def new_object(name, vertices, faces, markers=None, *, collection=None):
+    """Creates a mesh object from arrays (local coordinates = the given ones), links it into
+    collection (default: the scene's master collection) and returns it."""
+    import bpy
+    me = bpy.data.meshes.new(name)
+    obj = bpy.data.objects.new(name, me)
+    (collection or bpy.context.scene.collection).objects.link(obj)
+    write_mesh(obj, vertices, faces, markers)
+    return obj

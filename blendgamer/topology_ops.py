@@ -9,7 +9,7 @@ import numpy as np
 from bpy.props import BoolProperty, EnumProperty
 from bpy.types import Operator
 
-from . import _pygamer, mesh_io
+from . import _pygamer, mesh_io, metadata
 from .properties import NGON_ITEMS
 
 
@@ -74,7 +74,8 @@ def offender_masks(obj, topo):
     """Vertex and edge masks of everything Check Topology reports, for the Blender selection.
 
     Edges: boundary, non-manifold and inconsistently wound ones (as Blender edge indices).
-    Vertices: their end points, non-manifold (bow-tie) vertices and isolated vertices."""
+    Vertices: their end points, non-manifold (bow-tie) vertices and isolated vertices.
+    Hidden vertices and edges are left out."""
     me = obj.data
     pairs = [np.asarray(topo[k], dtype=np.int64).reshape(-1, 2)
              for k in ("boundary_edges", "nonmanifold_edges", "inconsistent_edges")]
@@ -85,7 +86,9 @@ def offender_masks(obj, topo):
     vmask[np.asarray(topo["isolated_vertices"], dtype=np.int64)] = True
     emask = np.zeros(len(me.edges), dtype=bool)
     emask[mesh_io.edge_indices(obj, pairs)] = True
-    return vmask, emask
+    # Hidden elements stay unselected (Blender never selects what it hides).
+    vhide, ehide = mesh_io.hidden_masks(obj)
+    return vmask & ~vhide, emask & ~ehide
 
 
 class GAMER_OT_check_topology(Operator):
@@ -108,7 +111,7 @@ class GAMER_OT_check_topology(Operator):
         if context.active_object is None:
             cls.poll_message_set("No active object: select a mesh object")
             return False
-        return True
+        return metadata.poll_writable(cls)  # it stores its report on the object
 
     def _fail(self, obj, message):
         if obj is not None:
