@@ -57,6 +57,12 @@ py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s) {
   d["kept"] = index_array(kept);
   d["kept_reason_codes"] = int_array(codes);
   d["kept_reasons"] = py::module_::import("numpy").attr("array")(names, "U24");
+  // Vertex handle of every output row: for a mesh built from arrays (no removals before), the
+  // input row each remaining vertex came from.
+  std::vector<Index> source;
+  source.reserve(m.size<0>());
+  m.for_each<0>([&](VertexId v) { source.push_back(v.index); });
+  d["vertex_source"] = index_array(source);
   return d;
 }
 

@@ -45,7 +45,8 @@ def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iteratio
     False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
     vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
     kept (int32 rows of vertices whose criterion was met but that were kept), kept_reasons (str
-    array, see KEEP_REASONS) and kept_reason_codes (int32).
+    array, see KEEP_REASONS), kept_reason_codes (int32) and vertex_source (int32, for each vertex
+    row after the call the row it had before, when the mesh was built from arrays).
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,

@@ -75,6 +75,9 @@ def test_mask_keeps_vertices_bit_for_bit(sphere):
     s = pygamer.coarsen_dense(sphere, rate=1e6, mask=mask)
     assert s["vertices_after"] < s["vertices_before"]
     V1 = sphere.vertices
+    src = s["vertex_source"]
+    assert len(src) == sphere.n_vertices and (np.diff(src) > 0).all()
+    assert np.array_equal(V1[~mask[src]], V0[src][~mask[src]])  # same rows, same bits
     # Every masked vertex is still there with exactly the same coordinates.
     assert {tuple(p) for p in V0[~mask]} <= {tuple(p) for p in V1}
     assert "masked" in s["kept_reasons"].tolist()
