@@ -1,0 +1,216 @@
+"""Coarsening and hole-filling operators: gamer.coarsen_dense ("Coarse Dense"),
+gamer.coarsen_flat ("Coarse Flat"), gamer.fill_holes ("Fill Holes").
+
+Thin: read the active mesh through mesh_io, call pygamer, write the result back, report what
+changed. Object Mode works on the whole mesh; Edit Mode only on the selected vertices (the
+selection is the pygamer mask). Markers (the gamer_marker face attribute) are carried through.
+On any failure the mesh is left exactly as it was (nothing is written before pygamer succeeded).
+"""
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, FloatProperty, IntProperty
+from bpy.types import Operator
+
+from . import _pygamer, mesh_io, metadata
+
+
+def _reason_summary(stats):
+    reasons, counts = np.unique(np.asarray(stats["kept_reasons"]), return_counts=True)
+    return ", ".join(f"{int(c)} {r.replace('_', ' ')}" for r, c in zip(reasons, counts))
+
+
+def _select_vertices(context, obj, vmask):
+    """Selects exactly these vertices (with the edges and faces between them), vertex mode."""
+    me = obj.data
+    ev = mesh_io.edge_vertices(obj)
+    emask = vmask[ev].all(axis=1) if len(ev) else np.zeros(0, dtype=bool)
+    loops = np.empty(len(me.loops), dtype=np.int32)
+    me.loops.foreach_get("vertex_index", loops)
+    starts = np.empty(len(me.polygons), dtype=np.int32)
+    me.polygons.foreach_get("loop_start", starts)
+    fmask = np.logical_and.reduceat(vmask[loops], starts) if len(starts) else np.zeros(0, dtype=bool)
+    context.tool_settings.mesh_select_mode = (True, False, False)
+    mesh_io.write_selection(obj, vmask, emask, fmask)
+
+
+class _MeshOperator:
+    """Shared poll, read, write-back and selection of the conditioning operators."""
+    bl_options = {'REGISTER', 'UNDO'}
+    needs_selection = True  # Edit Mode: the selection is the mask, so an empty one is an error
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            cls.poll_message_set("Select a mesh object")
+            return False
+        return metadata.poll_writable(cls)
+
+    def _fail(self, message):
+        self.report({'ERROR'}, f"{self.bl_label}: {message}")
+        return {'CANCELLED'}
+
+    def run(self, pygamer, mesh, mask):  # returns (stats, selection mask over output rows or None)
+        raise NotImplementedError
+
+    def execute(self, context):
+        obj = context.active_object
+        try:
+            pygamer = _pygamer.load()
+        except _pygamer.PygamerUnavailable as exc:
+            return self._fail(str(exc))
+        edit = obj.mode == 'EDIT'
+        try:
+            arrays = mesh_io.read_mesh(obj)
+            if len(arrays.faces) == 0:
+                raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
+            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
+            mask = arrays.vertex_selection.copy() if edit else None
+            if mask is not None and self.needs_selection and not mask.any():
+                raise mesh_io.MeshIOError("no vertex is selected (Edit Mode works on the selection)")
+            stats, select = self.run(pygamer, mesh, mask)
+            V, F, M = mesh.vertices, mesh.faces, mesh.markers
+        except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
+            return self._fail(str(exc))
+        if edit:
+            bpy.ops.object.mode_set(mode='OBJECT')
+        try:
+            mesh_io.write_mesh(obj, V, F, M)
+            if edit and select is not None:
+                _select_vertices(context, obj, select)
+        finally:
+            if edit:
+                bpy.ops.object.mode_set(mode='EDIT')
+        metadata.stamp(obj)
+        self.report({'INFO'}, self.summary(obj, stats))
+        return {'FINISHED'}
+
+
+class _Coarsen(_MeshOperator):
+    select_kept: BoolProperty(
+        name="Select Kept Vertices",
+        description="In Edit Mode, select the vertices that met the criterion but could not be "
+                    "removed (boundary, non-manifold, marker interface, no valid re-triangulation) "
+                    "instead of the surviving selection", default=False)
+
+    def call(self, pygamer, mesh, mask):
+        raise NotImplementedError
+
+    def run(self, pygamer, mesh, mask):
+        stats = self.call(pygamer, mesh, mask)
+        select = None
+        if mask is not None:
+            if self.select_kept:
+                select = np.zeros(mesh.n_vertices, dtype=bool)
+                select[stats["kept"]] = True
+            else:
+                select = mask[stats["vertex_source"]]  # the selection, minus removed vertices
+        return stats, select
+
+    def summary(self, obj, s):
+        text = (f"{self.bl_label} '{obj.name}': {s['vertices_before']} -> {s['vertices_after']} vertices "
+                f"({', '.join(str(r) for r in s['removed_per_pass'])} removed per pass), min angle "
+                f"{s['min_angle_before_deg']:.1f} -> {s['min_angle_after_deg']:.1f} deg")
+        if len(s["kept"]):
+            text += f"; kept {len(s['kept'])}: {_reason_summary(s)}"
+        return text
+
+
+class GAMER_OT_coarsen_dense(_Coarsen, Operator):
+    """Remove vertices in dense regions: where (longest edge / mean edge length)^10 is below the
+    rate (Object Mode: whole mesh; Edit Mode: selected vertices)"""
+    bl_idname = "gamer.coarsen_dense"
+    bl_label = "Coarse Dense"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    rate: FloatProperty(name="Rate", description="Remove a vertex when (longest incident edge / "
+                        "mean edge length)^weight is below this; larger removes more",
+                        default=1.6, min=1e-6, soft_max=20.0)
+    weight: FloatProperty(name="Weight", description="Exponent of the edge-length ratio",
+                          default=10.0, min=1e-3, max=100.0)
+    iterations: IntProperty(name="Iterations", description="Coarsening passes", default=1, min=1, max=100)
+
+    def call(self, pygamer, mesh, mask):
+        return pygamer.coarsen_dense(mesh, rate=self.rate, weight=self.weight, iterations=self.iterations,
+                                     mask=mask)
+
+
+class GAMER_OT_coarsen_flat(_Coarsen, Operator):
+    """Remove vertices in flat regions: where (lambda2/lambda1)^0.5 of the local structure tensor
+    is below the rate (Object Mode: whole mesh; Edit Mode: selected vertices)"""
+    bl_idname = "gamer.coarsen_flat"
+    bl_label = "Coarse Flat"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    rate: FloatProperty(name="Rate", description="Remove a vertex when (lambda2/lambda1)^weight is "
+                        "below this; 0 = perfectly flat, larger removes more", default=0.016,
+                        min=1e-9, soft_max=1.0, precision=4)
+    weight: FloatProperty(name="Weight", description="Exponent of the eigenvalue ratio",
+                          default=0.5, min=1e-3, max=10.0)
+    rings: IntProperty(name="LST Rings", description="Neighbourhood of the local structure tensor",
+                       default=2, min=1, max=5)
+    iterations: IntProperty(name="Iterations", description="Coarsening passes", default=1, min=1, max=100)
+
+    def call(self, pygamer, mesh, mask):
+        return pygamer.coarsen_flat(mesh, rate=self.rate, weight=self.weight, rings=self.rings,
+                                    iterations=self.iterations, mask=mask)
+
+
+class GAMER_OT_fill_holes(_MeshOperator, Operator):
+    """Close the holes (boundary loops) of the mesh with patches matching the surrounding edge
+    length; loops through a non-manifold vertex or above the size limit are reported and left open"""
+    bl_idname = "gamer.fill_holes"
+    bl_label = "Fill Holes"
+    bl_options = {'REGISTER', 'UNDO'}
+    needs_selection = False
+
+    max_hole_edges: IntProperty(name="Max Hole Edges", description="Holes with more boundary edges "
+                                "are left open", default=1000, min=3, max=100000)
+    marker: IntProperty(name="Marker", description="Marker of the new faces (0 = unmarked)", default=0)
+    refine: BoolProperty(name="Refine", description="Insert vertices so new triangles match the "
+                         "surrounding edge length, then fair them", default=True)
+    select_unfilled: BoolProperty(name="Select Unfilled", description="In Edit Mode, select the "
+                                  "vertices of the holes left open", default=True)
+
+    def run(self, pygamer, mesh, mask):
+        # Fill Holes always works on the whole mesh: a hole has no selected interior.
+        stats = pygamer.fill_holes(mesh, max_hole_edges=self.max_hole_edges, marker=self.marker,
+                                   refine=self.refine, fair=self.refine)
+        select = None
+        if mask is not None and self.select_unfilled:
+            select = np.zeros(mesh.n_vertices, dtype=bool)
+            select[stats["unfilled_vertices"]] = True
+        return stats, select
+
+    def summary(self, obj, s):
+        text = (f"Fill Holes '{obj.name}': {s['holes_filled']} of {s['holes_found']} holes filled, "
+                f"{s['faces_added']} faces and {s['vertices_added']} vertices added")
+        if s["holes_filled"]:
+            text += f", min new angle {s['min_angle_new_deg']:.1f} deg"
+        left = [h["status"].replace("_", " ") for h in s["holes"] if h["status"] != "filled"]
+        if left:
+            text += f"; left open: {', '.join(left)}"
+        return text
+
+
+_classes = (GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes)
+
+
+def draw(layout, context):
+    """The coarsening and hole-filling rows of the Surface Mesh Conditioning panel."""
+    col = layout.column(align=True)
+    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
+    col.label(text=f"Coarsening ({where})")
+    col.operator("gamer.coarsen_dense", icon='MOD_DECIM')
+    col.operator("gamer.coarsen_flat", icon='MOD_DECIM')
+    layout.operator("gamer.fill_holes", icon='MOD_TRIANGULATE')
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

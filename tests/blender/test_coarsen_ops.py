@@ -1,0 +1,166 @@
+"""gamer.coarsen_dense / coarsen_flat / fill_holes give the same result as the pygamer calls, in
+Object Mode (whole mesh) and Edit Mode (selection), carry markers, select what they are asked to,
+and leave the mesh exactly as it was on failure."""
+import bpy
+import numpy as np
+import pytest
+
+from blendgamer import _pygamer, mesh_io
+from blendgamer.coarsen_ops import GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes
+from meshes import add_object, grid, snapshot
+
+pygamer = _pygamer.load()
+
+
+def icosphere(level):
+    t = (1 + 5 ** 0.5) / 2
+    V = [np.array(v, float) / np.linalg.norm(v) for v in
+         [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
+          (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]]
+    F = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
+         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11),
+         (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    for _ in range(level):
+        mid, F2 = {}, []
+
+        def m(a, b):
+            k = (min(a, b), max(a, b))
+            if k not in mid:
+                p = V[a] + V[b]
+                V.append(p / np.linalg.norm(p))
+                mid[k] = len(V) - 1
+            return mid[k]
+        for a, b, c in F:
+            ab, bc, ca = m(a, b), m(b, c), m(c, a)
+            F2 += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+        F = F2
+    return np.array(V), np.array(F)
+
+
+def sphere_object(level=3, markers=True):
+    V, F = icosphere(level)
+    obj = add_object("sphere", V, F)
+    if markers:
+        z = V[F].mean(axis=1)[:, 2]
+        mesh_io.write_mesh(obj, mesh_io.read_mesh(obj).vertices, F, np.where(z > 0.2, 7, 3))
+    return obj
+
+
+def set_selection(obj, sel):
+    """Selects exactly these vertices (and the edges and faces between them)."""
+    me = obj.data
+    ev = mesh_io.edge_vertices(obj)
+    loops = np.empty(len(me.loops), dtype=np.int32)
+    me.loops.foreach_get("vertex_index", loops)
+    bpy.context.tool_settings.mesh_select_mode = (True, False, False)
+    mesh_io.write_selection(obj, sel, sel[ev].all(axis=1), sel[loops].reshape(-1, 3).all(axis=1))
+
+
+def library_result(obj, call, use_selection=False, **kw):
+    """What pygamer gives for the object's current arrays (the reference for the operator)."""
+    a = mesh_io.read_mesh(obj)
+    mesh = pygamer.SurfaceMesh.from_arrays(a.vertices, a.faces, a.markers)
+    mask = a.vertex_selection.copy() if use_selection else None
+    if mask is not None:
+        kw["mask"] = mask
+    stats = call(mesh, **kw)
+    return mesh.vertices, mesh.faces, mesh.markers, stats
+
+
+def expect_same(obj, V, F, M):
+    a = mesh_io.read_mesh(obj)
+    assert np.array_equal(a.faces, F)
+    assert np.array_equal(a.markers, M)
+    assert np.allclose(a.vertices, V, atol=1e-6)  # Blender stores float32
+
+
+def test_operators_support_undo_and_redo():
+    for cls in (GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes):
+        assert cls.bl_options == {'REGISTER', 'UNDO'}
+    assert hasattr(bpy.ops.gamer, "coarsen_dense") and hasattr(bpy.ops.gamer, "fill_holes")
+
+
+def test_coarsen_dense_object_mode_equals_pygamer():
+    obj = sphere_object()
+    V, F, M, stats = library_result(obj, pygamer.coarsen_dense, rate=1e6, iterations=2)
+    assert bpy.ops.gamer.coarsen_dense(rate=1e6, iterations=2) == {'FINISHED'}
+    expect_same(obj, V, F, M)
+    assert len(obj.data.vertices) == stats["vertices_after"] < stats["vertices_before"]
+    assert set(np.unique(M)) == {3, 7}  # markers carried through
+
+
+def test_coarsen_flat_object_mode_equals_pygamer():
+    V, F = grid(10)
+    obj = add_object("grid", V, F)
+    Vr, Fr, Mr, stats = library_result(obj, pygamer.coarsen_flat, iterations=2)
+    assert stats["vertices_after"] < stats["vertices_before"]
+    assert bpy.ops.gamer.coarsen_flat(iterations=2) == {'FINISHED'}
+    expect_same(obj, Vr, Fr, Mr)
+
+
+def test_coarsen_dense_edit_mode_works_on_the_selection_only():
+    obj = sphere_object(markers=False)
+    me = obj.data
+    co = np.empty(len(me.vertices) * 3, dtype=np.float32)
+    me.vertices.foreach_get("co", co)
+    sel = co.reshape(-1, 3)[:, 2] > 0
+    set_selection(obj, sel)
+    V, F, M, stats = library_result(obj, pygamer.coarsen_dense, use_selection=True, rate=1e6)
+    bpy.ops.object.mode_set(mode='EDIT')
+    assert bpy.ops.gamer.coarsen_dense(rate=1e6) == {'FINISHED'}
+    assert obj.mode == 'EDIT'
+    bpy.ops.object.mode_set(mode='OBJECT')
+    expect_same(obj, V, F, M)
+    after = mesh_io.read_mesh(obj)
+    # Unselected vertices are all still there, unchanged (as float32 rows).
+    kept_low = co.reshape(-1, 3)[~sel]
+    assert {tuple(p) for p in kept_low} <= {tuple(p) for p in after.vertices.astype(np.float32)}
+    # The surviving selection is selected again.
+    assert np.array_equal(after.vertex_selection, sel[stats["vertex_source"]])
+
+
+def test_select_kept_selects_the_unremovable_vertices():
+    obj = sphere_object()
+    me = obj.data
+    set_selection(obj, np.ones(len(me.vertices), dtype=bool))
+    V, F, M, stats = library_result(obj, pygamer.coarsen_dense, use_selection=True, rate=1e6)
+    assert "marker_interface" in stats["kept_reasons"].tolist()
+    bpy.ops.object.mode_set(mode='EDIT')
+    assert bpy.ops.gamer.coarsen_dense(rate=1e6, select_kept=True) == {'FINISHED'}
+    bpy.ops.object.mode_set(mode='OBJECT')
+    sel = mesh_io.read_mesh(obj).vertex_selection
+    assert np.array_equal(np.flatnonzero(sel), np.sort(stats["kept"]))
+
+
+def test_fill_holes_equals_pygamer_and_closes():
+    V, F = icosphere(3)
+    keep = V[F].mean(axis=1)[:, 2] < 0.8
+    obj = add_object("holed", V, F[keep])
+    Vr, Fr, Mr, stats = library_result(obj, pygamer.fill_holes, marker=4)
+    assert stats["holes_filled"] == 1
+    assert bpy.ops.gamer.fill_holes(marker=4) == {'FINISHED'}
+    expect_same(obj, Vr, Fr, Mr)
+    a = mesh_io.read_mesh(obj)
+    topo = pygamer.SurfaceMesh.from_arrays(a.vertices, a.faces).topology()
+    isolated = len(topo["isolated_vertices"])  # the vertices of the removed cap
+    assert topo["closed"] and topo["euler_characteristic"] - isolated == 2
+    assert (a.markers == 4).sum() == stats["faces_added"]
+
+
+def test_errors_leave_the_mesh_untouched():
+    obj = add_object("empty", np.zeros((3, 3)), [])
+    before = snapshot(obj)
+    with pytest.raises(RuntimeError, match="Coarse Dense: .*has no faces"):
+        bpy.ops.gamer.coarsen_dense()
+    assert snapshot(obj) == before
+    obj = sphere_object(markers=False)
+    set_selection(obj, np.zeros(len(obj.data.vertices), dtype=bool))
+    bpy.ops.object.mode_set(mode='EDIT')  # Edit Mode adds its selection attributes once
+    bpy.ops.object.mode_set(mode='OBJECT')
+    before = snapshot(obj)
+    bpy.ops.object.mode_set(mode='EDIT')
+    with pytest.raises(RuntimeError, match="no vertex is selected"):
+        bpy.ops.gamer.coarsen_flat()
+    assert obj.mode == 'EDIT'
+    bpy.ops.object.mode_set(mode='OBJECT')
+    assert snapshot(obj) == before
