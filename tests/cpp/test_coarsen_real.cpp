@@ -100,5 +100,34 @@ TEST(CoarsenReal, CellMeshesDenseThreePassesKeepVolumeAndMarkers) {
   }
 }
 
+TEST(CoarsenReal, DefectCorpusNeverBreaksAnInvariant) {
+  // Every small and defective mesh of shared/data (non-manifold, inconsistent, soups, pinched,
+  // open): coarsen hard, then fill holes; nothing throws, nothing new is non-manifold or wound
+  // inconsistently, storage stays valid.
+  std::size_t meshes = 0;
+  for (const char* dir : {"test_meshes/gamer_small", "test_meshes/defects"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(data(dir))) {
+      SurfaceArrays arrays;
+      try {
+        arrays = read_surface(entry.path().string());
+      } catch (const FileError&) {
+        continue;  // deliberately broken files are the reader's business
+      }
+      SCOPED_TRACE(entry.path().string());
+      SurfaceMesh m = surface_from_arrays(arrays);
+      const SurfaceInvariants inv(m);
+      CoarsenOptions o;
+      o.rate = 3.0;
+      o.iterations = 2;
+      EXPECT_NO_THROW(coarsen(m, o));
+      inv.expect_kept_by(m);
+      EXPECT_NO_THROW(fill_holes(m));
+      inv.expect_kept_by(m);
+      ++meshes;
+    }
+  }
+  EXPECT_GT(meshes, 25u);
+}
+
 }  // namespace
 }  // namespace gamer
