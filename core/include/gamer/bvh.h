@@ -1,0 +1,121 @@
+#pragma once
+// Bounding volume hierarchy of axis-aligned boxes: the spatial index of the self-intersection check
+// and of point-to-surface distance queries. Built top-down by median split of the box centres along
+// the longest axis of their spread (nth_element), so building is O(n log n) and the tree is balanced
+// (depth ~ log2(n / leaf_size)); an overlap query costs O(log n + k) on well-spread input.
+// Nodes are stored depth first: the left child of node i is i + 1.
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "gamer/types.h"
+
+namespace gamer {
+
+struct Aabb {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  void expand(const Vec3& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  void expand(const Aabb& b) {
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  // Closed boxes: touching counts as overlapping (the exact tests decide afterwards).
+  bool overlaps(const Aabb& b) const {
+    return lo.x() <= b.hi.x() && b.lo.x() <= hi.x() && lo.y() <= b.hi.y() && b.lo.y() <= hi.y() &&
+           lo.z() <= b.hi.z() && b.lo.z() <= hi.z();
+  }
+  // Squared distance from p to the box (0 inside).
+  double squared_distance(const Vec3& p) const {
+    const Vec3 d = (lo - p).cwiseMax(Vec3::Zero()).cwiseMax(p - hi);
+    return d.squaredNorm();
+  }
+  Vec3 center() const { return 0.5 * (lo + hi); }
+};
+
+class Bvh {
+ public:
+  struct Node {
+    Aabb box;
+    Index right = kInvalidIndex;  // right child (left is this + 1); kInvalidIndex for a leaf
+    Index first = 0, count = 0;   // leaf: items()[first, first + count)
+    bool leaf() const { return right == kInvalidIndex; }
+  };
+
+  Bvh() = default;
+  // Builds over boxes[i] (item i). leaf_size: most items in a leaf.
+  explicit Bvh(const std::vector<Aabb>& boxes, int leaf_size = 4) { build(boxes, leaf_size); }
+  void build(const std::vector<Aabb>& boxes, int leaf_size = 4);
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<Index>& items() const { return items_; }
+  bool empty() const { return nodes_.empty(); }
+
+  // Calls f(item) for every item whose box overlaps `query` (closed boxes).
+  template <class F>
+  void for_each_overlap(const Aabb& query, F&& f) const {
+    if (nodes_.empty()) return;
+    Index stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& n = nodes_[stack[--top]];
+      if (!n.box.overlaps(query)) continue;
+      if (n.leaf()) {
+        for (Index k = n.first; k < n.first + n.count; ++k)
+          if (boxes_[items_[k]].overlaps(query)) f(items_[k]);
+      } else {
+        stack[top++] = n.right;
+        stack[top++] = static_cast<Index>(&n - nodes_.data()) + 1;
+      }
+    }
+  }
+
+  // Branch-and-bound nearest search: item_distance2(item, best2) returns the squared distance of p
+  // to the item (it may return anything >= best2 early). Returns the nearest item and its squared
+  // distance (kInvalidIndex / +inf for an empty tree).
+  template <class F>
+  std::pair<Index, double> nearest(const Vec3& p, F&& item_distance2) const {
+    std::pair<Index, double> best{kInvalidIndex, std::numeric_limits<double>::infinity()};
+    if (nodes_.empty()) return best;
+    std::pair<Index, double> stack[128];
+    int top = 0;
+    stack[top++] = {0, nodes_[0].box.squared_distance(p)};
+    while (top > 0) {
+      const auto [ni, d2] = stack[--top];
+      if (d2 >= best.second) continue;
+      const Node& n = nodes_[ni];
+      if (n.leaf()) {
+        for (Index k = n.first; k < n.first + n.count; ++k) {
+          const Index it = items_[k];
+          if (boxes_[it].squared_distance(p) >= best.second) continue;
+          const double d = item_distance2(it, best.second);
+          if (d < best.second || (d == best.second && it < best.first)) best = {it, d};
+        }
+      } else {
+        const Index l = ni + 1, r = n.right;
+        const double dl = nodes_[l].box.squared_distance(p), dr = nodes_[r].box.squared_distance(p);
+        // Visit the nearer child first (pushed last).
+        if (dl < dr) {
+          stack[top++] = {r, dr};
+          stack[top++] = {l, dl};
+        } else {
+          stack[top++] = {l, dl};
+          stack[top++] = {r, dr};
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  std::vector<Node> nodes_;
+  std::vector<Index> items_;
+  std::vector<Aabb> boxes_;
+};
+
+}  // namespace gamer

@@ -1,0 +1,61 @@
+#include "gamer/bvh.h"
+
+#include <numeric>
+
+namespace gamer {
+
+namespace {
+struct Builder {
+  const std::vector<Aabb>& boxes;
+  std::vector<Index>& items;
+  std::vector<Bvh::Node>& nodes;
+  std::vector<Vec3> centres;
+  Index leaf_size;
+
+  Index build(Index first, Index count) {
+    const Index id = static_cast<Index>(nodes.size());
+    nodes.emplace_back();
+    Aabb box, cbox;
+    for (Index k = first; k < first + count; ++k) {
+      box.expand(boxes[items[k]]);
+      cbox.expand(centres[items[k]]);
+    }
+    nodes[id].box = box;
+    const Vec3 spread = cbox.hi - cbox.lo;
+    if (count <= leaf_size || spread.maxCoeff() <= 0) {
+      nodes[id].first = first;
+      nodes[id].count = count;
+      return id;
+    }
+    int axis = 0;
+    if (spread.y() > spread[axis]) axis = 1;
+    if (spread.z() > spread[axis]) axis = 2;
+    const Index half = count / 2;
+    auto begin = items.begin() + first;
+    // Ties broken by item index so the tree does not depend on the standard library's partition.
+    std::nth_element(begin, begin + half, begin + count, [&](Index a, Index b) {
+      const double ca = centres[a][axis], cb = centres[b][axis];
+      return ca < cb || (ca == cb && a < b);
+    });
+    build(first, half);
+    const Index right = build(first + half, count - half);
+    nodes[id].right = right;
+    return id;
+  }
+};
+}  // namespace
+
+void Bvh::build(const std::vector<Aabb>& boxes, int leaf_size) {
+  boxes_ = boxes;
+  nodes_.clear();
+  items_.resize(boxes.size());
+  std::iota(items_.begin(), items_.end(), Index(0));
+  if (boxes.empty()) return;
+  nodes_.reserve(2 * boxes.size() / std::max(1, leaf_size) + 2);
+  Builder b{boxes_, items_, nodes_, {}, static_cast<Index>(std::max(1, leaf_size))};
+  b.centres.resize(boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) b.centres[i] = boxes[i].center();
+  b.build(0, static_cast<Index>(boxes.size()));
+}
+
+}  // namespace gamer

@@ -1,0 +1,223 @@
+// Exact predicates, triangle-triangle tests and the BVH self-intersection check.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+
+#include "gamer/error.h"
+#include "gamer/intersections.h"
+#include "gamer/primitives.h"
+
+using namespace gamer;
+
+namespace {
+
+__extension__ typedef __int128 i128;  // exact reference arithmetic (GCC/Clang)
+
+int sign128(i128 x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+SurfaceArrays concat(const SurfaceArrays& a, const SurfaceArrays& b) {
+  SurfaceArrays out = a;
+  const Index off = static_cast<Index>(a.vertices.size());
+  out.vertices.insert(out.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto f : b.faces) out.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  out.markers.clear();
+  return out;
+}
+
+}  // namespace
+
+// Kettner et al.'s classroom example: points 0.5 + k ulp near the line y = x through (12,12), (24,24).
+// Every coordinate is a multiple of 2^-53, so the exact sign is computable with 128-bit integers.
+TEST(Predicates, Orient2dMatchesIntegerArithmeticNearADegenerateLine) {
+  const double u = std::ldexp(1.0, -53);
+  int wrong = 0, zeros = 0;
+  for (int i = 0; i < 128; ++i)
+    for (int j = 0; j < 128; ++j) {
+      const double px = 0.5 + i * u, py = 0.5 + j * u;
+      const int got = predicates::orient2d(px, py, 12, 12, 24, 24);
+      const i128 s = i128(1) << 53;
+      const i128 ax = i128(s / 2) + i, ay = i128(s / 2) + j;
+      const i128 bx = 12 * s, by = 12 * s, cx = 24 * s, cy = 24 * s;
+      const int want = sign128((bx - ax) * (cy - ay) - (by - ay) * (cx - ax));
+      if (got != want) ++wrong;
+      if (want == 0) ++zeros;
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(zeros, 128);  // the diagonal i == j is exactly on the line
+}
+
+TEST(Predicates, Orient3dMatchesIntegerArithmeticNearAPlane) {
+  // Points on a lattice of step 2^-20 close to the plane x + 2y - z = 0: exact in i128.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> coord(0, 1 << 20), jitter(-1, 1);
+  const double step = std::ldexp(1.0, -20);
+  int wrong = 0, zeros = 0, tested = 0;
+  for (int t = 0; t < 20000; ++t) {
+    long long P[4][3];
+    for (int k = 0; k < 4; ++k) {
+      P[k][0] = coord(rng);
+      P[k][1] = coord(rng);
+      P[k][2] = P[k][0] + 2 * P[k][1] + (k == 3 ? jitter(rng) : 0);
+    }
+    Vec3 v[4];
+    for (int k = 0; k < 4; ++k) v[k] = Vec3(P[k][0] * step, P[k][1] * step, P[k][2] * step);
+    i128 u[3], w[3], z[3];
+    for (int c = 0; c < 3; ++c) {
+      u[c] = P[1][c] - P[0][c];
+      w[c] = P[2][c] - P[0][c];
+      z[c] = P[3][c] - P[0][c];
+    }
+    const i128 det = u[0] * (w[1] * z[2] - w[2] * z[1]) + u[1] * (w[2] * z[0] - w[0] * z[2]) +
+                         u[2] * (w[0] * z[1] - w[1] * z[0]);
+    const int want = sign128(det);
+    if (predicates::orient3d(v[0], v[1], v[2], v[3]) != want) ++wrong;
+    zeros += want == 0;
+    ++tested;
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(zeros, 1000);  // a third of the cases are exactly coplanar
+  EXPECT_LT(zeros, tested);
+}
+
+TEST(Predicates, Orient3dSignConvention) {
+  const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
+  EXPECT_EQ(predicates::orient3d(a, b, c, Vec3(0.2, 0.2, 1)), 1);
+  EXPECT_EQ(predicates::orient3d(a, b, c, Vec3(0.2, 0.2, -1)), -1);
+  EXPECT_EQ(predicates::orient3d(a, b, c, Vec3(5, 7, 0)), 0);
+  EXPECT_EQ(predicates::orient2d(0, 0, 1, 0, 0, 1), 1);
+}
+
+TEST(TriangleTest, CrossingSeparatedTouchingCoplanar) {
+  const std::array<Vec3, 3> t{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)};
+  // Pierces t through its interior.
+  EXPECT_TRUE(triangles_intersect(t, {Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 1), Vec3(3, 3, 0.5)}));
+  // Above t.
+  EXPECT_FALSE(triangles_intersect(t, {Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 2)}));
+  // Crosses t's plane outside t (beyond the hypotenuse).
+  EXPECT_FALSE(triangles_intersect(t, {Vec3(1.6, 1.6, -1), Vec3(1.6, 1.6, 1), Vec3(3, 3, 0)}));
+  // Touches t at its corner only: closed triangles intersect.
+  EXPECT_TRUE(triangles_intersect(t, {Vec3(2, 0, 0), Vec3(3, 0, 1), Vec3(3, 1, 0)}));
+  // Coplanar: overlapping, contained, disjoint.
+  EXPECT_TRUE(triangles_intersect(t, {Vec3(1, 1, 0), Vec3(3, 1, 0), Vec3(1, 3, 0)}));
+  EXPECT_TRUE(triangles_intersect(t, {Vec3(0.1, 0.1, 0), Vec3(0.5, 0.1, 0), Vec3(0.1, 0.5, 0)}));
+  EXPECT_FALSE(triangles_intersect(t, {Vec3(3, 3, 0), Vec3(4, 3, 0), Vec3(3, 4, 0)}));
+  // A degenerate triangle is never reported.
+  EXPECT_FALSE(triangles_intersect(t, {Vec3(0.5, 0.5, -1), Vec3(0.5, 0.5, 0), Vec3(0.5, 0.5, 1)}));
+  EXPECT_TRUE(triangle_degenerate(Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(2, 2, 2)));
+  EXPECT_FALSE(triangle_degenerate(t[0], t[1], t[2]));
+}
+
+TEST(SelfIntersections, ClosedPrimitivesHaveNone) {
+  EXPECT_TRUE(self_intersections(icosphere(3)).empty());
+  EXPECT_TRUE(self_intersections(torus(1.0, 0.3, 48, 24)).empty());
+  // A subdivided box has many exactly coplanar neighbours: none may be reported.
+  EXPECT_TRUE(self_intersections(box(Vec3(0, 0, 0), Vec3(1, 2, 3), 6)).empty());
+}
+
+TEST(SelfIntersections, SharedVertexAndSharedEdgeRules) {
+  SurfaceArrays a;
+  a.vertices = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0), Vec3(1, 1, -1), Vec3(1, 1, 1), Vec3(-2, 0, 0),
+                Vec3(0.5, 0.5, 0), Vec3(-1, -1, 0)};
+  // Faces 0 and 1 share vertex 0 only, and face 1 passes through the interior of face 0.
+  a.faces = {{0, 1, 2}, {0, 3, 4}};
+  EXPECT_EQ(self_intersections(a), (std::vector<std::pair<Index, Index>>{{0, 1}}));
+  // Sharing vertex 0 and touching nowhere else: not intersecting.
+  a.faces = {{0, 1, 2}, {0, 5, 7}};
+  EXPECT_TRUE(self_intersections(a).empty());
+  // Shared edge 0-1, coplanar, third corners on the same side (folded over): intersecting.
+  a.faces = {{0, 1, 2}, {1, 0, 6}};
+  EXPECT_EQ(self_intersections(a).size(), 1u);
+  // Shared edge, coplanar, opposite sides (a flat fold-out): not intersecting.
+  a.faces = {{0, 1, 2}, {1, 0, 7}};
+  EXPECT_TRUE(self_intersections(a).empty());
+  // Shared edge, not coplanar (a dihedral): not intersecting.
+  a.faces = {{0, 1, 2}, {1, 0, 3}};
+  EXPECT_TRUE(self_intersections(a).empty());
+  // The same face twice (three shared vertices) is reported.
+  a.faces = {{0, 1, 2}, {2, 1, 0}};
+  EXPECT_EQ(self_intersections(a).size(), 1u);
+}
+
+TEST(SelfIntersections, TwoOverlappingSpheresMatchBruteForce) {
+  const SurfaceArrays s = concat(icosphere(2, 1.0), icosphere(2, 0.8, Vec3(0.9, 0.1, 0.05)));
+  const auto fast = self_intersections(s);
+  const auto slow = self_intersections_brute_force(s);
+  EXPECT_EQ(fast, slow);
+  ASSERT_FALSE(fast.empty());
+  // Every pair mixes the two spheres (each alone is clean).
+  const Index n0 = static_cast<Index>(icosphere(2).faces.size());
+  for (const auto& [f, g] : fast) {
+    EXPECT_LT(f, n0);
+    EXPECT_GE(g, n0);
+  }
+}
+
+TEST(SelfIntersections, RandomSoupMatchesBruteForceAndThreadCount) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> pos(0.0, 1.0), small(-0.08, 0.08);
+  SurfaceArrays s;
+  for (int i = 0; i < 600; ++i) s.vertices.push_back(Vec3(pos(rng), pos(rng), pos(rng)));
+  // Faces from nearby vertices (so many share vertices) plus jittered copies.
+  std::uniform_int_distribution<int> pick(0, 599);
+  for (int f = 0; f < 900; ++f) {
+    const Index a = static_cast<Index>(pick(rng));
+    Index b = static_cast<Index>(pick(rng)), c = static_cast<Index>(pick(rng));
+    if (f % 2) {
+      s.vertices.push_back(s.vertices[a] + Vec3(small(rng), small(rng), small(rng)));
+      b = static_cast<Index>(s.vertices.size() - 1);
+      s.vertices.push_back(s.vertices[a] + Vec3(small(rng), small(rng), small(rng)));
+      c = static_cast<Index>(s.vertices.size() - 1);
+    }
+    if (a == b || b == c || a == c) continue;
+    s.faces.push_back({a, b, c});
+  }
+  const auto slow = self_intersections_brute_force(s);
+  omp_set_num_threads(1);
+  const auto one = self_intersections(s);
+  omp_set_num_threads(2);
+  const auto two = self_intersections(s);
+  EXPECT_EQ(one, slow);
+  EXPECT_EQ(two, slow);
+  EXPECT_GT(slow.size(), 10u);
+}
+
+TEST(SelfIntersections, MeshVariantReturnsFaceHandles) {
+  SurfaceMesh m = surface_from_arrays(concat(icosphere(1), icosphere(1, 1.0, Vec3(1, 0, 0))));
+  const auto pairs = self_intersections(m);
+  const auto rows = self_intersections(to_arrays(m));
+  ASSERT_EQ(pairs.size(), rows.size());
+  ASSERT_FALSE(pairs.empty());
+  // No removals: handles equal rows.
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    EXPECT_EQ(pairs[k].first.index, rows[k].first);
+    EXPECT_EQ(pairs[k].second.index, rows[k].second);
+  }
+  // After removing a face that is not involved, handles stay and rows shift.
+  Index untouched = 0;
+  while (std::any_of(rows.begin(), rows.end(), [&](auto p) { return p.first == untouched || p.second == untouched; }))
+    ++untouched;
+  m.remove(FaceId(untouched));
+  const auto after = self_intersections(m);
+  ASSERT_EQ(after.size(), pairs.size());
+  EXPECT_EQ(after, pairs);
+}
+
+TEST(SelfIntersections, IndexOutOfRangeThrows) {
+  SurfaceArrays a;
+  a.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  a.faces = {{0, 1, 2}, {0, 1, 7}};
+  try {
+    self_intersections(a);
+    FAIL() << "no throw";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("face 1 uses vertex 7"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SelfIntersections, ProgressCanCancel) {
+  SelfIntersectionOptions o;
+  o.progress = [](double, const std::string&) { return false; };
+  EXPECT_THROW(self_intersections(icosphere(2), o), Cancelled);
+}
