@@ -210,11 +210,15 @@ std::vector<std::pair<Index, Index>> self_intersections_brute_force(const Surfac
   const auto& F = arrays.faces;
   std::vector<std::pair<Index, Index>> out;
   std::vector<std::uint8_t> degenerate(F.size());
-  for (std::size_t f = 0; f < F.size(); ++f) degenerate[f] = triangle_degenerate(V[F[f][0]], V[F[f][1]], V[F[f][2]]);
+  std::vector<Aabb> boxes(F.size());
+  for (std::size_t f = 0; f < F.size(); ++f) {
+    degenerate[f] = triangle_degenerate(V[F[f][0]], V[F[f][1]], V[F[f][2]]);
+    boxes[f] = face_box(V, F[f]);
+  }
   for (std::size_t f = 0; f < F.size(); ++f) {
     if (degenerate[f]) continue;
     for (std::size_t g = f + 1; g < F.size(); ++g)
-      if (!degenerate[g] && faces_intersect(V, F[f], F[g]))
+      if (!degenerate[g] && boxes[f].overlaps(boxes[g]) && faces_intersect(V, F[f], F[g]))
         out.emplace_back(static_cast<Index>(f), static_cast<Index>(g));
   }
   return out;

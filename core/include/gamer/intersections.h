@@ -64,7 +64,8 @@ std::vector<std::pair<FaceId, FaceId>> self_intersections(const SurfaceMesh& mes
 // rows (i, j), i < j, sorted. Throws MeshError for a face index out of range.
 std::vector<std::pair<Index, Index>> self_intersections(const SurfaceArrays& arrays,
                                                          const SelfIntersectionOptions& options = {});
-// Brute-force O(n^2) reference of the array variant (same rules, no spatial index); for tests.
+// Brute-force O(n^2) reference of the array variant (same rules and box pre-check, no spatial
+// index); for tests.
 std::vector<std::pair<Index, Index>> self_intersections_brute_force(const SurfaceArrays& arrays);
 
 // Faces that take part in at least one pair, sorted.
