@@ -169,9 +169,7 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
     std::vector<Index> scratch, nbrs;
     // Jets scratch.
     std::vector<Index> stamp(mdsb ? 0 : nv, kInvalidIndex), pts, frontier, next;
-    Eigen::MatrixXd A;
-    Eigen::VectorXd z;
-    Eigen::HouseholderQR<Eigen::MatrixXd> qr;
+    std::vector<Vec3> local;
     const int d = o.jet_degree;
     const int unknowns = (d + 1) * (d + 2) / 2;
 #pragma omp for schedule(dynamic, 256)
@@ -248,28 +246,38 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
       ex = (ex - ex.dot(ez) * ez).normalized();
       const Vec3 ey = ez.cross(ex);
       // Fit z = sum b_ij (x/h)^i (y/h)^j.
-      double h = 0;
-      for (Index w : pts) {
-        const Vec3 q = V[w] - V[v];
-        h = std::max(h, std::hypot(q.dot(ex), q.dot(ey)));
+      local.resize(pts.size());
+      double h2 = 0;
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        const Vec3 q = V[pts[k]] - V[v];
+        local[k] = Vec3(q.dot(ex), q.dot(ey), q.dot(ez));
+        h2 = std::max(h2, local[k].x() * local[k].x() + local[k].y() * local[k].y());
       }
+      const double h = std::sqrt(h2);
       if (!(h > 0)) {
         ++underdetermined;
         continue;
       }
-      const Eigen::Index np = static_cast<Eigen::Index>(pts.size());
-      A.resize(np, unknowns);
-      z.resize(np);
-      for (Eigen::Index row = 0; row < np; ++row) {
-        const Vec3 q = V[pts[row]] - V[v];
-        const double x = q.dot(ex) / h, y = q.dot(ey) / h;
-        z[row] = q.dot(ez);
+      // Least squares by the normal equations of the scaled monomials (well conditioned: |x|, |y| <= 1),
+      // solved by a pivoted Cholesky (LDLT) on stack-sized matrices.
+      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 15, 15>;
+      using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 15, 1>;
+      Small AtA = Small::Zero(unknowns, unknowns);
+      SmallVec Atz = SmallVec::Zero(unknowns), mono(unknowns);
+      for (const Vec3& q : local) {
+        const double x = q.x() / h, y = q.y() / h, zz = q.z();
+        double xp[5] = {1, x, x * x, 0, 0}, yp[5] = {1, y, y * y, 0, 0};
+        for (int k = 3; k <= d; ++k) {
+          xp[k] = xp[k - 1] * x;
+          yp[k] = yp[k - 1] * y;
+        }
         int col = 0;
         for (int t = 0; t <= d; ++t)
-          for (int i = t; i >= 0; --i) A(row, col++) = std::pow(x, i) * std::pow(y, t - i);
+          for (int i = t; i >= 0; --i) mono[col++] = xp[i] * yp[t - i];
+        AtA.selfadjointView<Eigen::Lower>().rankUpdate(mono);
+        Atz += zz * mono;
       }
-      qr.compute(A);
-      const Eigen::VectorXd b = qr.solve(z);
+      const SmallVec b = AtA.selfadjointView<Eigen::Lower>().ldlt().solve(Atz);
       const double fx = b[1] / h, fy = b[2] / h, fxx = 2 * b[3] / (h * h), fxy = b[4] / (h * h),
                    fyy = 2 * b[5] / (h * h);
       const double W = std::sqrt(1 + fx * fx + fy * fy);

@@ -94,7 +94,8 @@ bool triangles_meet(const Vec3* t, const Vec3* u) {
   return false;
 }
 
-// The rules for faces that share vertex names (see intersections.h). fa, fb: vertex names.
+// The rules for faces that share vertex names (see intersections.h). fa, fb: vertex names of two
+// non-degenerate faces.
 bool faces_intersect(const std::vector<Vec3>& V, const Triangle& fa, const Triangle& fb) {
   int shared = 0, ia = -1, ib = -1;
   for (int x = 0; x < 3; ++x)
@@ -112,7 +113,8 @@ bool faces_intersect(const std::vector<Vec3>& V, const Triangle& fa, const Trian
     // Edges opposite the shared vertex.
     const Vec3 &a = t[(ia + 1) % 3], &b = t[(ia + 2) % 3];
     const Vec3 &c = u[(ib + 1) % 3], &d = u[(ib + 2) % 3];
-    return segment_intersects_triangle(a, b, u[0], u[1], u[2]) || segment_intersects_triangle(c, d, t[0], t[1], t[2]);
+    return segment_triangle_signed(a, b, orient3d(u[0], u[1], u[2], a), orient3d(u[0], u[1], u[2], b), u[0], u[1], u[2]) ||
+           segment_triangle_signed(c, d, orient3d(t[0], t[1], t[2], c), orient3d(t[0], t[1], t[2], d), t[0], t[1], t[2]);
   }
   // Shared edge: find the corner of each face not on it.
   int oa = 0, ob = 0;

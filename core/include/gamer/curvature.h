@@ -12,8 +12,8 @@
 // * Osculating jets: Cazals, Pouget, "Estimating differential quantities using polynomial fitting
 //   of osculating jets", CAGD 22, 2005. In a local frame whose z axis is the PCA normal of the
 //   neighbourhood (oriented along the vertex normal), a bivariate polynomial z = sum a_ij x^i y^j of
-//   degree d (2, 3 or 4; (d+1)(d+2)/2 unknowns) is fitted by least squares (Householder QR, monomials
-//   scaled by the neighbourhood radius for conditioning) to the vertices within `jet_rings` edge
+//   degree d (2, 3 or 4; (d+1)(d+2)/2 unknowns) is fitted by least squares (normal equations
+//   solved by LDLT; monomials scaled by the neighbourhood radius, so the system is well conditioned) to the vertices within `jet_rings` edge
 //   rings; the neighbourhood is grown until it has at least 1.5x as many points as unknowns. The
 //   shape operator of the fitted graph at the vertex, S = I^-1 II, gives k1, k2 and the principal
 //   directions.
