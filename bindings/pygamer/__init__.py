@@ -6,3 +6,5 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 """
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
+from .report import (curvature, mesh_quality, plot_report, report, self_intersections,  # noqa: F401
+                     surface_distance, topology_summary, write_report)
