@@ -51,7 +51,7 @@ void Bvh::build(const std::vector<Aabb>& boxes, int leaf_size) {
   items_.resize(boxes.size());
   std::iota(items_.begin(), items_.end(), Index(0));
   if (boxes.empty()) return;
-  nodes_.reserve(2 * boxes.size() / std::max(1, leaf_size) + 2);
+  nodes_.reserve(2 * boxes.size() + 1);  // a median-split tree has fewer than 2n nodes
   Builder b{boxes_, items_, nodes_, {}, static_cast<Index>(std::max(1, leaf_size))};
   b.centres.resize(boxes.size());
   for (std::size_t i = 0; i < boxes.size(); ++i) b.centres[i] = boxes[i].center();
