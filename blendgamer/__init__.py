@@ -19,9 +19,10 @@ bl_info = {
 }
 
 from . import properties, topology_ops, panels  # noqa: E402
+from . import quality_props, quality_ops, quality_panels  # noqa: E402  (Mesh Quality additions)
 
 # Registration order: data first (operators and panels refer to it), layout last.
-_modules = (properties, topology_ops, panels)
+_modules = (properties, quality_props, topology_ops, quality_ops, panels, quality_panels)
 
 
 def register():

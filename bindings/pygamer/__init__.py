@@ -7,5 +7,6 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
 from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvature,  # noqa: F401
+                     plot_values_histogram,
                      plot_report, plot_valence, report, self_intersections, surface_distance,
                      topology_summary, write_report)

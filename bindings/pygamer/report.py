@@ -322,3 +322,26 @@ def plot_report(report_dict, path_stem):
     if report_dict.get("curvature"):
         paths.append(plot_curvature(report_dict, stem + "_curvature.png"))
     return paths
+
+
+def plot_values_histogram(values, path, label="value", title=None, bins=40, lo_pct=1.0, hi_pct=99.0,
+                          signed=False):
+    """Histogram PNG of any per-element values (e.g. one curvature quantity) over the lo_pct..hi_pct
+    percentile range (values outside are clipped into the end bins); a line marks 0 when signed."""
+    plt = _pyplot()
+    d = _distribution(values, bins=bins, lo_pct=lo_pct, hi_pct=hi_pct)
+    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
+    if d.get("count", 0):
+        h = d["histogram"]
+        counts = np.asarray(h["counts"])
+        edges = np.linspace(h["lo"], h["hi"], counts.size + 1)
+        ax.bar(edges[:-1], counts, width=np.diff(edges), align="edge", color="#2a9d8f", edgecolor="white")
+        if signed and h["lo"] < 0 < h["hi"]:
+            ax.axvline(0, color="black", lw=0.8)
+    ax.set_xlabel(label)
+    ax.set_ylabel("count")
+    ax.set_title(title or f"Distribution: {label}")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -1,0 +1,83 @@
+"""Layout only: the Mesh Quality checks, findings list, report and curvature display, drawn as
+sub-panels of the Mesh Quality panel (panels.GAMER_PT_mesh_quality)."""
+import bpy
+from bpy.types import Panel, UIList
+
+from .panels import GAMerPanelMixin
+
+
+class GAMER_UL_findings(UIList):
+    def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        icons = {'VERT': 'VERTEXSEL', 'EDGE': 'EDGESEL', 'FACE': 'FACESEL'}
+        row = layout.row(align=True)
+        row.alert = item.count > 0
+        row.label(text=item.label, icon=icons[item.domain])
+        op = row.operator("gamer.select_finding", text="", icon='RESTRICT_SELECT_OFF')
+        op.index = index
+
+
+class GAMER_PT_quality_checks(GAMerPanelMixin, Panel):
+    bl_label = "Quality Checks"
+    bl_idname = "GAMER_PT_quality_checks"
+    bl_parent_id = "GAMER_PT_mesh_quality"
+
+    def draw(self, context):
+        layout = self.layout
+        s = context.scene.gamer_quality
+        col = layout.column(align=True)
+        col.prop(s, "min_angle")
+        col.prop(s, "max_angle")
+        col.prop(s, "wagon_wheel_valence")
+        col.prop(s, "degeneracy_tolerance")
+        grid = layout.grid_flow(columns=2, align=True)
+        for check, label in (('ANGLES', "Angles"), ('WAGON_WHEELS', "Wagon Wheels"),
+                             ('DEGENERATE', "Degenerate"), ('INTERSECTIONS', "Intersections"),
+                             ('SOLID', "Solid")):
+            grid.operator("gamer.quality_check", text=label).check = check
+        layout.operator("gamer.quality_check", text="Run All Checks", icon='CHECKMARK').check = 'ALL'
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            return
+        f = obj.gamer_findings
+        if f.summary:
+            layout.label(text=f.summary)
+        layout.template_list("GAMER_UL_findings", "", f, "items", f, "active_index", rows=4)
+        layout.prop(s, "report_path")
+        layout.operator("gamer.mesh_report", icon='TEXT')
+
+
+class GAMER_PT_curvature(GAMerPanelMixin, Panel):
+    bl_label = "Curvature"
+    bl_idname = "GAMER_PT_curvature"
+    bl_parent_id = "GAMER_PT_mesh_quality"
+
+    def draw(self, context):
+        layout = self.layout
+        s = context.scene.gamer_quality
+        col = layout.column(align=True)
+        col.prop(s, "curvature_method")
+        col.prop(s, "curvature_quantity")
+        col.prop(s, "smoothing_passes")
+        layout.prop(s, "range_mode", expand=True)
+        row = layout.row(align=True)
+        if s.range_mode == 'PERCENTILE':
+            row.prop(s, "percentile_low")
+            row.prop(s, "percentile_high")
+        else:
+            row.prop(s, "fixed_min")
+            row.prop(s, "fixed_max")
+        layout.prop(s, "histogram_path")
+        layout.operator("gamer.curvature", icon='COLOR')
+
+
+_classes = (GAMER_UL_findings, GAMER_PT_quality_checks, GAMER_PT_curvature)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)
