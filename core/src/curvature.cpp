@@ -68,58 +68,35 @@ void check(const SurfaceArrays& a, const CurvatureOptions& o) {
     throw MeshError("curvature: smoothing_passes must be >= 0 (got " + std::to_string(o.smoothing_passes) + ")");
 }
 
-// Angle-weighted normals and, for MDSB, the per-face corner quantities.
-struct FaceCorners {
-  std::vector<std::array<Vec3, 3>> laplace;  // sum of cot-weighted edge vectors at each corner
-  std::vector<std::array<double, 3>> area;   // mixed area share of each corner
-  std::vector<std::array<double, 3>> angle;
-  std::vector<Vec3> normal;                   // unit face normal (zero if degenerate)
+// What corner k of a face contributes at its vertex: angle, unit-normal weight, and for MDSB the
+// cot-weighted edge vectors and the mixed-area share. Computed on the fly per incidence (no per-face
+// buffers: on big meshes memory traffic costs more than recomputing).
+struct CornerTerms {
+  double angle = 0, area = 0;
+  Vec3 normal = Vec3::Zero(), laplace = Vec3::Zero();
 };
 
-FaceCorners face_corners(const std::vector<Vec3>& V, const std::vector<Triangle>& F, bool mdsb) {
-  FaceCorners c;
-  const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(F.size());
-  c.angle.resize(F.size());
-  c.normal.resize(F.size());
-  if (mdsb) {
-    c.laplace.resize(F.size());
-    c.area.resize(F.size());
-  }
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t f = 0; f < nf; ++f) {
-    const Vec3 p[3] = {V[F[f][0]], V[F[f][1]], V[F[f][2]]};
-    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double twice_area = n.norm();
-    c.normal[f] = twice_area > 0 ? Vec3(n / twice_area) : Vec3::Zero();
-    double cot[3];
-    bool obtuse[3];
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
-      const double d = u.dot(w), s = u.cross(w).norm();
-      c.angle[f][k] = std::atan2(s, d);
-      cot[k] = s > 0 ? d / s : 0.0;
-      obtuse[k] = d < 0;
-    }
-    if (!mdsb) continue;
-    if (!(twice_area > 0)) {
-      c.laplace[f] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-      c.area[f] = {0, 0, 0};
-      continue;
-    }
-    const double A = 0.5 * twice_area;
-    const bool any_obtuse = obtuse[0] || obtuse[1] || obtuse[2];
-    for (int k = 0; k < 3; ++k) {
-      const int j = (k + 1) % 3, l = (k + 2) % 3;
-      // Edge k-j is opposite corner l, edge k-l opposite corner j.
-      const Vec3 ej = p[k] - p[j], el = p[k] - p[l];
-      c.laplace[f][k] = cot[l] * ej + cot[j] * el;
-      if (!any_obtuse)
-        c.area[f][k] = (ej.squaredNorm() * cot[l] + el.squaredNorm() * cot[j]) / 8.0;
-      else
-        c.area[f][k] = obtuse[k] ? A / 2 : A / 4;
-    }
-  }
-  return c;
+inline CornerTerms corner_terms(const Vec3* p, int k, bool mdsb) {
+  CornerTerms t;
+  const int j = (k + 1) % 3, l = (k + 2) % 3;
+  const Vec3 ekj = p[j] - p[k], ekl = p[l] - p[k], ejl = p[l] - p[j];
+  const Vec3 n = ekj.cross(ekl);
+  const double twice_area = n.norm();
+  t.angle = std::atan2(twice_area, ekj.dot(ekl));
+  if (!(twice_area > 0)) return t;
+  t.normal = n / twice_area;
+  if (!mdsb) return t;
+  // Cotangents at the other two corners: cot = dot / |cross| and |cross| = twice the area.
+  const double dk = ekj.dot(ekl), dj = -ekj.dot(ejl), dl = ekl.dot(ejl);
+  const double cot_j = dj / twice_area, cot_l = dl / twice_area;
+  // Edge k-j is opposite corner l, edge k-l opposite corner j.
+  t.laplace = -(cot_l * ekj + cot_j * ekl);
+  const double A = 0.5 * twice_area;
+  if (dk >= 0 && dj >= 0 && dl >= 0)
+    t.area = (ekj.squaredNorm() * cot_l + ekl.squaredNorm() * cot_j) / 8.0;
+  else
+    t.area = dk < 0 ? A / 2 : A / 4;
+  return t;
 }
 
 void finish_principal(CurvatureField& r, std::size_t v, double H, double K) {
@@ -145,7 +122,6 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
   const std::ptrdiff_t snv = static_cast<std::ptrdiff_t>(nv);
   const bool mdsb = o.method == CurvatureMethod::mdsb;
   const VertexFaces vf(nv, F);
-  const FaceCorners fc = face_corners(V, F, mdsb);
 
   CurvatureField r;
   r.mean.assign(nv, 0);
@@ -183,14 +159,13 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
       double area = 0, angle_sum = 0;
       Vec3 lap = Vec3::Zero();
       for (Index k = vf.begin(v); k < vf.end(v); ++k) {
-        const Index f = vf.face[k];
-        const int c = corner_of(F[f], v);
-        n += fc.angle[f][c] * fc.normal[f];
-        angle_sum += fc.angle[f][c];
-        if (mdsb) {
-          area += fc.area[f][c];
-          lap += fc.laplace[f][c];
-        }
+        const Triangle& t = F[vf.face[k]];
+        const Vec3 p[3] = {V[t[0]], V[t[1]], V[t[2]]};
+        const CornerTerms ct = corner_terms(p, corner_of(t, v), mdsb);
+        n += ct.angle * ct.normal;
+        angle_sum += ct.angle;
+        area += ct.area;
+        lap += ct.laplace;
       }
       if (n.norm() > 0) n.normalize();
       r.normals[v] = n;

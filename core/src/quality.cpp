@@ -81,10 +81,16 @@ QualityReport mesh_quality(const SurfaceArrays& arrays, const QualityOptions& o)
   r.areas.resize(F.size());
   r.aspect_ratios.resize(F.size());
   std::vector<double> longest(F.size());
-  std::vector<Vec3> area_moment(F.size()), volume_moment(F.size());
-  std::vector<double> volume6(F.size());
+  // Geometry sums per fixed chunk of faces, added in chunk order: the result does not depend on the
+  // number of threads (and no per-face moment arrays are needed).
+  constexpr std::ptrdiff_t kChunk = 8192;
+  const std::ptrdiff_t n_chunks = (nf + kChunk - 1) / kChunk;
+  std::vector<Vec3> chunk_am(static_cast<std::size_t>(n_chunks), Vec3::Zero()),
+      chunk_vm(static_cast<std::size_t>(n_chunks), Vec3::Zero());
+  std::vector<double> chunk_area(static_cast<std::size_t>(n_chunks), 0.0), chunk_v6(static_cast<std::size_t>(n_chunks), 0.0);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t f = 0; f < nf; ++f) {
+  for (std::ptrdiff_t ch = 0; ch < n_chunks; ++ch)
+  for (std::ptrdiff_t f = ch * kChunk; f < std::min(nf, (ch + 1) * kChunk); ++f) {
     const Vec3 &a = V[F[f][0]], &b = V[F[f][1]], &c = V[F[f][2]];
     r.angles_deg[f] = {corner_angle(a, b, c) * kDeg, corner_angle(b, c, a) * kDeg, corner_angle(c, a, b) * kDeg};
     const double area = 0.5 * area_vector(a, b, c).norm();
@@ -95,9 +101,11 @@ QualityReport mesh_quality(const SurfaceArrays& arrays, const QualityOptions& o)
     // inradius = 2A / perimeter; aspect = lmax / (2 sqrt(3) inradius) = lmax * perimeter / (4 sqrt(3) A).
     r.aspect_ratios[f] = area > 0 ? lmax * perimeter / (4.0 * std::sqrt(3.0) * area)
                                   : std::numeric_limits<double>::infinity();
-    area_moment[f] = area * (a + b + c) / 3.0;
-    volume6[f] = a.dot(b.cross(c));
-    volume_moment[f] = volume6[f] * (a + b + c) / 4.0;
+    const double v6 = a.dot(b.cross(c));
+    chunk_area[ch] += area;
+    chunk_am[ch] += area * (a + b + c) / 3.0;
+    chunk_v6[ch] += v6;
+    chunk_vm[ch] += v6 * (a + b + c) / 4.0;
   }
 
   // Unique edges by sorting the 3 m edge keys (integers: the order is unique, the parallel sort
@@ -123,9 +131,10 @@ QualityReport mesh_quality(const SurfaceArrays& arrays, const QualityOptions& o)
   }
 
   // Summaries and histograms.
-  std::vector<double> angles(3 * F.size());
-  for (std::size_t f = 0; f < F.size(); ++f)
-    for (int k = 0; k < 3; ++k) angles[3 * f + k] = r.angles_deg[f][k];
+  // The angles as one flat array (std::array<double, 3> is three contiguous doubles).
+  static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double));
+  const std::vector<double> angles(r.angles_deg.empty() ? nullptr : r.angles_deg.front().data(),
+                                   r.angles_deg.empty() ? nullptr : r.angles_deg.front().data() + 3 * F.size());
   r.angle = summarize(angles);
   r.area = summarize(r.areas);
   r.aspect_ratio = summarize(r.aspect_ratios);
@@ -177,11 +186,11 @@ QualityReport mesh_quality(const SurfaceArrays& arrays, const QualityOptions& o)
   // Geometry (fixed-order sums).
   double v6 = 0;
   Vec3 am = Vec3::Zero(), vm = Vec3::Zero();
-  for (std::size_t f = 0; f < F.size(); ++f) {
-    r.surface_area += r.areas[f];
-    am += area_moment[f];
-    v6 += volume6[f];
-    vm += volume_moment[f];
+  for (std::ptrdiff_t ch = 0; ch < n_chunks; ++ch) {
+    r.surface_area += chunk_area[ch];
+    am += chunk_am[ch];
+    v6 += chunk_v6[ch];
+    vm += chunk_vm[ch];
   }
   r.volume = v6 / 6.0;
   if (r.surface_area > 0) r.area_centroid = am / r.surface_area;

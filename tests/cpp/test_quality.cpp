@@ -1,5 +1,6 @@
 // Quality metrics and the topology summary on meshes with known answers.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -205,4 +206,19 @@ TEST(Topology, PinchedVertexIsNotManifold) {
   EXPECT_EQ(t.solid.nonmanifold_vertices, (std::vector<Index>{0}));
   EXPECT_EQ(t.components[0].genus, -1);
   EXPECT_FALSE(t.is_solid());
+}
+
+TEST(Quality, IndependentOfThreadCount) {
+  const SurfaceArrays t = torus(1.0, 0.35, 300, 120);  // 72,000 faces: several reduction chunks
+  omp_set_num_threads(1);
+  const QualityReport a = mesh_quality(t);
+  omp_set_num_threads(2);
+  const QualityReport b = mesh_quality(t);
+  EXPECT_EQ(a.volume, b.volume);
+  EXPECT_EQ(a.surface_area, b.surface_area);
+  EXPECT_EQ(a.volume_centroid, b.volume_centroid);
+  EXPECT_EQ(a.edge_lengths, b.edge_lengths);
+  EXPECT_EQ(a.angle_histogram.counts, b.angle_histogram.counts);
+  // Torus volume 2 pi^2 R r^2 (polygonal approximation slightly smaller).
+  EXPECT_NEAR(a.volume, 2 * kPi * kPi * 0.35 * 0.35, 0.01 * a.volume);
 }
