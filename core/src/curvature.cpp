@@ -99,6 +99,29 @@ inline CornerTerms corner_terms(const Vec3* p, int k, bool mdsb) {
   return t;
 }
 
+// Coefficients b of z = sum b_ij (x/h)^i (y/h)^j (monomials by total degree, x powers first).
+template <int D>
+Eigen::Matrix<double, (D + 1) * (D + 2) / 2, 1> fit_jet(const std::vector<Vec3>& local, double h) {
+  constexpr int N = (D + 1) * (D + 2) / 2;
+  Eigen::Matrix<double, N, N> AtA = Eigen::Matrix<double, N, N>::Zero();
+  Eigen::Matrix<double, N, 1> Atz = Eigen::Matrix<double, N, 1>::Zero(), mono;
+  for (const Vec3& q : local) {
+    const double x = q.x() / h, y = q.y() / h;
+    double xp[D + 1], yp[D + 1];
+    xp[0] = yp[0] = 1;
+    for (int k = 1; k <= D; ++k) {
+      xp[k] = xp[k - 1] * x;
+      yp[k] = yp[k - 1] * y;
+    }
+    int col = 0;
+    for (int t = 0; t <= D; ++t)
+      for (int i = t; i >= 0; --i) mono[col++] = xp[i] * yp[t - i];
+    AtA.noalias() += mono * mono.transpose();
+    Atz.noalias() += q.z() * mono;
+  }
+  return AtA.ldlt().solve(Atz);
+}
+
 void finish_principal(CurvatureField& r, std::size_t v, double H, double K) {
   const double disc = std::sqrt(std::max(H * H - K, 0.0));
   r.k1[v] = H + disc;
@@ -234,25 +257,13 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
         continue;
       }
       // Least squares by the normal equations of the scaled monomials (well conditioned: |x|, |y| <= 1),
-      // solved by a pivoted Cholesky (LDLT) on stack-sized matrices.
-      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 15, 15>;
-      using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 15, 1>;
-      Small AtA = Small::Zero(unknowns, unknowns);
-      SmallVec Atz = SmallVec::Zero(unknowns), mono(unknowns);
-      for (const Vec3& q : local) {
-        const double x = q.x() / h, y = q.y() / h, zz = q.z();
-        double xp[5] = {1, x, x * x, 0, 0}, yp[5] = {1, y, y * y, 0, 0};
-        for (int k = 3; k <= d; ++k) {
-          xp[k] = xp[k - 1] * x;
-          yp[k] = yp[k - 1] * y;
-        }
-        int col = 0;
-        for (int t = 0; t <= d; ++t)
-          for (int i = t; i >= 0; --i) mono[col++] = xp[i] * yp[t - i];
-        AtA.selfadjointView<Eigen::Lower>().rankUpdate(mono);
-        Atz += zz * mono;
+      // solved by a pivoted Cholesky (LDLT) on fixed-size matrices.
+      Eigen::Matrix<double, 15, 1> b;
+      switch (d) {
+        case 2: b.head<6>() = fit_jet<2>(local, h); break;
+        case 3: b.head<10>() = fit_jet<3>(local, h); break;
+        default: b = fit_jet<4>(local, h); break;
       }
-      const SmallVec b = AtA.selfadjointView<Eigen::Lower>().ldlt().solve(Atz);
       const double fx = b[1] / h, fy = b[2] / h, fxx = 2 * b[3] / (h * h), fxy = b[4] / (h * h),
                    fyy = 2 * b[5] / (h * h);
       const double W = std::sqrt(1 + fx * fx + fy * fy);
