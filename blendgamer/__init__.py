@@ -18,11 +18,14 @@ bl_info = {
     "support": "COMMUNITY",
 }
 
-from . import properties, topology_ops, panels  # noqa: E402
+from . import (boundary_ops, boundary_panel, boundary_props, domain_ops, domain_props,  # noqa: E402
+               metadata, migrate_blendgamer2, panels, properties, topology_ops)
 from . import quality_props, quality_ops, quality_panels  # noqa: E402  (Mesh Quality additions)
 
-# Registration order: data first (operators and panels refer to it), layout last.
-_modules = (properties, quality_props, topology_ops, quality_ops, panels, quality_panels)
+# Registration order: data first (operators and panels refer to it), layout last; the Mesh
+# Quality sub-panels after panels (their parent).
+_modules = (boundary_props, domain_props, migrate_blendgamer2, properties, quality_props, topology_ops,
+            boundary_ops, domain_ops, quality_ops, metadata, boundary_panel, panels, quality_panels)
 
 
 def register():
