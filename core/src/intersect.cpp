@@ -14,6 +14,7 @@ namespace gamer {
 
 using predicates::orient2d;
 using predicates::orient3d;
+using predicates::triangle_degenerate;
 
 namespace {
 
@@ -146,17 +147,18 @@ void check_indices(const SurfaceArrays& a) {
 
 }  // namespace
 
-bool segment_intersects_triangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q, const Vec3& r) {
+bool predicates::segment_intersects_triangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q,
+                                             const Vec3& r) {
   if (triangle_degenerate(p, q, r)) return false;
   return segment_triangle_signed(a, b, orient3d(p, q, r, a), orient3d(p, q, r, b), p, q, r);
 }
 
-bool triangles_intersect(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u) {
+bool predicates::triangles_intersect(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u) {
   if (triangle_degenerate(t[0], t[1], t[2]) || triangle_degenerate(u[0], u[1], u[2])) return false;
   return triangles_meet(t.data(), u.data());
 }
 
-bool triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r) {
+bool predicates::triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r) {
   int i, j, o;
   return !projection(p, q, r, i, j, o);
 }

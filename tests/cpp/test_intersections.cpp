@@ -10,6 +10,8 @@
 #include "gamer/primitives.h"
 
 using namespace gamer;
+using predicates::triangle_degenerate;
+using predicates::triangles_intersect;
 
 namespace {
 

@@ -42,7 +42,6 @@ namespace predicates {
 int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 // Sign of (b - a) x (c - a) in the plane: +1 when a, b, c turn counter-clockwise. Exact.
 int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
-}  // namespace predicates
 
 // True when the closed segment ab and the closed triangle pqr share a point (exact). False for an
 // exactly degenerate (collinear) triangle.
@@ -51,6 +50,9 @@ bool segment_intersects_triangle(const Vec3& a, const Vec3& b, const Vec3& p, co
 bool triangles_intersect(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u);
 // True when the triangle's corners are exactly collinear (or coincide).
 bool triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r);
+}  // namespace predicates
+// (The tetrahedralization branch has its own gamer::triangles_intersect & co. in
+// triangle_intersection.h; these live in gamer::predicates until the two are reconciled.)
 
 struct SelfIntersectionOptions {
   ProgressCallback progress;  // optional; returning false throws gamer::Cancelled
