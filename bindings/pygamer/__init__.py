@@ -12,3 +12,7 @@ from .smoothing import (  # noqa: F401
     orient_outward, refine, scale, smooth_surface, split_components, transform, translate)
 from .molecules import (enclosing_box, enclosing_sphere, label_surfaces, molecular_surface,  # noqa: F401
                         read_molecule, read_volume, volume_surface)
+from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvature,  # noqa: F401
+                     plot_values_histogram,
+                     plot_report, plot_valence, report, self_intersections, surface_distance,
+                     topology_summary, write_report)
