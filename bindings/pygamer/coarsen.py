@@ -5,7 +5,7 @@ from . import _core
 
 #: Why a vertex whose criterion was met was kept (the strings of stats["kept_reasons"]).
 KEEP_REASONS = ("boundary", "nonmanifold", "marker_interface", "masked", "no_valid_triangulation",
-                "inconsistent_orientation")
+                "inconsistent_orientation", "would_lower_min_angle")
 
 
 def _mesh(mesh):

@@ -20,6 +20,7 @@ const char* to_string(KeepReason r) {
     case KeepReason::masked: return "masked";
     case KeepReason::no_valid_triangulation: return "no_valid_triangulation";
     case KeepReason::inconsistent_orientation: return "inconsistent_orientation";
+    case KeepReason::would_lower_min_angle: return "would_lower_min_angle";
   }
   return "unknown";
 }
@@ -112,11 +113,15 @@ std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
 }
 
 constexpr double kRidgeCos = 0.90630778703665;  // cos 25 degrees
+// Coarsening never lowers the smallest angle below min(15 degrees, what it was): removals and the
+// local smoothing after them are refused where they would.
+constexpr double kAngleFloor = 15.0 * 3.14159265358979323846 / 180.0;
 
 // Local smoothing after a pass: GAMer smooths the old 1-ring of each removed vertex with its
 // LST-damped angle-weighted move; smooth_vertices (smooth.h) is that move without flips. Masked
 // vertices are left out. A face that the move would fold (its normal turning by more than 90
-// degrees) gets its corners put back, so the no-fold guarantee of the re-triangulation survives.
+// degrees) or whose smallest angle would drop below min(15 degrees, what it had) gets its corners
+// put back, so the guarantees of the re-triangulation survive.
 void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, int rings,
                      const std::vector<bool>* mask, SmoothWorkspace& ws) {
   std::vector<VertexId> list;
@@ -158,6 +163,14 @@ void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterat
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   std::vector<Vec3> old_normal(faces.size());
   for (std::size_t i = 0; i < faces.size(); ++i) old_normal[i] = face_area_vector(m, faces[i]);
+  // The smallest angle each face may end with: what it had, or 15 degrees if it had more, so the
+  // smoothing never lowers the mesh's minimum angle below min(15 degrees, its minimum before).
+  auto min_angle = [&](FaceId f) {
+    const auto a = face_angles(m, f);
+    return std::min({a[0], a[1], a[2]});
+  };
+  std::vector<double> angle_floor(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) angle_floor[i] = std::min(kAngleFloor, min_angle(faces[i]));
   VertexSmoothOptions so;
   so.iterations = iterations;
   so.rings = rings;
@@ -175,7 +188,7 @@ void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterat
   for (int round = 0; round < 3; ++round) {
     bool any = false;
     for (std::size_t i = 0; i < faces.size(); ++i)
-      if (!(face_area_vector(m, faces[i]).dot(old_normal[i]) > 0)) {
+      if (!(face_area_vector(m, faces[i]).dot(old_normal[i]) > 0) || min_angle(faces[i]) < angle_floor[i]) {
         for (Index v : m.vertices(faces[i])) revert(v);
         any = true;
       }
@@ -293,6 +306,16 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       const PolygonTriangulation tri = triangulate_polygon(poly, popt, &scratch);
       if (!tri.ok) {
         reason[vi] = static_cast<std::uint8_t>(KeepReason::no_valid_triangulation);
+        continue;
+      }
+      // Coarsening must not make the mesh worse than min(15 degrees, what the star had).
+      double star_min = kAngleFloor;
+      for (FaceId f : star.faces) {
+        const auto a = face_angles(mesh, f);
+        star_min = std::min({star_min, a[0], a[1], a[2]});
+      }
+      if (tri.min_angle < star_min) {
+        reason[vi] = static_cast<std::uint8_t>(KeepReason::would_lower_min_angle);
         continue;
       }
       // Remove v and its star, then fill the link polygon with the common marker.

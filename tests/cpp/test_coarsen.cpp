@@ -335,5 +335,33 @@ TEST(Coarsen, ReasonNamesAreStable) {
   EXPECT_STREQ(to_string(KeepReason::no_valid_triangulation), "no_valid_triangulation");
 }
 
+// Removing the centre of a flat regular n-gon fan re-triangulates the n-gon, whose best
+// triangulation has a smallest angle of 180/n degrees (every triangle of a convex regular polygon
+// has an inscribed angle that is a multiple of 180/n). The fan's own angles are 360/n and
+// 90 - 180/n, so for n = 16 the removal would drop the minimum from min(15, 22.5) = 15 to 11.25
+// degrees and must be refused; for n = 6 (30 >= 15) it goes ahead.
+TEST(CoarsenDense, RefusesARemovalThatWouldLowerTheMinimumAngle) {
+  for (int n : {16, 6}) {
+    SurfaceArrays a;
+    a.vertices.push_back(Vec3::Zero());
+    for (int i = 0; i < n; ++i)
+      a.vertices.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0.0);
+    for (int i = 0; i < n; ++i) a.faces.push_back({0, Index(1 + i), Index(1 + (i + 1) % n)});
+    SurfaceMesh m = surface_from_arrays(a);
+    CoarsenDenseOptions o;
+    o.rate = 1e30;  // every vertex is a candidate; the ring is boundary and stays anyway
+    const CoarsenStats s = coarsen_dense(m, o);
+    m.validate();
+    if (n == 16) {
+      EXPECT_TRUE(m.alive(VertexId(0)));
+      EXPECT_EQ(reason_of(s, 0), KeepReason::would_lower_min_angle);
+      EXPECT_STREQ(to_string(KeepReason::would_lower_min_angle), "would_lower_min_angle");
+    } else {
+      EXPECT_FALSE(m.alive(VertexId(0)));
+      EXPECT_GE(s.min_angle_after_deg, 15.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gamer

@@ -44,6 +44,7 @@ enum class KeepReason : std::uint8_t {
   masked = 3,
   no_valid_triangulation = 4,
   inconsistent_orientation = 5,  // two incident faces disagree on orientation
+  would_lower_min_angle = 6,     // the best re-triangulation has an angle below min(15 deg, the star's)
 };
 const char* to_string(KeepReason r);
 
