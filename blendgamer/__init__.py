@@ -19,11 +19,12 @@ bl_info = {
 }
 
 from . import (boundary_ops, boundary_panel, boundary_props, domain_ops, domain_props,  # noqa: E402
-               metadata, migrate_blendgamer2, panels, properties, topology_ops)
+               metadata, migrate_blendgamer2, panels, properties, tet_ops, tet_props,
+               topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last.
-_modules = (boundary_props, domain_props, migrate_blendgamer2, properties, topology_ops,
-            boundary_ops, domain_ops, metadata, boundary_panel, panels)
+_modules = (boundary_props, domain_props, tet_props, migrate_blendgamer2, properties, topology_ops,
+            boundary_ops, domain_ops, tet_ops, metadata, boundary_panel, panels)
 
 
 def register():

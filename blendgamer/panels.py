@@ -4,7 +4,7 @@ import textwrap
 import bpy
 from bpy.types import Panel
 
-from . import _pygamer, boundary_panel, info
+from . import _pygamer, boundary_panel, info, tet_panel
 
 
 class GAMerPanelMixin:
@@ -103,8 +103,7 @@ class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
 
     def draw(self, context):
         boundary_panel.draw_domains(self.layout, context)
-        _placeholder(self.layout, "Arrives in a later release:", "TetGen quality settings",
-                     "and export")
+        tet_panel.draw_tet_settings(self.layout, context)
 
 
 class GAMER_PT_info(GAMerPanelMixin, Panel):

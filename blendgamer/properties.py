@@ -13,6 +13,7 @@ from bpy.types import PropertyGroup
 from .boundary_props import GAMerBoundary
 from .domain_props import GAMerDomain
 from .migrate_blendgamer2 import GAMerBlendGAMer2Settings
+from .tet_props import GAMerTetSettings
 
 # Counts are stored in 32-bit ints (Blender IntProperty).
 _INT_MAX = 2**31 - 1
@@ -106,6 +107,8 @@ class GAMerSceneSettings(PropertyGroup):
     active_domain_index: IntProperty(
         name="Active Domain", description="Highlighted row of the domain list (an index into "
         "bpy.data.objects)", default=0, min=0, max=_INT_MAX)
+    tet: PointerProperty(type=GAMerTetSettings, name="Tetrahedralization",
+                         description="Tetrahedralization settings and the last result")
     blendgamer2: PointerProperty(type=GAMerBlendGAMer2Settings, name="BlendGAMer 2 Settings",
                                  description="Settings migrated from a BlendGAMer 2 file")
 

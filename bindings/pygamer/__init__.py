@@ -6,3 +6,4 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 """
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
+from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402

@@ -1,0 +1,106 @@
+"""Tetrahedralization of SurfaceMesh domains into a TetMesh, and writing it in FEM formats.
+
+    import pygamer
+    box.domain_marker = 1                 # cytosol
+    sphere.is_hole = True                 # or sphere.domain_marker = 2 for a second region
+    tets, stats = pygamer.tetrahedralize([box, sphere], max_radius_edge_ratio=1.3)
+    paths = pygamer.write_tet(tets, "out/cell", formats=("dolfin_xml", "xdmf", "vtu"))
+
+A thin layer over pygamer._core.tetrahedralize (docs/tetrahedralization.md): each SurfaceMesh gives
+one domain (its vertices, faces, face markers and domain settings domain_marker, is_hole, max_volume,
+region_point); options are the fields of pygamer._core.TetOptions as keywords.
+"""
+import os
+
+import numpy as np
+
+from . import _core
+from ._core import SurfaceMesh, TetMesh
+
+# Format key -> (writer, the file name it is given from the stem).
+_WRITERS = {
+    "dolfin_xml": (_core.write_dolfin_xml, ".xml"),
+    "xdmf": (_core.write_xdmf, ".xdmf"),
+    "vtu": (_core.write_vtu, ".vtu"),
+    "gmsh": (_core.write_gmsh, ".msh"),
+    "tetgen": (_core.write_tetgen, ""),          # stem.node, stem.ele, stem.face
+    "comsol": (_core.write_comsol_mphtxt, ".mphtxt"),
+}
+FORMATS = tuple(_WRITERS)
+
+
+def domain_dict(surface):
+    """The _core.tetrahedralize domain dict of a SurfaceMesh (its arrays and domain settings)."""
+    if not isinstance(surface, SurfaceMesh):
+        raise TypeError(f"expected a pygamer.SurfaceMesh, got {type(surface).__name__}")
+    return {"V": surface.vertices, "F": surface.faces, "markers": surface.markers,
+            "marker": surface.domain_marker, "is_hole": surface.is_hole,
+            "max_volume": surface.max_volume, "region_point": surface.region_point}
+
+
+def tet_mesh_from_result(result):
+    """A TetMesh from the dict _core.tetrahedralize returns (vertices, cells, cell_markers, faces,
+    face_markers). Unmarked faces (marker 0) are not kept: TetMesh holds marked faces only."""
+    faces = np.asarray(result["faces"])
+    markers = np.asarray(result["face_markers"])
+    keep = markers != 0
+    return TetMesh.from_arrays(result["vertices"], result["cells"], result["cell_markers"],
+                               faces[keep], markers[keep])
+
+
+def tetrahedralize(surfaces, progress=None, **options):
+    """Tetrahedralize closed surfaces; returns (TetMesh, stats).
+
+    surfaces  a SurfaceMesh or a list of them, one per domain (nested ones allowed: a box around
+              organelles); each uses its domain_marker (the cell marker of its tets), is_hole
+              (no tets inside), max_volume (None = no bound) and region_point (None = found
+              automatically). Face markers become the markers of the boundary/interface faces.
+    progress  optional callable(fraction, message) -> bool; returning False cancels
+              (pygamer.Cancelled is raised).
+    options   fields of pygamer._core.TetOptions: max_radius_edge_ratio=1.3,
+              min_dihedral_angle=10, optimization_level=2, keep_input_surface=True,
+              max_volume=None, second_order=False, time_limit=0 (none), quality=True, ...
+
+    stats is the core's stats dict (counts, switches, region points, timings) plus
+    "unmarked_faces" (boundary/interface faces with marker 0, which the TetMesh does not keep)
+    and, with second_order, "edge_nodes" ((c, 6) int32, mid-edge vertices per cell).
+    Raises MeshError (invalid input, naming the domain and faces; TetGen errors and crashes),
+    Cancelled, TypeError for unknown options or non-SurfaceMesh domains.
+    """
+    if isinstance(surfaces, SurfaceMesh):
+        surfaces = [surfaces]
+    domains = [domain_dict(s) for s in surfaces]
+    if not domains:
+        raise ValueError("tetrahedralize: no surfaces given")
+    result = _core.tetrahedralize(domains, progress=progress, **options)
+    stats = dict(result["stats"])
+    stats["unmarked_faces"] = int(np.count_nonzero(np.asarray(result["face_markers"]) == 0))
+    if "edge_nodes" in result:
+        stats["edge_nodes"] = result["edge_nodes"]
+    return tet_mesh_from_result(result), stats
+
+
+def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_names=None):
+    """Write a TetMesh in each of `formats` (keys of pygamer.TET_FORMATS: dolfin_xml, xdmf, vtu,
+    gmsh, tetgen, comsol) to path_stem + the format's extension (.xml, .xdmf + .h5, .vtu +
+    _faces.vtu, .msh, .node/.ele/.face, .mphtxt). cell_names / face_names ({marker: name}) name the
+    Gmsh physical groups. Returns the list of files written. Raises ValueError for an unknown
+    format and FileError when a file cannot be written."""
+    if isinstance(formats, str):
+        formats = (formats,)
+    unknown = [f for f in formats if f not in _WRITERS]
+    if unknown:
+        raise ValueError(f"write_tet: unknown format(s) {', '.join(map(repr, unknown))} "
+                         f"(known: {', '.join(FORMATS)})")
+    if not isinstance(mesh, TetMesh):
+        raise TypeError(f"write_tet: expected a pygamer.TetMesh, got {type(mesh).__name__}")
+    stem = os.fspath(path_stem)
+    arrays = (mesh.vertices, mesh.cells, mesh.cell_markers, mesh.faces, mesh.face_markers)
+    written = []
+    for key in formats:
+        writer, ext = _WRITERS[key]
+        if key == "gmsh":
+            written += writer(stem + ext, *arrays, cell_names=cell_names, face_names=face_names)
+        else:
+            written += writer(stem + ext, *arrays)
+    return written

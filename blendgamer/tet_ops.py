@@ -1,0 +1,350 @@
+"""Tetrahedralization operator: gamer.tetrahedralize ("Tetrahedralize").
+
+Thin: read every domain object of the scene (domain_props.scene_domains) in world coordinates
+through mesh_io, hand them to pygamer.tetrahedralize with the scene's settings (Scene.gamer.tet,
+tet_props.py), write the chosen files, optionally add the marked boundary faces of the result as an
+object for inspection, and put a status line into Scene.gamer.tet. TetGen runs in a child process
+(core), so a TetGen crash becomes an ERROR report; on any failure no object, mesh or collection of
+the file is changed (only the status line says what went wrong).
+
+Run from the panel (invoke), the work goes to a worker thread while a modal timer shows the
+progress (window_manager.progress_*); Esc cancels it through the progress callback. From scripts
+(execute) it runs synchronously. The last result is kept in `last_result` for scripts and tests.
+"""
+import os
+import re
+import threading
+
+import bpy
+import numpy as np
+from bpy.types import Operator
+
+from . import _pygamer, mesh_io, metadata
+from .domain_props import domain_settings, scene_domains
+from .tet_props import FORMAT_KEYS
+
+RESULT_COLLECTION = "GAMer tetrahedralization"
+
+# {"mesh": pygamer.TetMesh, "stats": dict, "quality": dict, "files": [paths], "object": name or None}
+last_result = None
+
+
+class TetPrepError(ValueError):
+    """The scene cannot be tetrahedralized as set up; the message says what to change."""
+
+
+def _identifier(text):
+    """An MDL identifier from a Blender name (letters, digits, _; not starting with a digit)."""
+    s = re.sub(r"[^A-Za-z0-9_]", "_", text)
+    return s if s and not s[0].isdigit() else "_" + s
+
+
+def read_domains(scene):
+    """[(object name, mesh_io.MeshArrays in world coordinates, domain_settings(obj),
+    [(boundary marker, boundary name)])] of the scene's domains (plain data, so a modal run does
+    not depend on the objects staying alive); raises TetPrepError naming the object that cannot
+    be read."""
+    objs = scene_domains(scene)
+    if not objs:
+        raise TetPrepError("the scene has no domains: add closed mesh objects to the domain list")
+    triangulate = scene.gamer.ngon_handling == 'TRIANGULATE'
+    out = []
+    for obj in objs:
+        try:
+            arrays = mesh_io.read_mesh(obj, world=True, triangulate=triangulate)
+        except mesh_io.MeshIOError as exc:
+            raise TetPrepError(str(exc)) from exc
+        if len(arrays.faces) == 0:
+            raise TetPrepError(f"domain '{obj.name}' has no faces; a domain must be a closed surface")
+        out.append((obj.name, arrays, domain_settings(obj),
+                    [(int(b.marker), b.name) for b in obj.gamer.boundaries]))
+    return out
+
+
+def build_surfaces(pygamer, domains):
+    """pygamer.SurfaceMesh per domain with its domain settings (world coordinates)."""
+    surfaces = []
+    for _, arrays, s, _ in domains:
+        mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
+        mesh.domain_marker = s["marker"]
+        mesh.is_hole = s["is_hole"]
+        mesh.max_volume = _f32(s["max_volume"])
+        mesh.region_point = s["region_point"]
+        surfaces.append(mesh)
+    return surfaces
+
+
+def _f32(value):
+    """The number a user typed into a (32-bit) FloatProperty: its shortest decimal, so 1.3 reaches
+    TetGen as 1.3 and not as 1.2999999523."""
+    return None if value is None else float(str(np.float32(value)))
+
+
+def tet_options(settings):
+    """The pygamer.tetrahedralize keywords of Scene.gamer.tet."""
+    return {
+        "quality": bool(settings.quality),
+        "max_radius_edge_ratio": _f32(settings.max_radius_edge_ratio),
+        "min_dihedral_angle": _f32(settings.min_dihedral_angle),
+        "optimization_level": int(settings.optimization_level),
+        "keep_input_surface": bool(settings.keep_input_surface),
+        "max_volume": _f32(settings.max_volume) if settings.use_max_volume else None,
+        "second_order": bool(settings.second_order),
+        "time_limit": _f32(settings.time_limit),
+    }
+
+
+def chosen_formats(settings):
+    return [key for prop, key in FORMAT_KEYS.items() if getattr(settings, prop)]
+
+
+def output_stem(settings):
+    """Absolute path stem of the files to write, or None when no format is chosen; raises
+    TetPrepError for an unusable folder or name."""
+    if not chosen_formats(settings) and not settings.write_mcell:
+        return None
+    name = settings.file_name.strip()
+    if not name or os.sep in name or (os.altsep and os.altsep in name):
+        raise TetPrepError(f"file name '{settings.file_name}' is empty or contains a path "
+                           "separator; give a plain base name such as 'cell_mesh'")
+    folder = settings.output_dir or "//"
+    if folder.startswith("//") and not bpy.data.filepath:
+        raise TetPrepError(f"output folder '{folder}' is relative to the .blend file, which is not "
+                           "saved yet: save the file or choose an absolute output folder")
+    folder = os.path.abspath(bpy.path.abspath(folder))
+    return os.path.join(folder, name)
+
+
+def name_domains(message, names):
+    """Adds the object names to the core's "domain N" / "domains N and M" in an error message."""
+    def one(i):
+        i = int(i)
+        return f"{i} ('{names[i]}')" if 0 <= i < len(names) else str(i)
+    message = re.sub(r"\bdomains (\d+) and (\d+)",
+                     lambda m: f"domains {one(m.group(1))} and {one(m.group(2))}", message)
+    return re.sub(r"\bdomain (\d+)\b(?! \()", lambda m: f"domain {one(m.group(1))}", message)
+
+
+def write_files(pygamer, stem, settings, mesh, domains):
+    """Writes the chosen formats; returns the list of paths."""
+    os.makedirs(os.path.dirname(stem), exist_ok=True)
+    cell_names, face_names = {}, {}
+    for name, _, s, boundaries in domains:
+        if not s["is_hole"]:
+            cell_names.setdefault(s["marker"], name)
+        for marker, bname in boundaries:
+            face_names.setdefault(marker, bname)
+    files = pygamer.write_tet(mesh, stem, formats=chosen_formats(settings),
+                              cell_names=cell_names, face_names=face_names)
+    if settings.write_mcell:
+        for name, arrays, _, boundaries in domains:
+            regions = {marker: _identifier(bname) for marker, bname in boundaries}
+            files += pygamer._core.write_mcell_mdl(
+                f"{stem}_{_identifier(name)}.mdl", arrays.vertices, arrays.faces,
+                arrays.markers, object_name=_identifier(name), face_names=regions)
+    return files
+
+
+def load_boundary_object(name, mesh):
+    """The marked faces of a TetMesh as a mesh object (gamer_marker = face marker) in the collection
+    RESULT_COLLECTION; an earlier object of that name in it is replaced. Returns the object."""
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    used, inverse = np.unique(faces.ravel(), return_inverse=True)
+    V = np.asarray(mesh.vertices)[used]
+    F = inverse.reshape(-1, 3).astype(np.int32)
+    coll = bpy.data.collections.get(RESULT_COLLECTION)
+    if coll is None:
+        coll = bpy.data.collections.new(RESULT_COLLECTION)
+    if bpy.context.scene.collection.children.get(coll.name) is None:
+        bpy.context.scene.collection.children.link(coll)
+    old = coll.objects.get(name)
+    if old is not None:
+        old_mesh = old.data
+        bpy.data.objects.remove(old)
+        if old_mesh.users == 0:
+            bpy.data.meshes.remove(old_mesh)
+    return mesh_io.new_object(name, V, F, np.asarray(mesh.face_markers, dtype=np.int32),
+                              collection=coll)
+
+
+class _Job:
+    """One tetrahedralization: inputs read in the main thread; `run` may go to a worker thread
+    (pygamer releases the GIL; the progress callback only stores numbers)."""
+
+    def __init__(self, pygamer, surfaces, options):
+        self.pygamer, self.surfaces, self.options = pygamer, surfaces, options
+        self.fraction, self.message = 0.0, "starting"
+        self.cancel = False
+        self.result = None
+        self.error = None
+        self.on_progress = None
+
+    def progress(self, fraction, message):
+        self.fraction, self.message = float(fraction), message
+        if self.on_progress is not None:
+            self.on_progress(self.fraction)
+        return not self.cancel
+
+    def run(self):
+        try:
+            self.result = self.pygamer.tetrahedralize(self.surfaces, progress=self.progress,
+                                                      **self.options)
+        except BaseException as exc:  # noqa: B902 - reported to the main thread
+            self.error = exc
+
+
+def status_text(stats, quality, files, stem):
+    text = (f"{stats['num_vertices']} vertices, {stats['num_cells']} tets, "
+            f"min dihedral {quality['min_dihedral']:.1f}°, max {quality['max_dihedral']:.1f}°, "
+            f"{quality['num_slivers']} slivers")
+    if files:
+        text += f"; {len(files)} files in {os.path.dirname(stem)}"
+    return text
+
+
+class GAMER_OT_tetrahedralize(Operator):
+    """Tetrahedralize the domains of the scene with TetGen and write the chosen mesh files
+    (Esc cancels)"""
+    bl_idname = "gamer.tetrahedralize"
+    bl_label = "Tetrahedralize"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    _timer = None
+    _thread = None
+    _job = None
+    _prep = None
+
+    @classmethod
+    def poll(cls, context):
+        if not metadata.poll_writable(cls):
+            return False
+        if not scene_domains(context.scene):
+            cls.poll_message_set("No domains: add closed mesh objects to the domain list")
+            return False
+        return True
+
+    # ---- the steps shared by execute and the modal run -------------------------------------
+
+    def _fail(self, context, message):
+        settings = context.scene.gamer.tet
+        settings.status = message
+        settings.status_error = True
+        self.report({'ERROR'}, f"Tetrahedralize: {message}")
+        return {'CANCELLED'}
+
+    def _prepare(self, context):
+        """(job, domains, stem) or raises TetPrepError / PygamerUnavailable / MeshError."""
+        pygamer = _pygamer.load()
+        settings = context.scene.gamer.tet
+        stem = output_stem(settings)
+        domains = read_domains(context.scene)
+        try:
+            surfaces = build_surfaces(pygamer, domains)
+        except (pygamer.MeshError, ValueError) as exc:
+            raise TetPrepError(str(exc)) from exc
+        return _Job(pygamer, surfaces, tet_options(settings)), domains, stem
+
+    def _finish(self, context, job, domains, stem):
+        global last_result
+        names = [d[0] for d in domains]
+        pygamer = job.pygamer
+        if isinstance(job.error, pygamer.Cancelled):
+            return self._fail(context, "cancelled; nothing was changed")
+        if job.error is not None:
+            if isinstance(job.error, (pygamer.MeshError, ValueError, TypeError)):
+                return self._fail(context, name_domains(str(job.error), names))
+            return self._fail(context, f"{type(job.error).__name__}: {job.error}")
+        mesh, stats = job.result
+        quality = pygamer._core.tet_quality(mesh.vertices, mesh.cells)
+        files = []
+        if stem is not None:
+            try:
+                files = write_files(pygamer, stem, context.scene.gamer.tet, mesh, domains)
+            except (OSError, pygamer.MeshError, ValueError) as exc:
+                return self._fail(context, f"the mesh was made but writing failed: {exc}")
+        settings = context.scene.gamer.tet
+        obj_name = None
+        if settings.load_result:
+            obj_name = load_boundary_object(f"{settings.file_name or 'gamer_tetmesh'}_boundary",
+                                            mesh).name
+        settings.status = status_text(stats, quality, files, stem or "")
+        settings.status_error = False
+        settings.result_files = "; ".join(files)
+        settings.result_vertices = int(stats["num_vertices"])
+        settings.result_cells = int(stats["num_cells"])
+        settings.result_min_dihedral = float(quality["min_dihedral"])
+        settings.result_max_dihedral = float(quality["max_dihedral"])
+        settings.result_slivers = int(quality["num_slivers"])
+        metadata.stamp(None, context.scene)
+        last_result = {"mesh": mesh, "stats": stats, "quality": quality, "files": files,
+                       "object": obj_name}
+        self.report({'INFO'}, "Tetrahedralize: " + settings.status)
+        return {'FINISHED'}
+
+    # ---- synchronous (scripts, tests) ------------------------------------------------------
+
+    def execute(self, context):
+        try:
+            job, domains, stem = self._prepare(context)
+        except (TetPrepError, _pygamer.PygamerUnavailable) as exc:
+            return self._fail(context, str(exc))
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        job.on_progress = lambda f: wm.progress_update(int(100 * f))
+        try:
+            job.run()
+        finally:
+            wm.progress_end()
+        return self._finish(context, job, domains, stem)
+
+    # ---- modal (the panel button): worker thread, timer, Esc cancels -----------------------
+
+    def invoke(self, context, event):
+        try:
+            job, domains, stem = self._prepare(context)
+        except (TetPrepError, _pygamer.PygamerUnavailable) as exc:
+            return self._fail(context, str(exc))
+        self._job, self._prep = job, (domains, stem)
+        self._thread = threading.Thread(target=job.run, name="gamer-tetrahedralize", daemon=True)
+        wm = context.window_manager
+        wm.progress_begin(0, 100)
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.modal_handler_add(self)
+        self._thread.start()
+        context.workspace.status_text_set("Tetrahedralizing (Esc cancels)")
+        return {'RUNNING_MODAL'}
+
+    def modal(self, context, event):
+        job = self._job
+        if event.type == 'ESC':
+            job.cancel = True
+        if event.type != 'TIMER':
+            return {'RUNNING_MODAL'}
+        wm = context.window_manager
+        wm.progress_update(int(100 * job.fraction))
+        context.workspace.status_text_set(
+            f"Tetrahedralizing: {job.message} ({100 * job.fraction:.0f}%) - Esc cancels")
+        if self._thread.is_alive():
+            return {'RUNNING_MODAL'}
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        context.workspace.status_text_set(None)
+        domains, stem = self._prep
+        self._job = self._prep = self._thread = self._timer = None
+        result = self._finish(context, job, domains, stem)
+        for area in context.screen.areas:
+            area.tag_redraw()
+        return result
+
+
+_classes = (GAMER_OT_tetrahedralize,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

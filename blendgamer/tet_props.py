@@ -1,0 +1,119 @@
+"""Tetrahedralization settings and the last result (Scene.gamer.tet), no behaviour.
+
+The per-domain settings (hole, marker, volume constraint, region point) live on each object
+(domain_props.GAMerDomain); this group holds what applies to the whole run: TetGen quality bounds
+and switches, the files to write and the status line of the last run. Defaults are the core's
+(gamer/tetrahedralize.h, docs/tetrahedralization.md). See docs/blender-tetrahedralization.md.
+"""
+import bpy
+from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
+from bpy.types import PropertyGroup
+
+# (property name, file format label, description); the order of the checkboxes in the panel.
+FORMATS = (
+    ("write_dolfin", "DOLFIN XML", "Legacy FEniCS/DOLFIN XML (<name>.xml) with cell and facet markers"),
+    ("write_xdmf", "XDMF + HDF5", "XDMF + HDF5 (<name>.xdmf, <name>.h5) with cell_tags and facet_tags "
+     "as dolfinx reads them"),
+    ("write_vtu", "VTU", "VTK XML unstructured grid (<name>.vtu) with cell markers, plus the marked "
+     "boundary faces (<name>_faces.vtu)"),
+    ("write_gmsh", "Gmsh MSH", "Gmsh MSH 4.1 (<name>.msh) with physical groups from the markers"),
+    ("write_tetgen", "TetGen", "TetGen .node/.ele/.face files"),
+    ("write_comsol", "COMSOL mphtxt", "COMSOL text mesh (<name>.mphtxt)"),
+    ("write_mcell", "MCell MDL", "MCell MDL geometry of each domain surface (<name>_<object>.mdl) "
+     "with surface regions from the face markers"),
+)
+# Property name -> format key of pygamer.write_tet (MCell is written by the operator from the
+# surfaces, not from the tet mesh).
+FORMAT_KEYS = {"write_dolfin": "dolfin_xml", "write_xdmf": "xdmf", "write_vtu": "vtu",
+               "write_gmsh": "gmsh", "write_tetgen": "tetgen", "write_comsol": "comsol"}
+
+_INT_MAX = 2**31 - 1
+
+
+def _fmt(name, label, description, default=False):
+    return BoolProperty(name=label, description=description, default=default)
+
+
+class GAMerTetSettings(PropertyGroup):
+    """Scene.gamer.tet: options of gamer.tetrahedralize and its last result."""
+    quality: BoolProperty(
+        name="Quality Refinement", default=True,
+        description="Refine the mesh until the radius-edge ratio and minimum dihedral angle "
+        "bounds hold (TetGen q); off: constrained Delaunay tetrahedralization only")
+    max_radius_edge_ratio: FloatProperty(
+        name="Max Radius-Edge Ratio", default=1.3, min=1.0, soft_max=3.0, precision=3,
+        description="Bound on circumradius / shortest edge of every tetrahedron (TetGen q<ratio>)")
+    min_dihedral_angle: FloatProperty(
+        name="Min Dihedral Angle", default=10.0, min=0.0, max=70.0, precision=1,
+        description="Smallest dihedral angle TetGen aims for, in degrees (TetGen q<ratio>/<angle>)")
+    optimization_level: IntProperty(
+        name="Optimization Level", default=2, min=0, max=10,
+        description="Mesh optimisation level after refinement, 0 = none (TetGen O<level>)")
+    keep_input_surface: BoolProperty(
+        name="Keep Input Surface", default=True,
+        description="Add no points on the input surfaces, so the marked faces come back unchanged "
+        "(TetGen Y)")
+    use_max_volume: BoolProperty(
+        name="Global Max Volume", default=False,
+        description="Limit the volume of every tetrahedron (TetGen a<volume>); the per-domain "
+        "constraints apply as well")
+    max_volume: FloatProperty(
+        name="Max Volume", default=1.0, min=0.0, soft_min=1e-6,
+        description="Largest tetrahedron volume anywhere (mesh units cubed)")
+    second_order: BoolProperty(
+        name="Second Order", default=False,
+        description="10-node tetrahedra (TetGen o2); the mid-edge nodes are added to the mesh")
+    time_limit: FloatProperty(
+        name="Time Limit", default=0.0, min=0.0, soft_max=3600.0, unit='TIME_ABSOLUTE',
+        description="Stop TetGen after this many seconds (0 = no limit)")
+    load_result: BoolProperty(
+        name="Load Result", default=True,
+        description="Add the marked boundary faces of the result as an object (with gamer_marker "
+        "set) in the collection 'GAMer tetrahedralization', for inspection")
+
+    write_dolfin: _fmt(*FORMATS[0], default=True)
+    write_xdmf: _fmt(*FORMATS[1])
+    write_vtu: _fmt(*FORMATS[2])
+    write_gmsh: _fmt(*FORMATS[3])
+    write_tetgen: _fmt(*FORMATS[4])
+    write_comsol: _fmt(*FORMATS[5])
+    write_mcell: _fmt(*FORMATS[6])
+    output_dir: StringProperty(
+        name="Output Folder", subtype='DIR_PATH', default="//",
+        description="Folder the mesh files are written to (// = the folder of the .blend file)")
+    file_name: StringProperty(
+        name="File Name", default="gamer_tetmesh",
+        description="Base name of the files written (extensions are added per format)")
+
+    # Result of the last run (shown by the panel)
+    status: StringProperty(
+        name="Status", default="", description="Summary of the last Tetrahedralize run")
+    status_error: BoolProperty(
+        name="Status Is Error", default=False, description="The last Tetrahedralize run failed")
+    result_files: StringProperty(
+        name="Files", default="", description="Files written by the last Tetrahedralize run")
+    result_vertices: IntProperty(name="Vertices", default=0, min=0, max=_INT_MAX,
+                                 description="Vertices of the last tetrahedral mesh")
+    result_cells: IntProperty(name="Tetrahedra", default=0, min=0, max=_INT_MAX,
+                              description="Tetrahedra of the last tetrahedral mesh")
+    result_min_dihedral: FloatProperty(
+        name="Min Dihedral", default=0.0, description="Smallest dihedral angle of the last mesh "
+        "(degrees)")
+    result_max_dihedral: FloatProperty(
+        name="Max Dihedral", default=0.0, description="Largest dihedral angle of the last mesh "
+        "(degrees)")
+    result_slivers: IntProperty(name="Slivers", default=0, min=0, max=_INT_MAX,
+                                description="Slivers in the last mesh (see the quality report)")
+
+
+_classes = (GAMerTetSettings,)
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)

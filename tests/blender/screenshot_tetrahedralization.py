@@ -1,0 +1,115 @@
+"""Screenshot of the Tetrahedralization panel after a run (for docs/blender-tetrahedralization.md).
+
+Not a test; run in a virtual X server (Debian package xvfb), from the repository root:
+
+    PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1400x1900x24" blender --factory-startup \
+        --enable-event-simulate -P tests/blender/screenshot_tetrahedralization.py -- \
+        docs/images/tetrahedralization-panel.png
+"""
+import os
+import sys
+import tempfile
+
+import bpy
+import numpy as np
+
+argv = sys.argv[sys.argv.index("--") + 1:]
+OUT = os.path.abspath(argv[0])
+SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, SRC)
+import blendgamer  # noqa: E402
+from blendgamer import boundary_ops  # noqa: E402
+
+blendgamer.register()
+bpy.context.preferences.view.show_splash = False
+
+
+def view3d():
+    win = bpy.context.window_manager.windows[0]
+    area = max((a for a in win.screen.areas if a.type == 'VIEW_3D'),
+               key=lambda a: a.width * a.height)
+    return win, area
+
+
+def mark(obj, name, marker, colour, mask=None):
+    with bpy.context.temp_override(active_object=obj, object=obj):
+        bpy.context.view_layer.objects.active = obj
+        bpy.ops.gamer.boundary_add()
+    b = obj.gamer.boundaries[-1]
+    b.name, b.color, b.marker = name, colour, marker
+    mk = boundary_ops.read_face_markers(obj)
+    mk[:] = marker if mask is None else np.where(mask, marker, mk)
+    boundary_ops.write_face_markers(obj, mk)
+
+
+def setup():
+    win, area = view3d()
+    area.spaces.active.show_region_ui = True
+    with bpy.context.temp_override(window=win, area=area):
+        bpy.data.objects.remove(bpy.data.objects["Cube"])
+        bpy.ops.mesh.primitive_cube_add(size=4.0, location=(0, 0, 0))
+        box = bpy.context.active_object
+        box.name = "Cytosol"
+        bpy.ops.object.modifier_add(type='TRIANGULATE')
+        bpy.ops.object.modifier_apply(modifier="Triangulate")
+        mark(box, "outer_membrane", 10, (0.2, 0.5, 0.9, 1))
+        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=1.0, location=(0.3, 0, 0))
+        ball = bpy.context.active_object
+        ball.name = "Organelle"
+        centers = np.array([p.center for p in ball.data.polygons])
+        mark(ball, "organelle_membrane", 20, (0.9, 0.3, 0.1, 1))
+        mark(ball, "contact_site", 21, (0.1, 0.8, 0.2, 1), centers[:, 0] > 0.7)
+        for o in (box, ball):
+            o.select_set(True)
+        bpy.ops.gamer.domain_add_selected()
+        ball.gamer.domain.region_marker = 2
+        ball.gamer.domain.use_volume_constraint = True
+        ball.gamer.domain.volume_constraint = 0.01
+        tet = bpy.context.scene.gamer.tet
+        tet.output_dir = tempfile.mkdtemp(prefix="gamer_tet_")
+        tet.file_name = "cell"
+        tet.write_xdmf = tet.write_vtu = tet.write_gmsh = True
+        bpy.ops.gamer.tetrahedralize()
+        bpy.context.scene.gamer.active_domain_index = bpy.data.objects.find("Organelle")
+        box.hide_set(True)
+        ball.hide_set(True)
+        area.spaces.active.region_3d.view_distance = 9.0
+    return None
+
+
+def simulate(win, events):
+    def step():
+        if not events:
+            bpy.app.timers.register(shoot, first_interval=1.0)
+            return None
+        kind, value, x, y = events.pop(0)
+        win.event_simulate(kind, value, x=x, y=y)
+        return 0.02
+    return step
+
+
+def drive():
+    """Clicks down the sidebar's tab column; the last tab hit is GAMer (no API for the tab)."""
+    win, area = view3d()
+    ui = next(r for r in area.regions if r.type == 'UI')
+    x, top = ui.x + ui.width - 9, ui.y + ui.height
+    events = []
+    for dy in range(60, 330, 8):
+        events += [('MOUSEMOVE', 'NOTHING', x, top - dy), ('LEFTMOUSE', 'PRESS', x, top - dy),
+                   ('LEFTMOUSE', 'RELEASE', x, top - dy)]
+    events += [('MOUSEMOVE', 'NOTHING', 10, 10)]
+    bpy.app.timers.register(simulate(win, events), first_interval=0.2)
+    return None
+
+
+def shoot():
+    win, area = view3d()
+    with bpy.context.temp_override(window=win, area=area):
+        bpy.ops.screen.screenshot(filepath=OUT)
+    print("SCREENSHOT", OUT)
+    bpy.ops.wm.quit_blender()
+    return None
+
+
+bpy.app.timers.register(setup, first_interval=1.0)
+bpy.app.timers.register(drive, first_interval=2.5)
