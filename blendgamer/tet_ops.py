@@ -25,7 +25,8 @@ from .tet_props import FORMAT_KEYS
 
 RESULT_COLLECTION = "GAMer tetrahedralization"
 
-# {"mesh": pygamer.TetMesh, "stats": dict, "quality": dict, "files": [paths], "object": name or None}
+# {"mesh": pygamer.TetMesh, "stats": dict, "quality": dict, "files": [paths],
+#  "object": name of the loaded boundary object or None}
 last_result = None
 
 
@@ -55,7 +56,8 @@ def read_domains(scene):
         except mesh_io.MeshIOError as exc:
             raise TetPrepError(str(exc)) from exc
         if len(arrays.faces) == 0:
-            raise TetPrepError(f"domain '{obj.name}' has no faces; a domain must be a closed surface")
+            raise TetPrepError(f"domain '{obj.name}' has no faces; a domain must be a closed "
+                               "surface")
         out.append((obj.name, arrays, domain_settings(obj),
                     [(int(b.marker), b.name) for b in obj.gamer.boundaries]))
     return out

@@ -6,8 +6,9 @@ from .tet_props import FORMATS
 
 
 def _wrapped(col, context, text, icon):
-    width = max(20, int((context.region.width - 40) / (7.0 * context.preferences.view.ui_scale)))
-    for i, line in enumerate(textwrap.wrap(text, width) or [""]):
+    region_width = context.region.width if context.region is not None else 300
+    width = max(20, int((region_width - 40) / (7.0 * context.preferences.view.ui_scale)))
+    for i, line in enumerate(textwrap.wrap(text, width, break_on_hyphens=False) or [""]):
         col.label(text=line, icon=icon if i == 0 else 'BLANK1')
 
 
@@ -39,7 +40,7 @@ def draw_tet_settings(layout, context):
     box = layout.box()
     box.enabled = editable
     box.label(text="Export", icon='EXPORT')
-    grid = box.grid_flow(row_major=True, columns=2, even_columns=True, align=True)
+    grid = box.grid_flow(row_major=True, columns=0, even_columns=True, align=True)
     for prop, _, _ in FORMATS:
         grid.prop(settings, prop)
     col = box.column(align=True)

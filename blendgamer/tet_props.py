@@ -11,10 +11,12 @@ from bpy.types import PropertyGroup
 
 # (property name, file format label, description); the order of the checkboxes in the panel.
 FORMATS = (
-    ("write_dolfin", "DOLFIN XML", "Legacy FEniCS/DOLFIN XML (<name>.xml) with cell and facet markers"),
-    ("write_xdmf", "XDMF + HDF5", "XDMF + HDF5 (<name>.xdmf, <name>.h5) with cell_tags and facet_tags "
-     "as dolfinx reads them"),
-    ("write_vtu", "VTU", "VTK XML unstructured grid (<name>.vtu) with cell markers, plus the marked "
+    ("write_dolfin", "DOLFIN XML",
+     "Legacy FEniCS/DOLFIN XML (<name>.xml) with cell and facet markers"),
+    ("write_xdmf", "XDMF + HDF5",
+     "XDMF + HDF5 (<name>.xdmf, <name>.h5) with cell_tags and facet_tags as dolfinx reads them"),
+    ("write_vtu", "VTU",
+     "VTK XML unstructured grid (<name>.vtu) with cell markers, plus the marked "
      "boundary faces (<name>_faces.vtu)"),
     ("write_gmsh", "Gmsh MSH", "Gmsh MSH 4.1 (<name>.msh) with physical groups from the markers"),
     ("write_tetgen", "TetGen", "TetGen .node/.ele/.face files"),

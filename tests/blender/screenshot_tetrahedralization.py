@@ -4,7 +4,11 @@ Not a test; run in a virtual X server (Debian package xvfb), from the repository
 
     PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1400x1900x24" blender --factory-startup \
         --enable-event-simulate -P tests/blender/screenshot_tetrahedralization.py -- \
-        docs/images/tetrahedralization-panel.png
+        /tmp/tet.png
+
+docs/images/tetrahedralization-panel.png is that image cropped to the box (300, 60, 1135, 1320)
+(PIL: Image.open("/tmp/tet.png").crop((300, 60, 1135, 1320))). On a loaded machine the run takes
+a minute or more (software OpenGL).
 """
 import os
 import sys
@@ -66,14 +70,15 @@ def setup():
         ball.gamer.domain.use_volume_constraint = True
         ball.gamer.domain.volume_constraint = 0.01
         tet = bpy.context.scene.gamer.tet
-        tet.output_dir = tempfile.mkdtemp(prefix="gamer_tet_")
+        tet.output_dir = tempfile.mkdtemp(prefix="cell_")
         tet.file_name = "cell"
         tet.write_xdmf = tet.write_vtu = tet.write_gmsh = True
         bpy.ops.gamer.tetrahedralize()
         bpy.context.scene.gamer.active_domain_index = bpy.data.objects.find("Organelle")
         box.hide_set(True)
         ball.hide_set(True)
-        area.spaces.active.region_3d.view_distance = 9.0
+        area.spaces.active.region_3d.view_distance = 11.0
+        area.spaces.active.shading.show_xray = True
     return None
 
 

@@ -303,3 +303,26 @@ def test_ttubule_reference_file(data_dir, tmp_path):
     assert mesh.n_cells > unbounded.n_cells
     assert np.count_nonzero(vol > 5000) < np.count_nonzero(
         tet_volumes(unbounded.vertices, unbounded.cells) > 5000)
+
+
+@pytest.mark.parametrize("error", [False, True])
+def test_panel_draws_every_setting_format_and_the_status(tmp_path, error):
+    import types
+    from blendgamer import panels, tet_props
+    from test_domains import FakeLayout
+    nested_scene(tmp_path)
+    tet = bpy.context.scene.gamer.tet
+    tet.status, tet.status_error = "domain 1 ('Sphere') is self-intersecting: faces 1 and 2", error
+    log = []
+    panels.GAMER_PT_tetrahedralization.draw(types.SimpleNamespace(layout=FakeLayout(log)),
+                                            bpy.context)
+    props = {c[1][1] for c in log if c[0] == "prop" and c[1][0] == tet}
+    assert {p for p, _, _ in tet_props.FORMATS} <= props
+    assert {"max_radius_edge_ratio", "min_dihedral_angle", "optimization_level",
+            "keep_input_surface", "use_max_volume", "max_volume", "second_order", "time_limit",
+            "output_dir", "file_name", "load_result"} <= props
+    assert "gamer.tetrahedralize" in {c[1][0] for c in log if c[0] == "operator"}
+    labels = [c for c in log if c[0] == "label"]
+    assert any("self-intersecting" in c[2]["text"] for c in labels)
+    assert any(c[2].get("icon") == ('ERROR' if error else 'CHECKMARK') for c in labels)
+    assert ("set", "alert", error) in log
