@@ -103,6 +103,7 @@ class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
 
     def draw(self, context):
         boundary_panel.draw_domains(self.layout, context)
+        self.layout.operator("gamer.add_enclosing_domain", icon='CUBE')
         tet_panel.draw_tet_settings(self.layout, context)
 
 

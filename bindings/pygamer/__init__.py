@@ -6,4 +6,9 @@ MeshError for meshes an operation cannot handle, FileError (a MeshError and an O
 """
 from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
+from .smoothing import (  # noqa: F401
+    EdgeFlipOptions, NormalSmoothOptions, SmoothOptions, center_radius, centre, flip_edges, normal_smooth,
+    orient_outward, refine, scale, smooth_surface, split_components, transform, translate)
+from .molecules import (enclosing_box, enclosing_sphere, label_surfaces, molecular_surface,  # noqa: F401
+                        read_molecule, read_volume, volume_surface)
 from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402
