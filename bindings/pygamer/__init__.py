@@ -16,3 +16,4 @@ from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvatu
                      plot_values_histogram,
                      plot_report, plot_valence, report, self_intersections, surface_distance,
                      topology_summary, write_report)
+from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402
