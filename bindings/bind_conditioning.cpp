@@ -263,7 +263,7 @@ Markers, winding and domain settings are kept; isolated vertices are dropped.)do
 
 void bind_conditioning(py::module_& m) {
   bind_smoothing(m);
-  // Coarsening and hole filling: add their bind_* call here.
+  bind_coarsening(m);  // coarsening and hole filling: bind_conditioning_coarsen.cpp
 }
 
 }  // namespace gamer::bindings
