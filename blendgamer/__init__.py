@@ -19,11 +19,11 @@ bl_info = {
 }
 
 from . import (boundary_ops, boundary_panel, boundary_props, coarsen_ops, domain_ops, domain_props,  # noqa: E402
-               metadata, migrate_blendgamer2, panels, properties, topology_ops)
+               metadata, migrate_blendgamer2, panels, properties, smooth_ops, topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last.
 _modules = (boundary_props, domain_props, migrate_blendgamer2, properties, topology_ops,
-            boundary_ops, domain_ops, coarsen_ops, metadata, boundary_panel, panels)
+            boundary_ops, domain_ops, coarsen_ops, smooth_ops, metadata, boundary_panel, panels)
 
 
 def register():

@@ -11,79 +11,12 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
-from . import _pygamer, mesh_io, metadata
+from .conditioning_base import _MeshOperator
 
 
 def _reason_summary(stats):
     reasons, counts = np.unique(np.asarray(stats["kept_reasons"]), return_counts=True)
     return ", ".join(f"{int(c)} {r.replace('_', ' ')}" for r, c in zip(reasons, counts))
-
-
-def _select_vertices(context, obj, vmask):
-    """Selects exactly these vertices (with the edges and faces between them), vertex mode."""
-    me = obj.data
-    ev = mesh_io.edge_vertices(obj)
-    emask = vmask[ev].all(axis=1) if len(ev) else np.zeros(0, dtype=bool)
-    loops = np.empty(len(me.loops), dtype=np.int32)
-    me.loops.foreach_get("vertex_index", loops)
-    starts = np.empty(len(me.polygons), dtype=np.int32)
-    me.polygons.foreach_get("loop_start", starts)
-    fmask = np.logical_and.reduceat(vmask[loops], starts) if len(starts) else np.zeros(0, dtype=bool)
-    context.tool_settings.mesh_select_mode = (True, False, False)
-    mesh_io.write_selection(obj, vmask, emask, fmask)
-
-
-class _MeshOperator:
-    """Shared poll, read, write-back and selection of the conditioning operators."""
-    bl_options = {'REGISTER', 'UNDO'}
-    needs_selection = True  # Edit Mode: the selection is the mask, so an empty one is an error
-
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            cls.poll_message_set("Select a mesh object")
-            return False
-        return metadata.poll_writable(cls)
-
-    def _fail(self, message):
-        self.report({'ERROR'}, f"{self.bl_label}: {message}")
-        return {'CANCELLED'}
-
-    def run(self, pygamer, mesh, mask):  # returns (stats, selection mask over output rows or None)
-        raise NotImplementedError
-
-    def execute(self, context):
-        obj = context.active_object
-        try:
-            pygamer = _pygamer.load()
-        except _pygamer.PygamerUnavailable as exc:
-            return self._fail(str(exc))
-        edit = obj.mode == 'EDIT'
-        try:
-            arrays = mesh_io.read_mesh(obj)
-            if len(arrays.faces) == 0:
-                raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
-            mask = arrays.vertex_selection.copy() if edit else None
-            if mask is not None and self.needs_selection and not mask.any():
-                raise mesh_io.MeshIOError("no vertex is selected (Edit Mode works on the selection)")
-            stats, select = self.run(pygamer, mesh, mask)
-            V, F, M = mesh.vertices, mesh.faces, mesh.markers
-        except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
-            return self._fail(str(exc))
-        if edit:
-            bpy.ops.object.mode_set(mode='OBJECT')
-        try:
-            mesh_io.write_mesh(obj, V, F, M)
-            if edit and select is not None:
-                _select_vertices(context, obj, select)
-        finally:
-            if edit:
-                bpy.ops.object.mode_set(mode='EDIT')
-        metadata.stamp(obj)
-        self.report({'INFO'}, self.summary(obj, stats))
-        return {'FINISHED'}
 
 
 class _Coarsen(_MeshOperator):

@@ -4,7 +4,7 @@ import textwrap
 import bpy
 from bpy.types import Panel
 
-from . import _pygamer, boundary_panel, coarsen_ops, info
+from . import _pygamer, boundary_panel, coarsen_ops, info, smooth_ops
 
 
 class GAMerPanelMixin:
@@ -26,9 +26,8 @@ class GAMER_PT_surface_conditioning(GAMerPanelMixin, Panel):
     bl_order = 0
 
     def draw(self, context):
+        smooth_ops.draw(self.layout, context)
         coarsen_ops.draw(self.layout, context)
-        _placeholder(self.layout, "Arrives in a later release:", "smoothing, edge flips,",
-                     "normal smoothing")
 
 
 class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):

@@ -1,0 +1,140 @@
+"""Smoothing operators: gamer.smooth_surface ("Smooth"), gamer.normal_smooth ("Normal Smooth"),
+gamer.refine ("Refine").
+
+Thin: read the active mesh through mesh_io, call pygamer, write the result back, report what
+changed (conditioning_base._MeshOperator). Object Mode works on the whole mesh; Edit Mode only on
+the selected vertices. The property defaults equal pygamer's C++ defaults (SmoothOptions,
+NormalSmoothOptions); tests/blender/test_smooth_ops.py asserts that they stay equal.
+"""
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, FloatProperty, IntProperty
+from bpy.types import Operator
+
+from .conditioning_base import _MeshOperator, min_angle_deg
+
+
+class GAMER_OT_smooth_surface(_MeshOperator, Operator):
+    """Angle-weighted vertex smoothing damped by the local structure tensor, with quality edge
+    flips (Object Mode: whole mesh; Edit Mode: selected vertices)"""
+    bl_idname = "gamer.smooth_surface"
+    bl_label = "Smooth"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    iterations: IntProperty(name="Iterations", description="Smoothing iterations (a vertex pass and "
+                            "an edge-flip pass each)", default=6, min=1, soft_max=50, max=1000)
+    preserve_ridges: BoolProperty(name="Preserve Ridges", description="Keep sharp edges: their "
+                                  "vertices stay fixed and no edge flip crosses them", default=False)
+    ridge_angle: FloatProperty(name="Ridge Angle", description="Angle between face normals (degrees) "
+                               "above which an edge is a ridge", default=60.0, min=1.0, max=179.0)
+    flip_edges: BoolProperty(name="Flip Edges", description="Run the quality edge-flip pass in every "
+                             "iteration (raises the minimum angle, balances valence)", default=True)
+    rings: IntProperty(name="LST Rings", description="Neighbourhood of the local structure tensor "
+                       "that damps moves across the surface (advanced)", default=2, min=1, max=5)
+    fix_orientation: BoolProperty(name="Fix Orientation First", description="Make the winding "
+                                  "consistent and outward before smoothing (advanced)", default=False)
+    show_advanced: BoolProperty(name="Advanced", description="Show the advanced options",
+                                default=False, options={'SKIP_SAVE'})
+
+    def draw(self, context):
+        col = self.layout.column()
+        for name in ("iterations", "preserve_ridges", "ridge_angle", "flip_edges", "show_advanced"):
+            row = col.row()
+            row.prop(self, name)
+            if name == "ridge_angle":
+                row.enabled = self.preserve_ridges
+        if self.show_advanced:
+            col.prop(self, "rings")
+            col.prop(self, "fix_orientation")
+
+    def run(self, pygamer, mesh, mask):
+        if self.fix_orientation:
+            self._oriented = pygamer.orient_outward(mesh)["faces_flipped"]
+        stats = pygamer.smooth_surface(mesh, mask=mask, progress=self.progress, iterations=self.iterations,
+                                       rings=self.rings, preserve_ridges=self.preserve_ridges,
+                                       ridge_angle=self.ridge_angle, flip_edges=self.flip_edges)
+        return stats, None
+
+    def summary(self, obj, s):
+        text = (f"Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_before} vertices "
+                f"({s['vertices_moved']} moved, {s['flips']} edge flips), min angle "
+                f"{s['min_angle_before']:.1f} -> {s['min_angle_after']:.1f} deg")
+        if s["ridge_vertices"]:
+            text += f"; {s['ridge_vertices']} ridge vertices kept"
+        if self.fix_orientation:
+            text += f"; {self._oriented} faces reoriented first"
+        return text
+
+
+class GAMER_OT_normal_smooth(_MeshOperator, Operator):
+    """Anisotropic normal smoothing: face normals averaged with weights exp(k n_i.n_j), vertices
+    rotated towards them (Object Mode: whole mesh; Edit Mode: selected vertices)"""
+    bl_idname = "gamer.normal_smooth"
+    bl_label = "Normal Smooth"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    anisotropy: FloatProperty(name="Anisotropy k", description="k in the weight exp(k n_i.n_j): 0 "
+                              "averages plainly, larger keeps features sharper", default=1.0,
+                              min=0.0, soft_max=10.0, max=100.0)
+    iterations: IntProperty(name="Iterations", description="Normal smoothing passes", default=1,
+                            min=1, soft_max=20, max=1000)
+
+    def run(self, pygamer, mesh, mask):
+        return pygamer.normal_smooth(mesh, mask=mask, progress=self.progress, anisotropy=self.anisotropy,
+                                     iterations=self.iterations), None
+
+    def summary(self, obj, s):
+        return (f"Normal Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_before} "
+                f"vertices ({s['vertices_moved']} moved), min angle {s['min_angle_before']:.1f} -> "
+                f"{s['min_angle_after']:.1f} deg")
+
+
+class GAMER_OT_refine(_MeshOperator, Operator):
+    """1 -> 4 midpoint subdivision, markers kept (Object Mode: whole mesh; Edit Mode: the faces of
+    the selected vertices, neighbours split just enough to stay conforming)"""
+    bl_idname = "gamer.refine"
+    bl_label = "Refine"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    iterations: IntProperty(name="Iterations", description="Subdivision rounds (each multiplies "
+                            "the refined faces by 4)", default=1, min=1, max=6)
+
+    def run(self, pygamer, mesh, mask):
+        faces_before = mesh.n_faces
+        for i in range(self.iterations):
+            n = mesh.n_vertices
+            self.progress(i / self.iterations, "refine")
+            pygamer.refine(mesh, mask=mask)
+            if mask is not None:  # new midpoints lie on selected edges: they join the selection
+                mask = np.concatenate([mask, np.ones(mesh.n_vertices - n, dtype=bool)])
+        stats = {"faces_before": faces_before, "faces_after": mesh.n_faces,
+                 "vertices_after": mesh.n_vertices, "min_angle_after": min_angle_deg(mesh.vertices, mesh.faces)}
+        return stats, mask
+
+    def summary(self, obj, s):
+        return (f"Refine '{obj.name}': {self._vertices_before} -> {s['vertices_after']} vertices, "
+                f"{s['faces_before']} -> {s['faces_after']} faces, min angle "
+                f"{self._min_angle_before:.1f} -> {s['min_angle_after']:.1f} deg")
+
+
+_classes = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)
+
+
+def draw(layout, context):
+    """The smoothing and refinement rows of the Surface Mesh Conditioning panel."""
+    col = layout.column(align=True)
+    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
+    col.label(text=f"Smoothing ({where})")
+    col.operator("gamer.smooth_surface", icon='MOD_SMOOTH')
+    col.operator("gamer.normal_smooth", icon='NORMALS_FACE')
+    col.operator("gamer.refine", icon='MOD_SUBSURF')
+
+
+def register():
+    for cls in _classes:
+        bpy.utils.register_class(cls)
+
+
+def unregister():
+    for cls in reversed(_classes):
+        bpy.utils.unregister_class(cls)
