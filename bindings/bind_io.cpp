@@ -42,6 +42,12 @@ py::dict report_dict(const ReadReport& r, bool has_markers) {
   d["group_names"] = r.group_names;
   d["group_markers"] = r.group_markers;
   d["marker_property"] = r.marker_property;
+  d["missing_vertex_faces_dropped"] = r.missing_vertex_faces_dropped;
+  d["missing_vertex_ids"] = r.missing_vertex_ids;
+  d["first_missing_vertex_line"] = r.first_missing_vertex_line;
+  d["unrecognized_lines_skipped"] = r.unrecognized_lines_skipped;
+  d["first_unrecognized_line"] = r.first_unrecognized_line;
+  d["non_surface_cells_skipped"] = r.non_surface_cells_skipped;
   d["notes"] = r.notes;
   d["markers_in_file"] = has_markers;
   return d;
@@ -121,23 +127,25 @@ void write_surface_arrays(const py::object& path_obj, const py::object& V_obj, c
 
 void bind_io(py::module_& m) {
   m.def("read_surface_arrays", &read_surface_arrays, py::arg("path"), py::arg("groups_as_markers") = true,
-        R"doc(Read a surface mesh file (.off, .obj, .ply, .stl; format from the extension, any case).
+        R"doc(Read a surface mesh file (.off, .obj, .ply, .stl, .mesh, .vtk; format from the extension, any case).
 
 Returns (V, F, markers, report): V (n, 3) float64, F (m, 3) int32 (polygons fan-triangulated,
 winding kept), markers (m,) int32 (0 where the file holds none; report["markers_in_file"] says
-whether it held any: PLY int face property marker/label, OBJ g/usemtl groups), and a dict of what
+whether it held any: PLY int face property marker/label, OBJ g/usemtl groups, VTK integer CELL_DATA
+marker/label), and a dict of what
 the reader did (format, encoding, input_vertices, input_faces, polygons_triangulated,
 degenerate_faces_dropped, first_degenerate_line, welded_vertices, group_names, group_markers,
-marker_property, notes, ...). OBJ groups become markers 1, 2, ... in order of their first face
+marker_property, missing_vertex_faces_dropped / missing_vertex_ids / first_missing_vertex_line
+(.mesh faces naming undefined vertex ids), unrecognized_lines_skipped, non_surface_cells_skipped, notes, ...). OBJ groups become markers 1, 2, ... in order of their first face
 (GAMer's own "marker_<m>" groups give m) when groups_as_markers.
 Raises FileError "<file>:<line>: expected ..." on malformed input.)doc");
   m.def("write_surface_arrays", &write_surface_arrays, py::arg("path"), py::arg("V"), py::arg("F"),
         py::arg("markers") = py::none(), py::arg("binary") = true,
-        R"doc(Write a surface mesh file; the format comes from the extension (.off, .obj, .ply, .stl).
+        R"doc(Write a surface mesh file; the format comes from the extension (.off, .obj, .ply, .stl, .mesh, .vtk).
 
 V (n, 3) float, F (m, 3) integer rows of V, markers (m,) integer or None. Markers are kept by PLY
-(int face property "marker") and OBJ ("g marker_<m>"); OFF and STL cannot hold them. binary
-applies to PLY (float64 coordinates, exact) and STL (float32 by the format; ASCII STL is exact).
+(int face property "marker"), OBJ ("g marker_<m>") and VTK (CELL_DATA SCALARS marker int); OFF, STL
+and .mesh cannot hold them. binary applies to PLY and VTK (float64 coordinates, exact) and STL (float32 by the format; ASCII STL is exact).
 Text coordinates use the shortest form that reads back bit-exactly. Raises ValueError for bad
 arrays, FileError if the file cannot be written.)doc");
 }

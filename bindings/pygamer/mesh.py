@@ -53,7 +53,7 @@ def _tet_from_arrays(V, T, cell_markers=None, faces=None, face_markers=None):
 
 
 def read(path, groups_as_markers=True, return_report=False):
-    """Read a surface mesh (.off, .obj, .ply, .stl; format from the extension).
+    """Read a surface mesh (.off, .obj, .ply, .stl, .mesh, .vtk; format from the extension).
 
     OBJ groups (g/usemtl) become markers 1, 2, ... when groups_as_markers. Raises FileError naming
     the file and line on bad input. With return_report=True returns (mesh, report) where report
@@ -66,8 +66,9 @@ def read(path, groups_as_markers=True, return_report=False):
 
 
 def _write(self, path, binary=True):
-    """Write the mesh; the format comes from the extension (.off, .obj, .ply, .stl). Markers are kept
-    by PLY (face property "marker") and OBJ (groups); binary applies to PLY and STL."""
+    """Write the mesh; the format comes from the extension (.off, .obj, .ply, .stl, .mesh, .vtk). Markers
+    are kept by PLY (face property "marker"), OBJ (groups) and VTK (CELL_DATA marker); binary applies to
+    PLY, STL and VTK."""
     _core.write_surface_arrays(os.fspath(path), self.vertices, self.faces, self.markers, binary)
 
 

@@ -15,10 +15,10 @@ std::string surface_format_from_path(const std::string& path) {
   if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) ext = path.substr(dot + 1);
   for (char& c : ext)
     if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  if (ext == "off" || ext == "obj" || ext == "ply" || ext == "stl") return ext;
+  if (ext == "off" || ext == "obj" || ext == "ply" || ext == "stl" || ext == "mesh" || ext == "vtk") return ext;
   throw FileError(path, 0,
                   "unknown surface mesh format " + (ext.empty() ? std::string("(no extension)") : "'." + ext + "'") +
-                      ": expected .off, .obj, .ply or .stl");
+                      ": expected .off, .obj, .ply, .stl, .mesh or .vtk");
 }
 
 SurfaceArrays read_surface(const std::string& path, const ReadOptions& options, ReadReport* report) {
@@ -28,6 +28,8 @@ SurfaceArrays read_surface(const std::string& path, const ReadOptions& options, 
   if (format == "off") return read_off_buffer(data.data(), data.size(), path, report);
   if (format == "obj") return read_obj_buffer(data.data(), data.size(), path, options, report);
   if (format == "ply") return read_ply_buffer(data.data(), data.size(), path, report);
+  if (format == "mesh") return read_mesh_buffer(data.data(), data.size(), path, report);
+  if (format == "vtk") return read_vtk_buffer(data.data(), data.size(), path, report);
   return read_stl_buffer(data.data(), data.size(), path, report);
 }
 
@@ -39,6 +41,8 @@ void write_surface(const std::string& path, const SurfaceArrays& mesh, const Wri
   if (format == "off") write_off(out, mesh, path);
   else if (format == "obj") write_obj(out, mesh, path);
   else if (format == "ply") write_ply(out, mesh, path, options.binary);
+  else if (format == "mesh") write_mesh(out, mesh, path);
+  else if (format == "vtk") write_vtk(out, mesh, path, options.binary);
   else write_stl(out, mesh, path, options.binary);
   out.close();
   if (!out) throw FileError(path, 0, "write failed (disk full?)");

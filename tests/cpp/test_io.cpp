@@ -511,7 +511,7 @@ TEST(WriteSurface, Errors) {
   m.vertices[2].y() = std::numeric_limits<double>::infinity();
   EXPECT_THROW(write_surface(temp_path("e.stl"), m), MeshError);
   EXPECT_TRUE(throws_file_error([] { write_surface("/nonexistent_dir_gamer/x.off", tetra()); }, "cannot open for writing"));
-  EXPECT_TRUE(throws_file_error([] { write_surface(temp_path("x.vtk"), tetra()); }, "unknown surface mesh format '.vtk'"));
+  EXPECT_TRUE(throws_file_error([] { write_surface(temp_path("x.vtu"), tetra()); }, "unknown surface mesh format '.vtu': expected .off, .obj, .ply, .stl, .mesh or .vtk"));
 }
 
 TEST(ReadSurface, DispatchAndFileErrors) {

@@ -77,6 +77,25 @@ const Entry kTable[] = {
     {"cell_meshes/spines/mushroom_spine_apparatus.stl", 811, 1618},
     {"cell_meshes/mitochondria/mito5_inner_membrane_final.obj", 10324, 20660},
     {"cell_meshes/mitochondria/mito5_outer_membrane_final.obj", 4172, 8340},
+    {"cell_meshes/nerve_terminal.vtk", 36195, 71808},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzer_example0.mesh", 5400, 10796},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzer_example2.mesh", 5311, 10618},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzer_example3.mesh", 3301, 6598},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzer_example1.mesh", 14, 5},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzer_bad1.mesh", 15, 6},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzer_bad_mesh_too.mesh", 760, 1397},
+    {"cell_meshes/neuropil_mesh_tools/meshalyzerxxl_a001.mesh", 5842, 11680},
+    {"cell_meshes/neuropil_mesh_tools/meshheal_a001.mesh", 3716, 6988},
+    {"cell_meshes/neuropil_mesh_tools/meshheal_a003.mesh", 4106, 7966},
+    {"cell_meshes/neuropil_mesh_tools/meshheal_a004.mesh", 1171, 2291},
+    {"cell_meshes/neuropil_mesh_tools/meshheal_a023.mesh", 132, 224},
+    {"cell_meshes/neuropil_mesh_tools/meshheal_a006.mesh", 3690, 1230},
+    {"cell_meshes/neuropil_mesh_tools/meshheal_d000.mesh", 2100, 700},
+    {"cell_meshes/neuropil_mesh_tools/meshfuse_g.mesh", 2324, 4488},
+    {"reference/meshheal/meshheal_a001_healed.mesh", 3496, 6988},
+    {"reference/meshheal/meshheal_a004_healed.mesh", 1148, 2292},
+    {"volumes/mitograph/020714_1_61_surface.vtk", 10988, 21992},
+    {"volumes/mitograph/123002002001_surface.vtk", 14860, 29760},
     {"reference/gamer/2jho_molsurf_coarsened.off", 4622, 9244},
     {"reference/gamer/1CID_molecularmesh_surf.off", 19535, 39062},
     {"reference/gamer/1CID.off", 45532, 91068},
@@ -99,9 +118,10 @@ TEST_P(Corpus, CountsMatchReadme) {
   EXPECT_EQ(m.vertices.size(), e.vertices);
   EXPECT_EQ(r.input_faces, e.faces);
   // every stored polygon became triangles or was dropped: F >= records - dropped
-  EXPECT_GE(m.faces.size() + r.degenerate_faces_dropped, r.input_faces);
+  // (.mesh: faces naming undefined vertex ids are dropped too)
+  EXPECT_GE(m.faces.size() + r.degenerate_faces_dropped + r.missing_vertex_faces_dropped, r.input_faces);
   if (r.polygons_triangulated == 0 && r.degenerate_triangles_skipped == 0) {
-    EXPECT_EQ(m.faces.size() + r.degenerate_faces_dropped, r.input_faces);
+    EXPECT_EQ(m.faces.size() + r.degenerate_faces_dropped + r.missing_vertex_faces_dropped, r.input_faces);
   }
   for (const Triangle& t : m.faces) {
     ASSERT_LT(t[0], m.vertices.size());
@@ -142,13 +162,14 @@ TEST_P(Corpus, RoundTripEveryFormat) {
     const char* ext;
     bool binary;
   };
-  for (Case c : {Case{"off", false}, Case{"obj", false}, Case{"ply", true}, Case{"ply", false}}) {
+  for (Case c : {Case{"off", false}, Case{"obj", false}, Case{"ply", true}, Case{"ply", false}, Case{"mesh", false},
+                 Case{"vtk", true}, Case{"vtk", false}}) {
     SCOPED_TRACE(std::string(c.ext) + (c.binary ? " binary" : " ascii"));
     const std::string p = base + (c.binary ? "_b." : "_a.") + c.ext;
     write_surface(p, m0, WriteOptions{c.binary});
     SurfaceArrays m1 = read_surface(p);
     SurfaceArrays expect = m0;
-    if (std::string(c.ext) == "off") expect.markers.clear();  // OFF holds no markers
+    if (std::string(c.ext) == "off" || std::string(c.ext) == "mesh") expect.markers.clear();  // no markers there
     EXPECT_TRUE(identical(expect, m1));
   }
   for (bool binary : {false, true}) {
@@ -171,6 +192,28 @@ TEST_P(Corpus, RoundTripEveryFormat) {
 INSTANTIATE_TEST_SUITE_P(SharedData, Corpus, ::testing::ValuesIn(kTable), param_name);
 
 // Files that must fail, with the documented error.
+TEST(CorpusErrors, MeshhealA003HealedIsAnErrorText) {
+  // meshheal's output for a003 is its error message, not a mesh (shared/data README)
+  const std::string p = data_dir() + "/reference/meshheal/meshheal_a003_healed.mesh";
+  std::uint64_t line = 0;
+  EXPECT_TRUE(throws_file_error([&] { read_surface(p); }, "expected a 'Vertex <id> x y z' or 'Face <id> v1 v2 v3' record, found 'Edge::addFace:'", &line));
+  EXPECT_EQ(line, 2u);  // line 1 is empty
+}
+
+// README: "faces reference 139 missing vertex ids"; the file also holds one cut record (".69 2951.15 5700",
+// line 550) that is skipped. Independent count (awk over the Face lines): 267 faces name an undefined id.
+TEST(CorpusErrors, BadMeshTooLoadsWithAReport) {
+  ReadReport r;
+  SurfaceArrays m = read_surface(data_dir() + "/cell_meshes/neuropil_mesh_tools/meshalyzer_bad_mesh_too.mesh", {}, &r);
+  EXPECT_EQ(r.missing_vertex_ids, 139u);
+  EXPECT_EQ(r.missing_vertex_faces_dropped, 267u);
+  EXPECT_EQ(r.first_missing_vertex_line, 762u);
+  EXPECT_EQ(r.unrecognized_lines_skipped, 1u);
+  EXPECT_EQ(r.first_unrecognized_line, 550u);
+  EXPECT_EQ(m.vertices.size(), 760u);
+  EXPECT_EQ(m.faces.size() + r.degenerate_faces_dropped, 1397u - 267u);
+}
+
 TEST(CorpusErrors, ProjectiveOffHasFewerFacesThanItsHeader) {
   const std::string p = data_dir() + "/test_meshes/gamer_small/projective.off";
   std::uint64_t line = 0;

@@ -94,8 +94,8 @@ def test_file_error_type_and_message(data_dir, tmp_path):
     assert f"{path}:28: expected face 17 of 20" in str(e.value)
     with pytest.raises(pygamer.FileError, match="cannot open for reading"):
         _core.read_surface_arrays(str(tmp_path / "missing.ply"))
-    with pytest.raises(pygamer.FileError, match=r"unknown surface mesh format '\.vtk'"):
-        _core.read_surface_arrays(str(tmp_path / "x.vtk"))
+    with pytest.raises(pygamer.FileError, match=r"unknown surface mesh format '\.vtu'"):
+        _core.read_surface_arrays(str(tmp_path / "x.vtu"))
     junk = tmp_path / "junk.ply"
     junk.write_bytes(bytes(range(256)) * 4)
     with pytest.raises(pygamer.FileError, match=r"junk\.ply:1: expected 'ply'"):
@@ -135,3 +135,24 @@ def test_pygamer_read_and_write(data_dir, tmp_path, marked_tetra):
         back = pygamer.read(tmp_path / f"m.{ext}")
         assert back.markers.tolist() == markers.tolist()
         assert np.array_equal(back.faces, F) and np.array_equal(back.vertices, V)
+
+
+def test_mesh_and_vtk_round_trip(tmp_path, marked_tetra):
+    V, F, markers = marked_tetra
+    for name, binary, keeps_markers in [("m.vtk", True, True), ("a.vtk", False, True), ("m.mesh", False, False)]:
+        _core.write_surface_arrays(str(tmp_path / name), V, F, markers, binary)
+        V2, F2, M2, report = _core.read_surface_arrays(str(tmp_path / name))
+        assert np.array_equal(bits(V2), bits(V)) and np.array_equal(F2, F)
+        assert report["format"] == name.split(".")[1]
+        assert report["markers_in_file"] == keeps_markers
+        assert M2.tolist() == (markers.tolist() if keeps_markers else [0] * 4)
+
+
+def test_mesh_missing_vertex_ids_reported(data_dir):
+    mesh, report = pygamer.read(data_dir / "cell_meshes/neuropil_mesh_tools/meshalyzer_bad_mesh_too.mesh",
+                                return_report=True)
+    assert report["missing_vertex_ids"] == 139          # README: faces reference 139 missing vertex ids
+    assert report["missing_vertex_faces_dropped"] == 267  # awk count of Face lines naming such ids
+    assert report["first_missing_vertex_line"] == 762
+    assert report["unrecognized_lines_skipped"] == 1 and report["first_unrecognized_line"] == 550
+    assert mesh.vertices.shape == (760, 3)
