@@ -15,8 +15,6 @@ import pytest
 
 import pygamer
 
-from conftest import data_dir
-
 NP = "cell_meshes/neuropil_mesh_tools/"
 GS = "test_meshes/gamer_small/"
 
@@ -59,8 +57,8 @@ TABLE = {
     "test_meshes/defects/trimesh_notenoughindices.obj": dict(degenerate=1),
     "test_meshes/defects/cgal_non_manifold_face_graph.off": dict(),
     "test_meshes/defects/cgal_fused_vertices.off": dict(nm_v=5, loops=2),
-    "test_meshes/defects/gamer_face_based_decimated.off": dict(nm_e=97, bnd_e=193, flip=2896, unref=13),
-    "test_meshes/defects/gamer_edge_based_decimation.off": dict(nm_e=9, bnd_e=15, flip=1145),
+    "test_meshes/defects/gamer_face_based_decimated.off": dict(nm_e=97, bnd_e=193, unref=13),  # flip 2896 incl. nm-e: C++
+    "test_meshes/defects/gamer_edge_based_decimation.off": dict(nm_e=9, bnd_e=15),  # flip 1145 incl. nm-e: C++
     **{GS + f: closed(0) for f in ["tetra.off", "proto.off", "icosa.off", "deformedicosa.off", "sphere2.off", "coffin.off"]},
     GS + "socket.off": closed(7),
     GS + "mctri.off": closed(1),
@@ -91,7 +89,7 @@ TABLE = {
     NP + "meshalyzer_bad_mesh_too.mesh": dict(missing_ids=139),
     NP + "meshalyzerxxl_a001.mesh": closed(0),
     NP + "meshheal_a001.mesh": dict(bnd_e=744, loops=31, nm_v=153),
-    NP + "meshheal_a003.mesh": dict(bnd_e=440, loops=72, nm_e=2, nm_v=35, comps=2)  # README flip 5 includes the nm-e: C++ test,
+    NP + "meshheal_a003.mesh": dict(bnd_e=440, loops=72, nm_e=2, nm_v=35, comps=2),  # README flip 5 counts nm-e too: checked in C++
     NP + "meshheal_a004.mesh": dict(bnd_e=91, loops=20, nm_v=3),
     NP + "meshheal_a023.mesh": dict(bnd_e=66, loops=11, nm_v=4),
     NP + "meshheal_a006.mesh": dict(comps=1230, bnd_e=3690),
@@ -123,8 +121,8 @@ def boundary_loops(edges):
     return len({find(v) for v in parent})
 
 
-def test_table_covers_every_mesh_file():
-    root = data_dir()
+def test_table_covers_every_mesh_file(data_dir):
+    root = data_dir
     files = set()
     for sub in ["test_meshes", "cell_meshes"]:
         for p in (root / sub).rglob("*"):
@@ -135,9 +133,9 @@ def test_table_covers_every_mesh_file():
 
 
 @pytest.mark.parametrize("path", sorted(TABLE))
-def test_readme_defects(path):
+def test_readme_defects(data_dir, path):
     want = TABLE[path]
-    mesh, report = pygamer.read(data_dir() / path, return_report=True)
+    mesh, report = pygamer.read(data_dir / path, return_report=True)
     mesh.validate()
     t = mesh.topology()
     got = dict(
@@ -164,6 +162,6 @@ def test_readme_defects(path):
             assert got[key] == value, key
 
 
-def test_meshheal_a003_healed_is_a_clean_file_error():
+def test_meshheal_a003_healed_is_a_clean_file_error(data_dir):
     with pytest.raises(pygamer.FileError, match=r"meshheal_a003_healed\.mesh:2: expected a 'Vertex"):
-        pygamer.read(data_dir() / "reference/meshheal/meshheal_a003_healed.mesh")
+        pygamer.read(data_dir / "reference/meshheal/meshheal_a003_healed.mesh")
