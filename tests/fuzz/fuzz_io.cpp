@@ -1,6 +1,6 @@
 // libFuzzer harness for the surface mesh readers. The first byte picks the reader; the rest is the
 // file. A reader may only succeed with a valid mesh or throw gamer::FileError; a successful read must
-// survive write -> read unchanged (OFF, OBJ, PLY ascii and binary). Build and run: tests/fuzz/run.sh
+// survive write -> read unchanged (OFF, OBJ, PLY ascii and binary, VTK ascii and binary, .mesh). Build and run: tests/fuzz/run.sh
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -19,7 +19,7 @@ static bool same(const SurfaceArrays& a, const SurfaceArrays& b, bool markers) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const int which = data[0] % 4;
+  const int which = data[0] % 6;
   const char* p = reinterpret_cast<const char*>(data + 1);
   const std::size_t n = size - 1;
   SurfaceArrays m;
@@ -28,6 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       case 0: m = read_off_buffer(p, n, "f.off"); break;
       case 1: m = read_obj_buffer(p, n, "f.obj"); break;
       case 2: m = read_ply_buffer(p, n, "f.ply"); break;
+      case 4: m = read_mesh_buffer(p, n, "f.mesh"); break;
+      case 5: m = read_vtk_buffer(p, n, "f.vtk"); break;
       default: m = read_stl_buffer(p, n, "f.stl"); break;
     }
   } catch (const FileError&) {
@@ -49,5 +51,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!same(m, read_obj_buffer(sj.data(), sj.size(), "o.obj"), m.markers.size() > 0)) std::abort();
   if (!same(m, read_ply_buffer(sa.data(), sa.size(), "o.ply"), true)) std::abort();
   if (!same(m, read_ply_buffer(sb.data(), sb.size(), "o.ply"), true)) std::abort();
+  std::ostringstream vtka, vtkb, mesh;
+  write_vtk(vtka, m, "o.vtk", false);
+  write_vtk(vtkb, m, "o.vtk", true);
+  write_mesh(mesh, m, "o.mesh");
+  const std::string va = vtka.str(), vb = vtkb.str(), sm = mesh.str();
+  if (!same(m, read_vtk_buffer(va.data(), va.size(), "o.vtk"), true)) std::abort();
+  if (!same(m, read_vtk_buffer(vb.data(), vb.size(), "o.vtk"), true)) std::abort();
+  if (!m.vertices.empty() && !same(m, read_mesh_buffer(sm.data(), sm.size(), "o.mesh"), false)) std::abort();
   return 0;
 }
