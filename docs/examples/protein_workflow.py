@@ -25,7 +25,7 @@ FORMATS = ("xdmf", "dolfin_xml", "vtu", "gmsh")
 
 
 def min_angle(mesh):
-    return pygamer.mesh_quality(mesh)["angles"]["min"]
+    return pygamer.mesh_quality(mesh)["angle"]["min"]
 
 
 def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, margin=0.5,
@@ -68,10 +68,11 @@ def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, ma
     surface_report = pygamer.report(protein, reference=raw)
     pygamer.write_report(surface_report, out / f"{stem}_surface_report")
     pygamer.plot_report(surface_report, out / f"{stem}_surface_report")
-    tq = tet_report.quality_report(tets, per_cell=False)
-    (out / f"{stem}_tet_quality.json").write_text(json.dumps(tq, indent=2, default=float))
+    tq = tet_report.quality_report({"vertices": tets.vertices, "cells": tets.cells,
+                                    "cell_markers": tets.cell_markers}, per_cell=False)
+    (out / f"{stem}_tet_quality.json").write_text(json.dumps(tq, indent=2, default=_plain))
     tet_report.plot_quality(tq, out, prefix=f"{stem}_tet_quality")
-    log(f"reports: surface and tetrahedra quality, min dihedral {tq['dihedral']['min']:.1f} deg")
+    log(f"reports: surface and tetrahedra quality, min dihedral {tq['min_dihedral']:.1f} deg")
 
     markers, counts = np.unique(tets.face_markers, return_counts=True)
     summary.update(
@@ -82,6 +83,11 @@ def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, ma
         seconds=time.perf_counter() - t0)
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
+
+
+def _plain(x):
+    """JSON form of numpy values in the reports."""
+    return x.tolist() if hasattr(x, "tolist") else float(x)
 
 
 def _flatten(paths):
