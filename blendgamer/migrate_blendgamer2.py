@@ -75,10 +75,35 @@ SETTINGS = (
 _GROUPS = {"conditioning": ("surfmesh_improvement_properties", "surfmesh_procs"),
            "quality": ("mesh_quality_properties",),
            "tet": ("tet_group",)}
-# Equivalent settings of this add-on: "<prefix>_<key>" -> attribute of Scene.gamer. Entries are
-# added as the conditioning / quality / tetrahedralization settings land; a missing attribute is
-# skipped (the value stays in Scene.gamer.blendgamer2).
-SETTING_TARGETS = {}
+# Equivalent settings of this add-on: "<prefix>_<key>" -> dotted path below the Scene. BlendGAMer's
+# conditioning settings have no stored equivalent (our conditioning options live in the operators'
+# redo panels), so they stay in Scene.gamer.blendgamer2 only. A path that does not resolve is skipped.
+SETTING_TARGETS = {
+    "tet_min_dihedral": "gamer.tet.min_dihedral_angle",
+    "tet_max_aspect_ratio": "gamer.tet.max_radius_edge_ratio",  # BlendGAMer passed it as TetGen's q
+    "tet_ho_mesh": "gamer.tet.second_order",
+    "tet_dolfin": "gamer.tet.write_dolfin",
+    "tet_paraview": "gamer.tet.write_vtu",
+    "tet_comsol": "gamer.tet.write_comsol",
+    "tet_export_path": "gamer.tet.output_dir",
+    "tet_export_filebase": "gamer.tet.file_name",
+    "quality_n_wagon_edges": "gamer_quality.wagon_wheel_valence",
+    "quality_min_angle": "gamer_quality.min_angle",
+}
+
+
+def _assign_target(scene, path, value):
+    """Sets scene.<path> (dotted) to value; False when the path does not exist."""
+    *owners, attr = path.split(".")
+    target = scene
+    for name in owners:
+        target = getattr(target, name, None)
+        if target is None:
+            return False
+    if not hasattr(target, attr):
+        return False
+    setattr(target, attr, value)
+    return True
 # Domain defaults of BlendGAMer 2.0.8 (GAMerTetDomainPropertyGroup).
 DOMAIN_DEFAULTS = {"marker": -1, "is_hole": False, "constrain_vol": False, "vol_constraint": 10.0}
 BOUNDARY_DEFAULTS = {"boundary_id": -1, "boundary_name": "Boundary", "marker": 1}
@@ -316,8 +341,8 @@ def migrate_scene(scene, log):
         value = _value(groups[prefix], key, kind, default)
         setattr(imp, setting_name(prefix, key), value)
         target = SETTING_TARGETS.get(setting_name(prefix, key))
-        if target and hasattr(scene.gamer, target):
-            setattr(scene.gamer, target, value)
+        if target:
+            _assign_target(scene, target, value)
         n_set += 1
 
     n_dom = 0

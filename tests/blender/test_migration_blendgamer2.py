@@ -111,6 +111,14 @@ def test_reference_files_migrate_with_every_boundary_face_domain_and_setting(exp
                 assert got == pytest.approx(spec["value"], rel=1e-6), key
             else:
                 assert got == (bool(spec["value"]) if isinstance(got, bool) else spec["value"])
+        # ... and they reach this add-on's own settings where it has an equivalent.
+        tet_value = {key: spec["value"] for key, spec in e["tet_settings"].items()}
+        assert scene.gamer.tet.min_dihedral_angle == pytest.approx(tet_value["min_dihedral"], rel=1e-6)
+        assert scene.gamer.tet.max_radius_edge_ratio == pytest.approx(tet_value["max_aspect_ratio"], rel=1e-6)
+        assert scene.gamer.tet.write_dolfin is bool(tet_value["dolfin"])
+        assert scene.gamer.tet.file_name == tet_value["export_filebase"]
+        assert scene.gamer_quality.min_angle == imp.quality_min_angle
+        assert scene.gamer_quality.wagon_wheel_valence == imp.quality_n_wagon_edges
         # Conditioning and quality settings that changed, and the defaults of the others.
         groups = {"surfmesh_improvement_properties": ("conditioning",
                                                       "SurfaceMeshImprovementProperties"),
