@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "gamer/bvh.h"
+#include "gamer/distance.h"
 #include "gamer/error.h"
 #include "gamer/intersections.h"
 
@@ -145,6 +146,24 @@ void check_indices(const SurfaceArrays& a) {
                         " but there are only " + std::to_string(a.vertices.size()) + " vertices");
 }
 
+// A vertex of one face, not shared with the other, closer than tol (tol2 = tol^2) to the other face.
+bool nearly_coincident(const std::vector<Vec3>& V, const Triangle& fa, const Triangle& fb, double tol2) {
+  for (int side = 0; side < 2; ++side) {
+    const Triangle& t = side ? fb : fa;
+    const Triangle& o = side ? fa : fb;
+    const Vec3 n = (V[t[1]] - V[t[0]]).cross(V[t[2]] - V[t[0]]);
+    const double nn = n.squaredNorm();
+    for (int c = 0; c < 3; ++c) {
+      const Index v = o[c];
+      if (v == t[0] || v == t[1] || v == t[2]) continue;
+      const double h = n.dot(V[v] - V[t[0]]);
+      if (h * h >= tol2 * nn) continue;  // farther than tol from the plane
+      if ((closest_point_on_triangle(V[v], V[t[0]], V[t[1]], V[t[2]]) - V[v]).squaredNorm() < tol2) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool predicates::segment_intersects_triangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q,
@@ -163,48 +182,77 @@ bool predicates::triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r
   return !projection(p, q, r, i, j, o);
 }
 
-std::vector<std::pair<Index, Index>> self_intersections(const SurfaceArrays& arrays,
-                                                         const SelfIntersectionOptions& options) {
+std::vector<FacePair> intersecting_face_pairs(const SurfaceArrays& arrays, const SelfIntersectionOptions& options) {
   check_indices(arrays);
   const auto& V = arrays.vertices;
   const auto& F = arrays.faces;
   const std::size_t n = F.size();
+  const double tol = options.tolerance, tol2 = tol * tol;
   std::vector<Aabb> boxes(n);
   std::vector<std::uint8_t> degenerate(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(n); ++f) {
     boxes[f] = face_box(V, F[f]);
+    if (tol > 0) {
+      boxes[f].lo -= Vec3::Constant(tol);
+      boxes[f].hi += Vec3::Constant(tol);
+    }
     degenerate[f] = triangle_degenerate(V[F[f][0]], V[F[f][1]], V[F[f][2]]);
   }
   if (options.progress && !options.progress(0.1, "self-intersections: spatial index")) throw Cancelled();
   const Bvh bvh(boxes);
 
-  std::vector<std::vector<std::pair<Index, Index>>> found(static_cast<std::size_t>(omp_get_max_threads()));
+  std::vector<std::vector<FacePair>> found(static_cast<std::size_t>(omp_get_max_threads()));
   std::atomic<bool> cancelled{false};
   const std::ptrdiff_t chunk = 4096;
+  // With max_pairs, faces are processed in blocks in order; once a block completes, every pair (f, g)
+  // with f before the block's end is known, so stopping there keeps the first max_pairs exact.
+  const std::ptrdiff_t total = static_cast<std::ptrdiff_t>(n);
+  const std::ptrdiff_t block = options.max_pairs ? chunk * static_cast<std::ptrdiff_t>(found.size()) : total;
+  for (std::ptrdiff_t b0 = 0; b0 < total; b0 += block) {
+    const std::ptrdiff_t b1 = std::min(b0 + block, total);
 #pragma omp parallel
-  {
-    auto& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
+    {
+      auto& mine = found[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(dynamic, 1)
-    for (std::ptrdiff_t c0 = 0; c0 < static_cast<std::ptrdiff_t>(n); c0 += chunk) {
-      if (cancelled.load(std::memory_order_relaxed)) continue;
-      const std::ptrdiff_t c1 = std::min<std::ptrdiff_t>(c0 + chunk, static_cast<std::ptrdiff_t>(n));
-      for (std::ptrdiff_t f = c0; f < c1; ++f) {
-        if (degenerate[f]) continue;
-        bvh.for_each_overlap(boxes[f], [&](Index g) {
-          if (g <= static_cast<Index>(f) || degenerate[g]) return;
-          if (faces_intersect(V, F[f], F[g])) mine.emplace_back(static_cast<Index>(f), g);
-        });
+      for (std::ptrdiff_t c0 = b0; c0 < b1; c0 += chunk) {
+        if (cancelled.load(std::memory_order_relaxed)) continue;
+        const std::ptrdiff_t c1 = std::min<std::ptrdiff_t>(c0 + chunk, b1);
+        for (std::ptrdiff_t f = c0; f < c1; ++f) {
+          if (degenerate[f]) continue;
+          bvh.for_each_overlap(boxes[f], [&](Index g) {
+            if (g <= static_cast<Index>(f) || degenerate[g]) return;
+            const bool hit = faces_intersect(V, F[f], F[g]);
+            if (hit || (tol > 0 && nearly_coincident(V, F[f], F[g], tol2)))
+              mine.push_back(FacePair{static_cast<Index>(f), g, hit});
+          });
+        }
+        if (options.progress && omp_get_thread_num() == 0 &&
+            !options.progress(0.1 + 0.9 * double(c1) / double(n), "self-intersections: testing faces"))
+          cancelled = true;
       }
-      if (options.progress && omp_get_thread_num() == 0 &&
-          !options.progress(0.1 + 0.9 * double(c1) / double(n), "self-intersections: testing faces"))
-        cancelled = true;
+    }
+    if (cancelled) throw Cancelled();
+    if (options.max_pairs) {
+      std::size_t count = 0;
+      for (const auto& v : found) count += v.size();
+      if (count >= options.max_pairs) break;
     }
   }
-  if (cancelled) throw Cancelled();
-  std::vector<std::pair<Index, Index>> out;
+  std::vector<FacePair> out;
   for (auto& v : found) out.insert(out.end(), v.begin(), v.end());
-  std::sort(out.begin(), out.end());
+  std::sort(out.begin(), out.end(),
+            [](const FacePair& p, const FacePair& q) { return p.f != q.f ? p.f < q.f : p.g < q.g; });
+  if (options.max_pairs && out.size() > options.max_pairs) out.resize(options.max_pairs);
+  return out;
+}
+
+std::vector<std::pair<Index, Index>> self_intersections(const SurfaceArrays& arrays,
+                                                         const SelfIntersectionOptions& options) {
+  const std::vector<FacePair> pairs = intersecting_face_pairs(arrays, options);
+  std::vector<std::pair<Index, Index>> out;
+  out.reserve(pairs.size());
+  for (const FacePair& p : pairs) out.emplace_back(p.f, p.g);
   return out;
 }
 

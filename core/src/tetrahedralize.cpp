@@ -26,9 +26,9 @@
 #include <tetgen.h>
 
 #include "gamer/error.h"
+#include "gamer/intersections.h"
 #include "gamer/region_point.h"
 #include "gamer/tetrahedralize.h"
-#include "gamer/triangle_intersection.h"
 
 namespace gamer {
 
@@ -243,7 +243,7 @@ void check_plc_topology(const std::vector<Domain>& domains, const Plc& plc) {
 void check_plc_geometry(const Plc& plc, double relative_tolerance) {
   for (std::size_t f = 0; f < plc.faces.size(); ++f) {
     const Triangle& t = plc.faces[f];
-    if (triangle_degenerate(plc.vertices[t[0]], plc.vertices[t[1]], plc.vertices[t[2]]))
+    if (predicates::triangle_degenerate(plc.vertices[t[0]], plc.vertices[t[1]], plc.vertices[t[2]]))
       throw MeshError(face_name(plc, Index(f)) + " is degenerate (zero area)");
   }
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -251,10 +251,10 @@ void check_plc_geometry(const Plc& plc, double relative_tolerance) {
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
-  FacePairSearchOptions so;
+  SelfIntersectionOptions so;
   so.max_pairs = 8;
   so.tolerance = relative_tolerance * (hi - lo).norm();
-  const std::vector<FacePair> pairs = find_intersecting_faces(plc.vertices, plc.faces, so);
+  const std::vector<FacePair> pairs = intersecting_face_pairs(SurfaceArrays{plc.vertices, plc.faces, {}}, so);
   if (pairs.empty()) return;
   bool any_hit = false;
   for (const FacePair& p : pairs) any_hit |= p.intersect;
@@ -318,7 +318,7 @@ const Vec3& point_of(const tetgenio& out, int i) { return *reinterpret_cast<cons
 Tetrahedron oriented_cell(const tetgenio& out, int c) {
   const int* t = out.tetrahedronlist + static_cast<std::size_t>(c) * out.numberofcorners;
   Tetrahedron cell{Index(t[0]), Index(t[1]), Index(t[2]), Index(t[3])};
-  if (orient3d_sign(point_of(out, t[0]), point_of(out, t[1]), point_of(out, t[2]), point_of(out, t[3])) < 0)
+  if (predicates::orient3d(point_of(out, t[0]), point_of(out, t[1]), point_of(out, t[2]), point_of(out, t[3])) < 0)
     std::swap(cell[2], cell[3]);
   return cell;
 }

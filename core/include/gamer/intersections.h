@@ -51,21 +51,35 @@ bool triangles_intersect(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>
 // True when the triangle's corners are exactly collinear (or coincide).
 bool triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r);
 }  // namespace predicates
-// (The tetrahedralization branch has its own gamer::triangles_intersect & co. in
-// triangle_intersection.h; these live in gamer::predicates until the two are reconciled.)
+// These predicates are the library's only ones: the tetrahedralization pre-flight checks
+// (tetrahedralize.cpp) use them and intersecting_face_pairs below too.
 
 struct SelfIntersectionOptions {
   ProgressCallback progress;  // optional; returning false throws gamer::Cancelled
+  double tolerance = 0.0;     // also report pairs where a vertex of one face that the other does not
+                              // share lies closer than this to the other face (nearly coincident
+                              // faces); 0 = exact intersections only
+  std::size_t max_pairs = 0;  // stop once this many pairs are known and return the first max_pairs in
+                              // (f, g) order (the same pairs as a full search would list first);
+                              // 0 = all pairs
+};
+
+struct FacePair {
+  Index f, g;      // face rows, f < g
+  bool intersect;  // true: the faces intersect; false: only closer than the tolerance
 };
 
 // Intersecting pairs of non-adjacent faces (in the sense above) of a mesh, as face handles, each pair
-// (f, g) with f < g, sorted.
+// (f, g) with f < g, sorted. With options.tolerance > 0 nearly coincident pairs are included too.
 std::vector<std::pair<FaceId, FaceId>> self_intersections(const SurfaceMesh& mesh,
                                                            const SelfIntersectionOptions& options = {});
 // The same on raw arrays (faces given by row; shared vertices are shared indices). Pairs of face
 // rows (i, j), i < j, sorted. Throws MeshError for a face index out of range.
 std::vector<std::pair<Index, Index>> self_intersections(const SurfaceArrays& arrays,
                                                          const SelfIntersectionOptions& options = {});
+// The array variant with each pair classified: intersecting, or (tolerance > 0) only nearly
+// coincident. Sorted by (f, g). Throws MeshError for a face index out of range.
+std::vector<FacePair> intersecting_face_pairs(const SurfaceArrays& arrays, const SelfIntersectionOptions& options = {});
 // Brute-force O(n^2) reference of the array variant (same rules and box pre-check, no spatial
 // index); for tests.
 std::vector<std::pair<Index, Index>> self_intersections_brute_force(const SurfaceArrays& arrays);
