@@ -37,6 +37,9 @@ std::vector<std::array<Index, N>> index_rows(const pybind11::array_t<std::int64_
   return out;
 }
 
+}  // namespace detail
+
+// (n, N) int32 rows of indices: edges (N = 2), triangles, tetrahedra, 10-node edge nodes (N = 6), ...
 template <std::size_t N>
 pybind11::array_t<std::int32_t> index_rows_array(const std::vector<std::array<Index, N>>& rows) {
   pybind11::array_t<std::int32_t> out({static_cast<pybind11::ssize_t>(rows.size()), pybind11::ssize_t(N)});
@@ -45,7 +48,6 @@ pybind11::array_t<std::int32_t> index_rows_array(const std::vector<std::array<In
     for (Index v : r) *p++ = static_cast<std::int32_t>(v);
   return out;
 }
-}  // namespace detail
 
 inline std::vector<Vec3> vec3_vector(const pybind11::array_t<double, pybind11::array::c_style>& a) {
   detail::require_columns(a, 3, "vertices");
@@ -66,10 +68,10 @@ inline pybind11::array_t<double> vec3_array(const std::vector<Vec3>& v) {
   return out;
 }
 inline pybind11::array_t<std::int32_t> triangle_array(const std::vector<Triangle>& f) {
-  return detail::index_rows_array(f);
+  return index_rows_array(f);
 }
 inline pybind11::array_t<std::int32_t> tet_array(const std::vector<Tetrahedron>& t) {
-  return detail::index_rows_array(t);
+  return index_rows_array(t);
 }
 inline pybind11::array_t<std::int32_t> int_array(const std::vector<int>& v) {
   pybind11::array_t<std::int32_t> out(static_cast<pybind11::ssize_t>(v.size()));

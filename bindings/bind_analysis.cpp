@@ -29,7 +29,6 @@ py::array_t<std::int64_t> count_array(const std::vector<Size>& v) {
   for (auto x : v) *p++ = static_cast<std::int64_t>(x);
   return out;
 }
-py::array_t<std::int32_t> pair_rows(const std::vector<std::array<Index, 2>>& v) { return detail::index_rows_array(v); }
 py::list vec(const Vec3& v) { return py::cast(std::vector<double>{v.x(), v.y(), v.z()}); }
 
 py::dict histogram_dict(const Histogram& h) {
@@ -70,7 +69,7 @@ py::dict quality_dict(const QualityReport& q) {
   d["angles_deg"] = angles;
   d["areas"] = double_array(q.areas);
   d["aspect_ratios"] = double_array(q.aspect_ratios);
-  d["edges"] = pair_rows(q.edge_list);
+  d["edges"] = index_rows_array(q.edge_list);
   d["edge_lengths"] = double_array(q.edge_lengths);
   d["angle"] = summary_dict(q.angle);
   d["area"] = summary_dict(q.area);
@@ -87,7 +86,7 @@ py::dict quality_dict(const QualityReport& q) {
   d["valence_counts"] = count_array(q.valence_counts);
   d["wagon_wheels"] = index_array(q.wagon_wheels);
   d["degenerate_faces"] = index_array(q.degenerate_faces);
-  d["degenerate_edges"] = pair_rows(q.degenerate_edges);
+  d["degenerate_edges"] = index_rows_array(q.degenerate_edges);
   d["degeneracy_length"] = q.degeneracy_length;
   d["surface_area"] = q.surface_area;
   d["volume"] = q.volume;
@@ -104,7 +103,7 @@ py::dict topology_summary_dict(const SurfaceMesh& m, const TopologySummary& t) {
     std::vector<std::array<Index, 2>> out;
     out.reserve(v.size());
     for (const auto& e : v) out.push_back({row[e[0]], row[e[1]]});
-    return pair_rows(out);
+    return index_rows_array(out);
   };
   auto verts = [&](const std::vector<Index>& v) {
     std::vector<Index> out;
@@ -249,7 +248,7 @@ void bind_analysis(py::module_& m) {
         std::vector<std::array<Index, 2>> rows;
         rows.reserve(pairs.size());
         for (const auto& p : pairs) rows.push_back({p.first, p.second});
-        return pair_rows(rows);
+        return index_rows_array(rows);
       },
       py::arg("mesh"),
       "Pairs of intersecting non-adjacent faces, (k, 2) int32 face rows with i < j, sorted (exact "

@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "array_convert.h"
 #include "bind.h"
 #include "gamer/contour.h"
 #include "gamer/enclosing_domain.h"
@@ -17,28 +18,6 @@ namespace py = pybind11;
 
 namespace gamer::bindings {
 namespace {
-
-py::array_t<double> vertices_array(const std::vector<Vec3>& v) {
-  py::array_t<double> a({py::ssize_t(v.size()), py::ssize_t(3)});
-  auto r = a.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (int q = 0; q < 3; ++q) r(i, q) = v[i][q];
-  return a;
-}
-
-py::array_t<std::int32_t> faces_array(const std::vector<Triangle>& f) {
-  py::array_t<std::int32_t> a({py::ssize_t(f.size()), py::ssize_t(3)});
-  auto r = a.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < f.size(); ++i)
-    for (int q = 0; q < 3; ++q) r(i, q) = std::int32_t(f[i][q]);
-  return a;
-}
-
-py::array_t<std::int32_t> int_array(const std::vector<int>& v) {
-  py::array_t<std::int32_t> a(py::ssize_t(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
-}
 
 std::vector<Vec3> to_vec3(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* what) {
   if (a.ndim() != 2 || a.shape(1) != 3)
@@ -139,7 +118,7 @@ ProgressCallback wrap_progress(const py::object& cb) {
 }
 
 py::tuple surface_tuple(const SurfaceArrays& s) {
-  return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), int_array(s.markers));
+  return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), int_array(s.markers));
 }
 
 }  // namespace
@@ -244,7 +223,7 @@ void bind_molecule(py::module_& m) {
           py::gil_scoped_release release;
           s = molecular_surface(c, r, o, &st);
         }
-        return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), molecular_stats(st));
+        return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), molecular_stats(st));
       },
       py::arg("xyz"), py::arg("radius"), py::arg("method") = "ses", py::arg("spacing") = 0.5,
       py::arg("probe_radius") = 1.4, py::arg("blobbyness") = -0.2, py::arg("isovalue") = 1.0,
@@ -310,7 +289,7 @@ void bind_molecule(py::module_& m) {
           py::gil_scoped_release release;
           s = volume_surface(g, o, &st);
         }
-        return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), volume_stats(st));
+        return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), volume_stats(st));
       },
       py::arg("data"), py::arg("spacing") = std::vector<double>{1, 1, 1}, py::arg("origin") = std::vector<double>{0, 0, 0},
       py::arg("mode") = "isovalue", py::arg("isovalue") = 0.5, py::arg("inside_above") = true,
@@ -338,7 +317,7 @@ void bind_molecule(py::module_& m) {
           pairs.mutable_at(f, 0) = ls.face_labels[f][0];
           pairs.mutable_at(f, 1) = ls.face_labels[f][1];
         }
-        return py::make_tuple(vertices_array(ls.surface.vertices), faces_array(ls.surface.faces), pairs, ls.labels,
+        return py::make_tuple(vec3_array(ls.surface.vertices), triangle_array(ls.surface.faces), pairs, ls.labels,
                               volume_stats(st));
       },
       py::arg("data"), py::arg("spacing") = std::vector<double>{1, 1, 1}, py::arg("origin") = std::vector<double>{0, 0, 0},
@@ -372,7 +351,7 @@ void bind_molecule(py::module_& m) {
           py::gil_scoped_release release;
           s = contour_grid(g, ContourOptions{isovalue, inside_above});
         }
-        return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces));
+        return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces));
       },
       py::arg("data"), py::arg("isovalue") = 0.0, py::arg("spacing") = std::vector<double>{1, 1, 1},
       py::arg("origin") = std::vector<double>{0, 0, 0}, py::arg("inside_above") = true,
@@ -410,7 +389,7 @@ void bind_molecule(py::module_& m) {
     d["margin"] = st.margin;
     d["edge_length"] = st.edge_length;
     d["mean_edge"] = st.mean_edge;
-    return py::make_tuple(vertices_array(s.vertices), faces_array(s.faces), int_array(s.markers), d);
+    return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), int_array(s.markers), d);
   };
   m.def(
       "enclosing_box",

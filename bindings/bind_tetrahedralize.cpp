@@ -3,9 +3,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cstring>
 #include <optional>
 
+#include "array_convert.h"
 #include "bind.h"
 #include "gamer/error.h"
 #include "gamer/region_point.h"
@@ -56,25 +56,6 @@ std::vector<int> to_markers(const py::handle& obj, std::size_t n, const std::str
   if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != n)
     throw py::value_error(what + " must be a (" + std::to_string(n) + ",) array of integers");
   return std::vector<int>(a.data(), a.data() + n);
-}
-
-py::array_t<double> vertices_out(const std::vector<Vec3>& v) {
-  py::array_t<double> a({py::ssize_t(v.size()), py::ssize_t(3)});
-  double* p = a.mutable_data();
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (int k = 0; k < 3; ++k) p[3 * i + std::size_t(k)] = v[i][k];
-  return a;
-}
-template <std::size_t K>
-py::array_t<std::int32_t> simplices_out(const std::vector<std::array<Index, K>>& s) {
-  py::array_t<std::int32_t> a({py::ssize_t(s.size()), py::ssize_t(K)});
-  if (!s.empty()) std::memcpy(a.mutable_data(), s.data(), s.size() * K * sizeof(Index));
-  return a;
-}
-py::array_t<std::int32_t> ints_out(const std::vector<int>& v) {
-  py::array_t<std::int32_t> a(py::ssize_t(v.size()));
-  if (!v.empty()) std::memcpy(a.mutable_data(), v.data(), v.size() * sizeof(int));
-  return a;
 }
 
 template <class T>
@@ -199,12 +180,12 @@ void bind_tetrahedralize(py::module_& m) {
           throw;
         }
         py::dict out;
-        out["vertices"] = vertices_out(r.mesh.vertices);
-        out["cells"] = simplices_out<4>(r.mesh.cells);
-        out["cell_markers"] = ints_out(r.mesh.cell_markers);
-        out["faces"] = simplices_out<3>(r.mesh.faces);
-        out["face_markers"] = ints_out(r.mesh.face_markers);
-        if (opt.second_order) out["edge_nodes"] = simplices_out<6>(r.edge_nodes);
+        out["vertices"] = vec3_array(r.mesh.vertices);
+        out["cells"] = tet_array(r.mesh.cells);
+        out["cell_markers"] = int_array(r.mesh.cell_markers);
+        out["faces"] = triangle_array(r.mesh.faces);
+        out["face_markers"] = int_array(r.mesh.face_markers);
+        if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
         py::dict st;
         const TetStats& s = r.stats;
         st["num_vertices"] = s.num_vertices;
@@ -250,7 +231,7 @@ void bind_tetrahedralize(py::module_& m) {
           pts = find_region_points(ds);
         }
         py::list l;
-        for (const auto& p : pts) l.append(vertices_out(p));
+        for (const auto& p : pts) l.append(vec3_array(p));
         return l;
       },
       py::arg("domains"), "Per domain, an (k,3) array of region points (one per surface component).");
