@@ -12,28 +12,17 @@ import sys
 
 import bpy
 
-argv = sys.argv[sys.argv.index("--") + 1:]
-OUT, PDB = argv[0], argv[1]
-SRC = os.environ.get("GAMER_SOURCE_DIR") or os.path.dirname(
-    os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, SRC)
-import blendgamer  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import screenshot_common as shot  # noqa: E402
 
-blendgamer.register()
-bpy.context.preferences.view.show_splash = False
-
-
-def view3d():
-    win = bpy.context.window_manager.windows[0]
-    area = max((a for a in win.screen.areas if a.type == 'VIEW_3D'),
-               key=lambda a: a.width * a.height)
-    return win, area, next(r for r in area.regions if r.type == 'WINDOW')
+OUT, PDB = shot.arguments()[:2]
+shot.start_addon()
 
 
 def run():
     for obj in list(bpy.data.objects):          # the startup cube, camera and light
         bpy.data.objects.remove(obj)
-    win, area, region = view3d()
+    win, area, region = shot.view3d()
     with bpy.context.temp_override(window=win, area=area, region=region):
         bpy.ops.import_scene.gamer_molecule(filepath=PDB, method='SES', spacing=0.5)
         molecule = bpy.context.active_object
@@ -52,14 +41,4 @@ def run():
     return None
 
 
-def shoot():
-    win, area, _ = view3d()
-    with bpy.context.temp_override(window=win):
-        bpy.ops.screen.screenshot(filepath=OUT)
-    print("SCREENSHOT", OUT)
-    bpy.ops.wm.quit_blender()
-    return None
-
-
-bpy.app.timers.register(run, first_interval=1.0)
-bpy.app.timers.register(shoot, first_interval=5.0)
+shot.run(run, OUT, gamer_tab=False)

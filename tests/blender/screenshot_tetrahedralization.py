@@ -17,22 +17,12 @@ import tempfile
 import bpy
 import numpy as np
 
-argv = sys.argv[sys.argv.index("--") + 1:]
-OUT = os.path.abspath(argv[0])
-SRC = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, SRC)
-import blendgamer  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import screenshot_common as shot  # noqa: E402
+
+OUT = shot.arguments()[0]
+shot.start_addon()
 from blendgamer import boundary_ops  # noqa: E402
-
-blendgamer.register()
-bpy.context.preferences.view.show_splash = False
-
-
-def view3d():
-    win = bpy.context.window_manager.windows[0]
-    area = max((a for a in win.screen.areas if a.type == 'VIEW_3D'),
-               key=lambda a: a.width * a.height)
-    return win, area
 
 
 def mark(obj, name, marker, colour, mask=None):
@@ -47,7 +37,7 @@ def mark(obj, name, marker, colour, mask=None):
 
 
 def setup():
-    win, area = view3d()
+    win, area, _ = shot.view3d()
     area.spaces.active.show_region_ui = True
     with bpy.context.temp_override(window=win, area=area):
         bpy.data.objects.remove(bpy.data.objects["Cube"])
@@ -82,39 +72,4 @@ def setup():
     return None
 
 
-def simulate(win, events):
-    def step():
-        if not events:
-            bpy.app.timers.register(shoot, first_interval=1.0)
-            return None
-        kind, value, x, y = events.pop(0)
-        win.event_simulate(kind, value, x=x, y=y)
-        return 0.02
-    return step
-
-
-def drive():
-    """Clicks down the sidebar's tab column; the last tab hit is GAMer (no API for the tab)."""
-    win, area = view3d()
-    ui = next(r for r in area.regions if r.type == 'UI')
-    x, top = ui.x + ui.width - 9, ui.y + ui.height
-    events = []
-    for dy in range(60, 330, 8):
-        events += [('MOUSEMOVE', 'NOTHING', x, top - dy), ('LEFTMOUSE', 'PRESS', x, top - dy),
-                   ('LEFTMOUSE', 'RELEASE', x, top - dy)]
-    events += [('MOUSEMOVE', 'NOTHING', 10, 10)]
-    bpy.app.timers.register(simulate(win, events), first_interval=0.2)
-    return None
-
-
-def shoot():
-    win, area = view3d()
-    with bpy.context.temp_override(window=win, area=area):
-        bpy.ops.screen.screenshot(filepath=OUT)
-    print("SCREENSHOT", OUT)
-    bpy.ops.wm.quit_blender()
-    return None
-
-
-bpy.app.timers.register(setup, first_interval=1.0)
-bpy.app.timers.register(drive, first_interval=2.5)
+shot.run(setup, OUT)
