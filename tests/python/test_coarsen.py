@@ -3,33 +3,13 @@ import numpy as np
 import pytest
 
 import pygamer
+import tet_meshes
 
 
 def icosphere(level):
-    """Icosahedron subdivided `level` times with every vertex on the unit sphere (independent of C++)."""
-    t = (1 + 5 ** 0.5) / 2
-    V = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
-         (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
-    V = [np.array(v, float) / np.linalg.norm(v) for v in V]
-    F = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
-         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11),
-         (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-    for _ in range(level):
-        mid = {}
-
-        def m(a, b):
-            key = (min(a, b), max(a, b))
-            if key not in mid:
-                p = V[a] + V[b]
-                V.append(p / np.linalg.norm(p))
-                mid[key] = len(V) - 1
-            return mid[key]
-        F2 = []
-        for a, b, c in F:
-            ab, bc, ca = m(a, b), m(b, c), m(c, a)
-            F2 += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
-        F = F2
-    return np.array(V), np.array(F)
+    """Unit icosphere, every vertex on the sphere (numpy, independent of C++): V, F."""
+    sphere = tet_meshes.icosphere((0.0, 0.0, 0.0), 1.0, level)
+    return sphere["V"], sphere["F"]
 
 
 def volume(mesh):
