@@ -19,6 +19,7 @@ from bpy.types import Operator
 
 from . import mesh_io
 from .boundary_props import UNLISTED_COLOR, UNMARKED, UNMARKED_COLOR, active_boundary
+from .text import plural
 
 MARKER_ATTRIBUTE = mesh_io.MARKER_ATTRIBUTE
 COLOR_ATTRIBUTE = "gamer_marker_color"
@@ -264,10 +265,6 @@ def _edit_face_selection(obj, target, mode):
 
 # ---- operators ---------------------------------------------------------------------------------
 
-def _plural(n, word):
-    return f"{n} {word}{'' if n == 1 else 's'}"
-
-
 def _poll_mesh(cls, context, edit=False, boundary=False):
     from . import metadata
     obj = context.active_object
@@ -349,7 +346,7 @@ class GAMER_OT_boundary_remove(Operator):
         g.active_boundary_index = max(0, min(g.active_boundary_index, len(g.boundaries) - 1))
         update_marker_colors(obj)
         self.report({'INFO'}, f"{obj.name}: removed boundary '{name}' (marker {value}); "
-                    f"{_plural(n, 'face')} unmarked")
+                    f"{plural(n, 'face')} unmarked")
         return {'FINISHED'}
 
 
@@ -379,8 +376,8 @@ class GAMER_OT_boundary_remove_all(Operator):
         g.boundaries.clear()
         g.active_boundary_index = 0
         update_marker_colors(obj)
-        self.report({'INFO'}, f"{obj.name}: removed {_plural(k, 'boundary')}".replace(
-            "boundarys", "boundaries") + f"; {_plural(n, 'face')} unmarked")
+        self.report({'INFO'}, f"{obj.name}: removed {plural(k, 'boundary', 'boundaries')}; "
+                              f"{plural(n, 'face')} unmarked")
         return {'FINISHED'}
 
 
@@ -410,7 +407,7 @@ class GAMER_OT_boundary_assign(Operator):
         write_face_markers(obj, mk, changed)
         update_marker_colors(obj, changed, mk)
         metadata.stamp(obj)
-        msg = f"{obj.name}: {_plural(n, 'face')} assigned to '{b.name}' (marker {b.applied_marker})"
+        msg = f"{obj.name}: {plural(n, 'face')} assigned to '{b.name}' (marker {b.applied_marker})"
         if moved:
             msg += f", {moved} of them taken from other boundaries"
         self.report({'INFO'}, msg)
@@ -438,7 +435,7 @@ class GAMER_OT_boundary_unassign(Operator):
             mk[hit] = UNMARKED
             write_face_markers(obj, mk, hit)
             update_marker_colors(obj, hit, mk)
-        self.report({'INFO'}, f"{obj.name}: {_plural(n, 'selected face')} removed from "
+        self.report({'INFO'}, f"{obj.name}: {plural(n, 'selected face')} removed from "
                     f"'{b.name}' (now unmarked)")
         return {'FINISHED'}
 
@@ -469,7 +466,7 @@ class GAMER_OT_boundary_select(Operator):
         target = read_face_markers(obj) == b.applied_marker
         total = apply_face_selection(obj, target, 'REMOVE' if self.deselect else 'ADD')
         verb = "deselected" if self.deselect else "selected"
-        self.report({'INFO'}, f"{obj.name}: {_plural(int(target.sum()), 'face')} of '{b.name}' "
+        self.report({'INFO'}, f"{obj.name}: {plural(int(target.sum()), 'face')} of '{b.name}' "
                     f"{verb} ({total} selected)")
         return {'FINISHED'}
 
@@ -496,7 +493,7 @@ class GAMER_OT_select_marked_faces(Operator):
         target = (mk == UNMARKED) if self.unmarked else (mk != UNMARKED)
         apply_face_selection(obj, target, 'ADD' if self.extend else 'SET')
         what = "unmarked" if self.unmarked else "marked"
-        self.report({'INFO'}, f"{obj.name}: {_plural(int(target.sum()), what + ' face')} selected")
+        self.report({'INFO'}, f"{obj.name}: {plural(int(target.sum()), what + ' face')} selected")
         return {'FINISHED'}
 
 
@@ -534,7 +531,7 @@ class GAMER_OT_show_marker_colors(Operator):
             space.shading.color_type = 'VERTEX'   # shown as "Attribute" (3.2+, 4.x, 5.x)
             n += 1
         self.report({'INFO'}, f"{obj.name}: marker colours written to '{COLOR_ATTRIBUTE}'; "
-                    f"{_plural(n, '3D view')} set to Solid shading with Attribute colour")
+                    f"{plural(n, '3D view')} set to Solid shading with Attribute colour")
         return {'FINISHED'}
 
 

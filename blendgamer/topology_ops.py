@@ -10,13 +10,12 @@ from bpy.props import BoolProperty, EnumProperty
 from bpy.types import Operator
 
 from . import _pygamer, mesh_io, metadata
+from .text import plural
 from .properties import NGON_ITEMS
 
 
 def summary_text(name, topo, n_triangulated=0, duplicates=0):
     """One line describing a pygamer topology dict (the INFO report of Check Topology)."""
-    def plural(n, word):
-        return f"{n} {word}{'' if n == 1 else 's'}"
     parts = [plural(int(topo["components"]), "component")]
     if topo["closed"]:
         parts.append("closed")
@@ -26,11 +25,10 @@ def summary_text(name, topo, n_triangulated=0, duplicates=0):
         parts.append("manifold")
     else:
         parts.append(plural(len(topo["nonmanifold_edges"]), "non-manifold edge"))
-        parts.append(plural(len(topo["nonmanifold_vertices"]), "non-manifold vertex")
-                     .replace("vertexs", "vertices"))
+        parts.append(plural(len(topo["nonmanifold_vertices"]), "non-manifold vertex",
+                            "non-manifold vertices"))
     if len(topo["isolated_vertices"]):
-        parts.append(plural(len(topo["isolated_vertices"]), "isolated vertex")
-                     .replace("vertexs", "vertices"))
+        parts.append(plural(len(topo["isolated_vertices"]), "isolated vertex", "isolated vertices"))
     if topo["consistently_oriented"]:
         parts.append("consistently oriented")
     elif topo["orientable"]:
