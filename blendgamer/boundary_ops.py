@@ -540,11 +540,5 @@ _classes = (GAMER_OT_boundary_add, GAMER_OT_boundary_remove, GAMER_OT_boundary_r
             GAMER_OT_select_marked_faces, GAMER_OT_show_marker_colors)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -129,11 +129,5 @@ def draw_domains(layout, context):
 _classes = (GAMER_UL_boundaries, GAMER_UL_domains)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

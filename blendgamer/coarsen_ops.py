@@ -139,11 +139,5 @@ def draw(layout, context):
     layout.operator("gamer.fill_holes", icon='MOD_TRIANGULATE')
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -120,11 +120,5 @@ class GAMER_OT_domain_remove_all(Operator):
 _classes = (GAMER_OT_domain_add_selected, GAMER_OT_domain_remove, GAMER_OT_domain_remove_all)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -137,11 +137,5 @@ _classes = (GAMER_PT_surface_conditioning, GAMER_PT_mesh_quality, GAMER_PT_bound
             GAMER_PT_tetrahedralization, GAMER_PT_info)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

@@ -311,11 +311,5 @@ class GAMER_OT_curvature(Operator):
 _classes = (GAMER_OT_quality_check, GAMER_OT_select_finding, GAMER_OT_mesh_report, GAMER_OT_curvature)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

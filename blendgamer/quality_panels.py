@@ -73,11 +73,5 @@ class GAMER_PT_curvature(GAMerPanelMixin, Panel):
 _classes = (GAMER_UL_findings, GAMER_PT_quality_checks, GAMER_PT_curvature)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)

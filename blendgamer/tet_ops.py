@@ -342,11 +342,5 @@ class GAMER_OT_tetrahedralize(Operator):
 _classes = (GAMER_OT_tetrahedralize,)
 
 
-def register():
-    for cls in _classes:
-        bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(_classes):
-        bpy.utils.unregister_class(cls)
+# Registers in order, unregisters in reverse.
+register, unregister = bpy.utils.register_classes_factory(_classes)
