@@ -11,6 +11,16 @@ Jobs:
       Runs File > Import > Molecule as GAMer surface on a .pdb/.pqr/.cif file (and optionally
       GAMer > Tetrahedralization > Add Enclosing Domain around it), prints a JSON summary, and
       writes DIR/surface.json and DIR/<name>.blend.
+  protein-workflow INPUT [--spacing A] [--smooth-iterations N] [--coarsen-iterations N]
+                   [--margin F] [--output DIR]
+      The seed's protein workflow (Fig. 4) through the add-on's operators: molecular surface,
+      conditioning, boundary markers, enclosing box, domains, Tetrahedralize with XDMF, DOLFIN
+      XML, VTU and MSH files, surface and tetrahedra quality reports with PNG plots,
+      DIR/<name>.blend and DIR/summary.json (blendgamer/workflow_protein.py,
+      docs/workflow-protein.md).
+
+Jobs with more than a few steps live in their own module of the add-on (JOB_MODULES below), each
+with HELP, add_arguments(parser) and run(args) (called with the add-on enabled).
 
 The add-on is taken from the folder this file is in (an installed add-on or a source checkout);
 pygamer from the add-on's bundled copy or from sys.path (PYTHONPATH=build/python in a checkout).
@@ -23,17 +33,28 @@ import pathlib
 import sys
 
 
+# Subcommand -> module of the add-on package that implements it.
+JOB_MODULES = {
+    "protein-workflow": "workflow_protein",
+}
+
+
+def _package_name():
+    """The add-on package this file belongs to, importable (its parent folder on sys.path)."""
+    here = pathlib.Path(__file__).resolve().parent
+    if str(here.parent) not in sys.path:
+        sys.path.insert(0, str(here.parent))
+    return here.name
+
+
 def _enable_addon():
     """Imports and registers the add-on this file belongs to; returns the package module."""
     import importlib
     import addon_utils
-    here = pathlib.Path(__file__).resolve().parent
-    name = here.name
+    name = _package_name()
     loaded, enabled = addon_utils.check(name)
     if enabled:
         return importlib.import_module(name)
-    if str(here.parent) not in sys.path:
-        sys.path.insert(0, str(here.parent))
     package = importlib.import_module(name)
     package.register()
     return package
@@ -108,6 +129,13 @@ def job_import_molecule(args):
     print(f"GAMer batch import-molecule: outputs in {out}")
 
 
+def _module_job(module):
+    def run(args):
+        _enable_addon()
+        module.run(args)
+    return run
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog="blender -b -P blendgamer/batch.py --", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -127,6 +155,12 @@ def main(argv):
                      help="also add an enclosing domain around the surface")
     mol.add_argument("--output", default="gamer-output", help="output folder (default: gamer-output)")
     mol.set_defaults(run=job_import_molecule)
+    import importlib
+    for job, module_name in JOB_MODULES.items():
+        module = importlib.import_module(f"{_package_name()}.{module_name}")
+        sub = jobs.add_parser(job, help=module.HELP)
+        module.add_arguments(sub)
+        sub.set_defaults(run=_module_job(module))
     args = parser.parse_args(argv)
     try:
         args.run(args)

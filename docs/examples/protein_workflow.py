@@ -7,6 +7,12 @@
 
 Every step prints one line; the last line names the output folder. Markers: the protein surface
 23, the box 50 (PROTEIN_MARKER, BOX_MARKER); the solvent region is region 1.
+
+The same pipeline through the Blender add-on's operators is the batch job
+`blender -b -P blendgamer/batch.py -- protein-workflow` (blendgamer/workflow_protein.py). A Blender
+mesh stores its coordinates as float32, so every operator hands the next one rounded coordinates;
+with --blender-precision this script rounds the same way after every step and then makes exactly
+the batch job's surface and tetrahedra (without it, a coarsening decision or two may differ).
 """
 import argparse
 import json
@@ -21,6 +27,7 @@ from pygamer import tet_report
 PROTEIN_MARKER = 23
 BOX_MARKER = 50
 SOLVENT_REGION = 1
+SOLVENT_NAME = "solvent"     # the name of region 1 in the exports (Gmsh physical group)
 FORMATS = ("xdmf", "dolfin_xml", "vtu", "gmsh")
 
 
@@ -28,9 +35,22 @@ def min_angle(mesh):
     return pygamer.mesh_quality(mesh)["angle"]["min"]
 
 
+def stored(mesh, blender_precision):
+    """The mesh as the next step sees it: unchanged, or (blender_precision) rebuilt from its
+    arrays with float32 coordinates, as an operator writes it into a Blender mesh and the next
+    operator reads it back."""
+    if not blender_precision:
+        return mesh
+    V = mesh.vertices.astype(np.float32).astype(np.float64)
+    return pygamer.SurfaceMesh.from_arrays(V, mesh.faces, mesh.markers)
+
+
 def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, margin=0.5,
-        max_radius_edge_ratio=1.3, min_dihedral_angle=10.0, log=print):
-    """Runs the pipeline; returns a dict of what it made (paths, counts, quality figures)."""
+        box_edge_length=0.0, max_radius_edge_ratio=1.3, min_dihedral_angle=10.0,
+        blender_precision=False, log=print):
+    """Runs the pipeline; returns a dict of what it made (paths, counts, quality figures).
+    box_edge_length: of the box's triangles (0: the protein surface's mean edge length);
+    blender_precision: round coordinates to float32 after every step (see stored())."""
     out = pathlib.Path(output)
     out.mkdir(parents=True, exist_ok=True)
     stem = pathlib.Path(pdb).stem
@@ -43,25 +63,33 @@ def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, ma
         f"volume {st['volume']:.1f} A^3 (grid spacing {st['spacing']} A)")
     summary["surface_raw"] = {"vertices": protein.n_vertices, "faces": protein.n_faces,
                               "min_angle": min_angle(protein)}
+    protein = stored(protein, blender_precision)
     raw = protein.copy()
 
-    pygamer.smooth_surface(protein, iterations=smooth_iterations)
-    pygamer.coarsen_dense(protein, iterations=coarsen_iterations)
-    pygamer.smooth_surface(protein, iterations=smooth_iterations)
-    pygamer.normal_smooth(protein)
+    for step in (lambda m: pygamer.smooth_surface(m, iterations=smooth_iterations),
+                 lambda m: pygamer.coarsen_dense(m, iterations=coarsen_iterations),
+                 lambda m: pygamer.smooth_surface(m, iterations=smooth_iterations),
+                 pygamer.normal_smooth):
+        step(protein)
+        protein = stored(protein, blender_precision)
     log(f"conditioned: {protein.n_vertices} vertices, min angle "
         f"{summary['surface_raw']['min_angle']:.1f} -> {min_angle(protein):.1f} deg")
     protein.write(out / f"{stem}_surface.ply")
 
-    box = pygamer.enclosing_box([protein], margin=margin, relative=True, marker=BOX_MARKER)
+    box = stored(pygamer.enclosing_box([protein], margin=margin, relative=True, marker=BOX_MARKER,
+                                       edge_length=box_edge_length), blender_precision)
     box.domain_marker = SOLVENT_REGION
     protein.is_hole = True
-    tets, tstats = pygamer.tetrahedralize([box, protein], max_radius_edge_ratio=max_radius_edge_ratio,
+    # The domains in the order the add-on's Tetrahedralize passes them (its domain list, sorted by
+    # object name: the protein is named after the file, the box "solvent"); TetGen's result
+    # depends on the order of its input.
+    domains = [mesh for _, mesh in sorted([(stem, protein), (SOLVENT_NAME, box)], key=lambda d: d[0])]
+    tets, tstats = pygamer.tetrahedralize(domains, max_radius_edge_ratio=max_radius_edge_ratio,
                                           min_dihedral_angle=min_dihedral_angle)
     log(f"tetrahedralized: {tets.n_vertices} vertices, {tets.n_cells} tetrahedra "
         f"(TetGen {tstats['tetgen_seconds']:.2f} s)")
     names = {PROTEIN_MARKER: "protein", BOX_MARKER: "box"}
-    paths = pygamer.write_tet(tets, out / stem, formats=FORMATS, cell_names={SOLVENT_REGION: "solvent"},
+    paths = pygamer.write_tet(tets, out / stem, formats=FORMATS, cell_names={SOLVENT_REGION: SOLVENT_NAME},
                               face_names=names)
     log(f"exported: {', '.join(sorted(str(p) for p in _flatten(paths)))}")
 
@@ -104,8 +132,13 @@ def main():
     p.add_argument("--output", default="protein-output", help="output folder")
     p.add_argument("--spacing", type=float, default=1.0, help="grid spacing of the surface, A")
     p.add_argument("--margin", type=float, default=0.5, help="box margin relative to the protein size")
+    p.add_argument("--box-edge-length", type=float, default=0.0,
+                   help="edge length of the box's triangles, A (0: the protein surface's mean edge length)")
+    p.add_argument("--blender-precision", action="store_true",
+                   help="round coordinates to float32 after every step, as the Blender batch job does")
     args = p.parse_args()
-    run(args.pdb, args.output, spacing=args.spacing, margin=args.margin)
+    run(args.pdb, args.output, spacing=args.spacing, margin=args.margin,
+        box_edge_length=args.box_edge_length, blender_precision=args.blender_precision)
     print(f"protein workflow: outputs in {pathlib.Path(args.output).resolve()}")
 
 

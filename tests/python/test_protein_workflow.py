@@ -18,7 +18,8 @@ import protein_workflow as wf  # noqa: E402
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("protein")
-    summary = wf.run(SOURCE / "docs/examples/data/2jho.pdb", out, spacing=1.5, margin=0.2, log=lambda line: None)
+    summary = wf.run(SOURCE / "docs/examples/data/2jho.pdb", out, spacing=2.0, margin=0.2, box_edge_length=3.0,
+                     log=lambda line: None)
     return out, summary
 
 
