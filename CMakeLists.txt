@@ -47,15 +47,18 @@ if(GAMER_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# The README's main job: a headless Blender batch on the bundled example (see blendgamer/batch.py).
+# The README's main job: the seed's protein workflow (Fig. 4) as a headless Blender batch that drives
+# the add-on's operators, on the bundled 2JHO structure (blendgamer/workflow_protein.py,
+# docs/workflow-protein.md). A 1 A grid keeps the surface faithful; 3 A box triangles keep the far
+# field, and so the run (about a minute on 2 cores), small.
 if(GAMER_BUILD_PYTHON AND BLENDER_EXECUTABLE)
   add_custom_target(demo
     COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${GAMER_PYTHON_DIR}"
             "${BLENDER_EXECUTABLE}" -b --factory-startup --python-exit-code 1
             -P "${PROJECT_SOURCE_DIR}/blendgamer/batch.py" --
-            check-topology "${PROJECT_SOURCE_DIR}/docs/examples/data/single-TT.off"
-            --output "${CMAKE_BINARY_DIR}/demo"
-    DEPENDS pygamer_core
+            protein-workflow "${PROJECT_SOURCE_DIR}/docs/examples/data/2jho.pdb"
+            --spacing 1.0 --box-edge-length 3.0 --output "${CMAKE_BINARY_DIR}/protein-output"
+    DEPENDS pygamer_core pygamer_python
     USES_TERMINAL
-    COMMENT "Main job: Check Topology on docs/examples/data/single-TT.off in headless Blender")
+    COMMENT "Main job: the protein workflow on docs/examples/data/2jho.pdb in headless Blender")
 endif()

@@ -48,13 +48,14 @@ def _package_name():
 
 
 def _enable_addon():
-    """Imports and registers the add-on this file belongs to; returns the package module."""
+    """Registers the add-on this file belongs to; returns the package module. An add-on of that
+    name enabled in this Blender is already imported, with __addon_enabled__ set (what
+    addon_utils.check looks at): then it is used as it is."""
     import importlib
-    import addon_utils
     name = _package_name()
-    loaded, enabled = addon_utils.check(name)
-    if enabled:
-        return importlib.import_module(name)
+    package = sys.modules.get(name)
+    if package is not None and getattr(package, "__addon_enabled__", False):
+        return package
     package = importlib.import_module(name)
     package.register()
     return package

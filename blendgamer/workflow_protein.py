@@ -208,8 +208,11 @@ def _pipeline(args, pdb, stage, out):
           f"{quality['num_slivers']} slivers, plots {', '.join(pathlib.Path(p).name for p in pngs)}")
 
     steps.start("save the scene")
-    # Relative to the .blend, so Tetrahedralize and the report write next to it when reopened.
+    # Relative to the .blend, so Tetrahedralize and the report write next to it when reopened;
+    # the status lines name the files where they will be, not where they were staged.
     tet.output_dir = "//"
+    for holder, field in ((tet, "status"), (tet, "result_files"), (protein.gamer_findings, "summary")):
+        setattr(holder, field, getattr(holder, field).replace(str(stage), str(out)))
     scene.gamer_quality.report_path = f"//{stem}_surface_report"
     bpy.ops.wm.save_as_mainfile(filepath=str(stage / f"{stem}.blend"))
     steps.stop()

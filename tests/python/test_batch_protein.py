@@ -86,7 +86,9 @@ def test_every_file_is_written_and_the_last_line_names_the_folder(batch):
                 "2jho_surface_report.json", "2jho_surface_report.txt", "summary.json"}
     assert expected <= set(summary["files"]) == {p.name for p in out.iterdir()}
     assert not list(out.parent.glob(".*partial")), "the staging folder is left behind"
-    assert (out / "2jho.blend").read_bytes()[:7] == b"BLENDER"
+    blend = (out / "2jho.blend").read_bytes()
+    assert blend[:7] == b"BLENDER"
+    assert b"workflow-partial" not in blend, "the saved scene names the staging folder"
     assert summary["markers"] == {"protein": PROTEIN, "box": BOX, "solvent": SOLVENT}
     # Every conditioning operator reported what it did (its INFO line).
     for label in ("Smooth '2jho'", "Coarse Dense '2jho'", "Normal Smooth '2jho'", "Tetrahedralize: "):
