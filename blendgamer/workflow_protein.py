@@ -130,7 +130,30 @@ def _publish(stage, out):
     stage.rmdir()
 
 
+# Job option -> (operator, property) it is handed to.
+OPTION_PROPERTIES = {
+    "spacing": ("import_scene.gamer_molecule", "spacing"),
+    "smooth_iterations": ("gamer.smooth_surface", "iterations"),
+    "coarsen_iterations": ("gamer.coarsen_dense", "iterations"),
+    "margin": ("gamer.add_enclosing_domain", "margin"),
+    "box_edge_length": ("gamer.add_enclosing_domain", "edge_length"),
+}
+
+
+def check_options(args):
+    """Raises ValueError for an option outside its operator property's range (bpy.ops would
+    clamp it silently, and the job would not do what was asked)."""
+    for option, (idname, prop) in OPTION_PROPERTIES.items():
+        module, name = idname.split(".")
+        rna = getattr(getattr(bpy.ops, module), name).get_rna_type().properties[prop]
+        value = getattr(args, option)
+        if not rna.hard_min <= value <= rna.hard_max:
+            raise ValueError(f"--{option.replace('_', '-')} {value:g} is outside "
+                             f"{rna.hard_min:g} to {rna.hard_max:g} (the range of {idname}.{prop})")
+
+
 def run(args):
+    check_options(args)
     pdb = pathlib.Path(args.input).resolve()
     out = pathlib.Path(args.output).resolve()
     stage = _stage_folder(out)

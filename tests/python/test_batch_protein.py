@@ -20,11 +20,12 @@ OPTIONS = {"spacing": 2.0, "margin": 0.2, "box_edge_length": 3.0}   # CI size: ~
 PROTEIN, BOX, SOLVENT = 23, 50, 1          # the markers docs/workflow-protein.md documents
 
 
-def run_batch(*args):
-    return subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1",
-                           "-P", str(SOURCE / "blendgamer" / "batch.py"), "--", "protein-workflow",
-                           *map(str, args)], capture_output=True, text=True, timeout=600,
-                          env=os.environ.copy())
+def run_batch(*args, before=()):
+    """Runs the job; `before`: scripts Blender runs first (-P), e.g. to inject a failure."""
+    scripts = [a for path in (*before, SOURCE / "blendgamer" / "batch.py") for a in ("-P", str(path))]
+    return subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", *scripts,
+                           "--", "protein-workflow", *map(str, args)], capture_output=True, text=True,
+                          timeout=600, env=os.environ.copy())
 
 
 def option_args():
@@ -254,3 +255,29 @@ def test_a_bad_pdb_fails_clearly_and_leaves_no_result(tmp_path, case):
     assert "outputs in" not in r.stdout
     assert [p.name for p in out.iterdir()] == ["earlier.txt"]
     assert not list(tmp_path.glob(".*partial"))
+
+
+def test_a_failure_after_files_were_written_leaves_no_result(tmp_path):
+    # The tetrahedra plots fail (as on a full disk) after Tetrahedralize and the surface report
+    # have written their files into the staging folder.
+    inject = tmp_path / "inject.py"
+    inject.write_text("import pygamer.tet_report as t\n"
+                      "def fail(*args, **kwargs):\n"
+                      "    raise OSError('no space left on device (injected)')\n"
+                      "t.plot_quality = fail\n")
+    out = tmp_path / "out"
+    r = run_batch(PDB, "--spacing", 3.0, "--margin", 0.1, "--box-edge-length", 5.0, "--output", out,
+                  before=[inject])
+    assert r.returncode != 0
+    assert "[6/9] tetrahedralize and export" in r.stdout and "Info: Tetrahedralize: " in r.stdout
+    assert "GAMer batch protein-workflow: error: no space left on device (injected)" in r.stderr
+    assert "outputs in" not in r.stdout
+    assert not out.exists() and not list(tmp_path.glob(".*partial"))
+
+
+def test_an_option_outside_its_operator_range_is_refused_not_clamped(tmp_path):
+    r = run_batch(PDB, "--spacing", "0.01", "--output", tmp_path / "out")
+    assert r.returncode != 0
+    assert ("GAMer batch protein-workflow: error: --spacing 0.01 is outside 0.05 to 10 "
+            "(the range of import_scene.gamer_molecule.spacing)") in r.stderr
+    assert not (tmp_path / "out").exists() and not list(tmp_path.glob(".*partial"))
