@@ -12,7 +12,7 @@ Jobs:
       GAMer > Tetrahedralization > Add Enclosing Domain around it), prints a JSON summary, and
       writes DIR/surface.json and DIR/<name>.blend.
   protein-workflow INPUT [--spacing A] [--smooth-iterations N] [--coarsen-iterations N]
-                   [--margin F] [--output DIR]
+                   [--margin F] [--box-edge-length A] [--output DIR]
       The seed's protein workflow (Fig. 4) through the add-on's operators: molecular surface,
       conditioning, boundary markers, enclosing box, domains, Tetrahedralize with XDMF, DOLFIN
       XML, VTU and MSH files, surface and tetrahedra quality reports with PNG plots,
@@ -28,6 +28,7 @@ Exit status is non-zero on any failure, with the reason on stderr. The last line
 folder.
 """
 import argparse
+import importlib
 import json
 import pathlib
 import sys
@@ -51,7 +52,6 @@ def _enable_addon():
     """Registers the add-on this file belongs to; returns the package module. An add-on of that
     name enabled in this Blender is already imported, with __addon_enabled__ set (what
     addon_utils.check looks at): then it is used as it is."""
-    import importlib
     name = _package_name()
     package = sys.modules.get(name)
     if package is not None and getattr(package, "__addon_enabled__", False):
@@ -156,7 +156,6 @@ def main(argv):
                      help="also add an enclosing domain around the surface")
     mol.add_argument("--output", default="gamer-output", help="output folder (default: gamer-output)")
     mol.set_defaults(run=job_import_molecule)
-    import importlib
     for job, module_name in JOB_MODULES.items():
         module = importlib.import_module(f"{_package_name()}.{module_name}")
         sub = jobs.add_parser(job, help=module.HELP)
