@@ -11,6 +11,8 @@ Jobs:
       Runs File > Import > Molecule as GAMer surface on a .pdb/.pqr/.cif file (and optionally
       GAMer > Tetrahedralization > Add Enclosing Domain around it), prints a JSON summary, and
       writes DIR/surface.json and DIR/<name>.blend.
+  cell-workflow SURFACE [--output DIR] [...]
+      The cell workflow, meshing by the add-on's operators, then the dolfinx solve (workflow_cell.py).
 
 The add-on is taken from the folder this file is in (an installed add-on or a source checkout);
 pygamer from the add-on's bundled copy or from sys.path (PYTHONPATH=build/python in a checkout).
@@ -37,6 +39,18 @@ def _enable_addon():
     package = importlib.import_module(name)
     package.register()
     return package
+
+
+def _package_module(name):
+    """A module of the add-on this file belongs to, imported without registering the add-on."""
+    import importlib
+    here = pathlib.Path(__file__).resolve().parent
+    if str(here.parent) not in sys.path:
+        sys.path.insert(0, str(here.parent))
+    package = importlib.import_module(here.name)
+    if not hasattr(package, "__addon_enabled__"):   # imported, not enabled: as addon_utils marks it
+        package.__addon_enabled__ = False
+    return importlib.import_module(f"{here.name}.{name}")
 
 
 def _import_surface(path, package):
@@ -127,6 +141,7 @@ def main(argv):
                      help="also add an enclosing domain around the surface")
     mol.add_argument("--output", default="gamer-output", help="output folder (default: gamer-output)")
     mol.set_defaults(run=job_import_molecule)
+    _package_module("workflow_cell").add_job(jobs)
     args = parser.parse_args(argv)
     try:
         args.run(args)

@@ -38,11 +38,14 @@ def read_mesh(path, mesh_name="mesh", facet_tags_name="facet_tags"):
 
 
 def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05, steps=10,
-          out_dir=None, snapshot_every=None):
+          out_dir=None, snapshot_every=None, on_snapshot=None):
     """Run the problem; returns a dict with times, total amounts, balance residuals, membrane area.
 
-    out_dir: when given, the solution at every snapshot step is written to out_dir/solution.xdmf and
-    a summary to out_dir/balance.json.
+    Snapshot steps: every snapshot_every-th step (default steps // 4) and the last one.
+    out_dir: when given, the solution at t = 0 and at every snapshot step is written to
+    out_dir/solution.xdmf and a summary to out_dir/balance.json.
+    on_snapshot: when given, called as on_snapshot(t, u) at every snapshot step (u is the dolfinx
+    Function, overwritten by the next step: copy what you keep).
     """
     if membrane_marker not in set(np.unique(facet_tags.values).tolist()):
         raise ValueError(f"no facet carries marker {membrane_marker}; markers present: "
@@ -89,8 +92,11 @@ def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05
         times.append(n * dt)
         amounts.append(amount)
         u_old.x.array[:] = u_new.x.array
-        if writer is not None and (n % snapshot_every == 0 or n == steps):
-            writer.write_function(u_new, n * dt)
+        if n % snapshot_every == 0 or n == steps:
+            if writer is not None:
+                writer.write_function(u_new, n * dt)
+            if on_snapshot is not None:
+                on_snapshot(n * dt, u_new)
     if writer is not None:
         writer.close()
     result = {"membrane_area": area, "times": times, "amounts": amounts,
