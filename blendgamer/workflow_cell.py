@@ -152,6 +152,31 @@ def _tetrahedralize(scene, box, organelles, cw, o, out, stem):
     return tet_ops.last_result
 
 
+def _mesh_part(obj, pygamer, cw, o, out):
+    """Repair, conditioning, markers, box, domains, Tetrahedralize; returns the summary so far."""
+    import bpy
+    stem = obj.name.split(".")[0]
+    summary = {"options": o, "topology": _repair_and_condition(obj, o),
+               "tiny_components": "not handled: no operator drops components (Check Topology counts "
+                                  "them, see topology)"}
+    summary["tubule_component"] = _mark(obj, cw, pygamer, o["tubule_component"])
+    arrays = mesh_io.read_mesh(obj, world=True)
+    pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers).write(
+        out / f"{stem}_conditioned.ply")
+    _run(bpy.ops.gamer.add_enclosing_domain, "Add Enclosing Domain", shape='BOX', relative=True,
+         margin=o["margin"], edge_length=o["box_edge_factor"] * _mean_edge(obj), auto_marker=False,
+         marker=cw.BOX_MARKER)
+    result = _tetrahedralize(bpy.context.scene, bpy.context.active_object, obj, cw, o, out, stem)
+    markers, counts = np.unique(result["mesh"].face_markers, return_counts=True)
+    summary["tets"] = {"vertices": result["mesh"].n_vertices, "cells": result["mesh"].n_cells,
+                       "face_markers": {int(m): int(c) for m, c in zip(markers, counts)},
+                       "tetgen_seconds": result["stats"]["tetgen_seconds"]}
+    summary["files"] = sorted(result["files"])
+    summary["xdmf"] = str(out / f"{stem}_cytosol.xdmf")
+    print(f"GAMer batch cell-workflow: {bpy.context.scene.gamer.tet.status}")
+    return summary
+
+
 def job_cell_workflow(args):
     import bpy
     package = batch._enable_addon()
@@ -167,24 +192,8 @@ def job_cell_workflow(args):
         bpy.data.objects.remove(other)
     bpy.context.view_layer.update()
     obj = batch._import_surface(args.input, package)
-    stem = obj.name.split(".")[0]
-    summary = {"input": str(args.input), "topology": _repair_and_condition(obj, o), "options": o}
-    summary["tubule_component"] = _mark(obj, cw, pygamer, o["tubule_component"])
-    arrays = mesh_io.read_mesh(obj, world=True)
-    pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers).write(
-        out / f"{stem}_conditioned.ply")
-    _run(bpy.ops.gamer.add_enclosing_domain, "Add Enclosing Domain", shape='BOX', relative=True,
-         margin=o["margin"], edge_length=o["box_edge_factor"] * _mean_edge(obj), auto_marker=False,
-         marker=cw.BOX_MARKER)
-    box = bpy.context.active_object
-    result = _tetrahedralize(bpy.context.scene, box, obj, cw, o, out, stem)
-    markers, counts = np.unique(result["mesh"].face_markers, return_counts=True)
-    summary["tets"] = {"vertices": result["mesh"].n_vertices, "cells": result["mesh"].n_cells,
-                       "face_markers": {int(m): int(c) for m, c in zip(markers, counts)},
-                       "tetgen_seconds": result["stats"]["tetgen_seconds"]}
-    summary["files"] = sorted(result["files"])
-    print(f"GAMer batch cell-workflow: {bpy.context.scene.gamer.tet.status}")
-    summary["solve"] = cw.simulate(out / f"{stem}_cytosol.xdmf", out, log=print, **solve)
+    summary = {"input": str(args.input), **_mesh_part(obj, pygamer, cw, o, out)}
+    summary["solve"] = cw.simulate(summary["xdmf"], out, log=print, **solve)
     bpy.ops.wm.save_as_mainfile(filepath=str(out / "cell.blend"))
     (out / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
     print(f"GAMer batch cell-workflow: outputs in {out}")

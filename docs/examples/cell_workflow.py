@@ -76,12 +76,16 @@ def min_angle(mesh):
 
 def _rows(rows, limit=8):
     rows = [int(r) for r in np.asarray(rows).ravel()]
+    if not rows:
+        return "none"
     text = ", ".join(str(r) for r in rows[:limit])
     return text + (f", ... ({len(rows)} in all)" if len(rows) > limit else "")
 
 
 def _pairs(pairs, limit=5):
     pairs = np.asarray(pairs).reshape(-1, 2)
+    if not len(pairs):
+        return "none"
     text = ", ".join(f"({a}, {b})" for a, b in pairs[:limit])
     return text + (f", ... ({len(pairs)} in all)" if len(pairs) > limit else "")
 
@@ -102,6 +106,7 @@ def repair(mesh, min_component_faces, max_hole_edges):
     3. pygamer.orient_outward: consistent winding, closed components turned outward;
     4. pygamer.fill_holes for boundary loops up to max_hole_edges edges (then oriented again);
     5. a surface still not closed: WorkflowError naming the open loops.
+    (A closed manifold surface that still cannot be oriented is left to tetrahedralize's own check.)
     record says what each step did; a step that changed nothing says "nothing to do".
     """
     record = {}
@@ -140,9 +145,6 @@ def repair(mesh, min_component_faces, max_hole_edges):
             f"the surface is not closed: {len(topo['boundary_edges'])} boundary edges in "
             f"{len(open_loops)} open loops left after hole filling (max_hole_edges {max_hole_edges}): "
             f"{loops}; close them in a mesh editor or raise max_hole_edges")
-    if not topo["consistently_oriented"]:
-        raise WorkflowError(f"the surface cannot be oriented consistently: edges "
-                            f"{_pairs(topo['inconsistent_edges'])}")
     record.update(vertices=mesh.n_vertices, faces=mesh.n_faces, components=int(topo["components"]))
     return mesh, record
 
@@ -268,6 +270,7 @@ def plot_snapshots(snapshots, X, tris, path_stem, vmax):
         ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]), zlim=(lo[2], hi[2]), xlabel="x (nm)",
                ylabel="y (nm)", zlabel="z (nm)", title=f"u on the t-tubule membrane, t = {t:g} us")
         ax.set_box_aspect(hi - lo)
+        ax.locator_params(nbins=4)
         fig.colorbar(plt.cm.ScalarMappable(norm=plt.Normalize(0, vmax), cmap=cmap), ax=ax, shrink=0.7, label="u")
         path = f"{path_stem}_t{t:06.0f}us.png"
         fig.savefig(path)

@@ -4,8 +4,9 @@
     D du/dn = J_in               on the marked membrane Gamma (inward flux),
     D du/dn = 0                  on the rest of the boundary.
 
-Backward Euler in time, P1 elements in space, a direct solver. Testing with v = 1 (which is in the
-P1 space) gives the discrete balance exactly, up to the linear solver's round-off:
+Backward Euler in time, P1 elements in space, a direct solver (MUMPS when PETSc has it). Testing
+with v = 1 (which is in the P1 space) gives the discrete balance exactly, up to the linear solver's
+round-off:
 
     (int u^{n+1} - int u^n) / dt = J_in |Gamma| - (1/tau) int u^{n+1}
 
@@ -66,6 +67,8 @@ def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05
     solver.setOperators(A)
     solver.setType("preonly")
     solver.getPC().setType("lu")
+    if PETSc.Sys.hasExternalPackage("mumps"):   # on a 67k-vertex cytosol 6 s, PETSc's own LU minutes
+        solver.getPC().setFactorSolverType("mumps")
 
     area = domain.comm.allreduce(fem.assemble_scalar(fem.form(1.0 * ds(membrane_marker))), op=MPI.SUM)
     total = fem.form(u_new * dx)

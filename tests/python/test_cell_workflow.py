@@ -261,7 +261,7 @@ def test_non_manifold_surface_is_a_clear_error():
     # Three triangles on the edge (0, 1).
     V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1]], dtype=float)
     mesh = pygamer.SurfaceMesh.from_arrays(V, np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4]]))
-    with pytest.raises(cw.WorkflowError, match=r"the surface is not manifold: non-manifold edges \(0, 1\)"):
+    with pytest.raises(cw.WorkflowError, match=r"the surface is not manifold: non-manifold edges \(0, 1\), non-manifold vertices none; "):
         cw.repair(mesh, min_component_faces=1, max_hole_edges=1000)
 
 
