@@ -44,7 +44,8 @@ OPTIONS = (
 
 
 def _load_cell_workflow(examples, pygamer):
-    """docs/examples/cell_workflow.py as a module, using the add-on's pygamer."""
+    """docs/examples/cell_workflow.py as a module, using the add-on's pygamer (it imports dolfinx,
+    so a missing dolfinx stops the job here, before any meshing)."""
     path = pathlib.Path(examples) / "cell_workflow.py"
     if not path.is_file():
         raise FileNotFoundError(f"{path} not found: run from a source checkout or give --examples DIR "
@@ -185,7 +186,6 @@ def job_cell_workflow(args):
     given = {name: getattr(args, name) for name, _, _ in OPTIONS if getattr(args, name) is not None}
     o = {**cw.MESH_DEFAULTS, **{k: v for k, v in given.items() if k in cw.MESH_DEFAULTS}}
     solve = {k: v for k, v in given.items() if k in cw.SOLVE_DEFAULTS}
-    import dolfinx  # noqa: F401  (fail before meshing when dolfinx is missing)
     out = pathlib.Path(args.output).resolve()
     out.mkdir(parents=True, exist_ok=True)
     for other in list(bpy.data.objects):     # the startup scene's cube, camera and light

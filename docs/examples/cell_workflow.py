@@ -333,7 +333,6 @@ def simulate(xdmf, out, membrane_marker=TUBULE_MARKER, log=print, **params):
 def run(surface_path, output, solve=None, log=print, **mesh_options):
     """The whole workflow; writes output/summary.json and returns the summary dict.
     solve: dict of solver parameters (SOLVE_DEFAULTS keys); mesh_options: see mesh_part."""
-    import dolfinx  # noqa: F401  (fail before meshing when dolfinx is missing)
     t0 = time.perf_counter()
     summary = mesh_part(surface_path, output, log=log, **mesh_options)
     summary["mesh_seconds"] = time.perf_counter() - t0

@@ -183,6 +183,11 @@ def test_balance_and_total_amount_toward_the_steady_value(run):
 
 def test_solution_time_steps_read_by_meshio_integrate_to_the_amounts(run):
     out, summary = run
+    # dolfinx 0.5 reads meshes and tags from XDMF but not functions: it reads the solution's mesh,
+    # meshio's TimeSeriesReader the time steps.
+    from mpi4py import MPI
+    with dolfinx.io.XDMFFile(MPI.COMM_WORLD, str(out / "solution.xdmf"), "r") as xdmf:
+        assert xdmf.read_mesh(name="mesh").topology.index_map(3).size_local == summary["tets"]["cells"]
     amounts = dict(zip(summary["solve"]["times"], summary["solve"]["amounts"]))
     with meshio.xdmf.TimeSeriesReader(str(out / "solution.xdmf")) as reader:
         points, cells = reader.read_points_cells()
