@@ -16,7 +16,8 @@ membranes 20 (ORGANELLE_MARKER), the box 10 (BOX_MARKER); the cytosol is region 
 
 Units: nm and us. Defaults are the GAMer tutorial's (cru_diffusion notebook): D = 30 nm^2/us,
 tau = 500 us, J_in = 0.5 (amount per nm^2 per us), dt = 100 us, 50 steps (T = 5000 us = 10 tau, so
-the total amount is within 1e-4 of its steady value J_in |Gamma| tau).
+the total amount ends 1.1e-4 below its steady value J_in |Gamma| tau). docs/workflow-cell.md has
+the details and measured figures.
 
 Every step prints one line; the last line names the output folder. Any failure raises (a repair
 that cannot close the surface, a balance residual above 1e-6 at any step).
