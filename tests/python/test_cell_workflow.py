@@ -256,6 +256,11 @@ def test_open_surface_is_a_clear_error(tubule, tmp_path):
                        r"loops left after hole filling \(max_hole_edges 10\): \d+ edges \(too large\) "
                        r"through vertices \d+"):
         cw.run(path, tmp_path / "out", log=lambda line: None, max_hole_edges=10)
+    cli = subprocess.run([sys.executable, str(SOURCE / "docs" / "examples" / "cell_workflow.py"), str(path),
+                          "--output", str(tmp_path / "cli"), "--max-hole-edges", "10"],
+                         capture_output=True, text=True, timeout=300)
+    assert cli.returncode == 1
+    assert cli.stderr.startswith("cell workflow: error: the surface is not closed: ")
     r = _blender(path, "--output", tmp_path / "batch", "--max-hole-edges", "10", timeout=300)
     assert r.returncode != 0
     assert "cell-workflow: error: 'open' is not a closed manifold surface after Fill Holes: " in r.stderr
