@@ -18,6 +18,10 @@ Jobs:
       XML, VTU and MSH files, surface and tetrahedra quality reports with PNG plots,
       DIR/<name>.blend and DIR/summary.json (blendgamer/workflow_protein.py,
       docs/workflow-protein.md).
+  cell-workflow SURFACE [--output DIR] [--tubule-component K] [--steps N ...]
+      The seed's cell workflow (Figs. 1 and 3): the organelle surface meshed into a marked cytosol
+      by the add-on's operators, then the dolfinx reaction-diffusion solve with its balance check
+      (blendgamer/workflow_cell.py, docs/workflow-cell.md).
 
 Jobs with more than a few steps live in their own module of the add-on (JOB_MODULES below), each
 with HELP, add_arguments(parser) and run(args) (called with the add-on enabled).
@@ -37,6 +41,7 @@ import sys
 # Subcommand -> module of the add-on package that implements it.
 JOB_MODULES = {
     "protein-workflow": "workflow_protein",
+    "cell-workflow": "workflow_cell",
 }
 
 

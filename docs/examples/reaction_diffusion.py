@@ -4,8 +4,9 @@
     D du/dn = J_in               on the marked membrane Gamma (inward flux),
     D du/dn = 0                  on the rest of the boundary.
 
-Backward Euler in time, P1 elements in space, a direct solver. Testing with v = 1 (which is in the
-P1 space) gives the discrete balance exactly, up to the linear solver's round-off:
+Backward Euler in time, P1 elements in space, a direct solver (MUMPS when PETSc has it). Testing
+with v = 1 (which is in the P1 space) gives the discrete balance exactly, up to the linear solver's
+round-off:
 
     (int u^{n+1} - int u^n) / dt = J_in |Gamma| - (1/tau) int u^{n+1}
 
@@ -38,11 +39,14 @@ def read_mesh(path, mesh_name="mesh", facet_tags_name="facet_tags"):
 
 
 def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05, steps=10,
-          out_dir=None, snapshot_every=None):
+          out_dir=None, snapshot_every=None, on_snapshot=None):
     """Run the problem; returns a dict with times, total amounts, balance residuals, membrane area.
 
-    out_dir: when given, the solution at every snapshot step is written to out_dir/solution.xdmf and
-    a summary to out_dir/balance.json.
+    Snapshot steps: every snapshot_every-th step (default steps // 4) and the last one.
+    out_dir: when given, the solution at t = 0 and at every snapshot step is written to
+    out_dir/solution.xdmf and a summary to out_dir/balance.json.
+    on_snapshot: when given, called as on_snapshot(t, u) at every snapshot step (u is the dolfinx
+    Function, overwritten by the next step: copy what you keep).
     """
     if membrane_marker not in set(np.unique(facet_tags.values).tolist()):
         raise ValueError(f"no facet carries marker {membrane_marker}; markers present: "
@@ -63,6 +67,8 @@ def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05
     solver.setOperators(A)
     solver.setType("preonly")
     solver.getPC().setType("lu")
+    if PETSc.Sys.hasExternalPackage("mumps"):   # on a 67k-vertex cytosol 6 s, PETSc's own LU minutes
+        solver.getPC().setFactorSolverType("mumps")
 
     area = domain.comm.allreduce(fem.assemble_scalar(fem.form(1.0 * ds(membrane_marker))), op=MPI.SUM)
     total = fem.form(u_new * dx)
@@ -89,8 +95,11 @@ def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05
         times.append(n * dt)
         amounts.append(amount)
         u_old.x.array[:] = u_new.x.array
-        if writer is not None and (n % snapshot_every == 0 or n == steps):
-            writer.write_function(u_new, n * dt)
+        if n % snapshot_every == 0 or n == steps:
+            if writer is not None:
+                writer.write_function(u_new, n * dt)
+            if on_snapshot is not None:
+                on_snapshot(n * dt, u_new)
     if writer is not None:
         writer.close()
     result = {"membrane_area": area, "times": times, "amounts": amounts,
