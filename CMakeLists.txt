@@ -46,6 +46,9 @@ endif()
 if(GAMER_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+if(GAMER_BUILD_PYTHON)
+  add_subdirectory(docs)   # the `docs` target: the pygamer API reference (Sphinx)
+endif()
 
 # The README's main job: a headless Blender batch on the bundled example (see blendgamer/batch.py).
 if(GAMER_BUILD_PYTHON AND BLENDER_EXECUTABLE)

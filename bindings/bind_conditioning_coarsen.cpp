@@ -111,32 +111,38 @@ py::dict run_coarsen(SurfaceMesh& mesh, const Options& o, const std::optional<py
 void bind_coarsening(py::module_& m) {
   py::class_<CoarsenOptions>(m, "CoarsenOptions", "Options of coarsen (combined dense x flat criterion).")
       .def(py::init<>())
-      .def_readwrite("rate", &CoarsenOptions::rate)
-      .def_readwrite("dense_weight", &CoarsenOptions::dense_weight)
-      .def_readwrite("flat_weight", &CoarsenOptions::flat_weight)
-      .def_readwrite("rings", &CoarsenOptions::rings)
-      .def_readwrite("iterations", &CoarsenOptions::iterations)
-      .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations);
+      .def_readwrite("rate", &CoarsenOptions::rate, "Remove a vertex when its criterion is below this (1.6), > 0.")
+      .def_readwrite("dense_weight", &CoarsenOptions::dense_weight,
+                     "Exponent of longest incident edge / mean edge length (10), >= 0; 0 = not used.")
+      .def_readwrite("flat_weight", &CoarsenOptions::flat_weight,
+                     "Exponent of lambda2 / lambda1 of the local structure tensor (0.5), >= 0; 0 = not used.")
+      .def_readwrite("rings", &CoarsenOptions::rings, "LST neighbourhood in rings (2), 1..5; flat criterion only.")
+      .def_readwrite("iterations", &CoarsenOptions::iterations, "Passes (1), >= 0; each re-evaluates the criterion.")
+      .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations,
+                     "Local smoothing steps of the vertices around each removal after a pass (1); 0 = none.");
   py::class_<CoarsenDenseOptions>(m, "CoarsenDenseOptions", "Options of coarsen_dense.")
       .def(py::init<>())
-      .def_readwrite("rate", &CoarsenDenseOptions::rate)
-      .def_readwrite("weight", &CoarsenDenseOptions::weight)
-      .def_readwrite("iterations", &CoarsenDenseOptions::iterations)
-      .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations);
+      .def_readwrite("rate", &CoarsenDenseOptions::rate, "Remove a vertex when its criterion is below this (1.6), > 0.")
+      .def_readwrite("weight", &CoarsenDenseOptions::weight, "Exponent of longest incident edge / mean edge length (10), >= 0.")
+      .def_readwrite("iterations", &CoarsenDenseOptions::iterations, "Passes (1), >= 0.")
+      .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations,
+                     "Local smoothing steps after each pass (1); 0 = none.");
   py::class_<CoarsenFlatOptions>(m, "CoarsenFlatOptions", "Options of coarsen_flat.")
       .def(py::init<>())
-      .def_readwrite("rate", &CoarsenFlatOptions::rate)
-      .def_readwrite("weight", &CoarsenFlatOptions::weight)
-      .def_readwrite("rings", &CoarsenFlatOptions::rings)
-      .def_readwrite("iterations", &CoarsenFlatOptions::iterations)
-      .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations);
+      .def_readwrite("rate", &CoarsenFlatOptions::rate, "Remove a vertex when its criterion is below this (0.016), > 0.")
+      .def_readwrite("weight", &CoarsenFlatOptions::weight, "Exponent of lambda2 / lambda1 of the local structure tensor (0.5), >= 0.")
+      .def_readwrite("rings", &CoarsenFlatOptions::rings, "LST neighbourhood in rings (2), 1..5.")
+      .def_readwrite("iterations", &CoarsenFlatOptions::iterations, "Passes (1), >= 0.")
+      .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations,
+                     "Local smoothing steps after each pass (1); 0 = none.");
   py::class_<FillHolesOptions>(m, "FillHolesOptions", "Options of fill_holes.")
       .def(py::init<>())
-      .def_readwrite("max_hole_edges", &FillHolesOptions::max_hole_edges)
-      .def_readwrite("marker", &FillHolesOptions::marker)
-      .def_readwrite("refine", &FillHolesOptions::refine)
-      .def_readwrite("fair", &FillHolesOptions::fair)
-      .def_readwrite("density", &FillHolesOptions::density);
+      .def_readwrite("max_hole_edges", &FillHolesOptions::max_hole_edges,
+                     "Loops with more edges are left open, reported too_large (1000); 0 = none filled.")
+      .def_readwrite("marker", &FillHolesOptions::marker, "Marker of every new face (0 = unmarked).")
+      .def_readwrite("refine", &FillHolesOptions::refine, "Insert vertices so new edges match the surrounding edge length (True).")
+      .def_readwrite("fair", &FillHolesOptions::fair, "Thin-plate fairing of the inserted vertices, with refine (True).")
+      .def_readwrite("density", &FillHolesOptions::density, "Liepa's alpha (sqrt(2)), > 0: larger = more, smaller new triangles.");
 
   using Mask = std::optional<py::array_t<bool, py::array::c_style>>;
   m.def("_coarsen", [](SurfaceMesh& mesh, const CoarsenOptions& o, const Mask& mask) {

@@ -130,10 +130,11 @@ SurfaceMesh.from_arrays(V, F, markers) or pygamer.read(path).)doc")
              const std::int32_t* p = markers.data();
              s.for_each<2>([&](FaceId f) { s.data(f).marker = *p++; });
            })
-      .def_property_readonly("n_vertices", [](const SurfaceMesh& s) { return s.size<0>(); })
-      .def_property_readonly("n_edges", [](const SurfaceMesh& s) { return s.size<1>(); })
-      .def_property_readonly("n_faces", [](const SurfaceMesh& s) { return s.size<2>(); })
-      .def_property_readonly("euler_characteristic", &SurfaceMesh::euler_characteristic)
+      .def_property_readonly("n_vertices", [](const SurfaceMesh& s) { return s.size<0>(); }, "Number of vertices.")
+      .def_property_readonly("n_edges", [](const SurfaceMesh& s) { return s.size<1>(); }, "Number of edges.")
+      .def_property_readonly("n_faces", [](const SurfaceMesh& s) { return s.size<2>(); }, "Number of faces.")
+      .def_property_readonly("euler_characteristic", &SurfaceMesh::euler_characteristic,
+                             "V - E + F (2 for a closed surface of genus 0).")
       .def("topology", &topology_dict, R"doc(
 Everything Check Topology shows, as a dict: n_vertices, n_edges, n_faces, components,
 boundary_edges (k,2) int32, nonmanifold_edges (k,2), inconsistent_edges (k,2) (the two faces of the
@@ -156,7 +157,8 @@ consistently_oriented, euler_characteristic, closed, manifold. Indices are rows 
           "orient", [](SurfaceMesh& s) { return orientation_dict(s.orient()); },
           "Flips faces so every orientable component is consistent; returns the report (flipped = count).")
       .def("validate", &SurfaceMesh::validate, "Checks every internal invariant; raises MeshError if one fails.")
-      .def("copy", [](const SurfaceMesh& s) { return SurfaceMesh(s); })
+      .def("copy", [](const SurfaceMesh& s) { return SurfaceMesh(s); },
+           "An independent copy (positions, faces, markers and domain settings).")
       .def("__copy__", [](const SurfaceMesh& s) { return SurfaceMesh(s); })
       .def("__deepcopy__", [](const SurfaceMesh& s, py::dict) { return SurfaceMesh(s); })
       .def_property(
@@ -222,15 +224,20 @@ triangles (with boundary/interface markers), tetrahedra (with region markers).)d
                              "Marked triangles (boundary and interfaces), (k, 3) int32.")
       .def_property_readonly("face_markers", [](const TetMesh& t) { return int_array(to_arrays(t).face_markers); },
                              "Marker of each row of faces, (k,) int32 (never 0).")
-      .def_property_readonly("n_vertices", [](const TetMesh& t) { return t.size<0>(); })
-      .def_property_readonly("n_edges", [](const TetMesh& t) { return t.size<1>(); })
-      .def_property_readonly("n_faces", [](const TetMesh& t) { return t.size<2>(); })
-      .def_property_readonly("n_cells", [](const TetMesh& t) { return t.size<3>(); })
-      .def_property_readonly("euler_characteristic", &TetMesh::euler_characteristic)
-      .def_property_readonly("n_boundary_faces", [](const TetMesh& t) { return t.boundary_facets().size(); })
-      .def("orientation", [](const TetMesh& t) { return orientation_dict(t.orientation()); })
-      .def("orient", [](TetMesh& t) { return orientation_dict(t.orient()); })
-      .def("validate", &TetMesh::validate)
+      .def_property_readonly("n_vertices", [](const TetMesh& t) { return t.size<0>(); }, "Number of vertices.")
+      .def_property_readonly("n_edges", [](const TetMesh& t) { return t.size<1>(); }, "Number of edges.")
+      .def_property_readonly("n_faces", [](const TetMesh& t) { return t.size<2>(); },
+                             "Number of triangles of the complex (all of them, marked or not).")
+      .def_property_readonly("n_cells", [](const TetMesh& t) { return t.size<3>(); }, "Number of tetrahedra.")
+      .def_property_readonly("euler_characteristic", &TetMesh::euler_characteristic,
+                             "V - E + F - C (1 for a tetrahedralized ball).")
+      .def_property_readonly("n_boundary_faces", [](const TetMesh& t) { return t.boundary_facets().size(); },
+                             "Number of triangles with exactly one tetrahedron.")
+      .def("orientation", [](const TetMesh& t) { return orientation_dict(t.orientation()); },
+           "Report on tetrahedron orientation without changing anything (as SurfaceMesh.orientation).")
+      .def("orient", [](TetMesh& t) { return orientation_dict(t.orient()); },
+           "Reorders tetrahedra so every component is consistent; returns the report (flipped = count).")
+      .def("validate", &TetMesh::validate, "Checks every internal invariant; raises MeshError if one fails.")
       .def("__repr__", [](const TetMesh& t) {
         return "<pygamer.TetMesh: " + std::to_string(t.size<0>()) + " vertices, " + std::to_string(t.size<3>()) +
                " tetrahedra>";

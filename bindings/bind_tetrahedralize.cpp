@@ -125,23 +125,38 @@ py::list vec3_list(const std::vector<Vec3>& v) {
 }  // namespace
 
 void bind_tetrahedralize(py::module_& m) {
-  py::class_<TetOptions>(m, "TetOptions", "Options of tetrahedralize (defaults as in gamer/tetrahedralize.h)")
+  py::class_<TetOptions>(m, "TetOptions", "Options of tetrahedralize; the defaults (in parentheses) are those of gamer/tetrahedralize.h.")
       .def(py::init<>())
-      .def_readwrite("quality", &TetOptions::quality)
-      .def_readwrite("max_radius_edge_ratio", &TetOptions::max_radius_edge_ratio)
-      .def_readwrite("min_dihedral_angle", &TetOptions::min_dihedral_angle)
-      .def_readwrite("optimization_level", &TetOptions::optimization_level)
-      .def_readwrite("keep_input_surface", &TetOptions::keep_input_surface)
-      .def_readwrite("max_volume", &TetOptions::max_volume)
-      .def_readwrite("second_order", &TetOptions::second_order)
-      .def_readwrite("epsilon", &TetOptions::epsilon)
-      .def_readwrite("time_limit", &TetOptions::time_limit)
-      .def_readwrite("quiet", &TetOptions::quiet)
-      .def_readwrite("isolate", &TetOptions::isolate)
-      .def_readwrite("memory_limit", &TetOptions::memory_limit)
-      .def_readwrite("check_input", &TetOptions::check_input)
-      .def_readwrite("coincidence_tolerance", &TetOptions::coincidence_tolerance)
-      .def_readwrite("extra_switches", &TetOptions::extra_switches);
+      .def_readwrite("quality", &TetOptions::quality,
+                     "Refine for quality, TetGen q (True); False: only the constrained Delaunay tetrahedralization.")
+      .def_readwrite("max_radius_edge_ratio", &TetOptions::max_radius_edge_ratio,
+                     "Bound on circumradius / shortest edge, TetGen q<ratio> (1.3), >= 0.")
+      .def_readwrite("min_dihedral_angle", &TetOptions::min_dihedral_angle,
+                     "Minimum dihedral angle in degrees, TetGen q<ratio>/<angle> (10), in [0, 70.5).")
+      .def_readwrite("optimization_level", &TetOptions::optimization_level,
+                     "Mesh optimisation level, TetGen O<level> (2), 0..10 (0 = none).")
+      .def_readwrite("keep_input_surface", &TetOptions::keep_input_surface,
+                     "No Steiner points on the input faces, TetGen Y (True).")
+      .def_readwrite("max_volume", &TetOptions::max_volume,
+                     "Global bound on tetrahedron volume, TetGen a<volume> (None = no bound), > 0.")
+      .def_readwrite("second_order", &TetOptions::second_order,
+                     "10-node tetrahedra, TetGen o2 (False); the mid-edge vertices come as edge_nodes.")
+      .def_readwrite("epsilon", &TetOptions::epsilon,
+                     "Relative tolerance of TetGen's coplanarity tests, TetGen T (1e-8), > 0.")
+      .def_readwrite("time_limit", &TetOptions::time_limit,
+                     "Seconds TetGen may run before its child is killed (0 = no limit).")
+      .def_readwrite("quiet", &TetOptions::quiet,
+                     "Discard TetGen's log (True); False keeps it in stats['log'].")
+      .def_readwrite("isolate", &TetOptions::isolate,
+                     "Run TetGen in a forked child so its crashes raise MeshError instead of killing Python (True).")
+      .def_readwrite("memory_limit", &TetOptions::memory_limit,
+                     "Bytes of address space TetGen may add in the child (0 = no limit).")
+      .def_readwrite("check_input", &TetOptions::check_input,
+                     "Pre-flight checks: closed, manifold, oriented, not self-intersecting (True).")
+      .def_readwrite("coincidence_tolerance", &TetOptions::coincidence_tolerance,
+                     "Distance below which vertices count as coincident, relative to the bounding-box diagonal (1e-9).")
+      .def_readwrite("extra_switches", &TetOptions::extra_switches,
+                     "Appended verbatim to the generated TetGen switches ('').");
 
   m.def(
       "tetrahedralize",

@@ -40,13 +40,15 @@ def _options(cls, given):
 def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None):
     """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
 
-    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 2. mask: optional
+    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 1. mask: optional
     (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode selection);
     False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
     vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
     kept (int32 rows of vertices whose criterion was met but that were kept), kept_reasons (str
     array, see KEEP_REASONS), kept_reason_codes (int32) and vertex_source (int32, for each vertex
     row after the call the row it had before, when the mesh was built from arrays).
+    Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, ValueError for a
+    wrong mask, MeshError for invalid option values (e.g. a rate that is not positive).
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
@@ -57,8 +59,8 @@ def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iteratio
 def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None):
     """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
 
-    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 2. mask and the
-    returned stats as in coarsen_dense.
+    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 1. mask, the
+    returned stats and the errors raised as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
@@ -70,8 +72,10 @@ def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, it
             smooth_iterations=None, mask=None):
     """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
 
-    Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1; a weight of
-    0 leaves its factor out. mask and the returned stats as in coarsen_dense.
+    Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1,
+    smooth_iterations 1; a weight of
+    0 leaves its factor out. mask, the returned stats and the errors raised as in coarsen_dense
+    (MeshError also when both weights are 0).
     """
     _mesh(mesh)
     o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
@@ -88,6 +92,8 @@ def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, d
     vertices_added, min_angle_new_deg, holes (list of dicts: status in "filled", "too_large",
     "nonmanifold", "no_valid_triangulation"; loop = int32 vertex rows; faces_added; vertices_added)
     and unfilled_vertices (int32 rows of every loop left open).
+    Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, ValueError for a
+    max_hole_edges that is not a non-negative integer, MeshError for a density that is not positive.
     """
     _mesh(mesh)
     if max_hole_edges is not None and (isinstance(max_hole_edges, bool) or int(max_hole_edges) != max_hole_edges

@@ -80,19 +80,25 @@ def molecular_surface(molecule, method=None, *, spacing=None, probe_radius=None,
                       **read_options):
     """Closed, oriented, manifold molecular surface as a SurfaceMesh.
 
-    molecule       a file path (read with read_molecule(path, **read_options)), a read_molecule()
-                   dict, or an (xyz (n,3), radius (n,)) pair
-    method         "ses" (default; solvent excluded), "sas" (solvent accessible), "gaussian"
-    spacing        grid spacing in A (0.5), used exactly
-    probe_radius   SAS/SES probe radius in A (1.4)
-    blobbyness     Gaussian decay, < 0 (-0.2)
-    isovalue       Gaussian level, > 0 (1.0)
-    keep_cavities  keep internal cavity surfaces (False: fill them)
-    marker         marker of every face (0)
-    progress       callable(fraction, message); returning False cancels (pygamer.Cancelled)
+    Parameters::
+
+        molecule       a file path (read with read_molecule(path, **read_options)), a read_molecule()
+                       dict, or an (xyz (n,3), radius (n,)) pair
+        method         "ses" (default; solvent excluded), "sas" (solvent accessible), "gaussian"
+        spacing        grid spacing in A (0.5), used exactly
+        probe_radius   SAS/SES probe radius in A (1.4)
+        blobbyness     Gaussian decay, < 0 (-0.2)
+        isovalue       Gaussian level, > 0 (1.0)
+        keep_cavities  keep internal cavity surfaces (False: fill them)
+        marker         marker of every face (0)
+        progress       callable(fraction, message); returning False cancels (pygamer.Cancelled)
+
     Returns (mesh, stats); stats as _core.molecular_surface (grid_dims, spacing, atoms, vertices,
     faces, components, cavity_volumes, cavities_kept, volume, area, seconds) plus "molecule" (the
     read_molecule dict, or None for atom arrays).
+    Raises FileError for an unreadable file, TypeError for reader options given with atoms or a
+    molecule of another type, ValueError for mismatched atom arrays, MeshError for invalid options
+    (an unknown method, no atoms), Cancelled when progress returned False.
     """
     xyz, radius, mol = _atoms(molecule, read_options)
     V, F, stats = _core.molecular_surface(xyz, radius, **_given(
@@ -108,6 +114,8 @@ def read_volume(path, *, dims=None, dtype=None, big_endian=None, header_bytes=No
     or raw samples (any other extension, with dims=(nx, ny, nz) and dtype ("uint8"), big_endian,
     header_bytes). spacing / origin (x, y, z), when given, replace the file's voxel size / origin.
     Returns a dict: data (nz, ny, nx) float32, spacing, origin, unit, format, dtype, path.
+    Raises FileError for an unreadable or malformed file, ValueError for dims that are not three
+    numbers or a spacing that is not positive.
     """
     path = os.fspath(path)
     if dims is not None:
@@ -154,22 +162,28 @@ def volume_surface(volume, mode=None, *, isovalue=None, inside_above=None, smoot
                    **read_options):
     """Closed, oriented, manifold surface of a volume as a SurfaceMesh.
 
-    volume         a file path (read_volume(path, **read_options)), a read_volume() dict, or a
-                   3D array indexed [z, y, x]
-    mode           "isovalue" (default): grey levels, inside where value >= isovalue;
-                   "threshold": the binary mask value >= isovalue (<= with inside_above=False),
-                   contoured as a mask, so the volume equals the voxel count x voxel volume;
-                   "mask": inside where value != 0
-    isovalue       level / threshold (0.5)
-    inside_above   inside is at or above the isovalue (True)
-    smooth_sigma   Gaussian pre-smoothing, standard deviation in length units (0 = none)
-    keep_cavities  keep internal cavity surfaces (True)
-    marker         marker of every face (0)
-    spacing/origin (x, y, z) voxel size and origin, replacing the file's (or (1,1,1) / (0,0,0)
-                   for an array)
+    Parameters::
+
+        volume         a file path (read_volume(path, **read_options)), a read_volume() dict, or a
+                       3D array indexed [z, y, x]
+        mode           "isovalue" (default): grey levels, inside where value >= isovalue;
+                       "threshold": the binary mask value >= isovalue (<= with inside_above=False),
+                       contoured as a mask, so the volume equals the voxel count x voxel volume;
+                       "mask": inside where value != 0
+        isovalue       level / threshold (0.5)
+        inside_above   inside is at or above the isovalue (True)
+        smooth_sigma   Gaussian pre-smoothing, standard deviation in length units (0 = none)
+        keep_cavities  keep internal cavity surfaces (True)
+        marker         marker of every face (0)
+        spacing/origin (x, y, z) voxel size and origin, replacing the file's (or (1,1,1) / (0,0,0)
+                       for an array)
+
     Returns (mesh, stats); stats as _core.volume_surface (dims, spacing, inside_voxels,
     voxel_volume, vertices, faces, components, cavity_volumes, volume, seconds) plus "origin",
     "unit" and "path" (None for arrays).
+    Raises FileError for an unreadable file, ValueError for an array that is not 3D, an unknown mode
+    or a spacing that is not positive, TypeError for reader options given with an array, MeshError
+    for invalid values (a negative smooth_sigma), Cancelled when progress returned False.
     """
     data, spacing, origin, v = _volume(volume, spacing, origin, read_options)
     core_mode = mode
@@ -190,14 +204,19 @@ def volume_surface(volume, mode=None, *, isovalue=None, inside_above=None, smoot
 def label_surfaces(volume, labels=None, *, spacing=None, origin=None, **read_options):
     """One closed, outward SurfaceMesh per label of a label image.
 
-    volume   a file path, a read_volume() dict, or a 3D array [z, y, x] of labels (rounded to
-             integers; 0 = background)
-    labels   which labels to mesh (default: every non-zero label; the others count as 0)
+    Parameters::
+
+        volume   a file path, a read_volume() dict, or a 3D array [z, y, x] of labels (rounded to
+                 integers; 0 = background)
+        labels   which labels to mesh (default: every non-zero label; the others count as 0)
+
     Where two labels touch, both meshes contain the same interface triangles (same vertex
     positions, opposite winding), so a tetrahedralization can conform to it. Each mesh's face
     markers give the label on the other side of the face (0 = background).
     Returns (dict label -> SurfaceMesh, stats); stats as _core.volume_label_surfaces plus
     "labels", "interfaces" (the shared surface as (V, F, face_labels (m,2) with first > second)).
+    Raises FileError for an unreadable file, ValueError for an array that is not 3D or a spacing
+    that is not positive, TypeError for reader options given with an array.
     """
     data, spacing, origin, _ = _volume(volume, spacing, origin, read_options)
     V, F, face_labels, found, stats = _core.volume_label_surfaces(
@@ -243,12 +262,17 @@ def enclosing_box(meshes, margin=None, *, relative=None, edge_length=None, marke
                   return_stats=False):
     """Closed, outward box around one or more surfaces (SurfaceMesh or (V, F)), as a SurfaceMesh.
 
-    margin       gap between the surfaces' bounding box and the box (0.5)
-    relative     margin is a fraction of the largest bounding-box side (True) or a length (False)
-    edge_length  target edge length (0 = the enclosed surfaces' mean edge length)
-    marker       marker of every face of the box (1)
+    Parameters::
+
+        margin       gap between the surfaces' bounding box and the box (0.5)
+        relative     margin is a fraction of the largest bounding-box side (True) or a length (False)
+        edge_length  target edge length (0 = the enclosed surfaces' mean edge length)
+        marker       marker of every face of the box (1)
+
     With return_stats=True returns (mesh, stats): lo, hi, centre, radius, margin (absolute),
     edge_length, mean_edge.
+    Raises TypeError for an entry that is neither a SurfaceMesh nor a (V, F) pair, ValueError for an
+    empty list, MeshError for a negative margin or surfaces without vertices.
     """
     return _enclosing(_core.enclosing_box, meshes, margin, relative, edge_length, marker,
                       return_stats)

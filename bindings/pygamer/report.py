@@ -36,20 +36,23 @@ def mesh_quality(mesh, **options):
     """Quality metrics as a dict of numpy arrays and numbers (see docs/analysis.md).
     Options: min_angle_deg (15), max_angle_deg (150), wagon_wheel_valence (8),
     degeneracy_tolerance (1e-4 x mean edge length), angle_bin_deg (5), histogram_bins (20),
-    aspect_ratio_histogram_max (10)."""
+    aspect_ratio_histogram_max (10). Raises ValueError for an unknown option, MeshError for an
+    invalid value (e.g. a negative degeneracy_tolerance), TypeError for a mesh that is not a
+    SurfaceMesh."""
     _require_mesh(mesh)
     return _core.mesh_quality(mesh, _options(_core.QualityOptions, options, "quality"))
 
 
 def topology_summary(mesh):
     """Solid check (boundary / non-manifold / inconsistent edges, non-manifold vertices), components,
-    Betti numbers, genus and boundary loops."""
+    Betti numbers, genus and boundary loops. Raises TypeError for a mesh that is not a SurfaceMesh."""
     _require_mesh(mesh)
     return _core.topology_summary(mesh)
 
 
 def self_intersections(mesh):
-    """(k, 2) int32 pairs of intersecting non-adjacent faces (rows, i < j)."""
+    """(k, 2) int32 pairs of intersecting non-adjacent faces (rows, i < j). Raises TypeError for a
+    mesh that is not a SurfaceMesh."""
     _require_mesh(mesh)
     return _core.self_intersections(mesh)
 
@@ -57,7 +60,9 @@ def self_intersections(mesh):
 def curvature(mesh, method="mdsb", **options):
     """Per-vertex curvature: dict with mean, gaussian, k1, k2, deviatoric (n,) float64, normals (n, 3),
     boundary (n,) bool and, for method="jet", direction1/direction2 (n, 3). Options: jet_degree (2),
-    jet_rings (2), smoothing_passes (0). Sign: positive mean curvature on a sphere with outward normals."""
+    jet_rings (2), smoothing_passes (0). Sign: positive mean curvature on a sphere with outward normals.
+    Raises ValueError for an unknown option or method, MeshError for an invalid option value,
+    TypeError for a mesh that is not a SurfaceMesh."""
     _require_mesh(mesh)
     o = _options(_core.CurvatureOptions, options, "curvature")
     if method not in ("mdsb", "jet"):
@@ -68,7 +73,9 @@ def curvature(mesh, method="mdsb", **options):
 
 def surface_distance(a, b, **options):
     """Hausdorff and RMS distances between surfaces a and b (dict; see docs/analysis.md).
-    Option: face_sample_order (2: 4 points per face besides the vertices)."""
+    Option: face_sample_order (2: 4 points per face besides the vertices). Raises ValueError for an
+    unknown option, MeshError for a surface without faces, TypeError when a or b is not a
+    SurfaceMesh."""
     _require_mesh(a, "a")
     _require_mesh(b, "b")
     return _core.surface_distance(a, b, _options(_core.DistanceOptions, options, "distance"))
@@ -121,6 +128,7 @@ def report(mesh, reference=None, *, quality=None, curvature_methods=("mdsb",), i
     intersections: False skips the self-intersection search.
     Per-face and per-vertex arrays are not included (use mesh_quality()/curvature() for those);
     lists of offending elements are (rows of mesh.vertices / mesh.faces).
+    Raises the errors of mesh_quality, curvature and surface_distance.
     """
     _require_mesh(mesh)
     q = mesh_quality(mesh, **(quality or {}))
@@ -229,7 +237,8 @@ def _text(r):
 
 
 def write_report(report_dict, path_stem):
-    """Write report_dict as <path_stem>.json and a readable <path_stem>.txt; returns both paths."""
+    """Write report_dict as <path_stem>.json and a readable <path_stem>.txt; returns both paths.
+    Raises OSError when a file cannot be written."""
     stem = os.fspath(path_stem)
     json_path, txt_path = stem + ".json", stem + ".txt"
     with open(json_path, "w", encoding="utf-8") as f:
@@ -247,7 +256,8 @@ def _pyplot():
 
 
 def plot_angle_histogram(report_dict, path):
-    """Bar chart of the face-angle histogram (degrees) with the min/max thresholds marked."""
+    """Bar chart of the face-angle histogram (degrees) with the min/max thresholds marked, written as
+    a PNG to path (returned). report_dict is a report() dict."""
     plt = _pyplot()
     h = report_dict["quality"]["angle_histogram"]
     o = report_dict["quality"]["options"]
@@ -269,7 +279,8 @@ def plot_angle_histogram(report_dict, path):
 
 
 def plot_valence(report_dict, path):
-    """Bar chart of the vertex valence distribution, wagon wheels highlighted."""
+    """Bar chart of the vertex valence distribution, wagon wheels highlighted, written as a PNG to
+    path (returned). report_dict is a report() dict."""
     plt = _pyplot()
     counts = np.asarray(report_dict["quality"]["valence_counts"])
     n = report_dict["quality"]["options"]["wagon_wheel_valence"]
@@ -286,7 +297,11 @@ def plot_valence(report_dict, path):
 
 
 def plot_curvature(report_dict, path, method=None, quantity="mean"):
-    """Histogram of one curvature quantity (1st..99th percentile range)."""
+    """Histogram of one curvature quantity (1st..99th percentile range) as a PNG at path (returned).
+
+    method: a key of report_dict["curvature"] (default: the first); quantity: one of mean,
+    gaussian, k1, k2, deviatoric. Raises ValueError when the report has no curvature, or not by
+    method, or for an unknown quantity."""
     plt = _pyplot()
     curv = report_dict.get("curvature", {})
     if not curv:
@@ -316,7 +331,7 @@ def plot_curvature(report_dict, path, method=None, quantity="mean"):
 
 def plot_report(report_dict, path_stem):
     """Write <stem>_angles.png, <stem>_valence.png and <stem>_curvature.png (if the report has
-    curvature); returns the paths written."""
+    curvature); returns the paths written. Raises OSError when a file cannot be written."""
     stem = os.fspath(path_stem)
     paths = [plot_angle_histogram(report_dict, stem + "_angles.png"), plot_valence(report_dict, stem + "_valence.png")]
     if report_dict.get("curvature"):

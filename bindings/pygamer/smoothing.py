@@ -94,7 +94,9 @@ def flip_edges(mesh, mask=None, **options):
 flip_edges.__doc__ = f"""One pass of independent quality edge flips (the flip step of smooth_surface).
 
 Options (C++ defaults): {_defaults(EdgeFlipOptions)}. A flip needs all four vertices of its quad
-selected by the mask. Returns a dict: edges_considered, candidates, flipped, rejected_ridge."""
+selected by the mask. Returns a dict: edges_considered, candidates, flipped, rejected_ridge.
+Raises ValueError for invalid options or mask, TypeError for unknown options or a mesh that is not
+a SurfaceMesh."""
 
 
 def normal_smooth(mesh, mask=None, progress=None, **options):
@@ -107,13 +109,16 @@ weights exp(k n_i . n_j), vertices rotated towards them, area-weighted.
 
 Options (C++ defaults): {_defaults(NormalSmoothOptions)}. Boundary, non-manifold and unselected
 vertices do not move. Returns a dict: iterations, free_vertices, vertices_moved, max_displacement,
-min/max_angle_before/after (degrees)."""
+min/max_angle_before/after (degrees). progress(fraction, message) returning False cancels: the mesh
+is restored and pygamer.Cancelled is raised. Raises ValueError for invalid options or mask,
+TypeError for unknown options or a mesh that is not a SurfaceMesh."""
 
 
 def refine(mesh, mask=None):
     """1 -> 4 midpoint subdivision; every child keeps its parent's marker. With a mask only faces whose
     three vertices are selected are split 1 -> 4, their neighbours just enough to stay conforming.
-    Returns a dict: vertices_before/after, faces_before/after, faces_split, faces_closed."""
+    Returns a dict: vertices_before/after, faces_before/after, faces_split, faces_closed.
+    Raises ValueError for a wrong mask, TypeError for a mesh that is not a SurfaceMesh."""
     return _core._refine(_mesh(mesh, "refine"), _mask(mask, mesh))
 
 
@@ -127,13 +132,15 @@ def _vector3(value, name):
 
 
 def translate(mesh, offset):
-    """Moves every vertex by offset (3 floats)."""
+    """Moves every vertex by offset (3 floats). Raises ValueError for an offset that is not 3 finite
+    numbers."""
     _core._translate(_mesh(mesh, "translate"), _vector3(offset, "offset"))
 
 
 def scale(mesh, factor, center=(0.0, 0.0, 0.0)):
     """Scales about center by a factor (a number, or 3 per-axis factors, none zero). A mirroring scale
-    flips every face so the winding stays outward."""
+    flips every face so the winding stays outward. Raises ValueError for a factor or center that is
+    not 1 or 3 finite numbers, or a factor of 0."""
     f = np.asarray(factor, dtype=float)
     if f.ndim == 0:
         f = np.full(3, float(f))

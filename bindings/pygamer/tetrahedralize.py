@@ -26,6 +26,7 @@ _WRITERS = {
     "tetgen": (_core.write_tetgen, ""),          # stem.node, stem.ele, stem.face
     "comsol": (_core.write_comsol_mphtxt, ".mphtxt"),
 }
+#: The format keys write_tet accepts (exported as pygamer.TET_FORMATS).
 FORMATS = tuple(_WRITERS)
 
 
