@@ -48,6 +48,10 @@ V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
 F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])   # the outward unit tetrahedron
 
 
+# An ATOM record whose z coordinate does not fit columns 47-54.
+PDB_Z_OUT_OF_COLUMNS = "ATOM      1  N   ALA A   1      11.104   6.134  abc.def  1.00  0.00           N\n"
+
+
 def tet():
     return pygamer.SurfaceMesh.from_arrays(V, F)
 
@@ -92,6 +96,8 @@ PYGAMER = {
     "read-missing-file": lambda d: printed(lambda: pygamer.read("missing.off")),
     "read-unknown-format": lambda d: printed(lambda: pygamer.read(
         (d / "mesh.xyz").write_text("0 0 0\n") and "mesh.xyz")),
+    "read-pdb-bad-column": lambda d: printed(lambda: pygamer.read_molecule(
+        (d / "bad.pdb").write_text(PDB_Z_OUT_OF_COLUMNS) and "bad.pdb")),
     "arrays-index-out-of-range": lambda d: printed(lambda: pygamer.SurfaceMesh.from_arrays(V, F + 1)),
     "unknown-option": lambda d: printed(lambda: pygamer.smooth_surface(tet(), iteration=3)),
     "tet-not-closed": lambda d: printed(lambda: pygamer.tetrahedralize(pygamer.SurfaceMesh.from_arrays(V, F[:3]))),
