@@ -25,7 +25,8 @@ def _surface_from_arrays(V, F, markers=None, return_report=False):
 
 
 def _set_vertices(self, V):
-    """Replace every vertex position; V: (n_vertices, 3) float."""
+    """Replace every vertex position; V: (n_vertices, 3) float. Raises ValueError for another shape
+    or non-finite coordinates."""
     V = _validate.vertices(V)
     if V.shape[0] != self.n_vertices:
         raise ValueError(f"V must have shape ({self.n_vertices}, 3) (one row per vertex), got shape {V.shape}")
@@ -33,13 +34,15 @@ def _set_vertices(self, V):
 
 
 def _set_markers(self, markers):
-    """Replace every face marker; markers: (n_faces,) integer."""
+    """Replace every face marker; markers: (n_faces,) integer. Raises ValueError for another shape,
+    a non-integer dtype or values beyond 32 bits."""
     self._set_markers(_validate.markers(markers, self.n_faces))
 
 
 def _tet_from_arrays(V, T, cell_markers=None, faces=None, face_markers=None):
     """Build a TetMesh. V (n,3) float; T (c,4) integer, positively oriented; cell_markers (c,);
-    faces (k,3) triangles of the mesh to mark and face_markers (k,)."""
+    faces (k,3) triangles of the mesh to mark and face_markers (k,). Raises ValueError for wrong
+    shapes, dtypes or indices, MeshError for a face that is not a triangle of the cells."""
     V = _validate.vertices(V)
     T = _validate.indices(T, V.shape[0], 4, name="T", what="cell")
     cell_markers = _validate.markers(cell_markers, T.shape[0], name="cell_markers", what="cell")
@@ -68,7 +71,8 @@ def read(path, groups_as_markers=True, return_report=False):
 def _write(self, path, binary=True):
     """Write the mesh; the format comes from the extension (.off, .obj, .ply, .stl, .mesh, .vtk). Markers
     are kept by PLY (face property "marker"), OBJ (groups) and VTK (CELL_DATA marker); binary applies to
-    PLY, STL and VTK."""
+    PLY, STL and VTK. Raises FileError when the file cannot be written (the folder must exist) or
+    the extension is unknown."""
     _core.write_surface_arrays(os.fspath(path), self.vertices, self.faces, self.markers, binary)
 
 

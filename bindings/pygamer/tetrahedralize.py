@@ -85,8 +85,9 @@ def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_na
     """Write a TetMesh in each of `formats` (keys of pygamer.TET_FORMATS: dolfin_xml, xdmf, vtu,
     gmsh, tetgen, comsol) to path_stem + the format's extension (.xml, .xdmf + .h5, .vtu +
     _faces.vtu, .msh, .node/.ele/.face, .mphtxt). cell_names / face_names ({marker: name}) name the
-    Gmsh physical groups. Returns the list of files written. Raises ValueError for an unknown
-    format and FileError when a file cannot be written."""
+    Gmsh physical groups. Returns the list of files written. The folder of path_stem must exist.
+    Raises ValueError for an unknown format, TypeError for a mesh that is not a TetMesh and
+    FileError when a file cannot be written."""
     if isinstance(formats, str):
         formats = (formats,)
     unknown = [f for f in formats if f not in _WRITERS]
