@@ -46,6 +46,9 @@ endif()
 if(GAMER_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+if(GAMER_BUILD_PYTHON)
+  add_subdirectory(docs)   # the `docs` target: the pygamer API reference (Sphinx)
+endif()
 
 # The README's main job: the seed's protein workflow (Fig. 4) as a headless Blender batch that drives
 # the add-on's operators, on the bundled 2JHO structure (blendgamer/workflow_protein.py,
