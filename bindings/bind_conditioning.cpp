@@ -17,6 +17,7 @@
 #include "gamer/refine.h"
 #include "gamer/smooth.h"
 #include "gamer/transform.h"
+#include "python_progress.h"
 
 namespace py = pybind11;
 
@@ -24,7 +25,6 @@ namespace gamer::bindings {
 namespace {
 
 using MaskArg = std::optional<py::array_t<bool, py::array::c_style | py::array::forcecast>>;
-using ProgressArg = std::optional<py::function>;
 
 // Per-row mask (rows of mesh.vertices) -> per-handle mask. The Python layer checked shape and dtype.
 std::optional<std::vector<bool>> handle_mask(const SurfaceMesh& mesh, const MaskArg& rows) {
@@ -35,17 +35,6 @@ std::optional<std::vector<bool>> handle_mask(const SurfaceMesh& mesh, const Mask
   const bool* p = rows->data();
   mesh.for_each<0>([&](VertexId v) { mask[v.index] = *p++; });
   return mask;
-}
-
-// A Python callable(fraction, message) -> bool-ish; only False cancels. Called with the GIL held.
-ProgressCallback python_progress(const ProgressArg& f) {
-  if (!f) return {};
-  py::function fn = *f;
-  return [fn](double fraction, const std::string& message) {
-    py::gil_scoped_acquire gil;
-    py::object r = fn(fraction, message);
-    return r.is_none() || r.cast<bool>();
-  };
 }
 
 py::dict smooth_stats_dict(const SmoothStats& s) {

@@ -12,6 +12,7 @@
 #include "bind.h"
 #include "gamer/coarsen.h"
 #include "gamer/fill_holes.h"
+#include "python_progress.h"
 
 namespace py = pybind11;
 
@@ -94,10 +95,11 @@ py::dict fill_dict(const SurfaceMesh& m, const FillHolesStats& s) {
 }
 
 template <class Options, class Fn>
-py::dict run_coarsen(SurfaceMesh& mesh, const Options& o, const std::optional<py::array_t<bool, py::array::c_style>>& mask,
-                     Fn fn) {
+py::dict run_coarsen(SurfaceMesh& mesh, Options o, const std::optional<py::array_t<bool, py::array::c_style>>& mask,
+                     const ProgressArg& progress, Fn fn) {
   std::vector<bool> by_handle;
   if (mask) by_handle = mask_by_handle(mesh, *mask);
+  o.progress = python_progress(progress);
   CoarsenStats s;
   {
     py::gil_scoped_release release;
@@ -139,29 +141,30 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("density", &FillHolesOptions::density);
 
   using Mask = std::optional<py::array_t<bool, py::array::c_style>>;
-  m.def("_coarsen", [](SurfaceMesh& mesh, const CoarsenOptions& o, const Mask& mask) {
-    return run_coarsen(mesh, o, mask, [](SurfaceMesh& s, const CoarsenOptions& op, const std::vector<bool>* k) {
+  m.def("_coarsen", [](SurfaceMesh& mesh, const CoarsenOptions& o, const Mask& mask, const ProgressArg& progress) {
+    return run_coarsen(mesh, o, mask, progress, [](SurfaceMesh& s, const CoarsenOptions& op, const std::vector<bool>* k) {
       return coarsen(s, op, k);
     });
-  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
-  m.def("_coarsen_dense", [](SurfaceMesh& mesh, const CoarsenDenseOptions& o, const Mask& mask) {
-    return run_coarsen(mesh, o, mask, [](SurfaceMesh& s, const CoarsenDenseOptions& op, const std::vector<bool>* k) {
+  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
+  m.def("_coarsen_dense", [](SurfaceMesh& mesh, const CoarsenDenseOptions& o, const Mask& mask, const ProgressArg& progress) {
+    return run_coarsen(mesh, o, mask, progress, [](SurfaceMesh& s, const CoarsenDenseOptions& op, const std::vector<bool>* k) {
       return coarsen_dense(s, op, k);
     });
-  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
-  m.def("_coarsen_flat", [](SurfaceMesh& mesh, const CoarsenFlatOptions& o, const Mask& mask) {
-    return run_coarsen(mesh, o, mask, [](SurfaceMesh& s, const CoarsenFlatOptions& op, const std::vector<bool>* k) {
+  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
+  m.def("_coarsen_flat", [](SurfaceMesh& mesh, const CoarsenFlatOptions& o, const Mask& mask, const ProgressArg& progress) {
+    return run_coarsen(mesh, o, mask, progress, [](SurfaceMesh& s, const CoarsenFlatOptions& op, const std::vector<bool>* k) {
       return coarsen_flat(s, op, k);
     });
-  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
-  m.def("_fill_holes", [](SurfaceMesh& mesh, const FillHolesOptions& o) {
+  }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
+  m.def("_fill_holes", [](SurfaceMesh& mesh, FillHolesOptions o, const ProgressArg& progress) {
+    o.progress = python_progress(progress);
     FillHolesStats s;
     {
       py::gil_scoped_release release;
       s = fill_holes(mesh, o);
     }
     return fill_dict(mesh, s);
-  }, py::arg("mesh"), py::arg("options"));
+  }, py::arg("mesh"), py::arg("options"), py::arg("progress") = py::none());
 }
 
 }  // namespace gamer::bindings

@@ -2,9 +2,11 @@
 gamer.coarsen_flat ("Coarse Flat"), gamer.fill_holes ("Fill Holes").
 
 Thin: read the active mesh through mesh_io, call pygamer, write the result back, report what
-changed. Object Mode works on the whole mesh; Edit Mode only on the selected vertices (the
+changed (conditioning_base._MeshOperator: modal with Esc from a button, synchronous from
+scripts). Object Mode works on the whole mesh; Edit Mode only on the selected vertices (the
 selection is the pygamer mask). Markers (the gamer_marker face attribute) are carried through.
-On any failure the mesh is left exactly as it was (nothing is written before pygamer succeeded).
+On any failure or cancellation the mesh is left exactly as it was (nothing is written before
+pygamer succeeded).
 """
 import bpy
 import numpy as np
@@ -12,6 +14,9 @@ from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
 from .conditioning_base import _MeshOperator
+from .text import plural
+
+MAX_LISTED = 20  # verbose reports list at most this many vertex rows per reason
 
 
 def _reason_summary(stats):
@@ -26,19 +31,25 @@ class _Coarsen(_MeshOperator):
                     "removed (boundary, non-manifold, marker interface, no valid re-triangulation) "
                     "instead of the surviving selection", default=False)
 
-    def call(self, pygamer, mesh, mask):
+    function = None  # the pygamer function, spelled like the operator id
+
+    def keywords(self):  # the pygamer keywords of the operator's properties
         raise NotImplementedError
 
-    def run(self, pygamer, mesh, mask):
-        stats = self.call(pygamer, mesh, mask)
-        select = None
-        if mask is not None:
-            if self.select_kept:
-                select = np.zeros(mesh.n_vertices, dtype=bool)
-                select[stats["kept"]] = True
-            else:
-                select = mask[stats["vertex_source"]]  # the selection, minus removed vertices
-        return stats, select
+    def work(self):
+        name, kw, select_kept = self.function, self.keywords(), self.select_kept
+
+        def call(pygamer, mesh, mask, progress):
+            stats = getattr(pygamer, name)(mesh, mask=mask, progress=progress, **kw)
+            select = None
+            if mask is not None:
+                if select_kept:
+                    select = np.zeros(mesh.n_vertices, dtype=bool)
+                    select[stats["kept"]] = True
+                else:
+                    select = mask[stats["vertex_source"]]  # the selection, minus removed vertices
+            return stats, select
+        return call
 
     def summary(self, obj, s):
         text = (f"{self.bl_label} '{obj.name}': {s['vertices_before']} -> {s['vertices_after']} vertices "
@@ -48,6 +59,19 @@ class _Coarsen(_MeshOperator):
             text += f"; kept {len(s['kept'])}: {_reason_summary(s)}"
         return text
 
+    def details(self, s):
+        lines = [f"pass {i}: {plural(n, 'vertex', 'vertices')} removed"
+                 for i, n in enumerate(s["removed_per_pass"], start=1)]
+        lines.append(f"faces {s['faces_before']} -> {s['faces_after']}")
+        reasons = np.asarray(s["kept_reasons"])
+        for reason in np.unique(reasons):
+            rows = np.asarray(s["kept"])[reasons == reason]
+            shown = ", ".join(str(int(r)) for r in rows[:MAX_LISTED])
+            more = f", ... ({len(rows) - MAX_LISTED} more)" if len(rows) > MAX_LISTED else ""
+            lines.append(f"kept ({reason.replace('_', ' ')}): {plural(len(rows), 'vertex', 'vertices')}, "
+                         f"indices {shown}{more}")
+        return lines
+
 
 class GAMER_OT_coarsen_dense(_Coarsen, Operator):
     """Remove vertices in dense regions: where (longest edge / mean edge length)^10 is below the
@@ -55,6 +79,7 @@ class GAMER_OT_coarsen_dense(_Coarsen, Operator):
     bl_idname = "gamer.coarsen_dense"
     bl_label = "Coarse Dense"
     bl_options = {'REGISTER', 'UNDO'}
+    function = "coarsen_dense"
 
     rate: FloatProperty(name="Rate", description="Remove a vertex when (longest incident edge / "
                         "mean edge length)^weight is below this; larger removes more",
@@ -63,9 +88,8 @@ class GAMER_OT_coarsen_dense(_Coarsen, Operator):
                           default=10.0, min=1e-3, max=100.0)
     iterations: IntProperty(name="Iterations", description="Coarsening passes", default=1, min=1, max=100)
 
-    def call(self, pygamer, mesh, mask):
-        return pygamer.coarsen_dense(mesh, rate=self.rate, weight=self.weight, iterations=self.iterations,
-                                     mask=mask)
+    def keywords(self):
+        return dict(rate=self.rate, weight=self.weight, iterations=self.iterations)
 
 
 class GAMER_OT_coarsen_flat(_Coarsen, Operator):
@@ -74,6 +98,7 @@ class GAMER_OT_coarsen_flat(_Coarsen, Operator):
     bl_idname = "gamer.coarsen_flat"
     bl_label = "Coarse Flat"
     bl_options = {'REGISTER', 'UNDO'}
+    function = "coarsen_flat"
 
     rate: FloatProperty(name="Rate", description="Remove a vertex when (lambda2/lambda1)^weight is "
                         "below this; 0 = perfectly flat, larger removes more", default=0.016,
@@ -84,9 +109,8 @@ class GAMER_OT_coarsen_flat(_Coarsen, Operator):
                        default=2, min=1, max=5)
     iterations: IntProperty(name="Iterations", description="Coarsening passes", default=1, min=1, max=100)
 
-    def call(self, pygamer, mesh, mask):
-        return pygamer.coarsen_flat(mesh, rate=self.rate, weight=self.weight, rings=self.rings,
-                                    iterations=self.iterations, mask=mask)
+    def keywords(self):
+        return dict(rate=self.rate, weight=self.weight, rings=self.rings, iterations=self.iterations)
 
 
 class GAMER_OT_fill_holes(_MeshOperator, Operator):
@@ -105,15 +129,20 @@ class GAMER_OT_fill_holes(_MeshOperator, Operator):
     select_unfilled: BoolProperty(name="Select Unfilled", description="In Edit Mode, select the "
                                   "vertices of the holes left open", default=True)
 
-    def run(self, pygamer, mesh, mask):
-        # Fill Holes always works on the whole mesh: a hole has no selected interior.
-        stats = pygamer.fill_holes(mesh, max_hole_edges=self.max_hole_edges, marker=self.marker,
-                                   refine=self.refine, fair=self.refine)
-        select = None
-        if mask is not None and self.select_unfilled:
-            select = np.zeros(mesh.n_vertices, dtype=bool)
-            select[stats["unfilled_vertices"]] = True
-        return stats, select
+    def work(self):
+        kw = dict(max_hole_edges=self.max_hole_edges, marker=self.marker, refine=self.refine,
+                  fair=self.refine)
+        select_unfilled = self.select_unfilled
+
+        def call(pygamer, mesh, mask, progress):
+            # Fill Holes always works on the whole mesh: a hole has no selected interior.
+            stats = pygamer.fill_holes(mesh, progress=progress, **kw)
+            select = None
+            if mask is not None and select_unfilled:
+                select = np.zeros(mesh.n_vertices, dtype=bool)
+                select[stats["unfilled_vertices"]] = True
+            return stats, select
+        return call
 
     def summary(self, obj, s):
         text = (f"Fill Holes '{obj.name}': {s['holes_filled']} of {s['holes_found']} holes filled, "
@@ -124,6 +153,12 @@ class GAMER_OT_fill_holes(_MeshOperator, Operator):
         if left:
             text += f"; left open: {', '.join(left)}"
         return text
+
+    def details(self, s):
+        return [f"hole {i} ({plural(len(h['loop']), 'boundary vertex', 'boundary vertices')}): "
+                f"{h['status'].replace('_', ' ')}, {plural(h['faces_added'], 'face')} and "
+                f"{plural(h['vertices_added'], 'vertex', 'vertices')} added"
+                for i, h in enumerate(s["holes"], start=1)]
 
 
 _classes = (GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes)

@@ -1,15 +1,24 @@
 """Shared base of the Surface Mesh Conditioning operators (coarsen_ops, smooth_ops).
 
-An operator subclasses _MeshOperator and implements run(pygamer, mesh, mask) and summary(obj, stats).
+An operator subclasses _MeshOperator and implements
+    work(self) -> callable(pygamer, mesh, mask, progress) -> (stats, selection mask or None);
+                  work reads the operator's properties (main thread), the callable it returns
+                  runs in a worker thread during a modal run and so uses only its arguments;
+    summary(self, obj, stats) -> the one-line report;
+    details(self, stats) -> the extra report lines of the Verbose option (per iteration or pass,
+                  vertex counts, kept vertices with their reasons).
 Object Mode works on the whole mesh; Edit Mode only on the selected vertices (the selection is the
-pygamer mask). Markers (the gamer_marker face attribute) are carried through. pygamer's progress
-callback drives Blender's progress indicator (window_manager.progress_begin/update/end). On any
-failure the mesh is left exactly as it was: nothing is written before pygamer succeeded.
+pygamer mask). Markers (the gamer_marker face attribute) are carried through. From a button the
+operators run modal (background_job: worker thread, progress in the status bar, Esc or right-click
+cancels); from scripts and the redo panel synchronously. On any failure or cancellation the mesh
+is left exactly as it was: nothing is written before pygamer succeeded.
 """
 import bpy
 import numpy as np
+from bpy.props import BoolProperty
 
 from . import _pygamer, mesh_io, metadata
+from .background_job import BackgroundOperator, Job
 
 
 def select_vertices(context, obj, vmask):
@@ -40,10 +49,14 @@ def min_angle_deg(V, F):
     return float(np.degrees(best))
 
 
-class _MeshOperator:
-    """Shared poll, read, progress, write-back and selection of the conditioning operators."""
+class _MeshOperator(BackgroundOperator):
+    """Shared poll, read, progress, write-back, selection and reports of the conditioning operators."""
     bl_options = {'REGISTER', 'UNDO'}
     needs_selection = True  # Edit Mode: the selection is the mask, so an empty one is an error
+
+    verbose: BoolProperty(name="Verbose", description="Report the details (per iteration or pass, "
+                          "vertex counts, kept vertices with their reasons) to the Info log, not "
+                          "only the one-line summary (advanced)", default=False)
 
     @classmethod
     def poll(cls, context):
@@ -57,48 +70,51 @@ class _MeshOperator:
         self.report({'ERROR'}, f"{self.bl_label}: {message}")
         return {'CANCELLED'}
 
-    def run(self, pygamer, mesh, mask):  # returns (stats, selection mask over output rows or None)
+    def work(self):
         raise NotImplementedError
 
     def summary(self, obj, stats):
         raise NotImplementedError
 
-    def progress(self, fraction, message):
-        """pygamer progress callback: moves Blender's progress indicator (0..100)."""
-        wm = getattr(self, "_wm", None)
-        if wm is not None:
-            wm.progress_update(int(100 * min(max(fraction, 0.0), 1.0)))
-        return True
+    def details(self, stats):
+        raise NotImplementedError
 
-    def execute(self, context):
+    def start_job(self, context):
         obj = context.active_object
         try:
             pygamer = _pygamer.load()
         except _pygamer.PygamerUnavailable as exc:
             return self._fail(str(exc))
-        edit = obj.mode == 'EDIT'
-        self._wm = context.window_manager
-        self._wm.progress_begin(0, 100)
         try:
             arrays = mesh_io.read_mesh(obj)
             if len(arrays.faces) == 0:
                 raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
             mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
-            mask = arrays.vertex_selection.copy() if edit else None
-            if mask is not None and self.needs_selection and not mask.any():
-                raise mesh_io.MeshIOError("no vertex is selected (Edit Mode works on the selection)")
-            self._min_angle_before = min_angle_deg(arrays.vertices, arrays.faces)
-            self._vertices_before = len(arrays.vertices)
-            stats, select = self.run(pygamer, mesh, mask)
-            V, F, M = mesh.vertices, mesh.faces, mesh.markers
-        except pygamer.Cancelled:
-            self.report({'WARNING'}, f"{self.bl_label}: cancelled, mesh unchanged")
-            return {'CANCELLED'}
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
             return self._fail(str(exc))
-        finally:
-            self._wm.progress_end()
-            self._wm = None
+        mask = arrays.vertex_selection.copy() if obj.mode == 'EDIT' else None
+        if mask is not None and self.needs_selection and not mask.any():
+            return self._fail("no vertex is selected (Edit Mode works on the selection)")
+        self._pygamer, self._object_name = pygamer, obj.name
+        self._min_angle_before = min_angle_deg(arrays.vertices, arrays.faces)
+        self._vertices_before = len(arrays.vertices)
+        call = self.work()
+        return Job(f"{self.bl_label} '{obj.name}'",
+                   lambda progress: (mesh, call(pygamer, mesh, mask, progress)))
+
+    def finish_job(self, context, job):
+        pygamer = self._pygamer
+        if isinstance(job.error, pygamer.Cancelled):
+            self.report({'WARNING'}, f"{self.bl_label}: cancelled, mesh unchanged")
+            return {'CANCELLED'}
+        if isinstance(job.error, (pygamer.MeshError, ValueError)):
+            return self._fail(str(job.error))
+        if job.error is not None:
+            raise job.error
+        mesh, (stats, select) = job.result
+        V, F, M = mesh.vertices, mesh.faces, mesh.markers
+        obj = context.scene.objects[self._object_name]
+        edit = obj.mode == 'EDIT'
         if edit:
             bpy.ops.object.mode_set(mode='OBJECT')
         try:
@@ -109,5 +125,8 @@ class _MeshOperator:
             if edit:
                 bpy.ops.object.mode_set(mode='EDIT')
         metadata.stamp(obj)
+        if self.verbose:  # the details first, so the status bar ends on the summary
+            for line in self.details(stats):
+                self.report({'INFO'}, f"{self.bl_label}: {line}")
         self.report({'INFO'}, self.summary(obj, stats))
         return {'FINISHED'}

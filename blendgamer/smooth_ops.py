@@ -12,6 +12,14 @@ from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
 from .conditioning_base import _MeshOperator, min_angle_deg
+from .text import plural
+
+
+def smoothing_details(s):
+    """Verbose lines shared by Smooth and Normal Smooth (their stats have these keys)."""
+    return [f"{s['vertices_moved']} vertices moved, largest single step {s['max_displacement']:.4g}",
+            f"angles: min {s['min_angle_before']:.2f} -> {s['min_angle_after']:.2f} deg, max "
+            f"{s['max_angle_before']:.2f} -> {s['max_angle_after']:.2f} deg"]
 
 
 class GAMER_OT_smooth_surface(_MeshOperator, Operator):
@@ -46,14 +54,18 @@ class GAMER_OT_smooth_surface(_MeshOperator, Operator):
         if self.show_advanced:
             col.prop(self, "rings")
             col.prop(self, "fix_orientation")
+            col.prop(self, "verbose")
 
-    def run(self, pygamer, mesh, mask):
-        if self.fix_orientation:
-            self._oriented = pygamer.orient_outward(mesh)["faces_flipped"]
-        stats = pygamer.smooth_surface(mesh, mask=mask, progress=self.progress, iterations=self.iterations,
-                                       rings=self.rings, preserve_ridges=self.preserve_ridges,
-                                       ridge_angle=self.ridge_angle, flip_edges=self.flip_edges)
-        return stats, None
+    def work(self):
+        kw = dict(iterations=self.iterations, rings=self.rings, preserve_ridges=self.preserve_ridges,
+                  ridge_angle=self.ridge_angle, flip_edges=self.flip_edges)
+        fix = self.fix_orientation
+
+        def call(pygamer, mesh, mask, progress):
+            oriented = pygamer.orient_outward(mesh)["faces_flipped"] if fix else 0
+            stats = pygamer.smooth_surface(mesh, mask=mask, progress=progress, **kw)
+            return dict(stats, faces_reoriented=oriented), None
+        return call
 
     def summary(self, obj, s):
         text = (f"Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_before} vertices "
@@ -62,8 +74,15 @@ class GAMER_OT_smooth_surface(_MeshOperator, Operator):
         if s["ridge_vertices"]:
             text += f"; {s['ridge_vertices']} ridge vertices kept"
         if self.fix_orientation:
-            text += f"; {self._oriented} faces reoriented first"
+            text += f"; {s['faces_reoriented']} faces reoriented first"
         return text
+
+    def details(self, s):
+        lines = [f"iteration {i}: {plural(n, 'edge flip')}"
+                 for i, n in enumerate(s["flips_per_iteration"], start=1)]
+        return lines + smoothing_details(s) + [
+            f"{s['free_vertices']} free, {s['fixed_vertices']} fixed vertices (boundary, "
+            f"non-manifold, unselected or ridge; {s['ridge_vertices']} on ridges)"]
 
 
 class GAMER_OT_normal_smooth(_MeshOperator, Operator):
@@ -79,14 +98,18 @@ class GAMER_OT_normal_smooth(_MeshOperator, Operator):
     iterations: IntProperty(name="Iterations", description="Normal smoothing passes", default=1,
                             min=1, soft_max=20, max=1000)
 
-    def run(self, pygamer, mesh, mask):
-        return pygamer.normal_smooth(mesh, mask=mask, progress=self.progress, anisotropy=self.anisotropy,
-                                     iterations=self.iterations), None
+    def work(self):
+        kw = dict(anisotropy=self.anisotropy, iterations=self.iterations)
+        return lambda pygamer, mesh, mask, progress: (
+            pygamer.normal_smooth(mesh, mask=mask, progress=progress, **kw), None)
 
     def summary(self, obj, s):
         return (f"Normal Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_before} "
                 f"vertices ({s['vertices_moved']} moved), min angle {s['min_angle_before']:.1f} -> "
                 f"{s['min_angle_after']:.1f} deg")
+
+    def details(self, s):
+        return smoothing_details(s) + [f"{s['free_vertices']} free vertices, {s['iterations']} passes"]
 
 
 class GAMER_OT_refine(_MeshOperator, Operator):
@@ -99,22 +122,33 @@ class GAMER_OT_refine(_MeshOperator, Operator):
     iterations: IntProperty(name="Iterations", description="Subdivision rounds (each multiplies "
                             "the refined faces by 4)", default=1, min=1, max=6)
 
-    def run(self, pygamer, mesh, mask):
-        faces_before = mesh.n_faces
-        for i in range(self.iterations):
-            n = mesh.n_vertices
-            self.progress(i / self.iterations, "refine")
-            pygamer.refine(mesh, mask=mask)
-            if mask is not None:  # new midpoints lie on selected edges: they join the selection
-                mask = np.concatenate([mask, np.ones(mesh.n_vertices - n, dtype=bool)])
-        stats = {"faces_before": faces_before, "faces_after": mesh.n_faces,
-                 "vertices_after": mesh.n_vertices, "min_angle_after": min_angle_deg(mesh.vertices, mesh.faces)}
-        return stats, mask
+    def work(self):
+        rounds = self.iterations
+
+        def call(pygamer, mesh, mask, progress):
+            faces, vertices = [mesh.n_faces], [mesh.n_vertices]
+            for i in range(rounds):
+                if not progress(i / rounds, f"refine: round {i + 1} of {rounds}"):
+                    raise pygamer.Cancelled("refine cancelled")
+                pygamer.refine(mesh, mask=mask)
+                if mask is not None:  # new midpoints lie on selected edges: they join the selection
+                    mask = np.concatenate([mask, np.ones(mesh.n_vertices - vertices[-1], dtype=bool)])
+                faces.append(mesh.n_faces)
+                vertices.append(mesh.n_vertices)
+            stats = {"faces_before": faces[0], "faces_after": faces[-1], "faces_per_round": faces,
+                     "vertices_per_round": vertices, "vertices_after": vertices[-1],
+                     "min_angle_after": min_angle_deg(mesh.vertices, mesh.faces)}
+            return stats, mask
+        return call
 
     def summary(self, obj, s):
         return (f"Refine '{obj.name}': {self._vertices_before} -> {s['vertices_after']} vertices, "
                 f"{s['faces_before']} -> {s['faces_after']} faces, min angle "
                 f"{self._min_angle_before:.1f} -> {s['min_angle_after']:.1f} deg")
+
+    def details(self, s):
+        return [f"round {i}: {v} vertices, {f} faces" for i, (v, f) in
+                enumerate(zip(s["vertices_per_round"][1:], s["faces_per_round"][1:]), start=1)]
 
 
 _classes = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)

@@ -8,18 +8,19 @@ object for inspection, and put a status line into Scene.gamer.tet. TetGen runs i
 the file is changed (only the status line says what went wrong).
 
 Run from the panel (invoke), the work goes to a worker thread while a modal timer shows the
-progress (window_manager.progress_*); Esc cancels it through the progress callback. From scripts
-(execute) it runs synchronously. The last result is kept in `last_result` for scripts and tests.
+progress in the status bar; Esc or right-click cancels it through the progress callback
+(background_job). From scripts (execute) it runs synchronously. The last result is kept in
+`last_result` for scripts and tests.
 """
 import os
 import re
-import threading
 
 import bpy
 import numpy as np
 from bpy.types import Operator
 
 from . import _pygamer, mesh_io, metadata
+from .background_job import BackgroundOperator, Job
 from .domain_props import domain_settings, scene_domains
 from .tet_props import FORMAT_KEYS
 
@@ -169,30 +170,21 @@ def load_boundary_object(name, mesh):
                               collection=coll)
 
 
-class _Job:
-    """One tetrahedralization: inputs read in the main thread; `run` may go to a worker thread
-    (pygamer releases the GIL; the progress callback only stores numbers)."""
-
-    def __init__(self, pygamer, surfaces, options):
-        self.pygamer, self.surfaces, self.options = pygamer, surfaces, options
-        self.fraction, self.message = 0.0, "starting"
-        self.cancel = False
-        self.result = None
-        self.error = None
-        self.on_progress = None
-
-    def progress(self, fraction, message):
-        self.fraction, self.message = float(fraction), message
-        if self.on_progress is not None:
-            self.on_progress(self.fraction)
-        return not self.cancel
-
-    def run(self):
-        try:
-            self.result = self.pygamer.tetrahedralize(self.surfaces, progress=self.progress,
-                                                      **self.options)
-        except BaseException as exc:  # noqa: B902 - reported to the main thread
-            self.error = exc
+def prepare(context):
+    """(job, domains, stem): the tetrahedralization of the scene as a background_job.Job, read in
+    the main thread; raises TetPrepError or PygamerUnavailable."""
+    pygamer = _pygamer.load()
+    settings = context.scene.gamer.tet
+    stem = output_stem(settings)
+    domains = read_domains(context.scene)
+    try:
+        surfaces = build_surfaces(pygamer, domains)
+    except (pygamer.MeshError, ValueError) as exc:
+        raise TetPrepError(str(exc)) from exc
+    options = tet_options(settings)
+    job = Job("Tetrahedralize", lambda progress: pygamer.tetrahedralize(surfaces, progress=progress,
+                                                                        **options))
+    return job, domains, stem
 
 
 def status_text(stats, quality, files, stem):
@@ -204,17 +196,14 @@ def status_text(stats, quality, files, stem):
     return text
 
 
-class GAMER_OT_tetrahedralize(Operator):
+class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
     """Tetrahedralize the domains of the scene with TetGen and write the chosen mesh files
     (Esc cancels)"""
     bl_idname = "gamer.tetrahedralize"
     bl_label = "Tetrahedralize"
     bl_options = {'REGISTER', 'UNDO'}
 
-    _timer = None
-    _thread = None
-    _job = None
-    _prep = None
+    _prep = None  # (domains, stem) of the job between start_job and finish_job
 
     @classmethod
     def poll(cls, context):
@@ -225,33 +214,29 @@ class GAMER_OT_tetrahedralize(Operator):
             return False
         return True
 
-    # ---- the steps shared by execute and the modal run -------------------------------------
-
-    def _fail(self, context, message):
+    def _fail(self, context, message, level='ERROR'):
         settings = context.scene.gamer.tet
         settings.status = message
         settings.status_error = True
-        self.report({'ERROR'}, f"Tetrahedralize: {message}")
+        self.report({level}, f"Tetrahedralize: {message}")
         return {'CANCELLED'}
 
-    def _prepare(self, context):
-        """(job, domains, stem) or raises TetPrepError / PygamerUnavailable / MeshError."""
-        pygamer = _pygamer.load()
-        settings = context.scene.gamer.tet
-        stem = output_stem(settings)
-        domains = read_domains(context.scene)
+    def start_job(self, context):
         try:
-            surfaces = build_surfaces(pygamer, domains)
-        except (pygamer.MeshError, ValueError) as exc:
-            raise TetPrepError(str(exc)) from exc
-        return _Job(pygamer, surfaces, tet_options(settings)), domains, stem
+            job, domains, stem = prepare(context)
+        except (TetPrepError, _pygamer.PygamerUnavailable) as exc:
+            return self._fail(context, str(exc))
+        self._pygamer, self._prep = _pygamer.load(), (domains, stem)
+        return job
 
-    def _finish(self, context, job, domains, stem):
+    def finish_job(self, context, job):
         global last_result
+        domains, stem = self._prep
+        self._prep = None
         names = [d[0] for d in domains]
-        pygamer = job.pygamer
+        pygamer = self._pygamer
         if isinstance(job.error, pygamer.Cancelled):
-            return self._fail(context, "cancelled; nothing was changed")
+            return self._fail(context, "cancelled; nothing was changed", 'WARNING')
         if job.error is not None:
             if isinstance(job.error, (pygamer.MeshError, ValueError, TypeError)):
                 return self._fail(context, name_domains(str(job.error), names))
@@ -282,61 +267,6 @@ class GAMER_OT_tetrahedralize(Operator):
                        "object": obj_name}
         self.report({'INFO'}, "Tetrahedralize: " + settings.status)
         return {'FINISHED'}
-
-    # ---- synchronous (scripts, tests) ------------------------------------------------------
-
-    def execute(self, context):
-        try:
-            job, domains, stem = self._prepare(context)
-        except (TetPrepError, _pygamer.PygamerUnavailable) as exc:
-            return self._fail(context, str(exc))
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        job.on_progress = lambda f: wm.progress_update(int(100 * f))
-        try:
-            job.run()
-        finally:
-            wm.progress_end()
-        return self._finish(context, job, domains, stem)
-
-    # ---- modal (the panel button): worker thread, timer, Esc cancels -----------------------
-
-    def invoke(self, context, event):
-        try:
-            job, domains, stem = self._prepare(context)
-        except (TetPrepError, _pygamer.PygamerUnavailable) as exc:
-            return self._fail(context, str(exc))
-        self._job, self._prep = job, (domains, stem)
-        self._thread = threading.Thread(target=job.run, name="gamer-tetrahedralize", daemon=True)
-        wm = context.window_manager
-        wm.progress_begin(0, 100)
-        self._timer = wm.event_timer_add(0.1, window=context.window)
-        wm.modal_handler_add(self)
-        self._thread.start()
-        context.workspace.status_text_set("Tetrahedralizing (Esc cancels)")
-        return {'RUNNING_MODAL'}
-
-    def modal(self, context, event):
-        job = self._job
-        if event.type == 'ESC':
-            job.cancel = True
-        if event.type != 'TIMER':
-            return {'RUNNING_MODAL'}
-        wm = context.window_manager
-        wm.progress_update(int(100 * job.fraction))
-        context.workspace.status_text_set(
-            f"Tetrahedralizing: {job.message} ({100 * job.fraction:.0f}%) - Esc cancels")
-        if self._thread.is_alive():
-            return {'RUNNING_MODAL'}
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        context.workspace.status_text_set(None)
-        domains, stem = self._prep
-        self._job = self._prep = self._thread = self._timer = None
-        result = self._finish(context, job, domains, stem)
-        for area in context.screen.areas:
-            area.tag_redraw()
-        return result
 
 
 _classes = (GAMER_OT_tetrahedralize,)

@@ -2,6 +2,7 @@
 import numpy as np
 
 from . import _core
+from .smoothing import _progress  # the progress check every conditioning call shares
 
 #: Why a vertex whose criterion was met was kept (the strings of stats["kept_reasons"]).
 KEEP_REASONS = ("boundary", "nonmanifold", "marker_interface", "masked", "no_valid_triangulation",
@@ -37,7 +38,7 @@ def _options(cls, given):
     return o
 
 
-def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None):
+def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None, progress=None):
     """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
 
     Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 2. mask: optional
@@ -47,39 +48,42 @@ def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iteratio
     kept (int32 rows of vertices whose criterion was met but that were kept), kept_reasons (str
     array, see KEEP_REASONS), kept_reason_codes (int32) and vertex_source (int32, for each vertex
     row after the call the row it had before, when the mesh was built from arrays).
+    progress: optional callable(fraction, message), called before every pass and at the end;
+    returning False restores the mesh and raises pygamer.Cancelled.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
                                                  smooth_iterations=smooth_iterations))
-    return _core._coarsen_dense(mesh, o, _mask(mesh, mask))
+    return _core._coarsen_dense(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
-def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None):
+def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None,
+                 progress=None):
     """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
 
-    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 2. mask and the
-    returned stats as in coarsen_dense.
+    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 2. mask,
+    progress and the returned stats as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
                                                 smooth_iterations=smooth_iterations))
-    return _core._coarsen_flat(mesh, o, _mask(mesh, mask))
+    return _core._coarsen_flat(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
 def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, iterations=None,
-            smooth_iterations=None, mask=None):
+            smooth_iterations=None, mask=None, progress=None):
     """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
 
     Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1; a weight of
-    0 leaves its factor out. mask and the returned stats as in coarsen_dense.
+    0 leaves its factor out. mask, progress and the returned stats as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
                                             rings=rings, iterations=iterations, smooth_iterations=smooth_iterations))
-    return _core._coarsen(mesh, o, _mask(mesh, mask))
+    return _core._coarsen(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
-def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, density=None):
+def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, density=None, progress=None):
     """Close boundary loops (Liepa 2003: triangulate, refine to the surrounding edge length, fair).
 
     Defaults (C++): max_hole_edges 1000 (larger loops are left open), marker 0 (new faces are
@@ -87,7 +91,9 @@ def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, d
     are reported and left open. Returns a dict: holes_found, holes_filled, faces_added,
     vertices_added, min_angle_new_deg, holes (list of dicts: status in "filled", "too_large",
     "nonmanifold", "no_valid_triangulation"; loop = int32 vertex rows; faces_added; vertices_added)
-    and unfilled_vertices (int32 rows of every loop left open).
+    and unfilled_vertices (int32 rows of every loop left open). progress: optional
+    callable(fraction, message), called before every hole and at the end; returning False restores
+    the mesh and raises pygamer.Cancelled.
     """
     _mesh(mesh)
     if max_hole_edges is not None and (isinstance(max_hole_edges, bool) or int(max_hole_edges) != max_hole_edges
@@ -95,4 +101,4 @@ def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, d
         raise ValueError(f"max_hole_edges must be a non-negative integer, got {max_hole_edges!r}")
     o = _options(_core.FillHolesOptions, dict(max_hole_edges=max_hole_edges, marker=marker, refine=refine,
                                               fair=fair, density=density))
-    return _core._fill_holes(mesh, o)
+    return _core._fill_holes(mesh, o, _progress(progress))

@@ -5,7 +5,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, mesh_io
+from blendgamer import _pygamer, background_job, mesh_io
 from blendgamer.smooth_ops import GAMER_OT_normal_smooth, GAMER_OT_refine, GAMER_OT_smooth_surface
 from meshes import add_object, signed_volume, snapshot
 from test_coarsen_ops import expect_same, library_result, set_selection, sphere_object
@@ -156,11 +156,13 @@ def test_cancel_from_progress_leaves_the_mesh_untouched(monkeypatch):
     obj = noisy_sphere()
     before = snapshot(obj)
     calls = []
+    progress = background_job.Job.progress
 
     def cancel(self, fraction, message):
         calls.append(fraction)
-        return len(calls) < 2  # cancel at the second progress report
-    monkeypatch.setattr(GAMER_OT_smooth_surface, "progress", cancel)
+        self.cancel = len(calls) >= 2  # cancel at the second progress report
+        return progress(self, fraction, message)
+    monkeypatch.setattr(background_job.Job, "progress", cancel)
     assert bpy.ops.gamer.smooth_surface(iterations=5) == {'CANCELLED'}
     assert len(calls) == 2
     assert snapshot(obj) == before

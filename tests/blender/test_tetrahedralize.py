@@ -249,7 +249,7 @@ def test_settings_errors_before_tetgen(tmp_path):
 def test_cancel_through_the_progress_callback_in_a_thread(tmp_path):
     import threading
     nested_scene(tmp_path)
-    op_job, _, _ = tet_ops.GAMER_OT_tetrahedralize._prepare(None, bpy.context)
+    op_job, _, _ = tet_ops.prepare(bpy.context)
     op_job.cancel = True
     t = threading.Thread(target=op_job.run)
     t.start()
