@@ -5,7 +5,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, mesh_io
+from blendgamer import _pygamer, background_job, mesh_io
 from blendgamer.coarsen_ops import GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes
 from meshes import add_object, grid, snapshot
 
@@ -72,6 +72,25 @@ def expect_same(obj, V, F, M):
     assert np.array_equal(a.faces, F)
     assert np.array_equal(a.markers, M)
     assert np.allclose(a.vertices, V, atol=1e-6)  # Blender stores float32
+
+
+def info_lines(capfd):
+    """The INFO reports an operator call printed (Blender writes them to stdout as 'Info: ...')."""
+    return [line[len("Info: "):] for line in capfd.readouterr().out.splitlines() if line.startswith("Info: ")]
+
+
+def cancel_at_second_progress(monkeypatch):
+    """Makes every background_job.Job cancel at its second progress report (as Esc would);
+    returns the list of fractions reported."""
+    calls = []
+    progress = background_job.Job.progress
+
+    def cancel(self, fraction, message):
+        calls.append(fraction)
+        self.cancel = len(calls) >= 2
+        return progress(self, fraction, message)
+    monkeypatch.setattr(background_job.Job, "progress", cancel)
+    return calls
 
 
 def test_operators_support_undo_and_redo():
@@ -163,4 +182,63 @@ def test_errors_leave_the_mesh_untouched():
         bpy.ops.gamer.coarsen_flat()
     assert obj.mode == 'EDIT'
     bpy.ops.object.mode_set(mode='OBJECT')
+    assert snapshot(obj) == before
+
+
+def test_coarsen_verbose_reports_every_pass_and_the_kept_vertices_by_reason(capfd):
+    obj = sphere_object()
+    V, F, M, stats = library_result(obj, pygamer.coarsen_dense, rate=1e6, iterations=2)
+    capfd.readouterr()
+    assert bpy.ops.gamer.coarsen_dense(rate=1e6, iterations=2) == {'FINISHED'}
+    quiet = info_lines(capfd)
+    assert len(quiet) == 1 and quiet[0].startswith(
+        f"Coarse Dense 'sphere': {stats['vertices_before']} -> {stats['vertices_after']} vertices")
+    obj = sphere_object()  # the same input again
+    capfd.readouterr()
+    assert bpy.ops.gamer.coarsen_dense(rate=1e6, iterations=2, verbose=True) == {'FINISHED'}
+    loud = info_lines(capfd)
+    assert loud[-1] == quiet[0].replace("'sphere'", f"'{obj.name}'")
+    assert loud[:2] == [f"Coarse Dense: pass {i}: {n} vertices removed"
+                        for i, n in enumerate(stats["removed_per_pass"], start=1)]
+    assert f"Coarse Dense: faces {stats['faces_before']} -> {stats['faces_after']}" in loud
+    reasons = stats["kept_reasons"]
+    assert "marker_interface" in reasons.tolist()
+    for reason in set(reasons.tolist()):
+        rows = stats["kept"][reasons == reason]
+        listed = ", ".join(str(int(r)) for r in rows[:20])
+        line = next(x for x in loud if x.startswith(f"Coarse Dense: kept ({reason.replace('_', ' ')}): "))
+        assert line.startswith(f"Coarse Dense: kept ({reason.replace('_', ' ')}): {len(rows)} vert")
+        assert f"indices {listed}" in line
+        assert line.endswith(f"({len(rows) - 20} more)") == (len(rows) > 20)
+
+
+def test_fill_holes_verbose_reports_every_hole(capfd):
+    V, F = icosphere(3)
+    centre = V[F].mean(axis=1)[:, 2]
+    obj = add_object("holed", V, F[(centre < 0.8) & (centre > -0.8)])  # two caps cut off
+    Vr, Fr, Mr, stats = library_result(obj, pygamer.fill_holes)
+    assert stats["holes_filled"] == 2
+    capfd.readouterr()
+    assert bpy.ops.gamer.fill_holes(verbose=True) == {'FINISHED'}
+    lines = info_lines(capfd)
+    assert lines[:2] == [f"Fill Holes: hole {i} ({len(h['loop'])} boundary vertices): filled, "
+                         f"{h['faces_added']} faces and {h['vertices_added']} vertices added"
+                         for i, h in enumerate(stats["holes"], start=1)]
+    assert lines[2].startswith("Fill Holes 'holed': 2 of 2 holes filled") and len(lines) == 3
+
+
+@pytest.mark.parametrize("op,kw", [("coarsen_dense", dict(rate=1e6, iterations=3)),
+                                   ("coarsen_flat", dict(rate=1.0, iterations=3)),
+                                   ("fill_holes", {})])
+def test_cancel_from_progress_leaves_the_mesh_untouched(monkeypatch, capfd, op, kw):
+    V, F = icosphere(3)
+    centre = V[F].mean(axis=1)[:, 2]
+    obj = add_object("holed", V, F[(centre < 0.8) & (centre > -0.8)])  # two holes: two reports
+    before = snapshot(obj)
+    calls = cancel_at_second_progress(monkeypatch)
+    capfd.readouterr()
+    assert getattr(bpy.ops.gamer, op)(**kw) == {'CANCELLED'}
+    label = getattr(bpy.ops.gamer, op).get_rna_type().name
+    assert f"Warning: {label}: cancelled, mesh unchanged" in capfd.readouterr().out.splitlines()
+    assert len(calls) == 2
     assert snapshot(obj) == before

@@ -5,10 +5,11 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, background_job, mesh_io
+from blendgamer import _pygamer, mesh_io
 from blendgamer.smooth_ops import GAMER_OT_normal_smooth, GAMER_OT_refine, GAMER_OT_smooth_surface
 from meshes import add_object, signed_volume, snapshot
-from test_coarsen_ops import expect_same, library_result, set_selection, sphere_object
+from test_coarsen_ops import (cancel_at_second_progress, expect_same, info_lines, library_result,
+                              set_selection, sphere_object)
 
 pygamer = _pygamer.load()
 OPERATORS = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)
@@ -152,17 +153,74 @@ def test_errors_leave_the_mesh_untouched():
     assert snapshot(obj) == before
 
 
-def test_cancel_from_progress_leaves_the_mesh_untouched(monkeypatch):
+@pytest.mark.parametrize("op,kw", [("smooth_surface", dict(iterations=5)),
+                                   ("normal_smooth", dict(iterations=5)),
+                                   ("refine", dict(iterations=3))])
+def test_cancel_from_progress_leaves_the_mesh_untouched(monkeypatch, capfd, op, kw):
     obj = noisy_sphere()
     before = snapshot(obj)
-    calls = []
-    progress = background_job.Job.progress
-
-    def cancel(self, fraction, message):
-        calls.append(fraction)
-        self.cancel = len(calls) >= 2  # cancel at the second progress report
-        return progress(self, fraction, message)
-    monkeypatch.setattr(background_job.Job, "progress", cancel)
-    assert bpy.ops.gamer.smooth_surface(iterations=5) == {'CANCELLED'}
+    calls = cancel_at_second_progress(monkeypatch)
+    capfd.readouterr()
+    assert getattr(bpy.ops.gamer, op)(**kw) == {'CANCELLED'}
+    label = getattr(bpy.ops.gamer, op).get_rna_type().name
+    assert f"Warning: {label}: cancelled, mesh unchanged" in capfd.readouterr().out.splitlines()
     assert len(calls) == 2
     assert snapshot(obj) == before
+
+
+def test_smooth_reports_one_line_and_with_verbose_every_iteration(capfd):
+    obj = noisy_sphere()
+    V, F, M, stats = library_result(obj, pygamer.smooth_surface, iterations=3)
+    assert stats["flips"] > 0
+    capfd.readouterr()
+    assert bpy.ops.gamer.smooth_surface(iterations=3) == {'FINISHED'}
+    quiet = info_lines(capfd)
+    n = len(V)
+    assert quiet == [f"Smooth 'sphere': {n} -> {n} vertices ({stats['vertices_moved']} moved, "
+                     f"{stats['flips']} edge flips), min angle {stats['min_angle_before']:.1f} -> "
+                     f"{stats['min_angle_after']:.1f} deg"]
+    obj = noisy_sphere()  # a second copy of the same input (same seed), now the active object
+    capfd.readouterr()
+    assert bpy.ops.gamer.smooth_surface(iterations=3, verbose=True) == {'FINISHED'}
+    loud = info_lines(capfd)
+    assert loud[-1] == quiet[0].replace("'sphere'", f"'{obj.name}'")  # the summary comes last
+    flips = [f"Smooth: iteration {i}: {k} edge flip{'s' if k != 1 else ''}"
+             for i, k in enumerate(stats["flips_per_iteration"], start=1)]
+    assert loud[:3] == flips and len(flips) == 3
+    assert f"Smooth: {stats['vertices_moved']} vertices moved, largest single step " \
+           f"{stats['max_displacement']:.4g}" in loud
+    assert f"Smooth: {stats['free_vertices']} free, {stats['fixed_vertices']} fixed vertices " \
+           f"(boundary, non-manifold, unselected or ridge; {stats['ridge_vertices']} on ridges)" in loud
+    assert any(line.startswith("Smooth: angles: min ") for line in loud)
+
+
+def test_refine_and_normal_smooth_verbose_details(capfd):
+    obj = sphere_object(2)
+    faces = len(obj.data.polygons)
+    capfd.readouterr()
+    assert bpy.ops.gamer.refine(iterations=2, verbose=True) == {'FINISHED'}
+    lines = info_lines(capfd)
+    # 1 -> 4 per round; an icosphere (closed, genus 0) then has F/2 + 2 vertices.
+    assert lines[:2] == [f"Refine: round 1: {4 * faces // 2 + 2} vertices, {4 * faces} faces",
+                         f"Refine: round 2: {16 * faces // 2 + 2} vertices, {16 * faces} faces"]
+    assert lines[2].startswith("Refine 'sphere': ") and len(lines) == 3
+    obj = noisy_sphere()
+    V, F, M, stats = library_result(obj, pygamer.normal_smooth, iterations=2)
+    capfd.readouterr()
+    assert bpy.ops.gamer.normal_smooth(iterations=2, verbose=True) == {'FINISHED'}
+    lines = info_lines(capfd)
+    assert f"Normal Smooth: {stats['free_vertices']} free vertices, 2 passes" in lines
+    assert lines[-1].startswith("Normal Smooth '") and len(lines) == 4
+
+
+def test_smooth_redo_panel_shows_verbose_with_the_advanced_options():
+    import types
+    from test_domains import FakeLayout
+    for advanced in (False, True):
+        log = []
+        op = types.SimpleNamespace(layout=FakeLayout(log), show_advanced=advanced, preserve_ridges=False,
+                                   iterations=6, ridge_angle=60.0, flip_edges=True, rings=2,
+                                   fix_orientation=False, verbose=False)
+        GAMER_OT_smooth_surface.draw(op, bpy.context)
+        drawn = [c[1][1] for c in log if c[0] == "prop"]
+        assert ({"rings", "fix_orientation", "verbose"} <= set(drawn)) == advanced
