@@ -5,7 +5,7 @@ Not collected by pytest inside Blender: tests/python/test_blender_live_window.py
     xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup -P live_window.py -- \
         SCENARIO OUT.json [SCREENSHOT.png]
 
-SCENARIO is smooth_cancel, tet_cancel, smooth_finish or smooth_redo_panel. The script builds the scene, invokes the
+SCENARIO is smooth_cancel, tet_cancel, smooth_finish, smooth_redo_panel or smooth_file_load. The script builds the scene, invokes the
 operator with INVOKE_DEFAULT (as the panel button does) from a timer with a window / area / region
 override, waits until the worker thread reports progress, then (for *_cancel) presses Esc with
 xdotool (XTEST: the key goes through X and Blender's GHOST like a user's), waits for the modal run
@@ -102,7 +102,8 @@ state = {}
 
 
 def wait_then(condition, then, interval=0.1):
-    """Calls then() once condition() holds (timer); gives up after TIME_LIMIT."""
+    """Calls then() once condition() holds (a timer that survives loading a file); gives up
+    after TIME_LIMIT."""
     def step():
         try:
             if condition():
@@ -117,7 +118,7 @@ def wait_then(condition, then, interval=0.1):
             finish()
             return None
         return interval
-    bpy.app.timers.register(step, first_interval=interval)
+    bpy.app.timers.register(step, first_interval=interval, persistent=True)
 
 
 def running():
@@ -219,6 +220,34 @@ def tet_cancel(tmp=os.path.dirname(os.path.abspath(OUT))):
         result["child_processes"] = child_processes()  # TetGen's child was stopped
         finish()
     wait_then(tetgen_running, lambda: (screenshot_and_escape(), wait_then(modal_ended, done)))
+
+
+def smooth_file_load():
+    """Loading a file while a modal run goes on: Blender calls the operator's cancel(), which
+    stops the worker and restores the status bar; the new file has no trace of the run."""
+    obj = noisy_sphere(6)
+    result["before"] = mesh_state(obj)
+    record_modal(smooth_ops.GAMER_OT_smooth_surface)
+    with override():
+        result["invoke"] = sorted(bpy.ops.gamer.smooth_surface('INVOKE_DEFAULT', iterations=1000))
+
+    def load():
+        result["workers_before"] = workers()
+        with override():
+            bpy.ops.wm.read_homefile()
+        result["workers_after"] = workers()
+        result["job_cancelled"] = state["job"].cancel
+        result["job_error"] = type(state["job"].error).__name__
+        result["status_bar_restored"] = status_bar_restored()
+        result["objects_after"] = sorted(o.name for o in bpy.data.objects)
+        finish()
+    wait_then(running, load)
+
+
+def workers():
+    """Names of the live background_job worker threads."""
+    import threading
+    return sorted(t.name for t in threading.enumerate() if t.name.startswith("gamer "))
 
 
 def smooth_finish(redo_panel=False):

@@ -93,6 +93,19 @@ def cancel_at_second_progress(monkeypatch):
     return calls
 
 
+def expect_cancelled_at_second_progress(monkeypatch, capfd, obj, op, **kw):
+    """Runs gamer.<op> on obj, cancelled at the second progress report: CANCELLED, a WARNING, and
+    the mesh exactly as before."""
+    before = snapshot(obj)
+    calls = cancel_at_second_progress(monkeypatch)
+    capfd.readouterr()
+    assert getattr(bpy.ops.gamer, op)(**kw) == {'CANCELLED'}
+    label = getattr(bpy.ops.gamer, op).get_rna_type().name
+    assert f"Warning: {label}: cancelled, mesh unchanged" in capfd.readouterr().out.splitlines()
+    assert len(calls) == 2
+    assert snapshot(obj) == before
+
+
 def test_operators_support_undo_and_redo():
     for cls in (GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes):
         assert cls.bl_options == {'REGISTER', 'UNDO'}
@@ -234,11 +247,4 @@ def test_cancel_from_progress_leaves_the_mesh_untouched(monkeypatch, capfd, op, 
     V, F = icosphere(3)
     centre = V[F].mean(axis=1)[:, 2]
     obj = add_object("holed", V, F[(centre < 0.8) & (centre > -0.8)])  # two holes: two reports
-    before = snapshot(obj)
-    calls = cancel_at_second_progress(monkeypatch)
-    capfd.readouterr()
-    assert getattr(bpy.ops.gamer, op)(**kw) == {'CANCELLED'}
-    label = getattr(bpy.ops.gamer, op).get_rna_type().name
-    assert f"Warning: {label}: cancelled, mesh unchanged" in capfd.readouterr().out.splitlines()
-    assert len(calls) == 2
-    assert snapshot(obj) == before
+    expect_cancelled_at_second_progress(monkeypatch, capfd, obj, op, **kw)

@@ -8,8 +8,8 @@ import pytest
 from blendgamer import _pygamer, mesh_io
 from blendgamer.smooth_ops import GAMER_OT_normal_smooth, GAMER_OT_refine, GAMER_OT_smooth_surface
 from meshes import add_object, signed_volume, snapshot
-from test_coarsen_ops import (cancel_at_second_progress, expect_same, info_lines, library_result,
-                              set_selection, sphere_object)
+from test_coarsen_ops import (expect_cancelled_at_second_progress, expect_same, info_lines,
+                              library_result, set_selection, sphere_object)
 
 pygamer = _pygamer.load()
 OPERATORS = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)
@@ -157,15 +157,7 @@ def test_errors_leave_the_mesh_untouched():
                                    ("normal_smooth", dict(iterations=5)),
                                    ("refine", dict(iterations=3))])
 def test_cancel_from_progress_leaves_the_mesh_untouched(monkeypatch, capfd, op, kw):
-    obj = noisy_sphere()
-    before = snapshot(obj)
-    calls = cancel_at_second_progress(monkeypatch)
-    capfd.readouterr()
-    assert getattr(bpy.ops.gamer, op)(**kw) == {'CANCELLED'}
-    label = getattr(bpy.ops.gamer, op).get_rna_type().name
-    assert f"Warning: {label}: cancelled, mesh unchanged" in capfd.readouterr().out.splitlines()
-    assert len(calls) == 2
-    assert snapshot(obj) == before
+    expect_cancelled_at_second_progress(monkeypatch, capfd, noisy_sphere(), op, **kw)
 
 
 def test_smooth_reports_one_line_and_with_verbose_every_iteration(capfd):

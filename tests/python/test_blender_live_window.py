@@ -77,3 +77,14 @@ def test_redo_panel_after_a_modal_run_re_executes_like_pygamer(tmp_path):
     assert res["modal_results"][-1] == ["FINISHED"] and res["modal_equals_pygamer"]
     assert res["redo_panel"] == ["FINISHED"]
     assert res["redo_panel_equals_pygamer"]            # 12 iterations, as edited in the panel
+
+
+def test_loading_a_file_during_a_modal_run_stops_the_worker(tmp_path):
+    res, _ = live("smooth_file_load", tmp_path)
+    assert res["invoke"] == ["RUNNING_MODAL"]
+    assert res["workers_before"] == ["gamer Smooth 'sphere'"]
+    assert res["workers_after"] == []                  # cancel() joined the worker
+    assert res["job_cancelled"] and res["job_error"] == "Cancelled"
+    assert res["status_bar_restored"]
+    assert "sphere" not in res["objects_after"]        # the new file, nothing written into it
+    assert res["modal_results"] == [] or res["modal_results"][-1] == ["RUNNING_MODAL"]
