@@ -58,10 +58,10 @@ class Job:
 
     def status_line(self):
         """The status bar text of a modal run: title, stage, a bar, percent, how to cancel."""
-        done = int(round(BAR_CELLS * self.fraction))
-        bar = "\u2588" * done + "\u2591" * (BAR_CELLS - done)
         if self.cancel:
             return f"{self.title}: cancelling..."
+        done = int(round(BAR_CELLS * self.fraction))
+        bar = "\u2588" * done + "\u2591" * (BAR_CELLS - done)
         return (f"{self.title}: {self.message}  {bar} {100 * self.fraction:.0f}%  "
                 "(Esc or right-click cancels)")
 
@@ -94,8 +94,8 @@ class BackgroundOperator:
         return self.finish_job(context, job)
 
     def invoke(self, context, event):
-        if context.window is None:  # no window to run a modal handler in
-            return self.execute(context)
+        # Blender calls invoke only with an event, so from a window (without one, as in
+        # `blender -b`, it calls execute).
         job = self.start_job(context)
         if not isinstance(job, Job):
             return job
@@ -126,7 +126,8 @@ class BackgroundOperator:
         return result
 
     def cancel(self, context):
-        """Blender ends the modal run (file loaded, window closed): stop the worker, write nothing."""
+        """Blender ends the modal run (for example when a file is loaded): stop the worker, write
+        nothing."""
         self._job.cancel = True
         self._thread.join()
         self._stop(context)
