@@ -29,12 +29,31 @@ SCENARIO, OUT = shot.arguments()[:2]
 SCREENSHOT = shot.arguments()[2] if len(shot.arguments()) > 2 else None
 TIME_LIMIT = 60.0  # seconds; the script gives up (and says so in OUT) after this
 
-shot.start_addon()
-from blendgamer import _pygamer, mesh_io, smooth_ops, tet_ops  # noqa: E402
-
-pygamer = _pygamer.load()
 result = {"scenario": SCENARIO, "modal_results": [], "errors": []}
 started = time.monotonic()
+
+
+def finish():
+    result["seconds"] = round(time.monotonic() - started, 2)
+    with open(OUT, "w") as f:
+        json.dump(result, f, indent=1)
+    bpy.ops.wm.quit_blender()
+
+
+def watchdog():
+    """Whatever went wrong (even in a timer that died), Blender does not stay open."""
+    result["errors"].append(f"watchdog: no result after {TIME_LIMIT + 20} s")
+    finish()
+
+
+bpy.app.timers.register(watchdog, first_interval=TIME_LIMIT + 20, persistent=True)
+try:
+    shot.start_addon()
+    from blendgamer import _pygamer, mesh_io, smooth_ops, tet_ops  # noqa: E402
+    pygamer = _pygamer.load()
+except Exception as exc:  # noqa: B902 - e.g. pygamer not on PYTHONPATH: say so, quit
+    result["errors"].append(f"start: {type(exc).__name__}: {exc}")
+    finish()
 
 
 def record_modal(cls):
@@ -89,13 +108,6 @@ def press_escape():
     subprocess.run(["xdotool", "mousemove", str(win.width // 2), str(win.height // 2),
                     "sleep", "0.1", "key", "Escape"], check=True, timeout=10)
     result["escape_sent_at_fraction"] = state["job"].fraction
-
-
-def finish():
-    result["seconds"] = round(time.monotonic() - started, 2)
-    with open(OUT, "w") as f:
-        json.dump(result, f, indent=1)
-    bpy.ops.wm.quit_blender()
 
 
 state = {}
@@ -301,4 +313,12 @@ def smooth_redo_panel():
     smooth_finish(redo_panel=True)
 
 
-bpy.app.timers.register(lambda: globals()[SCENARIO]() and None, first_interval=1.0)
+def start():
+    try:
+        globals()[SCENARIO]()
+    except Exception as exc:  # noqa: B902 - written to the JSON for the test to show
+        result["errors"].append(f"{SCENARIO}: {type(exc).__name__}: {exc}")
+        finish()
+
+
+bpy.app.timers.register(start, first_interval=1.0)

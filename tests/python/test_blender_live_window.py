@@ -10,6 +10,7 @@ import json
 import os
 import pathlib
 import shutil
+import signal
 import subprocess
 
 import pytest
@@ -24,13 +25,20 @@ pytestmark = pytest.mark.skipif(not all(TOOLS.values()),
 def live(scenario, tmp_path):
     out = tmp_path / f"{scenario}.json"
     env = dict(os.environ, GAMER_SOURCE_DIR=str(SOURCE))
-    r = subprocess.run([TOOLS["xvfb-run"], "-a", "-s", "-screen 0 1280x800x24", TOOLS["blender"],
-                        "--factory-startup", "-P", str(SCRIPT), "--", scenario, str(out)],
-                       capture_output=True, text=True, timeout=240, env=env, cwd=tmp_path)
-    assert out.exists(), f"no result from the live Blender run:\n{r.stdout[-3000:]}\n{r.stderr[-3000:]}"
+    # Its own process group, so a timeout stops xvfb-run, Xvfb and Blender together.
+    proc = subprocess.Popen([TOOLS["xvfb-run"], "-a", "-s", "-screen 0 1280x800x24", TOOLS["blender"],
+                             "--factory-startup", "-P", str(SCRIPT), "--", scenario, str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            start_new_session=True)
+    try:
+        stdout, stderr = proc.communicate(timeout=240)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        stdout, stderr = proc.communicate()
+    assert out.exists(), f"no result from the live Blender run:\n{stdout[-3000:]}\n{stderr[-3000:]}"
     result = json.loads(out.read_text())
     assert result["errors"] == [], result["errors"]
-    return result, r.stdout
+    return result, stdout
 
 
 def test_escape_cancels_smooth_and_leaves_the_mesh_byte_identical(tmp_path):
