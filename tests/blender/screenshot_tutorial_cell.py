@@ -1,0 +1,135 @@
+"""Clicks through docs/tutorial-cell.md (the t-tubule of shared/data/cell_meshes/cru_ttubule) in a
+real Blender window and saves one screenshot per step into OUT_DIR (docs/images/tutorial-cell).
+Not a test; make_tutorial_screenshots.sh runs it under xvfb-run:
+
+    blender --factory-startup --enable-event-simulate -P screenshot_tutorial_cell.py -- \
+        OUT_DIR single-TT.off TET_DIR
+
+Blender 3.4 reads no OFF files, so the script first converts the mesh to PLY with pygamer (the
+tutorial's first command), then imports it with File > Import > Stanford (.ply).
+"""
+import os
+import sys
+
+import bpy
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import screenshot_common as shot  # noqa: E402
+import screenshot_tutorial_steps as steps  # noqa: E402
+from screenshot_tutorial_steps import frame, select_only  # noqa: E402
+
+OUT, OFF, TET_DIR = shot.arguments()[:3]
+shot.start_addon()
+from blendgamer import _pygamer  # noqa: E402
+
+CONDITIONING, QUALITY, MARKING, TETRAHEDRALIZATION = 0, 1, 2, 3
+MEMBRANE_MARKER, BOX_MARKER = 30, 10
+MEMBRANE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
+PLY_ENTRY_Y = 180          # px from the top of the window: "Stanford (.ply)" in File > Import
+tour = steps.Tour(OUT)
+objects = {}
+
+
+def import_ply():
+    os.makedirs(TET_DIR, exist_ok=True)
+    ply = os.path.join(TET_DIR, "single-TT.ply")
+    _pygamer.load().read(OFF).write(ply)
+    bpy.ops.import_mesh.ply(filepath=ply)
+    tt = objects["tt"] = bpy.context.active_object
+    frame(tt)
+
+
+def check():
+    select_only(objects["tt"])
+    bpy.ops.gamer.check_topology()
+    bpy.ops.gamer.quality_check(check='ALL')
+
+
+def smooth_and_check():
+    """Smooth 10 makes this surface self-intersect: the quality checks show it (step 3)."""
+    tt = objects["tt"]
+    select_only(tt)
+    objects["before_smooth"] = positions(tt)
+    bpy.ops.gamer.smooth_surface(iterations=10)
+    bpy.ops.gamer.quality_check(check='ALL')
+
+
+def positions(obj):
+    co = np.empty(3 * len(obj.data.vertices))
+    obj.data.vertices.foreach_get("co", co)
+    return co
+
+
+def undo_smooth():
+    """Ctrl+Z (twice: the checks and the smoothing)."""
+    bpy.ops.ed.undo()
+    bpy.ops.ed.undo()
+    objects["tt"] = tt = bpy.data.objects["single-TT"]     # undo replaces the Python objects
+    if not np.array_equal(positions(tt), objects["before_smooth"]):
+        raise RuntimeError("Ctrl+Z did not bring back the mesh before Smooth")
+
+
+def coarsen_and_check():
+    select_only(objects["tt"])
+    bpy.ops.gamer.coarsen_dense(iterations=3)
+    bpy.ops.gamer.quality_check(check='ALL')
+
+
+def mark_membrane():
+    steps.mark_all_faces(objects["tt"], "membrane", MEMBRANE_MARKER, MEMBRANE_COLOUR)
+    frame(objects["tt"])
+
+
+def enclosing_box():
+    bpy.ops.object.mode_set(mode='OBJECT')
+    select_only(objects["tt"])
+    bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=True, margin=0.2, edge_length=12.0,
+                                      auto_marker=False, marker=BOX_MARKER)
+    box = objects["box"] = bpy.context.active_object
+    box.display_type = 'WIRE'
+    box.gamer.boundaries[0].name = "cell boundary"
+    frame(box, objects["tt"], active=box)
+
+
+def tet_settings():
+    steps.tet_settings(TET_DIR, "ttubule", ("write_xdmf", "write_vtu"))
+    select_only(objects["box"])
+
+
+tour.call(steps.empty_scene)
+tour.call(steps.open_import_menu, PLY_ENTRY_Y)
+tour.shot("01-file-import-menu")
+tour.call(steps.close_menu)
+tour.call(import_ply)
+tour.call(check)
+tour.panel(QUALITY)
+tour.shot("02-check-topology")
+tour.call(smooth_and_check)
+tour.shot("03-smooth-self-intersecting")
+tour.call(undo_smooth)
+tour.call(coarsen_and_check)
+tour.shot("04-coarse-dense")
+tour.call(mark_membrane)
+tour.panel(MARKING)
+tour.shot("05-membrane-marker")
+tour.call(enclosing_box)
+tour.panel(TETRAHEDRALIZATION)
+tour.shot("06-enclosing-box")
+tour.call(lambda: steps.add_domains(objects["box"], objects["tt"]))
+tour.shot("07-domains")
+tour.call(tet_settings)
+tour.panel(TETRAHEDRALIZATION)
+tour.scroll(8)
+tour.call(steps.start_tetrahedralize)
+tour.wait(1.0)
+tour.shot("08-tetrahedralizing")
+tour.wait_until(steps.tetrahedralize_finished, timeout=900)
+tour.wait(1.0)
+tour.scroll(8)
+tour.shot("09-tetrahedralized")
+tour.call(lambda: steps.show_result((objects["tt"], objects["box"]),
+                                    (("membrane", MEMBRANE_MARKER, MEMBRANE_COLOUR),
+                                     ("cell boundary", BOX_MARKER, BOX_COLOUR))))
+tour.shot("10-result")
+tour.start()

@@ -1,0 +1,128 @@
+"""Clicks through docs/tutorial-protein.md in a real Blender window and saves one screenshot per
+step into OUT_DIR (docs/images/tutorial-protein). Not a test; make_tutorial_screenshots.sh runs it
+under xvfb-run:
+
+    blender --factory-startup --enable-event-simulate -P screenshot_tutorial_protein.py -- \
+        OUT_DIR PDB TET_DIR
+
+Every step runs the add-on's real operators with the values the tutorial tells the reader to
+enter; the panel of the step is the only GAMer panel open, the object of the step is selected and
+the view is fitted to it.
+"""
+import os
+import sys
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import screenshot_common as shot  # noqa: E402
+import screenshot_tutorial_steps as steps  # noqa: E402
+from screenshot_tutorial_steps import frame, select_only  # noqa: E402
+
+OUT, PDB, TET_DIR = shot.arguments()[:3]
+shot.start_addon()
+
+CONDITIONING, QUALITY, MARKING, TETRAHEDRALIZATION = 0, 1, 2, 3
+PROTEIN_MARKER, BOX_MARKER = 23, 50
+PROTEIN_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
+MOLECULE_ENTRY_Y = 306     # px from the top of the window: "Molecule as GAMer surface" in File > Import
+tour = steps.Tour(OUT)
+objects = {}
+
+
+def import_molecule():
+    bpy.ops.import_scene.gamer_molecule(filepath=PDB, method='SES', spacing=1.0)
+    objects["protein"] = bpy.context.active_object
+    frame(objects["protein"])
+
+
+def condition(op, **options):
+    select_only(objects["protein"])
+    getattr(bpy.ops.gamer, op)(**options)
+
+
+def quality():
+    select_only(objects["protein"])
+    bpy.ops.gamer.check_topology()
+    bpy.ops.gamer.quality_check(check='ALL')
+
+
+def enclosing_box():
+    select_only(objects["protein"])
+    bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=True, margin=0.5, edge_length=3.0,
+                                      auto_marker=False, marker=BOX_MARKER)
+    box = objects["box"] = bpy.context.active_object
+    box.display_type = 'WIRE'
+    box.gamer.boundaries[0].name = "box"
+    frame(box, objects["protein"], active=box)
+
+
+def mark_protein():
+    objects["box"].hide_set(True)          # the view is inside the box
+    steps.mark_all_faces(objects["protein"], "protein", PROTEIN_MARKER, PROTEIN_COLOUR)
+    frame(objects["protein"])
+
+
+def mark_box():
+    bpy.ops.object.mode_set(mode='OBJECT')
+    box = objects["box"]
+    box.hide_set(False)
+    box.gamer.boundaries[0].color = BOX_COLOUR
+    select_only(box)
+    bpy.ops.gamer.show_marker_colors()
+    box.display_type = 'TEXTURED'
+    bpy.context.space_data.shading.show_xray = True
+    frame(box)
+
+
+def tet_settings():
+    steps.tet_settings(TET_DIR, "2jho", ("write_dolfin", "write_xdmf", "write_vtu", "write_gmsh"))
+    bpy.context.space_data.shading.show_xray = False
+    objects["box"].display_type = 'WIRE'
+    select_only(objects["box"])
+
+
+tour.call(steps.empty_scene)
+tour.call(steps.open_import_menu, MOLECULE_ENTRY_Y)
+tour.shot("01-file-import-menu")
+tour.call(steps.close_menu)
+tour.call(import_molecule)
+tour.panel(CONDITIONING)
+tour.shot("02-imported")
+tour.call(condition, "smooth_surface", iterations=10)
+tour.shot("03-smooth")
+tour.call(condition, "coarsen_dense", iterations=2)
+tour.shot("04-coarsen-dense")
+tour.call(condition, "smooth_surface", iterations=10)
+tour.call(condition, "normal_smooth")
+tour.shot("05-smooth-normal-smooth")
+tour.call(quality)
+tour.panel(QUALITY)
+tour.shot("06-mesh-quality")
+tour.call(enclosing_box)
+tour.panel(TETRAHEDRALIZATION)
+tour.shot("07-enclosing-box")
+tour.call(lambda: steps.add_domains(objects["box"], objects["protein"]))
+tour.shot("08-domains")
+tour.call(mark_protein)
+tour.panel(MARKING)
+tour.shot("09-protein-marker")
+tour.call(mark_box)
+tour.shot("10-box-marker")
+tour.call(tet_settings)
+tour.panel(TETRAHEDRALIZATION)
+tour.scroll(8)
+tour.shot("11-tet-settings")
+tour.call(steps.start_tetrahedralize)
+tour.wait(1.0)
+tour.scroll(8)
+tour.shot("12-tetrahedralizing")
+tour.wait_until(steps.tetrahedralize_finished, timeout=1200)
+tour.wait(1.0)
+tour.scroll(8)
+tour.shot("13-tetrahedralized")
+tour.call(lambda: steps.show_result((objects["protein"], objects["box"]),
+                                    (("protein", PROTEIN_MARKER, PROTEIN_COLOUR),
+                                     ("box", BOX_MARKER, BOX_COLOUR))))
+tour.shot("14-result")
+tour.start()
