@@ -12,18 +12,17 @@ import os
 import sys
 
 import bpy
-import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screenshot_common as shot  # noqa: E402
 import screenshot_tutorial_steps as steps  # noqa: E402
-from screenshot_tutorial_steps import frame, select_only  # noqa: E402
+from screenshot_tutorial_steps import (CONDITIONING, MARKING, QUALITY,  # noqa: E402
+                                       TETRAHEDRALIZATION, frame, select_only)
 
 OUT, OFF, TET_DIR = shot.arguments()[:3]
 shot.start_addon()
 from blendgamer import _pygamer  # noqa: E402
 
-CONDITIONING, QUALITY, MARKING, TETRAHEDRALIZATION = 0, 1, 2, 3
 MEMBRANE_MARKER, BOX_MARKER = 30, 10
 MEMBRANE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
 PLY_ENTRY_Y = 180          # px from the top of the window: "Stanford (.ply)" in File > Import
@@ -34,46 +33,32 @@ objects = {}
 def import_ply():
     os.makedirs(TET_DIR, exist_ok=True)
     ply = os.path.join(TET_DIR, "single-TT.ply")
-    _pygamer.load().read(OFF).write(ply)
+    if not os.path.exists(ply):
+        _pygamer.load().read(OFF).write(ply)
     bpy.ops.import_mesh.ply(filepath=ply)
     tt = objects["tt"] = bpy.context.active_object
     frame(tt)
-
-
-def check():
-    select_only(objects["tt"])
-    bpy.ops.gamer.check_topology()
-    bpy.ops.gamer.quality_check(check='ALL')
 
 
 def smooth_and_check():
     """Smooth 10 makes this surface self-intersect: the quality checks show it (step 3)."""
     tt = objects["tt"]
     select_only(tt)
-    objects["before_smooth"] = positions(tt)
     bpy.ops.gamer.smooth_surface(iterations=10)
-    bpy.ops.gamer.quality_check(check='ALL')
+    steps.check_mesh(tt)
 
 
-def positions(obj):
-    co = np.empty(3 * len(obj.data.vertices))
-    obj.data.vertices.foreach_get("co", co)
-    return co
-
-
-def undo_smooth():
-    """Ctrl+Z (twice: the checks and the smoothing)."""
-    bpy.ops.ed.undo()
-    bpy.ops.ed.undo()
-    objects["tt"] = tt = bpy.data.objects["single-TT"]     # undo replaces the Python objects
-    if not np.array_equal(positions(tt), objects["before_smooth"]):
-        raise RuntimeError("Ctrl+Z did not bring back the mesh before Smooth")
+def back_to_imported():
+    """The tutorial says Ctrl+Z; ed.undo cannot run from a timer (its poll fails there), so the
+    script deletes the smoothed object and imports the PLY again, which gives the same mesh."""
+    bpy.data.objects.remove(objects["tt"])
+    import_ply()
 
 
 def coarsen_and_check():
     select_only(objects["tt"])
     bpy.ops.gamer.coarsen_dense(iterations=3)
-    bpy.ops.gamer.quality_check(check='ALL')
+    steps.check_mesh(objects["tt"])
 
 
 def mark_membrane():
@@ -82,14 +67,8 @@ def mark_membrane():
 
 
 def enclosing_box():
-    bpy.ops.object.mode_set(mode='OBJECT')
-    select_only(objects["tt"])
-    bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=True, margin=0.2, edge_length=12.0,
-                                      auto_marker=False, marker=BOX_MARKER)
-    box = objects["box"] = bpy.context.active_object
-    box.display_type = 'WIRE'
-    box.gamer.boundaries[0].name = "cell boundary"
-    frame(box, objects["tt"], active=box)
+    objects["box"] = steps.enclosing_box(objects["tt"], margin=0.2, edge_length=12.0,
+                                         marker=BOX_MARKER, boundary_name="cell boundary")
 
 
 def tet_settings():
@@ -102,12 +81,12 @@ tour.call(steps.open_import_menu, PLY_ENTRY_Y)
 tour.shot("01-file-import-menu")
 tour.call(steps.close_menu)
 tour.call(import_ply)
-tour.call(check)
+tour.call(lambda: steps.check_mesh(objects["tt"]))
 tour.panel(QUALITY)
 tour.shot("02-check-topology")
 tour.call(smooth_and_check)
 tour.shot("03-smooth-self-intersecting")
-tour.call(undo_smooth)
+tour.call(back_to_imported)
 tour.call(coarsen_and_check)
 tour.shot("04-coarse-dense")
 tour.call(mark_membrane)

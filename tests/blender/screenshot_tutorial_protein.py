@@ -17,12 +17,12 @@ import bpy
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screenshot_common as shot  # noqa: E402
 import screenshot_tutorial_steps as steps  # noqa: E402
-from screenshot_tutorial_steps import frame, select_only  # noqa: E402
+from screenshot_tutorial_steps import (CONDITIONING, MARKING, QUALITY,  # noqa: E402
+                                       TETRAHEDRALIZATION, frame, select_only)
 
 OUT, PDB, TET_DIR = shot.arguments()[:3]
 shot.start_addon()
 
-CONDITIONING, QUALITY, MARKING, TETRAHEDRALIZATION = 0, 1, 2, 3
 PROTEIN_MARKER, BOX_MARKER = 23, 50
 PROTEIN_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
 MOLECULE_ENTRY_Y = 306     # px from the top of the window: "Molecule as GAMer surface" in File > Import
@@ -41,20 +41,10 @@ def condition(op, **options):
     getattr(bpy.ops.gamer, op)(**options)
 
 
-def quality():
-    select_only(objects["protein"])
-    bpy.ops.gamer.check_topology()
-    bpy.ops.gamer.quality_check(check='ALL')
-
-
 def enclosing_box():
-    select_only(objects["protein"])
-    bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=True, margin=0.5, edge_length=3.0,
-                                      auto_marker=False, marker=BOX_MARKER)
-    box = objects["box"] = bpy.context.active_object
-    box.display_type = 'WIRE'
-    box.gamer.boundaries[0].name = "box"
-    frame(box, objects["protein"], active=box)
+    # Edge length 3 A: 0 (the protein's mean edge, 0.56 A) would give a box of 400,000 triangles.
+    objects["box"] = steps.enclosing_box(objects["protein"], margin=0.5, edge_length=3.0,
+                                         marker=BOX_MARKER, boundary_name="box")
 
 
 def mark_protein():
@@ -96,7 +86,7 @@ tour.shot("04-coarsen-dense")
 tour.call(condition, "smooth_surface", iterations=10)
 tour.call(condition, "normal_smooth")
 tour.shot("05-smooth-normal-smooth")
-tour.call(quality)
+tour.call(lambda: steps.check_mesh(objects["protein"]))
 tour.panel(QUALITY)
 tour.shot("06-mesh-quality")
 tour.call(enclosing_box)

@@ -34,6 +34,8 @@ import screenshot_common as shot  # noqa: E402
 PANEL_PITCH = 29
 FIRST_HEADER = 14
 TIMEOUT = 1800            # s: a hung step must not leave Blender running
+# The GAMer panels in their sidebar order (the index Tour.panel takes).
+CONDITIONING, QUALITY, MARKING, TETRAHEDRALIZATION = range(4)
 
 
 def write_png(path, rgb):
@@ -274,6 +276,31 @@ def close_menu():
     win = bpy.context.window
     win.event_simulate('ESC', 'PRESS', x=150, y=win.height - 40)
     win.event_simulate('ESC', 'RELEASE', x=150, y=win.height - 40)
+
+
+def check_mesh(obj):
+    """Mesh Quality: Check Topology, then Run All Checks of Quality Checks."""
+    select_only(obj)
+    bpy.ops.gamer.check_topology()
+    bpy.ops.gamer.quality_check(check='ALL')
+
+
+def enclosing_box(obj, margin, edge_length, marker, boundary_name):
+    """Add Enclosing Domain around obj: a box, relative margin, the given edge length and marker;
+    its boundary renamed; drawn as wire and framed with obj inside. Returns the box."""
+    if obj.mode != 'OBJECT':
+        bpy.ops.object.mode_set(mode='OBJECT')
+    select_only(obj)
+    bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=True, margin=margin,
+                                      edge_length=edge_length, auto_marker=False, marker=marker)
+    box = bpy.context.active_object
+    box.display_type = 'WIRE'
+    box.gamer.boundaries[0].name = boundary_name
+    # Only edges between faces at an angle are drawn from now on: the box shows as its outline
+    # (its flat faces' thousands of edges would hide what is inside), curved surfaces keep theirs.
+    bpy.context.space_data.overlay.wireframe_threshold = 0.9
+    frame(box, obj, active=box)
+    return box
 
 
 def mark_all_faces(obj, name, marker, colour):
