@@ -341,6 +341,19 @@ def tet_settings(folder, name, formats):
     tet.file_name = name
 
 
+def queue_tetrahedralize(tour, running_shot, done_shot):
+    """Queues the Tetrahedralize button with a screenshot while TetGen runs and one of the status
+    line afterwards (the sidebar scrolled to the bottom of the Tetrahedralization panel)."""
+    tour.call(start_tetrahedralize)
+    tour.wait(1.0)
+    tour.scroll(8)
+    tour.shot(running_shot)
+    tour.wait_until(tetrahedralize_finished, timeout=1200)
+    tour.wait(1.0)
+    tour.scroll(8)
+    tour.shot(done_shot)
+
+
 def start_tetrahedralize():
     """The Tetrahedralize button: the modal run (worker thread, progress, Esc cancels)."""
     from blendgamer import tet_ops
