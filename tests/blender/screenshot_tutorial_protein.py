@@ -103,9 +103,9 @@ tour.call(tet_settings)
 tour.panel(TETRAHEDRALIZATION)
 tour.scroll(8)
 tour.shot("11-tet-settings")
-steps.queue_tetrahedralize(tour, "12-tetrahedralizing", "13-tetrahedralized")
+steps.queue_tetrahedralize(tour, None, "12-tetrahedralized")
 tour.call(lambda: steps.show_result((objects["protein"], objects["box"]),
                                     (("protein", PROTEIN_MARKER, PROTEIN_COLOUR),
                                      ("box", BOX_MARKER, BOX_COLOUR))))
-tour.shot("14-result")
+tour.shot("13-result")
 tour.start()

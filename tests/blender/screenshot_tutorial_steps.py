@@ -342,12 +342,15 @@ def tet_settings(folder, name, formats):
 
 
 def queue_tetrahedralize(tour, running_shot, done_shot):
-    """Queues the Tetrahedralize button with a screenshot while TetGen runs and one of the status
-    line afterwards (the sidebar scrolled to the bottom of the Tetrahedralization panel)."""
+    """Queues the Tetrahedralize button with a screenshot while TetGen runs (unless running_shot
+    is None: the protein's run ends before a software-OpenGL redraw of its scene does) and one of
+    the status line afterwards (the sidebar scrolled to the bottom of the Tetrahedralization
+    panel)."""
     tour.call(start_tetrahedralize)
-    tour.wait(1.0)
-    tour.scroll(8)
-    tour.shot(running_shot)
+    if running_shot is not None:
+        tour.wait(1.0)
+        tour.scroll(8)
+        tour.shot(running_shot)
     tour.wait_until(tetrahedralize_finished, timeout=1200)
     tour.wait(1.0)
     tour.scroll(8)
