@@ -16,8 +16,8 @@ import bpy
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screenshot_common as shot  # noqa: E402
 import screenshot_tutorial_steps as steps  # noqa: E402
-from screenshot_tutorial_steps import (CONDITIONING, MARKING, QUALITY,  # noqa: E402
-                                       TETRAHEDRALIZATION, frame, select_only)
+from screenshot_tutorial_steps import (MARKING, QUALITY, TETRAHEDRALIZATION,  # noqa: E402
+                                       frame, select_only)
 
 OUT, OFF, TET_DIR = shot.arguments()[:3]
 shot.start_addon()
@@ -25,7 +25,6 @@ from blendgamer import _pygamer  # noqa: E402
 
 MEMBRANE_MARKER, BOX_MARKER = 30, 10
 MEMBRANE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
-PLY_ENTRY_Y = 180          # px from the top of the window: "Stanford (.ply)" in File > Import
 tour = steps.Tour(OUT)
 objects = {}
 
@@ -77,7 +76,7 @@ def tet_settings():
 
 
 tour.call(steps.empty_scene)
-tour.call(steps.open_import_menu, PLY_ENTRY_Y)
+tour.call(steps.open_import_menu)
 tour.shot("01-file-import-menu")
 tour.call(steps.close_menu)
 tour.call(import_ply)

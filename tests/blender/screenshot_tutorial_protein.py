@@ -25,7 +25,6 @@ shot.start_addon()
 
 PROTEIN_MARKER, BOX_MARKER = 23, 50
 PROTEIN_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
-MOLECULE_ENTRY_Y = 306     # px from the top of the window: "Molecule as GAMer surface" in File > Import
 tour = steps.Tour(OUT)
 objects = {}
 
@@ -73,7 +72,7 @@ def tet_settings():
 
 
 tour.call(steps.empty_scene)
-tour.call(steps.open_import_menu, MOLECULE_ENTRY_Y)
+tour.call(steps.open_import_menu)
 tour.shot("01-file-import-menu")
 tour.call(steps.close_menu)
 tour.call(import_molecule)

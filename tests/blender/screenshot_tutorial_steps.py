@@ -11,16 +11,15 @@ Blender window (xvfb-run), because panels, menus and the progress bar only draw 
 
 The screen is prepared once: the Timeline becomes an Info editor (it lists the operator calls, so
 the options of each step are in the picture) and the sidebar's GAMer tab is clicked
-(screenshot_common). Each
-shot is cropped to the left part of the window (3D viewport with sidebar, Info editor, top bar),
-which leaves out the Outliner and Properties columns.
+(screenshot_common). Each shot is cropped to the left part of the window (3D viewport with
+sidebar, Info editor, top bar), which leaves out the Outliner and Properties columns.
 """
 import os
 import sys
 import time
+import struct
 import traceback
 import zlib
-import struct
 
 import bpy
 import numpy as np
@@ -42,7 +41,8 @@ def write_png(path, rgb):
     """Writes an (h, w, 3) uint8 array (top row first) as an indexed-colour PNG: colours are
     rounded to 5 bits per channel, the 256 most frequent become the palette and every other colour
     takes its nearest palette entry. Screenshots are mostly flat UI colours and grey shading, so
-    this is hard to tell from the original and a third of the size of a true-colour PNG."""
+    this is hard to tell from the original and a quarter to a third of the size of a true-colour
+    PNG."""
     h, w, _ = rgb.shape
     coarse = (rgb & 0xF8) | 0x04
     colours, inverse, counts = np.unique(coarse.reshape(-1, 3), axis=0, return_inverse=True,
@@ -218,18 +218,21 @@ def select_only(*objs, active=None):
     bpy.context.view_layer.objects.active = active or (objs[0] if objs else None)
 
 
-def frame(*objs, active=None, rotation=(0.82, 0.42, 0.18, 0.35), zoom=1.0):
-    """Points the 3D view along a fixed oblique direction at the centre of the objects' world
-    bounding box, at a distance that fits the box (zoom > 1 moves closer), and leaves `active`
-    (default objs[0]) as the only selected, active object. Call with the 3D viewport as context."""
+VIEW_ROTATION = (0.82, 0.42, 0.18, 0.35)   # quaternion: looking down obliquely from +x, -y
+
+
+def frame(*objs, active=None):
+    """Points the 3D view along VIEW_ROTATION at the centre of the objects' world bounding box, at
+    a distance that fits the box, and leaves `active` (default objs[0]) as the only selected,
+    active object. Call with the 3D viewport as context."""
     bpy.context.view_layer.update()
     corners = np.array([tuple(o.matrix_world @ Vector(c)) for o in objs for c in o.bound_box])
     lo, hi = corners.min(axis=0), corners.max(axis=0)
     r3d = bpy.context.space_data.region_3d
     r3d.view_perspective = 'PERSP'
-    r3d.view_rotation = rotation
+    r3d.view_rotation = VIEW_ROTATION
     r3d.view_location = Vector((lo + hi) / 2)
-    r3d.view_distance = 0.8 * float(np.linalg.norm(hi - lo)) / zoom
+    r3d.view_distance = 0.8 * float(np.linalg.norm(hi - lo))
     clip(bpy.context.space_data, r3d.view_distance)
     select_only(active or objs[0])
 
@@ -241,10 +244,10 @@ def clip(space, distance):
     space.clip_end = distance * 100.0
 
 
-def wireframe_look(space, xray=False):
+def wireframe_look(space):
     """Solid shading with every edge drawn, so the triangles (and their quality) show."""
     space.shading.type = 'SOLID'
-    space.shading.show_xray = xray
+    space.shading.show_xray = False
     space.overlay.show_wireframes = True
     space.overlay.wireframe_threshold = 1.0
     space.overlay.wireframe_opacity = 0.6
@@ -260,16 +263,11 @@ def empty_scene():
     wireframe_look(bpy.context.space_data)
 
 
-def open_import_menu(entry_y):
-    """File > Import opened at the top left (the menu opens under the mouse) and the mouse on the
-    entry entry_y px below the top of the window."""
+def open_import_menu():
+    """File > Import, opened at the top left (a menu opens under the mouse)."""
     win = bpy.context.window
     win.event_simulate('MOUSEMOVE', 'NOTHING', x=40, y=win.height - 40)
     bpy.ops.wm.call_menu(name="TOPBAR_MT_file_import")
-
-    def hover():
-        win.event_simulate('MOUSEMOVE', 'NOTHING', x=150, y=win.height - entry_y)
-    bpy.app.timers.register(hover, first_interval=0.3)
 
 
 def close_menu():
