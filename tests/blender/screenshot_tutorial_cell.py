@@ -1,0 +1,107 @@
+"""Clicks through docs/tutorial-cell.md (the t-tubule of shared/data/cell_meshes/cru_ttubule) in a
+real Blender window and saves one screenshot per step into OUT_DIR (docs/images/tutorial-cell).
+Not a test; make_tutorial_screenshots.sh runs it under xvfb-run:
+
+    blender --factory-startup --enable-event-simulate -P screenshot_tutorial_cell.py -- \
+        OUT_DIR single-TT.off TET_DIR
+
+Blender 3.4 reads no OFF files, so the script first converts the mesh to PLY with pygamer (the
+tutorial's first command), then imports it with File > Import > Stanford (.ply).
+"""
+import os
+import sys
+
+import bpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import screenshot_common as shot  # noqa: E402
+import screenshot_tutorial_steps as steps  # noqa: E402
+from screenshot_tutorial_steps import (MARKING, QUALITY, TETRAHEDRALIZATION,  # noqa: E402
+                                       frame, select_only)
+
+OUT, OFF, TET_DIR = shot.arguments()[:3]
+shot.start_addon()
+from blendgamer import _pygamer  # noqa: E402
+
+MEMBRANE_MARKER, BOX_MARKER = 30, 10
+MEMBRANE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
+tour = steps.Tour(OUT)
+objects = {}
+
+
+def import_ply():
+    os.makedirs(TET_DIR, exist_ok=True)
+    ply = os.path.join(TET_DIR, "single-TT.ply")
+    if not os.path.exists(ply):
+        _pygamer.load().read(OFF).write(ply)
+    bpy.ops.import_mesh.ply(filepath=ply)
+    tt = objects["tt"] = bpy.context.active_object
+    frame(tt)
+
+
+def smooth_and_check():
+    """Smooth 10 makes this surface self-intersect: the quality checks show it (step 3)."""
+    tt = objects["tt"]
+    select_only(tt)
+    bpy.ops.gamer.smooth_surface(iterations=10)
+    steps.check_mesh(tt)
+
+
+def back_to_imported():
+    """The tutorial says Ctrl+Z; ed.undo cannot run from a timer (its poll fails there), so the
+    script deletes the smoothed object and imports the PLY again, which gives the same mesh."""
+    bpy.data.objects.remove(objects["tt"])
+    import_ply()
+
+
+def coarsen_and_check():
+    select_only(objects["tt"])
+    bpy.ops.gamer.coarsen_dense(iterations=3)
+    steps.check_mesh(objects["tt"])
+
+
+def mark_membrane():
+    steps.mark_all_faces(objects["tt"], "membrane", MEMBRANE_MARKER, MEMBRANE_COLOUR)
+    frame(objects["tt"])
+
+
+def enclosing_box():
+    objects["box"] = steps.enclosing_box(objects["tt"], margin=0.2, edge_length=12.0,
+                                         marker=BOX_MARKER, boundary_name="cell boundary")
+
+
+def tet_settings():
+    steps.tet_settings(TET_DIR, "ttubule", ("write_xdmf", "write_vtu"))
+    select_only(objects["box"])
+
+
+tour.call(steps.empty_scene)
+tour.call(steps.open_import_menu)
+tour.shot("01-file-import-menu")
+tour.call(steps.close_menu)
+tour.call(import_ply)
+tour.call(lambda: steps.check_mesh(objects["tt"]))
+tour.panel(QUALITY)
+tour.shot("02-check-topology")
+tour.call(smooth_and_check)
+tour.shot("03-smooth-self-intersecting")
+tour.call(back_to_imported)
+tour.call(coarsen_and_check)
+tour.shot("04-coarse-dense")
+tour.call(mark_membrane)
+tour.panel(MARKING)
+tour.shot("05-membrane-marker")
+tour.call(enclosing_box)
+tour.panel(TETRAHEDRALIZATION)
+tour.shot("06-enclosing-box")
+tour.call(lambda: steps.add_domains(objects["box"], objects["tt"]))
+tour.shot("07-domains")
+tour.call(tet_settings)
+tour.panel(TETRAHEDRALIZATION)
+tour.scroll(8)
+steps.queue_tetrahedralize(tour, "08-tetrahedralizing", "09-tetrahedralized")
+tour.call(lambda: steps.show_result((objects["tt"], objects["box"]),
+                                    (("membrane", MEMBRANE_MARKER, MEMBRANE_COLOUR),
+                                     ("cell boundary", BOX_MARKER, BOX_COLOUR))))
+tour.shot("10-result")
+tour.start()
