@@ -29,7 +29,7 @@ class GAMER_UL_domains(UIList):
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
         d = item.gamer.domain
         row = layout.row(align=True)
-        row.label(text=item.name, icon='MOD_HOLE' if d.is_hole else 'MESH_DATA')
+        row.label(text=item.name, icon='SELECT_SUBTRACT' if d.is_hole else 'MESH_DATA')
         row.label(text="hole" if d.is_hole else f"region {d.region_marker}")
 
     def filter_items(self, context, data, propname):

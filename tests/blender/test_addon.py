@@ -91,3 +91,17 @@ def test_every_property_has_a_name_and_description():
             if prop.type == 'INT':
                 # Bounded: Blender's unbounded default is [-2**31, 2**31 - 1].
                 assert prop.hard_min > -2**31, (cls.__name__, prop.identifier)
+
+
+def test_every_icon_the_add_on_draws_exists_in_this_blender():
+    # A missing icon makes layout.label raise on every redraw (the row is drawn empty): the domain
+    # list once asked for 'MOD_HOLE', which Blender 3.4 does not have.
+    known = {i.identifier for i in
+             bpy.types.UILayout.bl_rna.functions["label"].parameters["icon"].enum_items}
+    used = set()
+    for name in os.listdir(ADDON_DIR):
+        if name.endswith(".py"):
+            with open(os.path.join(ADDON_DIR, name)) as f:
+                used |= set(re.findall(r"icon\s*=\s*'([A-Z0-9_]+)'", f.read()))
+    assert used, "no icon found: the pattern no longer matches the add-on's source"
+    assert sorted(used - known) == []
