@@ -13,11 +13,15 @@ TetMesh tet_from_arrays(const TetArrays& arrays, BuildReport* report) {
   if (arrays.face_markers.size() != arrays.faces.size())
     throw MeshError("face_markers: " + std::to_string(arrays.face_markers.size()) + " markers for " +
                     std::to_string(arrays.faces.size()) + " faces");
+  if (!arrays.vertex_markers.empty() && arrays.vertex_markers.size() != arrays.vertices.size())
+    throw MeshError("vertex_markers: " + std::to_string(arrays.vertex_markers.size()) + " markers for " +
+                    std::to_string(arrays.vertices.size()) + " vertices");
   TetMesh mesh;
   for (std::size_t i = 0; i < arrays.vertices.size(); ++i) {
     if (!arrays.vertices[i].allFinite())
       throw MeshError("vertex " + std::to_string(i) + " has a non-finite coordinate");
-    mesh.add_vertex(TetVertex{arrays.vertices[i], kUnmarked});
+    const int marker = arrays.vertex_markers.empty() ? kUnmarked : arrays.vertex_markers[i];
+    mesh.add_vertex(TetVertex{arrays.vertices[i], marker});
   }
   std::vector<TetCell> cells;
   cells.reserve(arrays.cell_markers.size());
@@ -41,6 +45,7 @@ TetArrays to_arrays(const TetMesh& mesh) {
   mesh.for_each<0>([&](VertexId v) {
     row[v.index] = static_cast<Index>(out.vertices.size());
     out.vertices.push_back(mesh.data(v).position);
+    out.vertex_markers.push_back(mesh.data(v).marker);
   });
   mesh.for_each<3>([&](CellId c) {
     const auto& n = mesh.vertices(c);

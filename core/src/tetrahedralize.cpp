@@ -326,11 +326,10 @@ Tetrahedron oriented_cell(const tetgenio& out, int c) {
 // The six midside nodes of a 10-node cell in the edge order of TetResult::edge_nodes, matched to the
 // edges by position (TetGen places them at the edge midpoints).
 std::array<Index, 6> edge_nodes_of(const tetgenio& out, int c, const Tetrahedron& cell) {
-  static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {0, 2}, {0, 3}, {1, 3}, {2, 3}};
   const int* extra = out.tetrahedronlist + static_cast<std::size_t>(c) * out.numberofcorners + 4;
   std::array<Index, 6> result{};
   for (int e = 0; e < 6; ++e) {
-    const Vec3 mid = 0.5 * (point_of(out, int(cell[kEdges[e][0]])) + point_of(out, int(cell[kEdges[e][1]])));
+    const Vec3 mid = 0.5 * (point_of(out, int(cell[kEdgeNodeOrder[e][0]])) + point_of(out, int(cell[kEdgeNodeOrder[e][1]])));
     double best = 1e300;
     for (int k = 0; k < 6; ++k) {
       const double d = (point_of(out, extra[k]) - mid).squaredNorm();
@@ -810,6 +809,8 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
   if (r.mesh.cells.empty())
     throw MeshError("TetGen produced no tetrahedra (switches " + r.stats.switches +
                     "): the domains may be open, or every region a hole");
+  r.mesh.vertex_markers = boundary_vertex_markers(r.mesh.vertices.size(), r.mesh.faces, r.mesh.face_markers,
+                                                  options.unmarked_boundary_vertex_marker, r.mesh.cells, r.edge_nodes);
   r.stats.num_vertices = r.mesh.vertices.size();
   r.stats.num_cells = r.mesh.cells.size();
   r.stats.num_faces = r.mesh.faces.size();

@@ -12,19 +12,12 @@
 
 using namespace gamer;
 using gamer::test::box_surface;
+using gamer::test::make_domain;
 using gamer::test::sphere_surface;
 using gamer::test::surface_volume;
 using gamer::test::tet_volume;
 
 namespace {
-
-Domain make_domain(SurfaceArrays s, int marker, bool hole = false) {
-  Domain d;
-  d.surface = std::move(s);
-  d.marker = marker;
-  d.is_hole = hole;
-  return d;
-}
 
 std::map<int, double> region_volumes(const TetArrays& m) {
   std::map<int, double> v;

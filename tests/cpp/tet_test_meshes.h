@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gamer/mesh_arrays.h"
+#include "gamer/tetrahedralize.h"
 
 namespace gamer::test {
 
@@ -60,6 +61,15 @@ inline SurfaceArrays sphere_surface(const Vec3& center, double radius, int level
   s.faces = f;
   s.markers.assign(f.size(), marker);
   return s;
+}
+
+// A domain of tetrahedralize: the surface, its region marker, hole or not.
+inline Domain make_domain(SurfaceArrays s, int marker, bool hole = false) {
+  Domain d;
+  d.surface = std::move(s);
+  d.marker = marker;
+  d.is_hole = hole;
+  return d;
 }
 
 // Signed volume of a closed surface by the divergence theorem.

@@ -20,6 +20,8 @@ struct TetArrays {
   std::vector<int> cell_markers;       // one per cell (region attribute), or empty
   std::vector<Triangle> faces;         // marked boundary and interface faces
   std::vector<int> face_markers;       // one per entry of faces
+  std::vector<int> vertex_markers;     // one per vertex, or empty for "all kUnmarked" (see
+                                       // boundary_vertex_markers in gamer/tetrahedralize.h)
 };
 
 }  // namespace gamer

@@ -33,10 +33,12 @@ using TetMesh = SimplicialComplex<3, TetColors>;
 extern template class SimplicialComplex<3, TetColors>;
 
 // Builds a tetrahedral mesh from arrays in linear time; arrays.faces/face_markers mark triangles of
-// the complex (a listed face that is not a triangle of a cell is an error naming it).
+// the complex (a listed face that is not a triangle of a cell is an error naming it), arrays.vertex_markers
+// (if not empty) are the vertex markers.
 TetMesh tet_from_arrays(const TetArrays& arrays, BuildReport* report = nullptr);
 
-// Extracts arrays; faces lists every triangle with a marker other than kUnmarked.
+// Extracts arrays; faces lists every triangle with a marker other than kUnmarked; vertex_markers has one
+// marker per vertex.
 TetArrays to_arrays(const TetMesh& mesh);
 
 // Signed volume of the tetrahedron as stored (positive for the orientation convention).

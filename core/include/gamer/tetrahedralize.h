@@ -46,6 +46,8 @@ struct TetOptions {
   bool check_input = true;               // pre-flight checks (closed, manifold, intersections, ...)
   double coincidence_tolerance = 1e-9;   // near-coincidence distance, relative to the bbox diagonal
   std::string extra_switches;            // appended verbatim to the generated TetGen switches
+  int unmarked_boundary_vertex_marker = kUnmarked;  // vertex marker of the vertices that lie on unmarked
+                                                    // boundary/interface faces only (see boundary_vertex_markers)
 };
 
 struct TetStats {
@@ -65,10 +67,13 @@ struct TetStats {
   std::string log;                       // TetGen's output when quiet == false (last 1 MB)
 };
 
+// The cell edges (pairs of corners) of TetResult::edge_nodes, in order.
+inline constexpr int kEdgeNodeOrder[6][2] = {{0, 1}, {1, 2}, {0, 2}, {0, 3}, {1, 3}, {2, 3}};
+
 struct TetResult {
-  TetArrays mesh;
+  TetArrays mesh;  // mesh.vertex_markers: boundary_vertex_markers of the faces (and edge nodes)
   // With second_order: for cell c, the vertices at the midpoints of its edges in the order
-  // (0,1), (1,2), (0,2), (0,3), (1,3), (2,3) of mesh.cells[c] (the VTK quadratic tetra / Gmsh order).
+  // kEdgeNodeOrder of mesh.cells[c] (the VTK quadratic tetra / Gmsh order).
   std::vector<std::array<Index, 6>> edge_nodes;
   TetStats stats;
 };
@@ -80,6 +85,19 @@ struct TetResult {
 // with the welded input vertices in input order (domain 0 first).
 TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& options = {},
                          const ProgressCallback& progress = {});
+
+// Vertex markers of a tetrahedral mesh from its boundary and interface faces, in linear time. A vertex of
+// one or more faces with a marker other than kUnmarked gets the largest of those markers (so where
+// boundaries meet, the larger marker wins; the rule does not depend on face order); a vertex of unmarked
+// faces only gets `unmarked_boundary`; every other vertex (interior) gets kUnmarked. With edge_nodes
+// (10-node cells, in kEdgeNodeOrder of `cells`), the midside node of a face edge counts as a vertex of that
+// face. This is what TetGen's pointmarkerlist gives for its Steiner points on facets (the facet marker),
+// with a fixed rule where facets meet. Throws MeshError when a face or cell refers to a vertex out of
+// range or the sizes of faces/face_markers or cells/edge_nodes differ.
+std::vector<int> boundary_vertex_markers(std::size_t num_vertices, const std::vector<Triangle>& faces,
+                                         const std::vector<int>& face_markers, int unmarked_boundary = kUnmarked,
+                                         const std::vector<Tetrahedron>& cells = {},
+                                         const std::vector<std::array<Index, 6>>& edge_nodes = {});
 
 // The TetGen switch string the options give (without the region/volume switches chosen from domains).
 std::string tetgen_switches(const TetOptions& options, bool regions, bool region_volumes);
