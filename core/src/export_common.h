@@ -83,6 +83,9 @@ inline void check_mesh(const std::string& path, const TetArrays& m) {
   if (m.face_markers.size() != m.faces.size())
     throw FileError(path, 0, "face_markers has " + std::to_string(m.face_markers.size()) + " entries for " +
                                  std::to_string(m.faces.size()) + " faces");
+  if (!m.vertex_markers.empty() && m.vertex_markers.size() != m.vertices.size())
+    throw FileError(path, 0, "vertex_markers has " + std::to_string(m.vertex_markers.size()) + " entries for " +
+                                 std::to_string(m.vertices.size()) + " vertices");
   for (std::size_t c = 0; c < m.cells.size(); ++c)
     for (Index v : m.cells[c])
       if (v >= m.vertices.size())

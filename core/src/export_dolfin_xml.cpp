@@ -19,6 +19,11 @@ std::vector<std::string> write_dolfin_xml(const std::string& path, const TetArra
   bool negative = false;
   for (int v : m.cell_markers) negative |= v < 0;
   for (int v : m.face_markers) negative |= v < 0;
+  for (int v : m.vertex_markers) negative |= v < 0;
+  // Marked vertices are attached to the first cell that has them: (cell, local vertex of the ordered cell).
+  std::vector<std::pair<std::size_t, int>> vertex_at(m.vertex_markers.size(), {kNone, 0});
+  std::size_t marked_vertices = 0;
+  for (int v : m.vertex_markers) marked_vertices += v != kUnmarked;
 
   detail::TextOut out(path);
   out << "<?xml version=\"1.0\"?>\n<dolfin xmlns:dolfin=\"http://fenicsproject.org\">\n"
@@ -43,6 +48,9 @@ std::vector<std::string> write_dolfin_xml(const std::string& path, const TetArra
       out.integer(t[k]) << '"';
     }
     out << " />\n";
+    if (marked_vertices)
+      for (int k = 0; k < 4; ++k)
+        if (m.vertex_markers[t[k]] != kUnmarked && vertex_at[t[k]].first == kNone) vertex_at[t[k]] = {c, k};
     if (!marked.empty())
       for (int i = 0; i < 4; ++i) {
         // Local facet i is opposite the i-th vertex of the ordered cell; the others stay sorted.
@@ -54,6 +62,13 @@ std::vector<std::string> write_dolfin_xml(const std::string& path, const TetArra
       }
   }
   out << "    </cells>\n    <domains>\n";
+  // One entry of a mesh_value_collection: the entity is the local_entity-th of its dimension in the cell.
+  const auto value = [&out](std::size_t cell, int local_entity, int marker) {
+    out << "        <value cell_index=\"";
+    out.integer(cell) << "\" local_entity=\"";
+    out.integer(local_entity) << "\" value=\"";
+    out.integer(marker) << "\" />\n";
+  };
   const char* type = negative ? "int" : "uint";
   out << "      <mesh_value_collection name=\"m\" type=\"" << type << "\" dim=\"2\" size=\"";
   out.integer(marked.size()) << "\">\n";
@@ -64,20 +79,28 @@ std::vector<std::string> write_dolfin_xml(const std::string& path, const TetArra
       if (marked.at(detail::sorted_triangle(m.faces[f])) != f) continue;
       throw FileError(path, 0, "face " + std::to_string(f) + " is not a face of any cell");
     }
-    out << "        <value cell_index=\"";
-    out.integer(where[f].first) << "\" local_entity=\"";
-    out.integer(where[f].second) << "\" value=\"";
-    out.integer(m.face_markers[f]) << "\" />\n";
+    value(where[f].first, where[f].second, m.face_markers[f]);
   }
   out << "      </mesh_value_collection>\n";
   out << "      <mesh_value_collection name=\"m\" type=\"" << type << "\" dim=\"3\" size=\"";
   out.integer(m.cell_markers.empty() ? 0 : m.cells.size()) << "\">\n";
   for (std::size_t c = 0; c < m.cell_markers.size(); ++c) {
-    out << "        <value cell_index=\"";
-    out.integer(c) << "\" local_entity=\"0\" value=\"";
-    out.integer(m.cell_markers[c]) << "\" />\n";
+    value(c, 0, m.cell_markers[c]);
   }
-  out << "      </mesh_value_collection>\n    </domains>\n  </mesh>\n</dolfin>\n";
+  out << "      </mesh_value_collection>\n";
+  if (!m.vertex_markers.empty()) {
+    out << "      <mesh_value_collection name=\"m\" type=\"" << type << "\" dim=\"0\" size=\"";
+    out.integer(marked_vertices) << "\">\n";
+    for (std::size_t v = 0; v < m.vertex_markers.size(); ++v) {
+      if (m.vertex_markers[v] == kUnmarked) continue;
+      if (vertex_at[v].first == kNone)
+        throw FileError(path, 0, "vertex " + std::to_string(v) + " has marker " + std::to_string(m.vertex_markers[v]) +
+                                     " but belongs to no cell");
+      value(vertex_at[v].first, vertex_at[v].second, m.vertex_markers[v]);
+    }
+    out << "      </mesh_value_collection>\n";
+  }
+  out << "    </domains>\n  </mesh>\n</dolfin>\n";
   out.close();
   return {path};
 }

@@ -11,13 +11,17 @@ std::vector<std::string> write_tetgen(const std::string& base, const TetArrays& 
   detail::check_mesh(node, m);
   {
     detail::TextOut out(node);
-    out << "# written by GAMer: <#points> <dimension> <#attributes> <boundary markers>\n";
-    out.integer(m.vertices.size()) << " 3 0 0\n";
+    const bool markers = !m.vertex_markers.empty();
+    out << "# written by GAMer: <#points> <dimension> <#attributes> <boundary markers (0 or 1)>";
+    out << (markers ? "; marker = vertex marker\n" : "\n");
+    out.integer(m.vertices.size()) << (markers ? " 3 0 1\n" : " 3 0 0\n");
     for (std::size_t v = 0; v < m.vertices.size(); ++v) {
       out.integer(v) << ' ';
       out.real(m.vertices[v].x()) << ' ';
       out.real(m.vertices[v].y()) << ' ';
-      out.real(m.vertices[v].z()) << '\n';
+      out.real(m.vertices[v].z());
+      if (markers) out << ' ', out.integer(m.vertex_markers[v]);
+      out << '\n';
     }
     out.close();
   }

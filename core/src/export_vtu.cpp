@@ -7,8 +7,10 @@
 namespace gamer {
 namespace {
 
-void write_piece(const std::string& path, const std::vector<Vec3>& V, const Index* conn, std::size_t ncells,
-                 int nodes, int vtk_type, const std::vector<int>& markers, const char* marker_name) {
+// One piece: the points (with point data "vertex_markers" when given), the cells and their markers.
+void write_piece(const std::string& path, const std::vector<Vec3>& V, const std::vector<int>& vertex_markers,
+                 const Index* conn, std::size_t ncells, int nodes, int vtk_type, const std::vector<int>& markers,
+                 const char* marker_name) {
   detail::TextOut out(path);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       << "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"";
@@ -30,7 +32,14 @@ void write_piece(const std::string& path, const std::vector<Vec3>& V, const Inde
   for (std::size_t c = 0; c < ncells; ++c) out.integer((c + 1) * std::size_t(nodes)) << '\n';
   out << "        </DataArray>\n        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
   for (std::size_t c = 0; c < ncells; ++c) out.integer(vtk_type) << '\n';
-  out << "        </DataArray>\n      </Cells>\n      <CellData Scalars=\"" << marker_name << "\">\n"
+  out << "        </DataArray>\n      </Cells>\n";
+  if (!vertex_markers.empty()) {
+    out << "      <PointData Scalars=\"vertex_markers\">\n"
+        << "        <DataArray type=\"Int32\" Name=\"vertex_markers\" format=\"ascii\">\n";
+    for (int v : vertex_markers) out.integer(v) << '\n';
+    out << "        </DataArray>\n      </PointData>\n";
+  }
+  out << "      <CellData Scalars=\"" << marker_name << "\">\n"
       << "        <DataArray type=\"Int32\" Name=\"" << marker_name << "\" format=\"ascii\">\n";
   for (std::size_t c = 0; c < ncells; ++c) out.integer(markers.empty() ? 0 : markers[c]) << '\n';
   out << "        </DataArray>\n      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
@@ -41,8 +50,8 @@ void write_piece(const std::string& path, const std::vector<Vec3>& V, const Inde
 
 std::vector<std::string> write_vtu(const std::string& path, const TetArrays& m) {
   detail::check_mesh(path, m);
-  write_piece(path, m.vertices, m.cells.empty() ? nullptr : m.cells[0].data(), m.cells.size(), 4, 10,
-              m.cell_markers, "cell_markers");
+  write_piece(path, m.vertices, m.vertex_markers, m.cells.empty() ? nullptr : m.cells[0].data(), m.cells.size(), 4,
+              10, m.cell_markers, "cell_markers");
   std::vector<Triangle> faces;
   std::vector<int> markers;
   for (std::size_t f = 0; f < m.faces.size(); ++f)
@@ -51,8 +60,8 @@ std::vector<std::string> write_vtu(const std::string& path, const TetArrays& m) 
       markers.push_back(m.face_markers[f]);
     }
   const std::string faces_path = detail::stem_of(path) + "_faces.vtu";
-  write_piece(faces_path, m.vertices, faces.empty() ? nullptr : faces[0].data(), faces.size(), 3, 5, markers,
-              "face_markers");
+  write_piece(faces_path, m.vertices, m.vertex_markers, faces.empty() ? nullptr : faces[0].data(), faces.size(), 3,
+              5, markers, "face_markers");
   return {path, faces_path};
 }
 

@@ -83,6 +83,15 @@ std::vector<std::string> write_xdmf(const std::string& path, const TetArrays& m)
       ftopo.insert(ftopo.end(), m.faces[f].begin(), m.faces[f].end());
       face_values.push_back(m.face_markers[f]);
     }
+  // Vertex tags (PolyVertex, one node per element) of the vertices with a marker other than kUnmarked.
+  std::vector<std::int64_t> vtopo;
+  std::vector<std::int32_t> vertex_values;
+  for (std::size_t v = 0; v < m.vertex_markers.size(); ++v)
+    if (m.vertex_markers[v] != kUnmarked) {
+      vtopo.push_back(std::int64_t(v));
+      vertex_values.push_back(m.vertex_markers[v]);
+    }
+  const bool vertex_tags = !m.vertex_markers.empty();
   {
     H5File h5(h5path);
     h5.group("/Mesh");
@@ -96,6 +105,11 @@ std::vector<std::string> write_xdmf(const std::string& path, const TetArrays& m)
     h5.dataset("/MeshTags/cell_tags/Values", H5T_NATIVE_INT32, cell_values.data(), cell_values.size(), 0);
     h5.dataset("/MeshTags/facet_tags/topology", H5T_NATIVE_INT64, ftopo.data(), face_values.size(), 3);
     h5.dataset("/MeshTags/facet_tags/Values", H5T_NATIVE_INT32, face_values.data(), face_values.size(), 0);
+    if (vertex_tags) {
+      h5.group("/MeshTags/vertex_tags");
+      h5.dataset("/MeshTags/vertex_tags/topology", H5T_NATIVE_INT64, vtopo.data(), vtopo.size(), 1);
+      h5.dataset("/MeshTags/vertex_tags/Values", H5T_NATIVE_INT32, vertex_values.data(), vertex_values.size(), 0);
+    }
     h5.close();
   }
   detail::TextOut out(path);
@@ -111,6 +125,7 @@ std::vector<std::string> write_xdmf(const std::string& path, const TetArrays& m)
                                  << ":/Mesh/mesh/geometry</DataItem>\n      </Geometry>\n    </Grid>\n";
   tag_grid(out, h5name, "cell_tags", "Tetrahedron", 4, m.cells.size());
   tag_grid(out, h5name, "facet_tags", "Triangle", 3, face_values.size());
+  if (vertex_tags) tag_grid(out, h5name, "vertex_tags", "PolyVertex", 1, vertex_values.size());
   out << "  </Domain>\n</Xdmf>\n";
   out.close();
   return {path, h5path};

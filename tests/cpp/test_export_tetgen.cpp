@@ -50,6 +50,14 @@ TEST(ExportTetGen, ReadBackWithTetGenReader) {
   ASSERT_EQ(std::size_t(io.numberofpoints), m.vertices.size());
   for (std::size_t v = 0; v < m.vertices.size(); ++v)
     for (int k = 0; k < 3; ++k) ASSERT_EQ(io.pointlist[3 * v + k], m.vertices[v][k]);  // full precision
+  // The .node boundary marker column holds the vertex markers (box corners 10, sphere 20, interior 0).
+  ASSERT_NE(io.pointmarkerlist, nullptr);
+  std::set<int> values;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    ASSERT_EQ(io.pointmarkerlist[v], m.vertex_markers[v]);
+    values.insert(m.vertex_markers[v]);
+  }
+  EXPECT_EQ(values, (std::set<int>{0, 10, 20}));
   ASSERT_EQ(std::size_t(io.numberoftetrahedra), m.cells.size());
   ASSERT_EQ(io.numberoftetrahedronattributes, 1);
   for (std::size_t c = 0; c < m.cells.size(); ++c) {
@@ -62,6 +70,20 @@ TEST(ExportTetGen, ReadBackWithTetGenReader) {
     for (int k = 0; k < 3; ++k) ASSERT_EQ(Index(io.trifacelist[3 * f + k]), m.faces[f][k]);
     ASSERT_EQ(io.trifacemarkerlist[f], m.face_markers[f]);
   }
+  std::filesystem::remove_all(tmp_dir());
+}
+
+TEST(ExportTetGen, NoVertexMarkersNoMarkerColumn) {
+  TetArrays m = sample_mesh();
+  m.vertex_markers.clear();
+  const std::string base = tmp_dir() + "/plain";
+  write_tetgen(base, m);
+  tetgenio io;
+  std::vector<char> name(base.begin(), base.end());
+  name.push_back('\0');
+  ASSERT_TRUE(io.load_node(name.data()));
+  EXPECT_EQ(std::size_t(io.numberofpoints), m.vertices.size());
+  EXPECT_EQ(io.pointmarkerlist, nullptr);
   std::filesystem::remove_all(tmp_dir());
 }
 
@@ -89,6 +111,27 @@ TEST(ExportErrors, UnwritablePathAndBadArrays) {
   broken = m;
   broken.face_markers.pop_back();
   EXPECT_THROW(write_vtu(tmp_dir() + "/b.vtu", broken), FileError);
+  broken = m;
+  broken.vertex_markers.pop_back();
+  try {
+    write_tetgen(tmp_dir() + "/b", broken);
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex_markers has " + std::to_string(m.vertices.size() - 1) +
+                                         " entries for " + std::to_string(m.vertices.size()) + " vertices"),
+              std::string::npos);
+  }
+  broken = m;
+  broken.vertex_markers.push_back(3);  // a marked vertex in no cell: DOLFIN has nowhere to attach it
+  broken.vertices.push_back({9, 9, 9});
+  try {
+    write_dolfin_xml(tmp_dir() + "/b.xml", broken);
+    FAIL();
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex " + std::to_string(m.vertices.size()) +
+                                         " has marker 3 but belongs to no cell"),
+              std::string::npos);
+  }
   SurfaceArrays s = gamer::test::box_surface({0, 0, 0}, {1, 1, 1});
   EXPECT_THROW(write_mcell_mdl(tmp_dir() + "/b.mdl", s, "bad name"), FileError);
   std::filesystem::remove_all(tmp_dir());
