@@ -62,6 +62,47 @@ inline std::vector<Tetrahedron> tet_vector(const pybind11::array_t<std::int64_t,
   return detail::index_rows<4>(a, "cells");
 }
 
+// Arguments of _core functions that are called without pygamer/_validate.py in front (tetrahedralize
+// domains, writers, molecule and enclosing-domain inputs): any array-like is converted, and a ValueError
+// names the argument (`what`) and the row at fault.
+inline std::vector<Vec3> vec3_arg(const pybind11::handle& obj, const std::string& what) {
+  using Array = pybind11::array_t<double, pybind11::array::c_style | pybind11::array::forcecast>;
+  Array a = Array::ensure(obj);
+  if (!a || a.ndim() != 2 || a.shape(1) != 3)
+    throw pybind11::value_error(what + " must be an (n, 3) array of float64");
+  return vec3_vector(a);
+}
+
+// (m, K) rows of vertex indices in [0, num_vertices).
+template <std::size_t K>
+std::vector<std::array<Index, K>> index_rows_arg(const pybind11::handle& obj, std::size_t num_vertices,
+                                                 const std::string& what) {
+  using Array = pybind11::array_t<std::int64_t, pybind11::array::c_style | pybind11::array::forcecast>;
+  Array a = Array::ensure(obj);
+  if (!a || a.ndim() != 2 || a.shape(1) != pybind11::ssize_t(K))
+    throw pybind11::value_error(what + " must be an (m, " + std::to_string(K) + ") array of integers");
+  std::vector<std::array<Index, K>> rows(static_cast<std::size_t>(a.shape(0)));
+  const std::int64_t* p = a.data();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t k = 0; k < K; ++k, ++p) {
+      if (*p < 0 || std::uint64_t(*p) >= num_vertices)
+        throw pybind11::value_error(what + "[" + std::to_string(i) + "] refers to vertex " + std::to_string(*p) +
+                                    " of " + std::to_string(num_vertices) + " (out of range)");
+      rows[i][k] = static_cast<Index>(*p);
+    }
+  return rows;
+}
+
+// (n,) integer markers, or empty for None.
+inline std::vector<int> markers_arg(const pybind11::handle& obj, std::size_t n, const std::string& what) {
+  if (obj.is_none()) return {};
+  using Array = pybind11::array_t<std::int32_t, pybind11::array::c_style | pybind11::array::forcecast>;
+  Array a = Array::ensure(obj);
+  if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != n)
+    throw pybind11::value_error(what + " must be a (" + std::to_string(n) + ",) array of integers");
+  return std::vector<int>(a.data(), a.data() + n);
+}
+
 inline pybind11::array_t<double> vec3_array(const std::vector<Vec3>& v) {
   pybind11::array_t<double> out({static_cast<pybind11::ssize_t>(v.size()), pybind11::ssize_t(3)});
   if (!v.empty()) std::memcpy(out.mutable_data(), static_cast<const void*>(v.data()), v.size() * sizeof(Vec3));

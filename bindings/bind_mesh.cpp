@@ -195,13 +195,16 @@ triangles (with boundary/interface markers), tetrahedra (with region markers).)d
           [](const py::array_t<double, py::array::c_style>& V, const py::array_t<std::int64_t, py::array::c_style>& T,
              const std::optional<py::array_t<std::int32_t, py::array::c_style>>& cell_markers,
              const std::optional<py::array_t<std::int64_t, py::array::c_style>>& faces,
-             const std::optional<py::array_t<std::int32_t, py::array::c_style>>& face_markers) {
+             const std::optional<py::array_t<std::int32_t, py::array::c_style>>& face_markers,
+             const std::optional<py::array_t<std::int32_t, py::array::c_style>>& vertex_markers) {
             TetArrays a;
             a.vertices = vec3_vector(V);
             a.cells = tet_vector(T);
             if (cell_markers) a.cell_markers.assign(cell_markers->data(), cell_markers->data() + cell_markers->size());
             if (faces) a.faces = triangle_vector(*faces);
             if (face_markers) a.face_markers.assign(face_markers->data(), face_markers->data() + face_markers->size());
+            if (vertex_markers)
+              a.vertex_markers.assign(vertex_markers->data(), vertex_markers->data() + vertex_markers->size());
             BuildReport report;
             TetMesh mesh;
             {
@@ -211,7 +214,7 @@ triangles (with boundary/interface markers), tetrahedra (with region markers).)d
             return py::make_tuple(std::move(mesh), report.duplicate_simplices_dropped);
           },
           py::arg("V"), py::arg("T"), py::arg("cell_markers") = py::none(), py::arg("faces") = py::none(),
-          py::arg("face_markers") = py::none())
+          py::arg("face_markers") = py::none(), py::arg("vertex_markers") = py::none())
       .def_property_readonly("vertices", [](const TetMesh& t) { return vec3_array(to_arrays(t).vertices); },
                              "Vertex positions, (n, 3) float64.")
       .def_property_readonly("cells", [](const TetMesh& t) { return tet_array(to_arrays(t).cells); },
@@ -222,6 +225,8 @@ triangles (with boundary/interface markers), tetrahedra (with region markers).)d
                              "Marked triangles (boundary and interfaces), (k, 3) int32.")
       .def_property_readonly("face_markers", [](const TetMesh& t) { return int_array(to_arrays(t).face_markers); },
                              "Marker of each row of faces, (k,) int32 (never 0).")
+      .def_property_readonly("vertex_markers", [](const TetMesh& t) { return int_array(to_arrays(t).vertex_markers); },
+                             "Marker of each vertex, (n,) int32 (0 = unmarked; see docs/tetrahedralization.md).")
       .def_property_readonly("n_vertices", [](const TetMesh& t) { return t.size<0>(); })
       .def_property_readonly("n_edges", [](const TetMesh& t) { return t.size<1>(); })
       .def_property_readonly("n_faces", [](const TetMesh& t) { return t.size<2>(); })

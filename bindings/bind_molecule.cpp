@@ -19,31 +19,6 @@ namespace py = pybind11;
 namespace gamer::bindings {
 namespace {
 
-std::vector<Vec3> to_vec3(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, const char* what) {
-  if (a.ndim() != 2 || a.shape(1) != 3)
-    throw py::value_error(std::string(what) + " must have shape (n, 3), got ndim " + std::to_string(a.ndim()));
-  std::vector<Vec3> v(a.shape(0));
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i) v[i] = Vec3(r(i, 0), r(i, 1), r(i, 2));
-  return v;
-}
-
-std::vector<Triangle> to_faces(const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& a,
-                               std::size_t nv, const char* what) {
-  if (a.ndim() != 2 || a.shape(1) != 3) throw py::value_error(std::string(what) + " must have shape (m, 3)");
-  std::vector<Triangle> f(a.shape(0));
-  auto r = a.unchecked<2>();
-  for (py::ssize_t i = 0; i < a.shape(0); ++i)
-    for (int q = 0; q < 3; ++q) {
-      const auto v = r(i, q);
-      if (v < 0 || std::size_t(v) >= nv)
-        throw py::value_error(std::string(what) + ": face " + std::to_string(i) + " has vertex index " +
-                              std::to_string(v) + " out of range [0, " + std::to_string(nv) + ")");
-      f[i][q] = Index(v);
-    }
-  return f;
-}
-
 Vec3 to_vec3_1(const std::vector<double>& v, const char* what) {
   if (v.size() != 3) throw py::value_error(std::string(what) + " must have 3 values (x, y, z)");
   return Vec3(v[0], v[1], v[2]);
@@ -204,7 +179,7 @@ void bind_molecule(py::module_& m) {
          const py::array_t<double, py::array::c_style | py::array::forcecast>& radius, const std::string& method,
          double spacing, double probe_radius, double blobbyness, double isovalue, bool keep_cavities, int marker,
          const py::object& progress) {
-        auto c = to_vec3(xyz, "xyz");
+        auto c = vec3_arg(xyz, "xyz");
         if (radius.ndim() != 1 || std::size_t(radius.shape(0)) != c.size())
           throw py::value_error("radius must have shape (n,) with n = " + std::to_string(c.size()));
         std::vector<double> r(radius.data(), radius.data() + radius.shape(0));
@@ -331,8 +306,8 @@ void bind_molecule(py::module_& m) {
          const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& F,
          const py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>& face_labels, int label) {
         LabelSurface ls;
-        ls.surface.vertices = to_vec3(V, "V");
-        ls.surface.faces = to_faces(F, ls.surface.vertices.size(), "F");
+        ls.surface.vertices = vec3_arg(V, "V");
+        ls.surface.faces = index_rows_arg<3>(F, ls.surface.vertices.size(), "F");
         if (face_labels.ndim() != 2 || face_labels.shape(1) != 2 || std::size_t(face_labels.shape(0)) != ls.surface.faces.size())
           throw py::value_error("face_labels must have shape (m, 2) with m = len(F)");
         for (py::ssize_t f = 0; f < face_labels.shape(0); ++f) ls.face_labels.push_back({face_labels.at(f, 0), face_labels.at(f, 1)});
@@ -364,9 +339,8 @@ void bind_molecule(py::module_& m) {
       auto t = item.cast<py::tuple>();
       if (t.size() < 2) throw py::value_error("each surface must be a (V, F) pair");
       SurfaceArrays s;
-      s.vertices = to_vec3(t[0].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>(), "V");
-      s.faces = to_faces(t[1].cast<py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>>(),
-                         s.vertices.size(), "F");
+      s.vertices = vec3_arg(t[0], "V");
+      s.faces = index_rows_arg<3>(t[1], s.vertices.size(), "F");
       in.push_back(std::move(s));
     }
     EnclosingDomainOptions o;

@@ -18,46 +18,6 @@ namespace py = pybind11;
 namespace gamer::bindings {
 namespace {
 
-using DArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
-using LArray = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
-
-std::vector<Vec3> to_vertices(const py::handle& obj, const std::string& what) {
-  DArray a = DArray::ensure(obj);
-  if (!a || a.ndim() != 2 || a.shape(1) != 3)
-    throw py::value_error(what + " must be an (n, 3) array of float64");
-  std::vector<Vec3> v(std::size_t(a.shape(0)));
-  const double* p = a.data();
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-  return v;
-}
-
-template <std::size_t K>
-std::vector<std::array<Index, K>> to_simplices(const py::handle& obj, std::size_t nv, const std::string& what) {
-  LArray a = LArray::ensure(obj);
-  if (!a || a.ndim() != 2 || a.shape(1) != py::ssize_t(K))
-    throw py::value_error(what + " must be an (m, " + std::to_string(K) + ") array of integers");
-  std::vector<std::array<Index, K>> r(std::size_t(a.shape(0)));
-  const std::int64_t* p = a.data();
-  for (std::size_t i = 0; i < r.size(); ++i)
-    for (std::size_t k = 0; k < K; ++k) {
-      const std::int64_t x = p[K * i + k];
-      if (x < 0 || std::uint64_t(x) >= nv)
-        throw py::value_error(what + "[" + std::to_string(i) + "] refers to vertex " + std::to_string(x) + " of " +
-                              std::to_string(nv));
-      r[i][k] = Index(x);
-    }
-  return r;
-}
-
-std::vector<int> to_markers(const py::handle& obj, std::size_t n, const std::string& what) {
-  if (obj.is_none()) return {};
-  py::array_t<std::int32_t, py::array::c_style | py::array::forcecast> a =
-      py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>::ensure(obj);
-  if (!a || a.ndim() != 1 || std::size_t(a.shape(0)) != n)
-    throw py::value_error(what + " must be a (" + std::to_string(n) + ",) array of integers");
-  return std::vector<int>(a.data(), a.data() + n);
-}
-
 template <class T>
 T get_or(const py::dict& d, const char* key, T fallback) {
   return d.contains(key) && !d[key].is_none() ? d[key].cast<T>() : fallback;
@@ -78,10 +38,10 @@ std::vector<Domain> to_domains(const py::list& list) {
     }
     if (!d.contains("V") || !d.contains("F")) throw py::value_error(what + " needs 'V' (n,3) and 'F' (m,3)");
     Domain dom;
-    dom.surface.vertices = to_vertices(d["V"], what + "['V']");
-    dom.surface.faces = to_simplices<3>(d["F"], dom.surface.vertices.size(), what + "['F']");
+    dom.surface.vertices = vec3_arg(d["V"], what + "['V']");
+    dom.surface.faces = index_rows_arg<3>(d["F"], dom.surface.vertices.size(), what + "['F']");
     if (d.contains("markers"))
-      dom.surface.markers = to_markers(d["markers"], dom.surface.faces.size(), what + "['markers']");
+      dom.surface.markers = markers_arg(d["markers"], dom.surface.faces.size(), what + "['markers']");
     dom.marker = get_or<int>(d, "marker", dom.marker);
     dom.is_hole = get_or<bool>(d, "is_hole", false);
     if (d.contains("max_volume") && !d["max_volume"].is_none()) dom.max_volume = d["max_volume"].cast<double>();
@@ -96,16 +56,17 @@ std::vector<Domain> to_domains(const py::list& list) {
 }
 
 TetArrays to_tet_arrays(const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
-                        const py::handle& faces, const py::handle& face_markers) {
+                        const py::handle& faces, const py::handle& face_markers, const py::handle& vertex_markers) {
   TetArrays m;
-  m.vertices = to_vertices(V, "vertices");
-  m.cells = to_simplices<4>(cells, m.vertices.size(), "cells");
-  m.cell_markers = to_markers(cell_markers, m.cells.size(), "cell_markers");
+  m.vertices = vec3_arg(V, "vertices");
+  m.cells = index_rows_arg<4>(cells, m.vertices.size(), "cells");
+  m.cell_markers = markers_arg(cell_markers, m.cells.size(), "cell_markers");
   if (!faces.is_none()) {
-    m.faces = to_simplices<3>(faces, m.vertices.size(), "faces");
+    m.faces = index_rows_arg<3>(faces, m.vertices.size(), "faces");
     m.face_markers = face_markers.is_none() ? std::vector<int>(m.faces.size(), kUnmarked)
-                                            : to_markers(face_markers, m.faces.size(), "face_markers");
+                                            : markers_arg(face_markers, m.faces.size(), "face_markers");
   }
+  m.vertex_markers = markers_arg(vertex_markers, m.vertices.size(), "vertex_markers");
   return m;
 }
 
@@ -141,7 +102,8 @@ void bind_tetrahedralize(py::module_& m) {
       .def_readwrite("memory_limit", &TetOptions::memory_limit)
       .def_readwrite("check_input", &TetOptions::check_input)
       .def_readwrite("coincidence_tolerance", &TetOptions::coincidence_tolerance)
-      .def_readwrite("extra_switches", &TetOptions::extra_switches);
+      .def_readwrite("extra_switches", &TetOptions::extra_switches)
+      .def_readwrite("unmarked_boundary_vertex_marker", &TetOptions::unmarked_boundary_vertex_marker);
 
   m.def(
       "tetrahedralize",
@@ -185,6 +147,7 @@ void bind_tetrahedralize(py::module_& m) {
         out["cell_markers"] = int_array(r.mesh.cell_markers);
         out["faces"] = triangle_array(r.mesh.faces);
         out["face_markers"] = int_array(r.mesh.face_markers);
+        out["vertex_markers"] = int_array(r.mesh.vertex_markers);
         if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
         py::dict st;
         const TetStats& s = r.stats;
@@ -209,7 +172,7 @@ void bind_tetrahedralize(py::module_& m) {
       py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
       "Tetrahedralize closed surfaces (list of dicts {V, F, markers, marker, is_hole, max_volume, region_point}).\n"
       "Options: a TetOptions and/or its fields as keywords. progress(fraction, message) -> bool (False cancels).\n"
-      "Returns {vertices, cells, cell_markers, faces, face_markers, [edge_nodes], stats}.");
+      "Returns {vertices, cells, cell_markers, faces, face_markers, vertex_markers, [edge_nodes], stats}.");
 
   m.def(
       "check_tet_domains",
@@ -239,9 +202,9 @@ void bind_tetrahedralize(py::module_& m) {
   m.def(
       "winding_number",
       [](const py::handle& V, const py::handle& F, const py::handle& points) {
-        const auto v = to_vertices(V, "V");
-        const auto f = to_simplices<3>(F, v.size(), "F");
-        const auto p = to_vertices(points, "points");
+        const auto v = vec3_arg(V, "V");
+        const auto f = index_rows_arg<3>(F, v.size(), "F");
+        const auto p = vec3_arg(points, "points");
         py::array_t<double> out(py::ssize_t(p.size()));
         double* o = out.mutable_data();
         py::gil_scoped_release release;
@@ -255,8 +218,8 @@ void bind_tetrahedralize(py::module_& m) {
       [](const py::handle& V, const py::handle& cells, int volume_bins, double sliver_min_dihedral,
          double sliver_max_radius_edge, bool per_cell) {
         TetArrays mesh;
-        mesh.vertices = to_vertices(V, "vertices");
-        mesh.cells = to_simplices<4>(cells, mesh.vertices.size(), "cells");
+        mesh.vertices = vec3_arg(V, "vertices");
+        mesh.cells = index_rows_arg<4>(cells, mesh.vertices.size(), "cells");
         TetQualityOptions o;
         o.volume_bins = volume_bins;
         o.sliver_min_dihedral = sliver_min_dihedral;
@@ -301,46 +264,63 @@ void bind_tetrahedralize(py::module_& m) {
       py::arg("sliver_max_radius_edge") = 2.0, py::arg("per_cell") = false,
       "Quality report of a tet mesh (see docs/tetrahedralization.md for the definitions).");
 
-  // Writers: (path, vertices, cells, cell_markers=None, faces=None, face_markers=None) -> list of paths.
+  // Writers: (path, vertices, cells, cell_markers=None, faces=None, face_markers=None, vertex_markers=None)
+  // -> list of paths. Gmsh and COMSOL have no place for vertex markers (docs/exports.md): given anyway, they
+  // are refused rather than dropped.
+  const auto vertex_markers_of = [](const char* name, bool stored, const py::handle& vertex_markers) {
+    if (!stored && !vertex_markers.is_none())
+      throw py::type_error(std::string(name) + " does not write vertex markers (see docs/exports.md); pass "
+                           "vertex_markers=None");
+    return vertex_markers;
+  };
   using Writer = std::vector<std::string> (*)(const std::string&, const TetArrays&);
-  const auto def_writer = [&m](const char* name, Writer w, const char* doc) {
+  const auto def_writer = [&m, vertex_markers_of](const char* name, Writer w, bool stores_vertex_markers,
+                                                  const char* doc) {
     m.def(
         name,
-        [w](const std::string& path, const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
-            const py::handle& faces, const py::handle& face_markers) {
-          const TetArrays mesh = to_tet_arrays(V, cells, cell_markers, faces, face_markers);
+        [=](const std::string& path, const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
+            const py::handle& faces, const py::handle& face_markers, const py::handle& vertex_markers) {
+          const TetArrays mesh = to_tet_arrays(V, cells, cell_markers, faces, face_markers,
+                                               vertex_markers_of(name, stores_vertex_markers, vertex_markers));
           py::gil_scoped_release release;
           return w(path, mesh);
         },
         py::arg("path"), py::arg("vertices"), py::arg("cells"), py::arg("cell_markers") = py::none(),
-        py::arg("faces") = py::none(), py::arg("face_markers") = py::none(), doc);
+        py::arg("faces") = py::none(), py::arg("face_markers") = py::none(), py::arg("vertex_markers") = py::none(),
+        doc);
   };
-  def_writer("write_dolfin_xml", &write_dolfin_xml, "Legacy DOLFIN XML with cell and facet markers.");
-  def_writer("write_xdmf", &write_xdmf, "XDMF + HDF5 (dolfinx layout: mesh, cell_tags, facet_tags).");
-  def_writer("write_vtu", &write_vtu, "VTU of the cells and <stem>_faces.vtu of the marked faces.");
-  def_writer("write_tetgen", &write_tetgen, "TetGen .node/.ele/.face; path is the base name.");
-  def_writer("write_comsol_mphtxt", &write_comsol_mphtxt, "COMSOL .mphtxt text mesh.");
+  def_writer("write_dolfin_xml", &write_dolfin_xml, true, "Legacy DOLFIN XML with cell, facet and vertex markers.");
+  def_writer("write_xdmf", &write_xdmf, true,
+             "XDMF + HDF5 (dolfinx layout: mesh, cell_tags, facet_tags, vertex_tags with vertex markers).");
+  def_writer("write_vtu", &write_vtu, true,
+             "VTU of the cells and <stem>_faces.vtu of the marked faces (point data vertex_markers).");
+  def_writer("write_tetgen", &write_tetgen, true,
+             "TetGen .node/.ele/.face (.node marker = vertex marker); path is the base name.");
+  def_writer("write_comsol_mphtxt", &write_comsol_mphtxt, false, "COMSOL .mphtxt text mesh (no vertex markers).");
   m.def(
       "write_gmsh",
-      [](const std::string& path, const py::handle& V, const py::handle& cells, const py::handle& cell_markers,
-         const py::handle& faces, const py::handle& face_markers, const py::object& cell_names,
-         const py::object& face_names) {
-        const TetArrays mesh = to_tet_arrays(V, cells, cell_markers, faces, face_markers);
+      [vertex_markers_of](const std::string& path, const py::handle& V, const py::handle& cells,
+                          const py::handle& cell_markers, const py::handle& faces, const py::handle& face_markers,
+                          const py::object& cell_names, const py::object& face_names,
+                          const py::handle& vertex_markers) {
+        const TetArrays mesh = to_tet_arrays(V, cells, cell_markers, faces, face_markers,
+                                             vertex_markers_of("write_gmsh", false, vertex_markers));
         const MarkerNames names = to_names(cell_names, face_names);
         py::gil_scoped_release release;
         return write_gmsh(path, mesh, names);
       },
       py::arg("path"), py::arg("vertices"), py::arg("cells"), py::arg("cell_markers") = py::none(),
       py::arg("faces") = py::none(), py::arg("face_markers") = py::none(), py::arg("cell_names") = py::none(),
-      py::arg("face_names") = py::none(), "Gmsh MSH 4.1 ASCII with named physical groups from the markers.");
+      py::arg("face_names") = py::none(), py::arg("vertex_markers") = py::none(),
+      "Gmsh MSH 4.1 ASCII with named physical groups from the markers (no vertex markers).");
   m.def(
       "write_mcell_mdl",
       [](const std::string& path, const py::handle& V, const py::handle& F, const py::handle& markers,
          const std::string& object_name, const py::object& face_names) {
         SurfaceArrays s;
-        s.vertices = to_vertices(V, "V");
-        s.faces = to_simplices<3>(F, s.vertices.size(), "F");
-        s.markers = to_markers(markers, s.faces.size(), "markers");
+        s.vertices = vec3_arg(V, "V");
+        s.faces = index_rows_arg<3>(F, s.vertices.size(), "F");
+        s.markers = markers_arg(markers, s.faces.size(), "markers");
         const MarkerNames names = to_names(py::none(), face_names);
         py::gil_scoped_release release;
         return write_mcell_mdl(path, s, object_name, names);

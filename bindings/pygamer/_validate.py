@@ -53,6 +53,10 @@ def markers(values, count, name="markers", what="face"):
         raise ValueError(f"{name} must have shape ({count},) (one per {what}), got shape {a.shape}")
     if not np.issubdtype(a.dtype, np.integer) or a.dtype == bool:
         raise ValueError(f"{name} must be an integer array, got dtype {a.dtype}")
-    if a.size and (a.min() < _INT32.min or a.max() > _INT32.max):
-        raise ValueError(f"{name} must fit in 32-bit integers")
+    if a.size:
+        wide = (a < _INT32.min) | (a > _INT32.max)
+        if wide.any():
+            row = int(np.flatnonzero(wide)[0])
+            raise ValueError(f"{name} row {row} ({what} {row}) is {int(a[row])}, which does not fit in 32-bit "
+                             "integers")
     return np.ascontiguousarray(a, dtype=np.int32)

@@ -37,9 +37,10 @@ def _set_markers(self, markers):
     self._set_markers(_validate.markers(markers, self.n_faces))
 
 
-def _tet_from_arrays(V, T, cell_markers=None, faces=None, face_markers=None):
+def _tet_from_arrays(V, T, cell_markers=None, faces=None, face_markers=None, vertex_markers=None):
     """Build a TetMesh. V (n,3) float; T (c,4) integer, positively oriented; cell_markers (c,);
-    faces (k,3) triangles of the mesh to mark and face_markers (k,)."""
+    faces (k,3) triangles of the mesh to mark and face_markers (k,); vertex_markers (n,) integer
+    (None = all 0, unmarked)."""
     V = _validate.vertices(V)
     T = _validate.indices(T, V.shape[0], 4, name="T", what="cell")
     cell_markers = _validate.markers(cell_markers, T.shape[0], name="cell_markers", what="cell")
@@ -48,7 +49,8 @@ def _tet_from_arrays(V, T, cell_markers=None, faces=None, face_markers=None):
         face_markers = np.zeros(0, dtype=np.int32)
     faces = _validate.indices(faces, V.shape[0], 3, name="faces")
     face_markers = _validate.markers(face_markers, faces.shape[0], name="face_markers")
-    mesh, _ = TetMesh._from_arrays(V, T, cell_markers, faces, face_markers)
+    vertex_markers = _validate.markers(vertex_markers, V.shape[0], name="vertex_markers", what="vertex")
+    mesh, _ = TetMesh._from_arrays(V, T, cell_markers, faces, face_markers, vertex_markers)
     return mesh
 
 

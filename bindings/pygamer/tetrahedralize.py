@@ -17,14 +17,14 @@ import numpy as np
 from . import _core
 from ._core import SurfaceMesh, TetMesh
 
-# Format key -> (writer, the file name it is given from the stem).
+# Format key -> (writer, the file name it is given from the stem, whether the format stores vertex markers).
 _WRITERS = {
-    "dolfin_xml": (_core.write_dolfin_xml, ".xml"),
-    "xdmf": (_core.write_xdmf, ".xdmf"),
-    "vtu": (_core.write_vtu, ".vtu"),
-    "gmsh": (_core.write_gmsh, ".msh"),
-    "tetgen": (_core.write_tetgen, ""),          # stem.node, stem.ele, stem.face
-    "comsol": (_core.write_comsol_mphtxt, ".mphtxt"),
+    "dolfin_xml": (_core.write_dolfin_xml, ".xml", True),
+    "xdmf": (_core.write_xdmf, ".xdmf", True),
+    "vtu": (_core.write_vtu, ".vtu", True),
+    "gmsh": (_core.write_gmsh, ".msh", False),
+    "tetgen": (_core.write_tetgen, "", True),          # stem.node, stem.ele, stem.face
+    "comsol": (_core.write_comsol_mphtxt, ".mphtxt", False),
 }
 FORMATS = tuple(_WRITERS)
 
@@ -40,12 +40,13 @@ def domain_dict(surface):
 
 def tet_mesh_from_result(result):
     """A TetMesh from the dict _core.tetrahedralize returns (vertices, cells, cell_markers, faces,
-    face_markers). Unmarked faces (marker 0) are not kept: TetMesh holds marked faces only."""
+    face_markers, vertex_markers). Unmarked faces (marker 0) are not kept: TetMesh holds marked faces
+    only; the vertex markers, computed from all faces, are kept as they are."""
     faces = np.asarray(result["faces"])
     markers = np.asarray(result["face_markers"])
     keep = markers != 0
     return TetMesh.from_arrays(result["vertices"], result["cells"], result["cell_markers"],
-                               faces[keep], markers[keep])
+                               faces[keep], markers[keep], result["vertex_markers"])
 
 
 def tetrahedralize(surfaces, progress=None, **options):
@@ -54,12 +55,15 @@ def tetrahedralize(surfaces, progress=None, **options):
     surfaces  a SurfaceMesh or a list of them, one per domain (nested ones allowed: a box around
               organelles); each uses its domain_marker (the cell marker of its tets), is_hole
               (no tets inside), max_volume (None = no bound) and region_point (None = found
-              automatically). Face markers become the markers of the boundary/interface faces.
+              automatically). Face markers become the markers of the boundary/interface faces;
+              each vertex gets the largest marker of its faces (mesh.vertex_markers; see
+              docs/tetrahedralization.md, "Vertex markers").
     progress  optional callable(fraction, message) -> bool; returning False cancels
               (pygamer.Cancelled is raised).
     options   fields of pygamer._core.TetOptions: max_radius_edge_ratio=1.3,
               min_dihedral_angle=10, optimization_level=2, keep_input_surface=True,
-              max_volume=None, second_order=False, time_limit=0 (none), quality=True, ...
+              max_volume=None, second_order=False, time_limit=0 (none), quality=True,
+              unmarked_boundary_vertex_marker=0, ...
 
     stats is the core's stats dict (counts, switches, region points, timings) plus
     "unmarked_faces" (boundary/interface faces with marker 0, which the TetMesh does not keep)
@@ -84,8 +88,9 @@ def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_na
     """Write a TetMesh in each of `formats` (keys of pygamer.TET_FORMATS: dolfin_xml, xdmf, vtu,
     gmsh, tetgen, comsol) to path_stem + the format's extension (.xml, .xdmf + .h5, .vtu +
     _faces.vtu, .msh, .node/.ele/.face, .mphtxt). cell_names / face_names ({marker: name}) name the
-    Gmsh physical groups. Returns the list of files written. Raises ValueError for an unknown
-    format and FileError when a file cannot be written."""
+    Gmsh physical groups. The vertex markers go to the formats that have a place for them (all but
+    gmsh and comsol, see docs/exports.md). Returns the list of files written. Raises ValueError for
+    an unknown format and FileError when a file cannot be written."""
     if isinstance(formats, str):
         formats = (formats,)
     unknown = [f for f in formats if f not in _WRITERS]
@@ -96,11 +101,12 @@ def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_na
         raise TypeError(f"write_tet: expected a pygamer.TetMesh, got {type(mesh).__name__}")
     stem = os.fspath(path_stem)
     arrays = (mesh.vertices, mesh.cells, mesh.cell_markers, mesh.faces, mesh.face_markers)
+    vertex_markers = mesh.vertex_markers
     written = []
     for key in formats:
-        writer, ext = _WRITERS[key]
+        writer, ext, stores_vertex_markers = _WRITERS[key]
+        extra = {"vertex_markers": vertex_markers} if stores_vertex_markers else {}
         if key == "gmsh":
-            written += writer(stem + ext, *arrays, cell_names=cell_names, face_names=face_names)
-        else:
-            written += writer(stem + ext, *arrays)
+            extra.update(cell_names=cell_names, face_names=face_names)
+        written += writer(stem + ext, *arrays, **extra)
     return written

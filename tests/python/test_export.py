@@ -25,19 +25,37 @@ def expected(mesh):
     return cells, faces
 
 
+def marked_vertices(mesh):
+    """{vertex coordinates: marker} of the vertices with a marker other than 0."""
+    return {tuple(float(x) for x in p): int(m) for p, m in zip(mesh["vertices"], mesh["vertex_markers"]) if m != 0}
+
+
 def args(mesh):
     return (mesh["vertices"], mesh["cells"], mesh["cell_markers"], mesh["faces"], mesh["face_markers"])
+
+
+def vargs(mesh):
+    """args with the vertex markers, for the writers that store them."""
+    return args(mesh) + (mesh["vertex_markers"],)
+
+
+def point_markers(points, values):
+    return {tuple(float(x) for x in p): int(v) for p, v in zip(points, values)}
 
 
 def test_mesh_has_unmarked_and_interface_faces(mesh):
     fm = mesh["face_markers"]
     assert (fm == 0).sum() == 1 and (fm == 20).sum() > 0 and (fm == 21).sum() == 5
+    # Vertex markers: the box corners 10 (the unmarked face's corners are on marked faces too), the sphere's
+    # vertices 21 on the five 21-faces (the larger marker wins), 20 elsewhere; interior vertices 0.
+    vm = mesh["vertex_markers"]
+    assert set(np.unique(vm)) == {0, 10, 20, 21} and (vm == 10).sum() == 8
 
 
 def test_dolfin_xml_legacy_dolfin(mesh, tmp_path):
     dolfin = pytest.importorskip("dolfin")
     path = str(tmp_path / "m.xml")
-    assert _core.write_dolfin_xml(path, *args(mesh)) == [path]
+    assert _core.write_dolfin_xml(path, *vargs(mesh)) == [path]
     text = open(path).read()
     x = repr(float(mesh["vertices"][40][0]))
     assert f'x="{x}"' in text  # full precision (shortest repr of the double)
@@ -59,6 +77,12 @@ def test_dolfin_xml_legacy_dolfin(mesh, tmp_path):
     vals = mf.array()
     assert sorted(vals[list(fm.keys())].tolist()) == sorted(want_faces.values())
 
+    # Vertex markers: mesh value collection dim 0, read into the domains and a vertex MeshFunction.
+    vm = m.domains().markers(0)
+    assert {tuple(float(x) for x in V[v]): int(val) for v, val in vm.items()} == marked_vertices(mesh)
+    vf = dolfin.MeshFunction("size_t", m, 0, m.domains()).array()
+    assert point_markers(V[list(vm.keys())], vf[list(vm.keys())]) == marked_vertices(mesh)
+
 
 def test_xdmf_dolfinx(mesh, tmp_path):
     pytest.importorskip("dolfinx")
@@ -66,12 +90,14 @@ def test_xdmf_dolfinx(mesh, tmp_path):
     import dolfinx.io
     import dolfinx.mesh
     path = str(tmp_path / "m.xdmf")
-    assert _core.write_xdmf(path, *args(mesh)) == [path, str(tmp_path / "m.h5")]
+    assert _core.write_xdmf(path, *vargs(mesh)) == [path, str(tmp_path / "m.h5")]
     with dolfinx.io.XDMFFile(MPI.COMM_WORLD, path, "r") as f:
         m = f.read_mesh(name="mesh")
         m.topology.create_connectivity(2, 3)
+        m.topology.create_connectivity(0, 3)
         ct = f.read_meshtags(m, name="cell_tags")
         ft = f.read_meshtags(m, name="facet_tags")
+        vt = f.read_meshtags(m, name="vertex_tags")
     assert m.geometry.x.shape[0] == len(mesh["vertices"])
     assert m.topology.index_map(3).size_local == len(mesh["cells"])
     X = m.geometry.x
@@ -88,15 +114,19 @@ def test_xdmf_dolfinx(mesh, tmp_path):
     f2v = m.topology.connectivity(2, 0)
     got_faces = {coord_key(X, v2node[f2v.links(f)]): int(v) for f, v in zip(ft.indices, ft.values)}
     assert len(ft.indices) == len(want_faces) and got_faces == want_faces
+    assert vt.dim == 0 and len(vt.indices) == len(marked_vertices(mesh))
+    assert point_markers(X[v2node[vt.indices]], vt.values) == marked_vertices(mesh)
 
 
 def test_vtu_meshio(mesh, tmp_path):
     import meshio
     path = str(tmp_path / "m.vtu")
-    paths = _core.write_vtu(path, *args(mesh))
+    paths = _core.write_vtu(path, *vargs(mesh))
     assert paths == [path, str(tmp_path / "m_faces.vtu")]
     m = meshio.read(path)
     assert len(m.points) == len(mesh["vertices"])
+    want_vertices = point_markers(mesh["vertices"], mesh["vertex_markers"])
+    assert point_markers(m.points, m.point_data["vertex_markers"]) == want_vertices
     tets = m.cells_dict["tetra"]
     assert len(tets) == len(mesh["cells"])
     want_cells, want_faces = expected(mesh)
@@ -106,13 +136,14 @@ def test_vtu_meshio(mesh, tmp_path):
     tris = f.cells_dict["triangle"]
     got = {coord_key(f.points, t): int(v) for t, v in zip(tris, f.cell_data_dict["face_markers"]["triangle"])}
     assert len(tris) == len(want_faces) and got == want_faces
+    assert point_markers(f.points, f.point_data["vertex_markers"]) == want_vertices
 
 
 def test_vtu_vtk(mesh, tmp_path):
     vtk = pytest.importorskip("vtk")
     from vtk.util.numpy_support import vtk_to_numpy
     path = str(tmp_path / "m.vtu")
-    _core.write_vtu(path, *args(mesh))
+    _core.write_vtu(path, *vargs(mesh))
     r = vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
@@ -120,6 +151,7 @@ def test_vtu_vtk(mesh, tmp_path):
     assert g.GetNumberOfPoints() == len(mesh["vertices"]) and g.GetNumberOfCells() == len(mesh["cells"])
     assert np.array_equal(vtk_to_numpy(g.GetCellData().GetArray("cell_markers")), mesh["cell_markers"])
     assert np.array_equal(vtk_to_numpy(g.GetPoints().GetData()), mesh["vertices"])
+    assert np.array_equal(vtk_to_numpy(g.GetPointData().GetArray("vertex_markers")), mesh["vertex_markers"])
 
 
 def test_gmsh_api_and_meshio(mesh, tmp_path):
@@ -168,15 +200,37 @@ def test_gmsh_negative_marker_error(mesh, tmp_path):
 def test_tetgen_meshio(mesh, tmp_path):
     import meshio
     base = str(tmp_path / "m")
-    assert _core.write_tetgen(base, *args(mesh)) == [base + ".node", base + ".ele", base + ".face"]
+    assert _core.write_tetgen(base, *vargs(mesh)) == [base + ".node", base + ".ele", base + ".face"]
     m = meshio.read(base + ".node", file_format="tetgen")
     assert np.array_equal(m.points, mesh["vertices"])
+    assert np.array_equal(m.point_data["tetgen:ref"], mesh["vertex_markers"])  # the .node boundary marker
     assert np.array_equal(m.cells_dict["tetra"], mesh["cells"])
     # .ele attribute and .face markers (meshio does not read them): parse the documented columns.
     ele = np.loadtxt(base + ".ele", skiprows=2, dtype=np.int64)
     assert np.array_equal(ele[:, 5], mesh["cell_markers"])
     face = np.loadtxt(base + ".face", skiprows=2, dtype=np.int64)
     assert np.array_equal(face[:, 1:4], mesh["faces"]) and np.array_equal(face[:, 4], mesh["face_markers"])
+
+
+def test_without_vertex_markers_no_vertex_data(mesh, tmp_path):
+    # vertex_markers omitted: no marker column, no point data, no vertex collection or tags.
+    import meshio
+    base = str(tmp_path / "m")
+    _core.write_tetgen(base, *args(mesh))
+    assert open(base + ".node").read().split("\n")[1] == f"{len(mesh['vertices'])} 3 0 0"
+    _core.write_vtu(base + ".vtu", *args(mesh))
+    assert "vertex_markers" not in meshio.read(base + ".vtu").point_data
+    _core.write_dolfin_xml(base + ".xml", *args(mesh))
+    assert 'dim="0"' not in open(base + ".xml").read()
+    _core.write_xdmf(base + ".xdmf", *args(mesh))
+    assert "vertex_tags" not in open(base + ".xdmf").read()
+
+
+def test_gmsh_and_comsol_refuse_vertex_markers(mesh, tmp_path):
+    for writer, name in ((_core.write_gmsh, "m.msh"), (_core.write_comsol_mphtxt, "m.mphtxt")):
+        with pytest.raises(TypeError, match="does not write vertex markers"):
+            writer(str(tmp_path / name), *args(mesh), vertex_markers=mesh["vertex_markers"])
+        assert not (tmp_path / name).exists()
 
 
 def test_comsol_mphtxt_structure(mesh, tmp_path):
@@ -236,3 +290,5 @@ def test_writer_errors(tmp_path, mesh):
         _core.write_xdmf(str(tmp_path / "no" / "x.xdmf"), *args(mesh))
     with pytest.raises(ValueError, match="cell_markers must be a"):
         _core.write_gmsh(str(tmp_path / "x.msh"), mesh["vertices"], mesh["cells"], mesh["cell_markers"][:3])
+    with pytest.raises(ValueError, match=r"vertex_markers must be a \(%d,\) array" % len(mesh["vertices"])):
+        _core.write_vtu(str(tmp_path / "x.vtu"), *args(mesh), vertex_markers=mesh["vertex_markers"][:-1])

@@ -36,6 +36,55 @@ def test_nested_volumes_and_markers():
     assert st["tetgen_seconds"] > 0 and st["total_seconds"] >= st["tetgen_seconds"]
 
 
+def vertex_marker_groups(mesh):
+    """{marker: set of vertex coordinates}."""
+    groups = {}
+    for p, m in zip(mesh["vertices"], mesh["vertex_markers"]):
+        groups.setdefault(int(m), set()).add(tuple(float(x) for x in p))
+    return groups
+
+
+def coords(d, rows=None):
+    return {tuple(float(x) for x in d["V"][i]) for i in (range(len(d["V"])) if rows is None else rows)}
+
+
+@pytest.mark.parametrize("isolate", [True, False])
+def test_vertex_markers_nested_spheres(isolate):
+    # Inner sphere 20 inside outer sphere 10: with Y the surfaces get no Steiner points, so the vertices
+    # marked 20 / 10 are exactly the input vertices of each sphere; all others are interior (0).
+    outer, inner = icosphere((0, 0, 0), 2.0, 2, 10), icosphere((0.1, 0, 0), 1.0, 2, 20)
+    mesh = _core.tetrahedralize([dict(outer, marker=1), dict(inner, marker=2)], isolate=isolate)
+    vm = mesh["vertex_markers"]
+    assert vm.dtype == np.int32 and vm.shape == (len(mesh["vertices"]),)
+    groups = vertex_marker_groups(mesh)
+    assert set(groups) == {0, 10, 20}
+    assert groups[20] == coords(inner) and groups[10] == coords(outer)
+    assert np.count_nonzero(vm) == len(outer["V"]) + len(inner["V"])  # distinct surface vertices
+    interior = np.array(sorted(groups[0]))
+    assert (np.linalg.norm(interior, axis=1) < 2.0 - 1e-3).all()
+
+
+@pytest.mark.parametrize("isolate", [True, False])
+def test_vertex_markers_hole_and_meeting_markers(isolate):
+    # A hole's surface vertices carry its face marker; where the 5 faces marked 21 meet faces marked 20,
+    # the larger marker wins; the vertices of the unmarked box face are on marked faces too.
+    b = box((-2, -2, -2), (2, 2, 2), 10)
+    b["markers"][3] = 0
+    s = icosphere((0, 0, 0), 1.0, 1, 20)
+    s["markers"][:5] = 21
+    mesh = _core.tetrahedralize([dict(b, marker=1), dict(s, is_hole=True)], isolate=isolate)
+    groups = vertex_marker_groups(mesh)
+    on_21 = set(s["F"][:5].ravel().tolist())
+    assert groups[21] == coords(s, sorted(on_21))
+    assert groups[20] == coords(s, sorted(set(range(len(s["V"]))) - on_21))
+    assert groups[10] == coords(b)
+    # The unmarked-boundary value applies to vertices of unmarked faces only.
+    b["markers"][:] = 0
+    mesh = _core.tetrahedralize([dict(b, marker=1), dict(s, is_hole=True)], isolate=isolate,
+                                unmarked_boundary_vertex_marker=99)
+    assert vertex_marker_groups(mesh)[99] == coords(b)
+
+
 def test_hole_gets_no_tets():
     b, s = box((-2, -2, -2), (2, 2, 2)), icosphere((0, 0, 0), 1.0, 1)
     mesh = _core.tetrahedralize([dict(b, marker=3), dict(s, is_hole=True)])

@@ -57,6 +57,34 @@ def test_two_regions_volumes_and_markers(inputs):
     assert stats["num_regions"] == 2 and stats["num_holes"] == 0
 
 
+def test_vertex_markers_of_the_tet_mesh(inputs):
+    # TetMesh.vertex_markers: the box corners 10, the sphere's vertices 21 on its 21-faces (the larger
+    # marker wins over 20), 20 elsewhere on the sphere, interior vertices 0.
+    b, s = inputs
+    mesh, _ = pygamer.tetrahedralize([surface(b, 1), surface(s, 2)])
+    vm = mesh.vertex_markers
+    assert vm.dtype == np.int32 and vm.shape == (mesh.n_vertices,)
+    got = {tuple(p): int(m) for p, m in zip(mesh.vertices.tolist(), vm) if m}
+    on_21 = set(s["F"][:5].ravel().tolist())
+    want = {tuple(p): 10 for p in b["V"].tolist()}
+    want.update({tuple(p): 21 if i in on_21 else 20 for i, p in enumerate(s["V"].tolist())})
+    assert got == want
+
+
+def test_tet_mesh_from_arrays_vertex_markers():
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
+    T = np.array([[0, 1, 2, 3]])
+    m = pygamer.TetMesh.from_arrays(V, T, vertex_markers=[4, 0, -2, 7])
+    assert m.vertex_markers.tolist() == [4, 0, -2, 7]
+    assert pygamer.TetMesh.from_arrays(V, T).vertex_markers.tolist() == [0, 0, 0, 0]
+    with pytest.raises(ValueError, match=r"vertex_markers must have shape \(4,\) \(one per vertex\), got shape \(3,\)"):
+        pygamer.TetMesh.from_arrays(V, T, vertex_markers=[1, 2, 3])
+    with pytest.raises(ValueError, match="vertex_markers must be an integer array"):
+        pygamer.TetMesh.from_arrays(V, T, vertex_markers=[1.5, 2, 3, 4])
+    with pytest.raises(ValueError, match=r"vertex_markers row 2 \(vertex 2\) is 4294967296, which does not fit"):
+        pygamer.TetMesh.from_arrays(V, T, vertex_markers=np.array([1, 2, 2 ** 32, 4]))
+
+
 def test_hole_gets_no_tets_and_options_reach_tetgen(inputs):
     b, s = inputs
     mesh, stats = pygamer.tetrahedralize([surface(b, 3), surface(s, is_hole=True)],
@@ -129,6 +157,11 @@ def test_write_tet_every_format_read_back(inputs, tmp_path):
     got = {coord_key(f.points, t): int(k)
            for t, k in zip(f.cells_dict["triangle"], f.cell_data_dict["face_markers"]["triangle"])}
     assert got == face_markers(mesh)
+    # Vertex markers went to the formats that store them (VTU point data, the .node marker column).
+    assert np.array_equal(m.point_data["vertex_markers"], mesh.vertex_markers)
+    assert np.array_equal(meshio.read(stem + ".node", file_format="tetgen").point_data["tetgen:ref"],
+                          mesh.vertex_markers)
+    assert 'dim="0"' in open(stem + ".xml").read() and "vertex_tags" in open(stem + ".xdmf").read()
     g = meshio.read(stem + ".msh")
     assert len(g.cells_dict["tetra"]) == mesh.n_cells
     assert len(g.cells_dict["triangle"]) == len(mesh.faces)
