@@ -225,8 +225,9 @@ triangles (with boundary/interface markers), tetrahedra (with region markers).)d
                              "Marked triangles (boundary and interfaces), (k, 3) int32.")
       .def_property_readonly("face_markers", [](const TetMesh& t) { return int_array(to_arrays(t).face_markers); },
                              "Marker of each row of faces, (k,) int32 (never 0).")
-      .def_property_readonly("vertex_markers", [](const TetMesh& t) { return int_array(to_arrays(t).vertex_markers); },
-                             "Marker of each vertex, (n,) int32 (0 = unmarked; see docs/tetrahedralization.md).")
+      .def_property_readonly(
+          "vertex_markers", [](const TetMesh& t) { return int_array(to_arrays(t).vertex_markers); },
+          "Marker of each vertex, (n,) int32 (0 = unmarked; see docs/tetrahedralization.md).")
       .def_property_readonly("n_vertices", [](const TetMesh& t) { return t.size<0>(); })
       .def_property_readonly("n_edges", [](const TetMesh& t) { return t.size<1>(); })
       .def_property_readonly("n_faces", [](const TetMesh& t) { return t.size<2>(); })

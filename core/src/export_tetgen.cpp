@@ -12,7 +12,7 @@ std::vector<std::string> write_tetgen(const std::string& base, const TetArrays& 
   {
     detail::TextOut out(node);
     const bool markers = !m.vertex_markers.empty();
-    out << "# written by GAMer: <#points> <dimension> <#attributes> <boundary markers (0 or 1)>";
+    out << "# written by GAMer: <#points> <dimension> <#attributes> <#boundary markers>";
     out << (markers ? "; marker = vertex marker\n" : "\n");
     out.integer(m.vertices.size()) << (markers ? " 3 0 1\n" : " 3 0 0\n");
     for (std::size_t v = 0; v < m.vertices.size(); ++v) {

@@ -329,7 +329,8 @@ std::array<Index, 6> edge_nodes_of(const tetgenio& out, int c, const Tetrahedron
   const int* extra = out.tetrahedronlist + static_cast<std::size_t>(c) * out.numberofcorners + 4;
   std::array<Index, 6> result{};
   for (int e = 0; e < 6; ++e) {
-    const Vec3 mid = 0.5 * (point_of(out, int(cell[kEdgeNodeOrder[e][0]])) + point_of(out, int(cell[kEdgeNodeOrder[e][1]])));
+    const Vec3 mid =
+        0.5 * (point_of(out, int(cell[kEdgeNodeOrder[e][0]])) + point_of(out, int(cell[kEdgeNodeOrder[e][1]])));
     double best = 1e300;
     for (int k = 0; k < 6; ++k) {
       const double d = (point_of(out, extra[k]) - mid).squaredNorm();
