@@ -120,6 +120,7 @@ def test_same_result_as_core_call(inputs):
     assert np.array_equal(mesh.vertices, raw["vertices"])
     assert np.array_equal(mesh.cells, raw["cells"]) and np.array_equal(mesh.cell_markers,
                                                                         raw["cell_markers"])
+    assert np.array_equal(mesh.vertex_markers, raw["vertex_markers"])
 
 
 def test_errors_name_faces_and_arguments(inputs):
