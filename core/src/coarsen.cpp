@@ -44,7 +44,7 @@ double min_face_angle_deg(const SurfaceMesh& mesh) {
     any = true;
   });
   if (!any) return 180.0;
-  return std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180.0 / M_PI;
+  return std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
 }
 
 namespace {
@@ -115,7 +115,21 @@ std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
 constexpr double kRidgeCos = 0.90630778703665;  // cos 25 degrees
 // Coarsening never lowers the smallest angle below min(15 degrees, what it was): removals and the
 // local smoothing after them are refused where they would.
-constexpr double kAngleFloor = 15.0 * 3.14159265358979323846 / 180.0;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kAngleFloor = 15.0 * kPi / 180.0;
+// Sliver rounds per pass (each removes an independent set; they stop early when one removes nothing)
+// and the smallest gain (radians) of the smallest angle that justifies removing a sliver corner.
+constexpr int kSliverRounds = 8;
+constexpr double kSliverGain = 1e-3;
+
+// Largest corner cosine of a face (the cosine of its smallest angle).
+double max_corner_cosine(const SurfaceMesh& m, FaceId f) {
+  const auto p = corners(m, f);
+  const double a2 = (p[1] - p[2]).squaredNorm(), b2 = (p[2] - p[0]).squaredNorm(), c2 = (p[0] - p[1]).squaredNorm();
+  const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
+  if (!(a > 0 && b > 0 && c > 0)) return 1.0;
+  return std::max({(b2 + c2 - a2) / (2 * b * c), (a2 + c2 - b2) / (2 * a * c), (a2 + b2 - c2) / (2 * a * b)});
+}
 
 // Local smoothing after a pass: GAMer smooths the old 1-ring of each removed vertex with its
 // LST-damped angle-weighted move; smooth_vertices (smooth.h) is that move without flips. Masked
@@ -197,7 +211,62 @@ void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterat
   for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position = old_pos[i];  // give up: undo all
 }
 
-void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int smooth_iterations) {
+// Moves the link vertices of a filled hole along their normals so that the enclosed volume
+// changes by `amount` (first order: moving u by d changes it by d . C_u / 6, C_u the sum of its
+// faces' area vectors (b - a) x (c - a)), all by the same distance: removing a vertex from a curved
+// region cuts off a cap, and this gives the cap's volume back to the hole's rim. Masked vertices,
+// vertices on a marker interface or a boundary stay. Undone when a face would lose angle below
+// min(15 degrees, what it had) or turn over.
+void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
+                    const std::vector<bool>* mask) {
+  if (amount == 0) return;
+  std::vector<Index> moving;
+  std::vector<Vec3> normal;
+  double rate = 0;  // volume change per unit of distance
+  for (Index u : link) {
+    if (mask && !(*mask)[u]) continue;
+    Vec3 c = Vec3::Zero();
+    bool fixed = false;
+    m.for_each_up(VertexId(u), [&](EdgeId e) {
+      if (m.up_count(e) != 2) fixed = true;
+      m.for_each_up(e, [&](FaceId f) {
+        fixed = fixed || m.data(f).marker != marker;
+        c += face_area_vector(m, f);  // every face twice: half of it below
+      });
+    });
+    const double len = c.norm();
+    if (fixed || !(len > 0)) continue;
+    moving.push_back(u);
+    normal.push_back(c / len);
+    rate += 0.5 * len / 6.0;
+  }
+  if (moving.empty() || !(rate > 0)) return;
+  const double distance = amount / rate;
+  std::vector<FaceId> faces;
+  for (Index u : moving)
+    m.for_each_up(VertexId(u), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { faces.push_back(f); }); });
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  auto min_angle = [&](FaceId f) {
+    const auto a = face_angles(m, f);
+    return std::min({a[0], a[1], a[2]});
+  };
+  std::vector<double> floor(faces.size());
+  std::vector<Vec3> before(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    floor[i] = std::min(kAngleFloor, min_angle(faces[i]));
+    before[i] = face_area_vector(m, faces[i]);
+  }
+  for (std::size_t i = 0; i < moving.size(); ++i) m.data(VertexId(moving[i])).position += distance * normal[i];
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    if (min_angle(faces[i]) < floor[i] || !(face_area_vector(m, faces[i]).dot(before[i]) > 0)) {
+      for (std::size_t k = 0; k < moving.size(); ++k) m.data(VertexId(moving[k])).position -= distance * normal[k];
+      return;
+    }
+}
+
+void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int smooth_iterations,
+                   double sliver_angle) {
   if (!(rate > 0) || !std::isfinite(rate)) throw MeshError("coarsen: rate must be a positive number, got " + std::to_string(rate));
   if (!(dense_w >= 0) || !std::isfinite(dense_w))
     throw MeshError("coarsen: the dense weight must be >= 0, got " + std::to_string(dense_w));
@@ -208,12 +277,14 @@ void check_options(double rate, double dense_w, double flat_w, int rings, int it
   if (iterations < 0) throw MeshError("coarsen: iterations must be >= 0, got " + std::to_string(iterations));
   if (smooth_iterations < 0)
     throw MeshError("coarsen: smooth_iterations must be >= 0, got " + std::to_string(smooth_iterations));
+  if (!(sliver_angle >= 0 && sliver_angle < 60))
+    throw MeshError("coarsen: sliver_angle must be in [0, 60) degrees, got " + std::to_string(sliver_angle));
 }
 
 }  // namespace
 
 CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vector<bool>* mask) {
-  check_options(o.rate, o.dense_weight, o.flat_weight, o.rings, o.iterations, o.smooth_iterations);
+  check_options(o.rate, o.dense_weight, o.flat_weight, o.rings, o.iterations, o.smooth_iterations, o.sliver_angle);
   if (mask && mask->size() != mesh.capacity<0>())
     throw MeshError("coarsen: the mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex slots");
@@ -227,6 +298,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   const std::size_t cap = mesh.capacity<0>();  // coarsening never adds vertices
   std::vector<std::uint8_t> reason(cap, kNoReason);
   std::vector<double> crit(cap, 0.0);
+  std::vector<double> worst(cap, 0.0);  // sliver rounds: cosine of the smallest angle at a vertex
   std::vector<Index> candidates, affected;
   std::vector<Index> blocked(cap, 0);
   Index stamp = 0;
@@ -236,6 +308,72 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   PolygonInput poly;
   SmoothWorkspace smooth_ws;
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
+
+  const double sliver_cos = o.sliver_angle > 0 ? std::cos(o.sliver_angle * kPi / 180.0) : 1.0;
+  // Removes vertex vi if it may go and its hole has a valid re-triangulation that is good enough:
+  // for a criterion candidate no angle below min(15 degrees, the star's smallest), for a sliver
+  // candidate a smallest angle larger than the star's. Returns whether it was removed.
+  auto try_remove = [&](Index vi, bool sliver) -> bool {
+    const VertexId v(vi);
+    if (!mesh.alive(v)) return false;
+    if (mask && !(*mask)[vi]) {
+      if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::masked);
+      return false;
+    }
+    const std::uint8_t why = analyse_star(mesh, v, star);
+    if (why != kNoReason) {
+      if (!sliver) reason[vi] = why;
+      return false;
+    }
+    if (blocked[vi] == stamp) return false;  // a neighbour was removed in this pass: try next pass
+    const std::size_t n = star.link.size();
+    poly.points.resize(n);
+    poly.edge_normals.resize(n);
+    Vec3 ref = Vec3::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      poly.points[i] = position(mesh, star.link[i]);
+      const Vec3 a = face_area_vector(mesh, star.faces[i]);
+      ref += a;
+      const double len = a.norm();
+      poly.edge_normals[i] = len > 0 ? Vec3(a / len) : Vec3::Zero();
+    }
+    poly.reference_normal = ref.squaredNorm() > 0 ? Vec3(ref.normalized()) : Vec3::Zero();
+    poly.chord_allowed = [&](int i, int j) { return !mesh.find<1>({star.link[i], star.link[j]}).valid(); };
+    if (n == 3)
+      poly.triangle_allowed = [&](int i, int j, int k) {
+        return !mesh.find<2>({star.link[i], star.link[j], star.link[k]}).valid();
+      };
+    else
+      poly.triangle_allowed = nullptr;
+    const PolygonTriangulation tri = triangulate_polygon(poly, popt, &scratch);
+    if (!tri.ok) {
+      if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::no_valid_triangulation);
+      return false;
+    }
+    double star_min = sliver ? kPi : kAngleFloor;
+    for (FaceId f : star.faces) {
+      const auto a = face_angles(mesh, f);
+      star_min = std::min({star_min, a[0], a[1], a[2]});
+    }
+    if (sliver ? !(tri.min_angle > star_min + kSliverGain) : tri.min_angle < star_min) {
+      if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_lower_min_angle);
+      return false;
+    }
+    // Remove v and its star, then fill the link polygon with the common marker. With v as the
+    // origin the old star adds nothing to the signed volume, so the new faces' cones give its change.
+    const Vec3 x = position(mesh, v);
+    double change = 0;
+    for (const auto& t : tri.triangles)
+      change += (poly.points[t[0]] - x).dot((poly.points[t[1]] - x).cross(poly.points[t[2]] - x)) / 6.0;
+    mesh.for_each_up(v, [&](EdgeId e) { blocked[mesh.other_vertex(e, v).index] = stamp; });
+    mesh.remove(v);
+    for (const auto& t : tri.triangles)
+      mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
+    if (o.keep_volume) restore_volume(mesh, star.link, star.marker, -change, mask);
+    reason[vi] = kNoReason;
+    affected.insert(affected.end(), star.link.begin(), star.link.end());
+    return true;
+  };
 
   for (int pass = 0; pass < o.iterations; ++pass) {
     if (o.progress && !o.progress(double(pass) / o.iterations, "coarsen pass " + std::to_string(pass + 1))) {
@@ -270,62 +408,32 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
     ++stamp;
     affected.clear();
     std::size_t removed = 0;
-    for (Index vi : candidates) {
-      const VertexId v(vi);
-      if (mask && !(*mask)[vi]) {
-        reason[vi] = static_cast<std::uint8_t>(KeepReason::masked);
-        continue;
-      }
-      const std::uint8_t why = analyse_star(mesh, v, star);
-      if (why != kNoReason) {
-        reason[vi] = why;
-        continue;
-      }
-      if (blocked[vi] == stamp) continue;  // a neighbour was removed in this pass: try next pass
-      const std::size_t n = star.link.size();
-      poly.points.resize(n);
-      poly.edge_normals.resize(n);
-      Vec3 ref = Vec3::Zero();
-      for (std::size_t i = 0; i < n; ++i) {
-        poly.points[i] = position(mesh, star.link[i]);
-        const Vec3 a = face_area_vector(mesh, star.faces[i]);
-        ref += a;
-        const double len = a.norm();
-        poly.edge_normals[i] = len > 0 ? Vec3(a / len) : Vec3::Zero();
-      }
-      poly.reference_normal = ref.squaredNorm() > 0 ? Vec3(ref.normalized()) : Vec3::Zero();
-      poly.chord_allowed = [&](int i, int j) {
-        return !mesh.find<1>({star.link[i], star.link[j]}).valid();
-      };
-      if (n == 3)
-        poly.triangle_allowed = [&](int i, int j, int k) {
-          return !mesh.find<2>({star.link[i], star.link[j], star.link[k]}).valid();
-        };
-      else
-        poly.triangle_allowed = nullptr;
-      const PolygonTriangulation tri = triangulate_polygon(poly, popt, &scratch);
-      if (!tri.ok) {
-        reason[vi] = static_cast<std::uint8_t>(KeepReason::no_valid_triangulation);
-        continue;
-      }
-      // Coarsening must not make the mesh worse than min(15 degrees, what the star had).
-      double star_min = kAngleFloor;
-      for (FaceId f : star.faces) {
-        const auto a = face_angles(mesh, f);
-        star_min = std::min({star_min, a[0], a[1], a[2]});
-      }
-      if (tri.min_angle < star_min) {
-        reason[vi] = static_cast<std::uint8_t>(KeepReason::would_lower_min_angle);
-        continue;
-      }
-      // Remove v and its star, then fill the link polygon with the common marker.
-      mesh.for_each_up(v, [&](EdgeId e) { blocked[mesh.other_vertex(e, v).index] = stamp; });
-      mesh.remove(v);
-      for (const auto& t : tri.triangles)
-        mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
-      reason[vi] = kNoReason;
-      affected.insert(affected.end(), star.link.begin(), star.link.end());
-      ++removed;
+    for (Index vi : candidates) removed += try_remove(vi, false);
+    // Sliver rounds: the corners of faces with an angle below sliver_angle, worst face first, are
+    // removed where re-triangulating their hole raises the smallest angle there. Each round is an
+    // independent set like the pass; rounds repeat while they remove something.
+    for (int round = 0; sliver_cos < 1 && round < kSliverRounds; ++round) {
+      candidates.clear();
+      mesh.for_each<2>([&](FaceId f) {
+        const double c = max_corner_cosine(mesh, f);
+        if (!(c > sliver_cos)) return;
+        for (Index vi : mesh.vertices(f)) {
+          if (blocked[vi] == stamp) continue;
+          if (worst[vi] == 0) candidates.push_back(vi);  // first time in this round
+          worst[vi] = std::max(worst[vi], c);          // sort key: worst face first
+        }
+      });
+      if (candidates.empty()) break;
+      std::sort(candidates.begin(), candidates.end(), [&](Index a, Index b) {
+        return worst[a] != worst[b] ? worst[a] > worst[b] : a < b;
+      });
+      std::size_t round_removed = 0;
+      for (Index vi : candidates) round_removed += try_remove(vi, true);
+      for (Index vi : candidates) worst[vi] = 0;
+      removed += round_removed;
+      stats.sliver_vertices_removed += round_removed;
+      ++stamp;
+      if (round_removed == 0) break;
     }
     stats.removed_per_pass.push_back(removed);
     if (o.smooth_iterations > 0 && !affected.empty()) {
@@ -355,6 +463,8 @@ CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& d, cons
   o.flat_weight = 0;
   o.iterations = d.iterations;
   o.smooth_iterations = d.smooth_iterations;
+  o.sliver_angle = d.sliver_angle;
+  o.keep_volume = d.keep_volume;
   o.progress = d.progress;
   if (!(d.weight > 0)) throw MeshError("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
   return coarsen(mesh, o, mask);
@@ -368,6 +478,8 @@ CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& f, const 
   o.rings = f.rings;
   o.iterations = f.iterations;
   o.smooth_iterations = f.smooth_iterations;
+  o.sliver_angle = f.sliver_angle;
+  o.keep_volume = f.keep_volume;
   o.progress = f.progress;
   if (!(f.weight > 0)) throw MeshError("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
   return coarsen(mesh, o, mask);

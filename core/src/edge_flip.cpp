@@ -158,7 +158,11 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
       auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
       const int excess_change =
           2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
-      const double score = (min_after - min_before) - o.valence_weight * excess_change;
+      // A flip that rescues a poor quad (its smallest angle below keep_min_angle, raised by the flip)
+      // is scored by the angle gain alone: valence balance must not keep slivers. Its reverse would
+      // lower the angle below keep_min_angle again and is refused below, so flips cannot cycle.
+      const bool rescue = min_before < o.keep_min_angle && min_after > min_before;
+      const double score = (min_after - min_before) - (rescue ? 0.0 : o.valence_weight * excess_change);
       if (!(score > 1e-6)) continue;
       if (min_after < min_before && min_after < o.keep_min_angle) continue;
       if (cm.find<1>({q.p, q.n}).valid()) continue;  // would duplicate an edge

@@ -3,7 +3,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -18,16 +20,87 @@ namespace gamer {
 using namespace smooth_detail;
 
 namespace {
-// Total area of the faces of v with v placed at x.
-double local_area(const SurfaceMesh& m, Index v, const Vec3& x, const std::vector<Index>& faces) {
+
+// Total area of the faces [begin, end) of v with v placed at x.
+double local_area(const SurfaceMesh& m, Index v, const Vec3& x, const Index* begin, const Index* end) {
   double a = 0;
-  for (Index f : faces) {
+  for (const Index* f = begin; f != end; ++f) {
     Index p, q;
-    others(m.vertices(FaceId(f)), v, p, q);
+    others(m.vertices(FaceId(*f)), v, p, q);
     a += (position(m, p) - x).cross(position(m, q) - x).norm();
   }
   return 0.5 * a;
 }
+
+// Cosine of the smallest angle of a triangle from its squared sides: the smallest angle is opposite
+// the shortest side (law of sines), so one square root suffices. 1 for a degenerate triangle.
+inline double min_angle_cos(double a2, double b2, double c2) {
+  double s, u, w;
+  if (a2 <= b2 && a2 <= c2) s = a2, u = b2, w = c2;
+  else if (b2 <= c2) s = b2, u = a2, w = c2;
+  else s = c2, u = a2, w = b2;
+  const double d = std::sqrt(u * w);
+  return d > 0 ? std::min(1.0, (u + w - s) / (2 * d)) : 1.0;
+}
+
+// Whether every face [begin, end) of v, with v placed at x, has a smallest angle whose cosine is at
+// most `limit` (stops at the first that has not).
+bool angles_within(const SurfaceMesh& m, Index v, const Vec3& x, const Index* begin, const Index* end, double limit) {
+  for (const Index* f = begin; f != end; ++f) {
+    Index a, b;
+    others(m.vertices(FaceId(*f)), v, a, b);
+    const Vec3 &pa = position(m, a), &pb = position(m, b);
+    if (min_angle_cos((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()) > limit) return false;
+  }
+  return true;
+}
+
+// Everything normal smoothing keeps per face, in one record so that a face's data share cache
+// lines. The edge neighbours are built once per call (the topology does not change): entry k is
+// the face across the edge from corner k to corner k + 1, kInvalidIndex when that edge has no other
+// face or more than one, with the corner slot of that edge in the neighbour and +1 when the
+// neighbour runs the edge the other way (consistent orientation), -1 when the same way.
+struct FaceData {
+  Vec3 normal, average;  // unit normal; averaged unit normal
+  double area, min_cos;  // area; cosine of the smallest angle
+  double weight[3];      // e^{k n . n_neighbour} per edge
+  Index neighbour[3];
+  std::int8_t sign[3];
+  std::uint8_t slot[3];
+  FaceData() {}  // no zeroing: every field is written before it is read
+};
+
+void build_neighbours(const SurfaceMesh& m, const VertexFaces& vf, std::vector<FaceData>& fd) {
+  const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+  for (std::int64_t i = 0; i < nf; ++i) {
+    const FaceId f(static_cast<Index>(i));
+    if (!m.alive(f)) continue;
+    const Triangle& n = m.vertices(f);
+    FaceData& d = fd[i];
+    for (int k = 0; k < 3; ++k) {
+      const Index a = n[k], b = n[(k + 1) % 3];  // this face runs a -> b
+      int found = 0;
+      for (const Index* p = vf.begin(a); p != vf.end(a); ++p) {
+        if (*p == f.index) continue;
+        const Triangle& g = m.vertices(FaceId(*p));
+        const int ia = g[0] == a ? 0 : (g[1] == a ? 1 : 2);
+        std::int8_t sg;
+        int k2;
+        if (g[(ia + 2) % 3] == b) sg = 1, k2 = (ia + 2) % 3;  // g runs b -> a
+        else if (g[(ia + 1) % 3] == b) sg = -1, k2 = ia;      // g runs a -> b
+        else continue;
+        if (++found == 1) {
+          d.neighbour[k] = *p;
+          d.slot[k] = static_cast<std::uint8_t>(k2);
+          d.sign[k] = sg;
+        }
+      }
+      if (found != 1) d.neighbour[k] = kInvalidIndex;
+    }
+  }
+}
+
 }  // namespace
 
 void check_options(const NormalSmoothOptions& options) {
@@ -66,8 +139,9 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     });
     stats.free_vertices = movable.size();
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
-    std::vector<Vec3> normal(static_cast<std::size_t>(nf)), average(static_cast<std::size_t>(nf)), moved(movable.size());
-    std::vector<double> area(static_cast<std::size_t>(nf));
+    std::vector<FaceData> fd(static_cast<std::size_t>(nf));
+    build_neighbours(mesh, vf, fd);
+    std::vector<Vec3> moved(movable.size());
     std::vector<char> ok(movable.size()), ever(nv, 0);
     const SurfaceMesh& cm = mesh;
     for (int it = 0; it < options.iterations; ++it) {
@@ -75,48 +149,47 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
       for (std::int64_t i = 0; i < nf; ++i) {
         const FaceId f(static_cast<Index>(i));
         if (!cm.alive(f)) continue;
-        const Vec3 a = face_area_vector(cm, f);
+        const auto p = corners(cm, f);
+        const Vec3 a = area_vector(p[0], p[1], p[2]);
         const double l = a.norm();
-        area[i] = 0.5 * l;
-        normal[i] = l > 0 ? Vec3(a / l) : Vec3::Zero();
+        fd[i].area = 0.5 * l;
+        fd[i].normal = l > 0 ? Vec3(a / l) : Vec3::Zero();
+        fd[i].min_cos = min_angle_cos((p[1] - p[2]).squaredNorm(), (p[2] - p[0]).squaredNorm(), (p[0] - p[1]).squaredNorm());
       }
-      // Averaged normal of every face over its edge neighbours.
+      // Weight e^{k n_i . n_j} of every edge, computed once for its two face slots (by the face with
+      // the smaller handle, which alone writes both).
 #pragma omp parallel for schedule(static) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
-        const FaceId f(static_cast<Index>(i));
-        if (!cm.alive(f)) continue;
-        const Triangle& n = cm.vertices(f);
-        const Vec3& ni = normal[i];
-        Vec3 sum = Vec3::Zero();
+        if (!cm.alive(FaceId(static_cast<Index>(i)))) continue;
+        FaceData& d = fd[i];
         for (int k = 0; k < 3; ++k) {
-          const Index a = n[k], b = n[(k + 1) % 3];  // this face runs a -> b
-          for (const Index* p = vf.begin(a); p != vf.end(a); ++p) {
-            if (*p == f.index) continue;
-            const Triangle& g = cm.vertices(FaceId(*p));
-            Index x, y;
-            others(g, a, x, y);  // g = (a, x, y)
-            double sign;
-            if (y == b) sign = 1;        // g runs b -> a: consistent
-            else if (x == b) sign = -1;  // g runs a -> b: inconsistent, reverse its normal
-            else continue;
-            const Vec3 nj = sign * normal[*p];
-            sum += std::exp(options.anisotropy * ni.dot(nj)) * nj;
-          }
+          const Index j = d.neighbour[k];
+          if (j == kInvalidIndex || j < i) continue;
+          const double w = std::exp(options.anisotropy * d.sign[k] * d.normal.dot(fd[j].normal));
+          d.weight[k] = w;
+          fd[j].weight[d.slot[k]] = w;
         }
-        const double l = sum.norm();
-        average[i] = l > 0 ? Vec3(sum / l) : ni;
       }
-#pragma omp parallel if (nm > kParallelMin)
-      {
-      std::vector<Index> faces;
-#pragma omp for schedule(dynamic, 1024)
+      // Averaged normal of every face over its edge neighbours (reversed across an inconsistent edge).
+#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+      for (std::int64_t i = 0; i < nf; ++i) {
+        if (!cm.alive(FaceId(static_cast<Index>(i)))) continue;
+        FaceData& d = fd[i];
+        Vec3 sum = Vec3::Zero();
+        for (int k = 0; k < 3; ++k)
+          if (d.neighbour[k] != kInvalidIndex) sum += (d.weight[k] * d.sign[k]) * fd[d.neighbour[k]].normal;
+        const double l = sum.norm();
+        d.average = l > 0 ? Vec3(sum / l) : d.normal;
+      }
+#pragma omp parallel for schedule(dynamic, 1024) if (nm > kParallelMin)
       for (std::int64_t i = 0; i < nm; ++i) {
         const Index v = movable[i];
         const Vec3& x = position(cm, v);
         Vec3 acc = Vec3::Zero();
         double wsum = 0;
         for (const Index* p = vf.begin(v); p != vf.end(v); ++p) {
-          if (!(area[*p] > 0)) continue;
+          const FaceData& d = fd[*p];
+          if (!(d.area > 0)) continue;
           Index ia, ib;
           others(cm.vertices(FaceId(*p)), v, ia, ib);
           const Vec3 &A = position(cm, ia), &B = position(cm, ib);
@@ -124,17 +197,20 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
           const double la = axis.norm();
           if (!(la > 0)) continue;
           axis /= la;
-          const Vec3& u = normal[*p];
-          const Vec3 w = average[*p] - average[*p].dot(axis) * axis;
+          // Rotate x about the edge A-B by the angle that turns the face normal u (perpendicular to
+          // the axis) to w, the averaged normal projected onto the plane perpendicular to the axis:
+          // cos = u . w / |w|, sin = (u x w) . axis / |w| (Rodrigues' formula, no trigonometry).
+          const Vec3& u = d.normal;
+          const Vec3 w = d.average - d.average.dot(axis) * axis;
+          const double lw = w.norm();
           Vec3 rotated = x;
-          if (w.norm() > 1e-12) {
-            const double theta = std::atan2(u.cross(w).dot(axis), u.dot(w));
+          if (lw > 1e-12) {
+            const double c = u.dot(w) / lw, s = u.cross(w).dot(axis) / lw;
             const Vec3 r = x - A;
-            const double c = std::cos(theta), s = std::sin(theta);
-            rotated = A + c * r + s * axis.cross(r) + (1 - c) * axis.dot(r) * axis;  // Rodrigues
+            rotated = A + c * r + s * axis.cross(r) + (1 - c) * axis.dot(r) * axis;
           }
-          acc += area[*p] * rotated;
-          wsum += area[*p];
+          acc += d.area * rotated;
+          wsum += d.area;
         }
         ok[i] = wsum > 0;
         if (ok[i]) {
@@ -142,19 +218,22 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
           ok[i] = moved[i].allFinite();
         }
         if (ok[i] && options.guard) {
-          // Quality guard as in smooth_surface: the smallest angle around v must not get smaller.
-          faces.assign(vf.begin(v), vf.end(v));
-          const double before = local_max_cos(cm, v, x, faces), area0 = local_area(cm, v, x, faces);
+          // Quality guard as in smooth_surface: the smallest angle around v must not get smaller,
+          // nor its faces' area grow by more than 1 % (the values at x are the per-face ones).
+          double before = -1, area0 = 0;
+          for (const Index* p = vf.begin(v); p != vf.end(v); ++p) {
+            before = std::max(before, fd[*p].min_cos);
+            area0 += fd[*p].area;
+          }
           ok[i] = false;
           for (int attempt = 0; attempt < 3 && !ok[i]; ++attempt) {
-            if (local_max_cos(cm, v, moved[i], faces) <= before + 1e-12 &&
-                local_area(cm, v, moved[i], faces) <= 1.01 * area0)
+            if (angles_within(cm, v, moved[i], vf.begin(v), vf.end(v), before + 1e-12) &&
+                local_area(cm, v, moved[i], vf.begin(v), vf.end(v)) <= 1.01 * area0)
               ok[i] = true;
             else
               moved[i] = x + 0.5 * (moved[i] - x);
           }
         }
-      }
       }
       for (std::int64_t i = 0; i < nm; ++i) {
         if (!ok[i]) continue;

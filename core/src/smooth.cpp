@@ -52,6 +52,28 @@ AngleRange angle_range_degrees(const SurfaceMesh& mesh) {
   return {std::acos(max_cos) * kDeg, std::acos(min_cos) * kDeg};
 }
 
+SmallAngleFaces small_angle_faces(const SurfaceMesh& mesh, double angle, double pleat_angle) {
+  const double cos_pleat = std::cos(pleat_angle / kDeg), cos_small = std::cos(angle / kDeg);
+  std::vector<char> at_pleat(mesh.capacity<0>(), 0);
+  mesh.for_each<1>([&](EdgeId e) {
+    if (mesh.up_count(e) != 2) return;
+    const std::vector<FaceId> f = mesh.up(e);
+    const Vec3 a = face_area_vector(mesh, f[0]), b = face_area_vector(mesh, f[1]);
+    if (a.dot(b) < cos_pleat * a.norm() * b.norm())
+      for (Index v : mesh.vertices(e)) at_pleat[v] = 1;
+  });
+  SmallAngleFaces out;
+  mesh.for_each<2>([&](FaceId f) {
+    const auto p = corners(mesh, f);
+    if (!(max_corner_cos((p[1] - p[2]).squaredNorm(), (p[2] - p[0]).squaredNorm(), (p[0] - p[1]).squaredNorm()) > cos_small))
+      return;
+    ++out.below;
+    const auto& n = mesh.vertices(f);
+    if (at_pleat[n[0]] || at_pleat[n[1]] || at_pleat[n[2]]) ++out.at_pleat;
+  });
+  return out;
+}
+
 namespace {
 
 void check_rings(int rings, const char* where) {
@@ -159,7 +181,8 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         MoveScratch s;
         s.stamps = &stamps[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(dynamic, 1024)
-        for (std::int64_t i = 0; i < nm; ++i) ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight, s, moved[i]);
+        for (std::int64_t i = 0; i < nm; ++i) ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight,
+                                                                  options.keep_volume, s, moved[i]);
       }
       for (std::int64_t i = 0; i < nm; ++i) {
         if (!ok[i]) continue;
@@ -215,7 +238,8 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
   std::vector<Vec3> moved(list.size());
   std::vector<char> ok(list.size()), changed(list.size(), 0);
   for (int it = 0; it < options.iterations; ++it) {
-    for (std::size_t i = 0; i < list.size(); ++i) ok[i] = vertex_move(mesh, src, list[i], options.rings, options.noise_weight, s, moved[i]);
+    for (std::size_t i = 0; i < list.size(); ++i) ok[i] = vertex_move(mesh, src, list[i], options.rings, options.noise_weight, options.keep_volume, s,
+                                                                     moved[i]);
     for (std::size_t i = 0; i < list.size(); ++i) {
       if (!ok[i]) continue;
       Vec3& x = mesh.data(VertexId(list[i])).position;

@@ -286,12 +286,28 @@ inline double local_max_cos(const SurfaceMesh& m, Index v, const Vec3& x, const 
   return worst;
 }
 
+// True when a face of v's star, with v placed at x, turns against the star's area vector (the sum
+// of its faces' area vectors): the surface folds back on itself at v (a pleat or a spike).
+inline bool star_folded(const SurfaceMesh& m, Index v, const Vec3& x, const std::vector<Index>& faces) {
+  auto face_vector = [&](Index f) {
+    Index a, b;
+    others(m.vertices(FaceId(f)), v, a, b);
+    return Vec3((position(m, a) - x).cross(position(m, b) - x));
+  };
+  Vec3 area = Vec3::Zero();
+  for (Index f : faces) area += face_vector(f);
+  for (Index f : faces)
+    if (face_vector(f).dot(area) < 0) return true;
+  return false;
+}
+
 // The damped move of a free vertex v; false when v cannot move (not interior manifold, or no
 // information). new_position receives the moved position. noise_weight scales the normal part of
 // the bi-Laplacian term U(v) - mean U(s) added to the angle target (0: angle target only).
+// keep_volume takes the volume-changing component out of the damped angle move.
 template <class Source>
-bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, MoveScratch& s,
-                 Vec3& new_position) {
+bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, bool keep_volume,
+                 MoveScratch& s, Vec3& new_position) {
   s.faces.clear();
   src.for_each_face(m, v, [&](Index f) { s.faces.push_back(f); });
   neighbour_table(m, v, s.faces, s.table, s.seen);
@@ -303,18 +319,43 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
   const Vec3& x = position(m, v);
   Vec3 d = target - x;
   const SymmetricEigen eig = eigen_decreasing(lst(m, src, v, rings, s));
-  if (noise_weight != 0) {
-    // Normal part of the bi-Laplacian along the dominant LST direction (the surface normal).
-    Vec3 mean = Vec3::Zero();
-    for (const auto& e : s.table) mean += src.umbrella(m, e.s);
-    const Vec3 b = src.umbrella(m, v) - mean / double(s.table.size());
-    const Vec3 nv = eig.vectors.col(0);
-    d += noise_weight * nv.dot(b) * nv;
-  }
+  auto damped = [&](const Vec3& u) {
+    Vec3 out = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e = eig.vectors.col(k);
+      out += (e.dot(u) / (1.0 + std::max(eig.values[k], 0.0))) * e;
+    }
+    return out;
+  };
   Vec3 moved = x;
-  for (int k = 0; k < 3; ++k) {
-    const Vec3 e = eig.vectors.col(k);
-    moved += (e.dot(d) / (1.0 + std::max(eig.values[k], 0.0))) * e;
+  if (star_folded(m, v, x, s.seen)) {
+    // The LST cannot tell a pleat from a feature (its normals spread in every direction, so every
+    // direction is damped), and a folded star is no feature: move to the neighbours' centroid.
+    moved += src.umbrella(m, v);
+  } else {
+    Vec3 step = damped(d);
+    if (keep_volume) {
+      // Moving x by u changes the enclosed volume by u . A / 6, A = sum over the faces (x, a, b) of
+      // (a - x) x (b - x) (the other corners fixed). The angle move shrinks curved surfaces like a
+      // Laplacian; its component along A is taken out, so the local volume is kept to first order.
+      Vec3 area = Vec3::Zero();
+      for (Index f : s.seen) {
+        Index a, b;
+        others(m.vertices(FaceId(f)), v, a, b);
+        area += (position(m, a) - x).cross(position(m, b) - x);
+      }
+      const double a2 = area.squaredNorm();
+      if (a2 > 0) step -= (step.dot(area) / a2) * area;
+    }
+    if (noise_weight != 0) {
+      // Normal part of the bi-Laplacian along the dominant LST direction (the surface normal).
+      Vec3 mean = Vec3::Zero();
+      for (const auto& e : s.table) mean += src.umbrella(m, e.s);
+      const Vec3 b = src.umbrella(m, v) - mean / double(s.table.size());
+      const Vec3 nv = eig.vectors.col(0);
+      step += damped(noise_weight * nv.dot(b) * nv);
+    }
+    moved += step;
   }
   if (!moved.allFinite()) return false;
   // Quality guard: the smallest angle of the faces around v (neighbours where they are now) must not

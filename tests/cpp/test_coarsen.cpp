@@ -363,5 +363,76 @@ TEST(CoarsenDense, RefusesARemovalThatWouldLowerTheMinimumAngle) {
   }
 }
 
+
+// Icosphere level 3 with vertex 0 moved to 5 % of the way to a neighbour: its faces become
+// needles (angles of a few degrees) although no edge there is short enough for coarsen_dense.
+SurfaceMesh sphere_with_needle(Index& moved) {
+  SurfaceMesh m = surface_from_arrays(icosphere(3));
+  moved = 0;
+  const Index u = m.other_vertex(m.up(VertexId(0)).front(), VertexId(0)).index;
+  m.data(VertexId(0)).position = position(m, VertexId(u)) + 0.05 * (position(m, VertexId(0)) - position(m, VertexId(u)));
+  return m;
+}
+
+TEST(Coarsen, SliverCornersAreRemovedWhenThatRaisesTheAngle) {
+  Index moved;
+  SurfaceMesh m = sphere_with_needle(moved);
+  const testing::TopologySnapshot topo = testing::snapshot(m);
+  const double before = min_face_angle_deg(m);
+  ASSERT_LT(before, 5.0);
+  CoarsenDenseOptions o;
+  o.rate = 1e-9;  // no vertex meets the density criterion: only the sliver rounds remove
+  o.smooth_iterations = 0;
+  SurfaceMesh off = m;
+  o.sliver_angle = 0;
+  const CoarsenStats none = coarsen_dense(off, o);
+  EXPECT_EQ(none.vertices_after, none.vertices_before);
+  EXPECT_EQ(none.sliver_vertices_removed, 0u);
+  o.sliver_angle = 15;
+  const CoarsenStats st = coarsen_dense(m, o);
+  EXPECT_GE(st.sliver_vertices_removed, 1u);
+  EXPECT_EQ(st.vertices_before - st.vertices_after, st.sliver_vertices_removed);
+  testing::expect_topology_kept(m, topo);
+  // Removing one end of the needle's short edge leaves the regular icosphere's angles (> 50 deg).
+  EXPECT_GT(min_face_angle_deg(m), 15.0);
+  EXPECT_GT(st.min_angle_after_deg, before);
+}
+
+TEST(Coarsen, KeepVolumeGivesTheCutCapsBackToTheirRims) {
+  // Every removal on a convex surface cuts off a cap, so plain coarsening loses volume; with
+  // keep_volume the rims move out by the cap's volume (first order) and the loss mostly vanishes.
+  const SurfaceMesh sphere = surface_from_arrays(jittered_sphere(4, 0.002, 5));
+  const double vol0 = signed_volume(sphere);
+  CoarsenDenseOptions o;
+  o.iterations = 3;
+  SurfaceMesh plain = sphere, kept = sphere;
+  o.keep_volume = false;
+  const CoarsenStats a = coarsen_dense(plain, o);
+  o.keep_volume = true;
+  const CoarsenStats b = coarsen_dense(kept, o);
+  ASSERT_GT(a.vertices_before - a.vertices_after, 500u);
+  ASSERT_GT(b.vertices_before - b.vertices_after, 500u);
+  const double loss_plain = vol0 - signed_volume(plain), loss_kept = std::abs(vol0 - signed_volume(kept));
+  EXPECT_GT(loss_plain, 0);
+  EXPECT_LT(loss_kept, 0.25 * loss_plain);
+  EXPECT_NO_THROW(kept.validate());
+  EXPECT_GE(b.min_angle_after_deg + 1e-9, std::min(15.0, b.min_angle_before_deg));
+}
+
+TEST(Coarsen, SliverAngleOutOfRangeThrows) {
+  SurfaceMesh m = surface_from_arrays(icosphere(2));
+  CoarsenDenseOptions o;
+  for (double bad : {-1.0, 60.0, std::nan("")}) {
+    o.sliver_angle = bad;
+    try {
+      coarsen_dense(m, o);
+      ADD_FAILURE() << "no error for sliver_angle " << bad;
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("sliver_angle must be in [0, 60)"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(m.size<0>(), 162u);
+}
+
 }  // namespace
 }  // namespace gamer

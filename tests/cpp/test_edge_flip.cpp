@@ -232,3 +232,30 @@ TEST(EdgeFlip, SmoothingWithFlipsIsThreadIndependent) {
   EXPECT_TRUE(same_arrays(a, b));
   EXPECT_GT(sa.min_angle_after, sa.min_angle_before);
 }
+
+TEST(EdgeFlip, RescueFlipOfASliverIsNotBlockedByValence) {
+  // Thin rhombus a-b-p-n (long diagonal a-b, smallest angle atan(0.2) = 11.3 degrees) whose p and n
+  // already have valence 7 (a fan of five triangles each) and a, b valence 5 on the border: the flip
+  // to p-n (smallest angle 2 atan(0.2) = 22.6) raises the valence excess by 4 units, which at
+  // valence_weight 5 costs 20 degrees, more than it gains. Slivers go first: it is flipped anyway.
+  SurfaceArrays s;
+  s.vertices = {Vec3(-1, 0, 0), Vec3(1, 0, 0), Vec3(0, 0.2, 0), Vec3(0, -0.2, 0)};
+  for (int i = 1; i <= 5; ++i) s.vertices.push_back(Vec3(std::cos(i * M_PI / 6), 0.2 + std::sin(i * M_PI / 6), 0));
+  for (int i = 1; i <= 5; ++i) s.vertices.push_back(Vec3(-std::cos(i * M_PI / 6), -0.2 - std::sin(i * M_PI / 6), 0));
+  s.faces = {{0, 1, 2}, {1, 0, 3}, {2, 1, 4}, {2, 8, 0}, {3, 0, 9}, {3, 13, 1}};
+  for (Index i = 4; i < 8; ++i) s.faces.push_back({2, i, i + 1});
+  for (Index i = 9; i < 13; ++i) s.faces.push_back({3, i, i + 1});
+  SurfaceMesh m = surface_from_arrays(s);
+  ASSERT_EQ(m.up_count(VertexId(2)), 7u);
+  ASSERT_EQ(m.orientation().inconsistent_facets, 0u);
+  EdgeFlipOptions o;
+  o.valence_weight = 5;
+  const EdgeFlipStats st = flip_edges(m, o);
+  EXPECT_EQ(st.flipped, 1u);
+  EXPECT_TRUE(m.find<1>({2, 3}).valid());
+  EXPECT_NEAR(angle_range_degrees(m).min, 2 * std::atan(0.2) * 180 / M_PI, 1e-9);
+  // Above keep_min_angle the valence term still counts: at 10 degrees nothing is rescued.
+  SurfaceMesh kept = surface_from_arrays(s);
+  o.keep_min_angle = 10;
+  EXPECT_EQ(flip_edges(kept, o).flipped, 0u);
+}

@@ -325,3 +325,40 @@ TEST(Smooth, LocalSmoothingMatchesTheWholeMeshStep) {
   SurfaceMesh g = surface_from_arrays(grid(4, 4));
   EXPECT_EQ(smooth_vertices(g, {VertexId(0), VertexId(2)}), 0u);
 }
+
+TEST(Smooth, AFoldedStarIsUnfolded) {
+  // Vertex 0 of an icosphere pushed sideways past its neighbours: some of its faces turn inwards
+  // (a pleat). The damped move cannot undo that; the umbrella move of a folded star does.
+  SurfaceMesh m = surface_from_arrays(icosphere(2));
+  const Vec3 x = position(m, VertexId(0));
+  const Vec3 side = x.unitOrthogonal();
+  m.data(VertexId(0)).position = x + 1.2 * mean_edge_length(m) * side;
+  auto inward_faces = [&]() {
+    int n = 0;
+    m.for_each<2>([&](FaceId f) {
+      const auto c = corners(m, f);
+      n += face_area_vector(m, f).dot(c[0] + c[1] + c[2]) < 0;
+    });
+    return n;
+  };
+  ASSERT_GT(inward_faces(), 0);
+  const TopologySnapshot topo = snapshot(m);
+  SmoothOptions o;
+  o.iterations = 3;
+  smooth_surface(m, o);
+  EXPECT_EQ(inward_faces(), 0);
+  expect_topology_kept(m, topo);
+}
+
+TEST(Smooth, SmallAngleFacesCountsFacesAtPleats) {
+  SurfaceMesh m = surface_from_arrays(icosphere(2));
+  EXPECT_EQ(small_angle_faces(m).below, 0u);               // icosphere angles are above 50 degrees
+  EXPECT_EQ(small_angle_faces(m, 180.0).below, m.size<2>());
+  EXPECT_EQ(small_angle_faces(m, 180.0).at_pleat, 0u);     // neighbouring normals differ by ~10 degrees
+  // Push vertex 0 sideways past its neighbours: some of its faces turn over (a pleat).
+  const Vec3 x = position(m, VertexId(0));
+  m.data(VertexId(0)).position = x + 1.2 * mean_edge_length(m) * x.unitOrthogonal();
+  const SmallAngleFaces all = small_angle_faces(m, 180.0);
+  EXPECT_GE(all.at_pleat, m.up_count(VertexId(0)));  // at least the faces around vertex 0
+  EXPECT_LT(all.at_pleat, 40u);                       // and not far beyond its 2-ring
+}

@@ -56,3 +56,21 @@ INSTANTIATE_TEST_SUITE_P(CellMeshes, RealMesh,
                                            "cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj", "d001_dendrite.obj",
                                            "spines/mushroom_spine.stl", "spines/mushroom_spine_apparatus.stl",
                                            "bouton_1_scholl.obj"));
+
+TEST(SmoothReal, KeepVolumeKeepsTheVolumeOfTheCellMeshesCloser) {
+  // Measured on these meshes: the volume change of smoothing (10 iterations) with keep_volume is
+  // smaller than without (the projection takes out the inward pull of the angle move).
+  for (const char* name : {"spines/mushroom_spine_apparatus.stl", "cru_ttubule/single-TT.off", "bouton_1_scholl.obj"}) {
+    const SurfaceMesh input = surface_from_arrays(read_surface(data_dir() + "/cell_meshes/" + name));
+    const double v0 = signed_volume(input);
+    SmoothOptions o;
+    o.iterations = 10;
+    SurfaceMesh kept = input, plain = input;
+    smooth_surface(kept, o);
+    o.keep_volume = false;
+    smooth_surface(plain, o);
+    const double change_kept = std::abs(signed_volume(kept) / v0 - 1), change_plain = std::abs(signed_volume(plain) / v0 - 1);
+    std::printf("%s: volume change %.4f %% with keep_volume, %.4f %% without\n", name, 100 * change_kept, 100 * change_plain);
+    EXPECT_LT(change_kept, change_plain) << name;
+  }
+}

@@ -55,6 +55,9 @@ struct CoarsenOptions {
   int rings = 2;              // LST neighbourhood, 1..5 (flat criterion only)
   int iterations = 1;         // passes; each pass re-evaluates the criterion
   int smooth_iterations = 1;   // local smoothing steps of the holes' link vertices after each pass; 0 = none
+  double sliver_angle = 15.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
+                               // where that raises the smallest angle of their hole; 0 = off
+  bool keep_volume = true;     // give the volume a removal cuts off back to its hole's rim (see above)
   ProgressCallback progress;  // called once per pass; returning false throws Cancelled (mesh unchanged)
 };
 
@@ -64,6 +67,8 @@ struct CoarsenDenseOptions {
   double weight = 10;
   int iterations = 1;
   int smooth_iterations = 1;
+  double sliver_angle = 15.0;
+  bool keep_volume = true;
   ProgressCallback progress;
 };
 // GAMer's coarse_flat: defaults rate 0.016, weight 0.5.
@@ -73,6 +78,8 @@ struct CoarsenFlatOptions {
   int rings = 2;
   int iterations = 1;
   int smooth_iterations = 1;
+  double sliver_angle = 15.0;
+  bool keep_volume = true;
   ProgressCallback progress;
 };
 
@@ -80,6 +87,7 @@ struct CoarsenStats {
   std::size_t vertices_before = 0, vertices_after = 0;
   std::size_t faces_before = 0, faces_after = 0;
   std::vector<std::size_t> removed_per_pass;
+  std::size_t sliver_vertices_removed = 0;  // of those, removed in the sliver rounds
   double min_angle_before_deg = 0, min_angle_after_deg = 0;  // over the whole mesh
   // Vertices whose criterion was met (in the last pass that met it) but that were kept, with the
   // reason; handles of the mesh after the call (kept vertices keep their handles), sorted.

@@ -21,8 +21,10 @@
 // Among the allowed flips the ones with positive score are candidates:
 //   score = (min angle after - min angle before, degrees) - valence_weight * (valence excess change),
 // where the valence excess is the sum over a, b, p, n of (valence - target)^2, target 6 inside
-// and 4 on a boundary. A flip that lowers the local minimum angle must keep it at or above
-// keep_min_angle. The score of the reverse flip is the negative, so a pass never undoes itself.
+// and 4 on a boundary. A rescue flip, one that raises a local minimum angle below keep_min_angle,
+// is scored by the angle gain alone (valence balance must not keep a sliver). A flip that lowers
+// the local minimum angle must keep it at or above keep_min_angle, so neither a valence flip nor
+// the reverse of a rescue flip is undone by a later one.
 // Candidates are taken by decreasing score (ties by edge handle), skipping any whose quad shares a
 // vertex with a quad already taken: the taken flips are independent, so their order does not
 // matter, and the result is the same for any number of threads.

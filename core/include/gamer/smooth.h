@@ -20,7 +20,15 @@
 //   with n the angle-weighted vertex normal and B = U(x) - mean over neighbours s of U(s), U the
 //   umbrella vector (neighbour centroid minus vertex); this discrete bi-Laplacian removes normal
 //   noise (spikes) but leaves constant curvature alone, so spheres and cylinders do not shrink.
-//   (2) quality guard: if the move would make the smallest angle of the faces around x smaller
+//   (2) volume: with keep_volume the damped angle move loses its component along A = sum over the
+//   faces (x, a, b) of (a - x) x (b - x): moving x by d changes the enclosed volume by d . A / 6, so
+//   the angle move (which, like a Laplacian, shrinks curved surfaces) keeps the local volume to first
+//   order; the noise term is not projected (it is what removes normal noise).
+//   (3) pleats: when a face of x's star turns against the star's area vector (the surface folds
+//   back on itself there: a pleat or a spike), the LST cannot tell it from a feature (its normals
+//   spread in every direction, so every direction is damped); such a vertex moves to its
+//   neighbours' centroid instead (umbrella move), without damping or volume projection.
+//   (4) quality guard: if the move would make the smallest angle of the faces around x smaller
 //   (neighbours where they are), it is halved, then halved again, else dropped.
 // Fixed vertices: boundary vertices (on an edge with one face), non-manifold vertices (on an edge
 // with three or more faces, or a pinch / bow-tie), isolated vertices, vertices not selected by the
@@ -44,6 +52,7 @@ struct SmoothOptions {
   int iterations = 6;            // smoothing iterations (vertex pass + flip pass each), >= 0
   int rings = 2;                 // LST neighbourhood: faces of the (rings-1)-ring, 1..5
   double noise_weight = 1.0;     // normal noise term added to the target (see above), 0..2; 0 = GAMer's
+  bool keep_volume = true;       // take the volume-changing part out of the angle move (see above); false = GAMer's
   bool flip_edges = true;        // run the edge-flip pass in every iteration
   bool preserve_ridges = false;  // keep sharp edges: no flips across them, their vertices fixed
   double ridge_angle = 60.0;     // degrees between face normals above which an edge is sharp, (0, 180)
@@ -84,6 +93,7 @@ struct VertexSmoothOptions {
   int iterations = 1;         // Jacobi steps, >= 0
   int rings = 2;              // LST neighbourhood as in SmoothOptions, 1..5
   double noise_weight = 1.0;  // as in SmoothOptions, 0..2
+  bool keep_volume = true;    // as in SmoothOptions
 };
 
 // Scratch memory reused across calls (visit stamps sized to the mesh); pass one when calling often.
@@ -107,5 +117,15 @@ struct AngleRange {
   double min = 0, max = 0;
 };
 AngleRange angle_range_degrees(const SurfaceMesh& mesh);
+
+// Faces with an angle below `angle` degrees, and how many of them touch a pleat: share a vertex with
+// an edge of two faces whose normals differ by more than `pleat_angle` degrees, where the surface
+// folds back on itself. Smoothing that keeps the shape leaves such folds in place (their angles are
+// what remains below 15 degrees on the cell meshes after the conditioning pipeline).
+struct SmallAngleFaces {
+  std::size_t below = 0;     // faces with an angle below `angle`
+  std::size_t at_pleat = 0;  // of those, faces touching a pleat
+};
+SmallAngleFaces small_angle_faces(const SurfaceMesh& mesh, double angle = 15.0, double pleat_angle = 120.0);
 
 }  // namespace gamer
