@@ -70,6 +70,54 @@ void check_options(const EdgeFlipOptions& o, const std::string& where) {
     fail("max_area_growth must be finite and >= 0, got " + std::to_string(o.max_area_growth));
 }
 
+namespace {
+
+// Class of v from its distinct faces (other corners a[i], b[i], i < n), as classify() of
+// smooth_detail.h but without building tables: every neighbour must be a corner of at most two
+// faces, exactly none or two of one (the ends of an open fan), and walking from face to face across
+// the shared neighbours (from an end, if any) must reach all faces. Orientation is not looked at.
+// Returns false when n is too large for the fixed scratch (the caller then uses classify()).
+constexpr int kFanMax = 32;
+bool classify_fan(const Index* a, const Index* b, int n, std::uint8_t& out) {
+  if (n > kFanMax) return false;
+  auto count = [&](Index u) {
+    int c = 0;
+    for (int i = 0; i < n; ++i) c += (a[i] == u) + (b[i] == u);
+    return c;
+  };
+  int ones = 0, start = 0;
+  Index from = a[0];  // the walk enters face `start` through `from`
+  for (int i = 0; i < n; ++i)
+    for (Index u : {a[i], b[i]}) {
+      const int c = count(u);
+      if (c > 2) {
+        out = kNonManifold;
+        return true;
+      }
+      if (c == 1 && ones++ == 0) start = i, from = u;  // a boundary fan is walked from one end
+    }
+  if (ones != 0 && ones != 2) {  // a fan has no end (closed) or two (open)
+    out = kNonManifold;
+    return true;
+  }
+  bool used[kFanMax] = {};
+  int face = start, steps = 0;
+  while (face >= 0 && !used[face]) {
+    used[face] = true;
+    ++steps;
+    const Index to = a[face] == from ? b[face] : a[face];
+    int next = -1;
+    for (int i = 0; i < n && next < 0; ++i)
+      if (!used[i] && (a[i] == to || b[i] == to)) next = i;
+    from = to;
+    face = next;
+  }
+  out = steps != n ? kNonManifold : (ones ? kBoundary : kInterior);
+  return true;
+}
+
+}  // namespace
+
 std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const VertexFaces& vf) {
   const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
   std::vector<std::uint8_t> cls(static_cast<std::size_t>(nv), kIsolated);
@@ -78,10 +126,16 @@ std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const VertexFa
     std::vector<NeighbourEntry> table;
     std::vector<Index> seen, queue;
     std::vector<char> reached;
+    Index a[kFanMax], b[kFanMax];
 #pragma omp for schedule(static)
     for (std::int64_t i = 0; i < nv; ++i) {
       const Index v = static_cast<Index>(i);
-      if (!m.alive(VertexId(v))) continue;
+      if (!m.alive(VertexId(v)) || vf.count(v) == 0) continue;
+      const int n = static_cast<int>(vf.count(v));
+      if (n <= kFanMax) {
+        for (int k = 0; k < n; ++k) others(m.vertices(FaceId(vf.begin(v)[k])), v, a[k], b[k]);
+        if (classify_fan(a, b, n, cls[i])) continue;
+      }
       struct Range {
         const Index *b, *e;
         const Index* begin() const { return b; }

@@ -55,51 +55,13 @@ bool angles_within(const SurfaceMesh& m, Index v, const Vec3& x, const Index* be
   return true;
 }
 
-// Everything normal smoothing keeps per face, in one record so that a face's data share cache
-// lines. The edge neighbours are built once per call (the topology does not change): entry k is
-// the face across the edge from corner k to corner k + 1, kInvalidIndex when that edge has no other
-// face or more than one, with the corner slot of that edge in the neighbour and +1 when the
-// neighbour runs the edge the other way (consistent orientation), -1 when the same way.
+// What normal smoothing keeps per face, in one 64-byte record (one cache line): the vertex pass
+// reads all of it for every face of a vertex.
 struct FaceData {
   Vec3 normal, average;  // unit normal; averaged unit normal
   double area, min_cos;  // area; cosine of the smallest angle
-  double weight[3];      // e^{k n . n_neighbour} per edge
-  Index neighbour[3];
-  std::int8_t sign[3];
-  std::uint8_t slot[3];
-  FaceData() {}  // no zeroing: every field is written before it is read
+  FaceData() {}          // no zeroing: every field is written before it is read
 };
-
-void build_neighbours(const SurfaceMesh& m, const VertexFaces& vf, std::vector<FaceData>& fd) {
-  const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-  for (std::int64_t i = 0; i < nf; ++i) {
-    const FaceId f(static_cast<Index>(i));
-    if (!m.alive(f)) continue;
-    const Triangle& n = m.vertices(f);
-    FaceData& d = fd[i];
-    for (int k = 0; k < 3; ++k) {
-      const Index a = n[k], b = n[(k + 1) % 3];  // this face runs a -> b
-      int found = 0;
-      for (const Index* p = vf.begin(a); p != vf.end(a); ++p) {
-        if (*p == f.index) continue;
-        const Triangle& g = m.vertices(FaceId(*p));
-        const int ia = g[0] == a ? 0 : (g[1] == a ? 1 : 2);
-        std::int8_t sg;
-        int k2;
-        if (g[(ia + 2) % 3] == b) sg = 1, k2 = (ia + 2) % 3;  // g runs b -> a
-        else if (g[(ia + 1) % 3] == b) sg = -1, k2 = ia;      // g runs a -> b
-        else continue;
-        if (++found == 1) {
-          d.neighbour[k] = *p;
-          d.slot[k] = static_cast<std::uint8_t>(k2);
-          d.sign[k] = sg;
-        }
-      }
-      if (found != 1) d.neighbour[k] = kInvalidIndex;
-    }
-  }
-}
 
 }  // namespace
 
@@ -140,7 +102,6 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     stats.free_vertices = movable.size();
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
     std::vector<FaceData> fd(static_cast<std::size_t>(nf));
-    build_neighbours(mesh, vf, fd);
     std::vector<Vec3> moved(movable.size());
     std::vector<char> ok(movable.size()), ever(nv, 0);
     const SurfaceMesh& cm = mesh;
@@ -156,28 +117,29 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
         fd[i].normal = l > 0 ? Vec3(a / l) : Vec3::Zero();
         fd[i].min_cos = min_angle_cos((p[1] - p[2]).squaredNorm(), (p[2] - p[0]).squaredNorm(), (p[0] - p[1]).squaredNorm());
       }
-      // Weight e^{k n_i . n_j} of every edge, computed once for its two face slots (by the face with
-      // the smaller handle, which alone writes both).
+      // Averaged normal of every face over its edge neighbours (found in the faces of the edge's
+      // first vertex; reversed across an inconsistent edge).
 #pragma omp parallel for schedule(static) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
-        if (!cm.alive(FaceId(static_cast<Index>(i)))) continue;
-        FaceData& d = fd[i];
-        for (int k = 0; k < 3; ++k) {
-          const Index j = d.neighbour[k];
-          if (j == kInvalidIndex || j < i) continue;
-          const double w = std::exp(options.anisotropy * d.sign[k] * d.normal.dot(fd[j].normal));
-          d.weight[k] = w;
-          fd[j].weight[d.slot[k]] = w;
-        }
-      }
-      // Averaged normal of every face over its edge neighbours (reversed across an inconsistent edge).
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
-      for (std::int64_t i = 0; i < nf; ++i) {
-        if (!cm.alive(FaceId(static_cast<Index>(i)))) continue;
+        const FaceId f(static_cast<Index>(i));
+        if (!cm.alive(f)) continue;
+        const Triangle& n = cm.vertices(f);
         FaceData& d = fd[i];
         Vec3 sum = Vec3::Zero();
-        for (int k = 0; k < 3; ++k)
-          if (d.neighbour[k] != kInvalidIndex) sum += (d.weight[k] * d.sign[k]) * fd[d.neighbour[k]].normal;
+        for (int k = 0; k < 3; ++k) {
+          const Index a = n[k], b = n[(k + 1) % 3];  // this face runs a -> b
+          for (const Index* p = vf.begin(a); p != vf.end(a); ++p) {
+            if (*p == f.index) continue;
+            const Triangle& g = cm.vertices(FaceId(*p));
+            const int ia = g[0] == a ? 0 : (g[1] == a ? 1 : 2);
+            double sign;
+            if (g[(ia + 2) % 3] == b) sign = 1;        // g runs b -> a: consistent
+            else if (g[(ia + 1) % 3] == b) sign = -1;  // g runs a -> b: inconsistent, reverse its normal
+            else continue;
+            const double dot = sign * d.normal.dot(fd[*p].normal);
+            sum += (sign * std::exp(options.anisotropy * dot)) * fd[*p].normal;
+          }
+        }
         const double l = sum.norm();
         d.average = l > 0 ? Vec3(sum / l) : d.normal;
       }

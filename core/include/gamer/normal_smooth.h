@@ -9,6 +9,10 @@
 // does not depend on the number of threads or on vertex order); the rotation angle is that of the
 // averaged normal projected onto the plane the face normal can turn in; the mask is honoured;
 // neighbours across an inconsistently oriented edge count with their normal reversed.
+// Implementation: one 64-byte record per face (normal, averaged normal, area, smallest-angle
+// cosine, so the guard's "before" values are not recomputed per vertex); the rotation by
+// Rodrigues' formula from the cosine and sine of the angle (no trigonometric calls); the guard
+// takes one square root per face and stops at the first face that fails.
 // With guard, a move that would make the smallest angle of the vertex's faces smaller, or their
 // area more than 1 % larger, is halved (twice) or dropped, so slivers are not made worse and
 // sliver normals (which can point anywhere) cannot throw a vertex off the surface.
