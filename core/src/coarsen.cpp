@@ -217,50 +217,65 @@ void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterat
 // region cuts off a cap, and this gives the cap's volume back to the hole's rim. Masked vertices,
 // vertices on a marker interface or a boundary stay. Undone when a face would lose angle below
 // min(15 degrees, what it had) or turn over.
-void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
-                    const std::vector<bool>* mask) {
-  if (amount == 0) return;
+struct RestoreScratch {
   std::vector<Index> moving;
-  std::vector<Vec3> normal;
+  std::vector<Vec3> normal, before;
+  std::vector<FaceId> faces;
+  std::vector<double> floor_cos;
+};
+
+void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
+                    const std::vector<bool>* mask, RestoreScratch& r) {
+  if (amount == 0) return;
+  r.moving.clear();
+  r.normal.clear();
+  r.faces.clear();
   double rate = 0;  // volume change per unit of distance
   for (Index u : link) {
     if (mask && !(*mask)[u]) continue;
     Vec3 c = Vec3::Zero();
     bool fixed = false;
+    const std::size_t first = r.faces.size();
     m.for_each_up(VertexId(u), [&](EdgeId e) {
-      if (m.up_count(e) != 2) fixed = true;
+      const Index w = m.other_vertex(e, VertexId(u)).index;
+      int count = 0;
       m.for_each_up(e, [&](FaceId f) {
+        ++count;
         fixed = fixed || m.data(f).marker != marker;
-        c += face_area_vector(m, f);  // every face twice: half of it below
+        const auto& n = m.vertices(f);
+        const int i = n[0] == u ? 0 : (n[1] == u ? 1 : 2);
+        if (n[(i + 1) % 3] != w) return;  // each face of u once: through the edge to its next corner
+        c += face_area_vector(m, f);
+        r.faces.push_back(f);
       });
+      fixed = fixed || count != 2;
     });
     const double len = c.norm();
-    if (fixed || !(len > 0)) continue;
-    moving.push_back(u);
-    normal.push_back(c / len);
-    rate += 0.5 * len / 6.0;
+    if (fixed || !(len > 0)) {
+      r.faces.resize(first);
+      continue;
+    }
+    r.moving.push_back(u);
+    r.normal.push_back(c / len);
+    rate += len / 6.0;
   }
-  if (moving.empty() || !(rate > 0)) return;
+  if (r.moving.empty() || !(rate > 0)) return;
   const double distance = amount / rate;
-  std::vector<FaceId> faces;
-  for (Index u : moving)
-    m.for_each_up(VertexId(u), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { faces.push_back(f); }); });
-  std::sort(faces.begin(), faces.end());
-  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-  auto min_angle = [&](FaceId f) {
-    const auto a = face_angles(m, f);
-    return std::min({a[0], a[1], a[2]});
-  };
-  std::vector<double> floor(faces.size());
-  std::vector<Vec3> before(faces.size());
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    floor[i] = std::min(kAngleFloor, min_angle(faces[i]));
-    before[i] = face_area_vector(m, faces[i]);
+  // A face at two rim vertices is listed twice; checking it twice is cheaper than sorting.
+  // Cosine form of the angle floor: the smallest angle may not fall below min(15 degrees, its own).
+  const double cos_floor = std::cos(kAngleFloor);
+  r.floor_cos.resize(r.faces.size());
+  r.before.resize(r.faces.size());
+  for (std::size_t i = 0; i < r.faces.size(); ++i) {
+    r.floor_cos[i] = std::max(cos_floor, max_corner_cosine(m, r.faces[i]));
+    r.before[i] = face_area_vector(m, r.faces[i]);
   }
-  for (std::size_t i = 0; i < moving.size(); ++i) m.data(VertexId(moving[i])).position += distance * normal[i];
-  for (std::size_t i = 0; i < faces.size(); ++i)
-    if (min_angle(faces[i]) < floor[i] || !(face_area_vector(m, faces[i]).dot(before[i]) > 0)) {
-      for (std::size_t k = 0; k < moving.size(); ++k) m.data(VertexId(moving[k])).position -= distance * normal[k];
+  for (std::size_t i = 0; i < r.moving.size(); ++i) m.data(VertexId(r.moving[i])).position += distance * r.normal[i];
+  for (std::size_t i = 0; i < r.faces.size(); ++i)
+    if (max_corner_cosine(m, r.faces[i]) > r.floor_cos[i] + 1e-12 ||
+        !(face_area_vector(m, r.faces[i]).dot(r.before[i]) > 0)) {
+      for (std::size_t k = 0; k < r.moving.size(); ++k)
+        m.data(VertexId(r.moving[k])).position -= distance * r.normal[k];
       return;
     }
 }
@@ -299,7 +314,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   std::vector<std::uint8_t> reason(cap, kNoReason);
   std::vector<double> crit(cap, 0.0);
   std::vector<double> worst(cap, 0.0);  // sliver rounds: cosine of the smallest angle at a vertex
-  std::vector<Index> candidates, affected;
+  std::vector<Index> candidates, affected, touched;
   std::vector<Index> blocked(cap, 0);
   Index stamp = 0;
   StarInfo star;
@@ -307,6 +322,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   PolygonTriangulationScratch scratch;
   PolygonInput poly;
   SmoothWorkspace smooth_ws;
+  RestoreScratch restore;
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
 
   const double sliver_cos = o.sliver_angle > 0 ? std::cos(o.sliver_angle * kPi / 180.0) : 1.0;
@@ -369,7 +385,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
     mesh.remove(v);
     for (const auto& t : tri.triangles)
       mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
-    if (o.keep_volume) restore_volume(mesh, star.link, star.marker, -change, mask);
+    if (o.keep_volume) restore_volume(mesh, star.link, star.marker, -change, mask, restore);
     reason[vi] = kNoReason;
     affected.insert(affected.end(), star.link.begin(), star.link.end());
     return true;
@@ -411,22 +427,33 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
     for (Index vi : candidates) removed += try_remove(vi, false);
     // Sliver rounds: the corners of faces with an angle below sliver_angle, worst face first, are
     // removed where re-triangulating their hole raises the smallest angle there. Each round is an
-    // independent set like the pass; rounds repeat while they remove something.
+    // independent set like the pass; rounds repeat while they remove something. The first round
+    // looks at every face, later ones only at the faces around the previous round's candidates and
+    // holes (elsewhere nothing changed).
+    auto consider = [&](FaceId f) {
+      const double c = max_corner_cosine(mesh, f);
+      if (!(c > sliver_cos)) return;
+      for (Index vi : mesh.vertices(f)) {
+        if (blocked[vi] == stamp) continue;
+        if (worst[vi] == 0) candidates.push_back(vi);  // first time in this round
+        worst[vi] = std::max(worst[vi], c);          // sort key: worst face first
+      }
+    };
+    touched.clear();
     for (int round = 0; sliver_cos < 1 && round < kSliverRounds; ++round) {
       candidates.clear();
-      mesh.for_each<2>([&](FaceId f) {
-        const double c = max_corner_cosine(mesh, f);
-        if (!(c > sliver_cos)) return;
-        for (Index vi : mesh.vertices(f)) {
-          if (blocked[vi] == stamp) continue;
-          if (worst[vi] == 0) candidates.push_back(vi);  // first time in this round
-          worst[vi] = std::max(worst[vi], c);          // sort key: worst face first
-        }
-      });
+      if (round == 0) {
+        mesh.for_each<2>(consider);
+      } else {
+        for (Index vi : touched)
+          if (mesh.alive(VertexId(vi)))
+            mesh.for_each_up(VertexId(vi), [&](EdgeId e) { mesh.for_each_up(e, consider); });
+      }
       if (candidates.empty()) break;
       std::sort(candidates.begin(), candidates.end(), [&](Index a, Index b) {
         return worst[a] != worst[b] ? worst[a] > worst[b] : a < b;
       });
+      const std::size_t holes_from = affected.size();
       std::size_t round_removed = 0;
       for (Index vi : candidates) round_removed += try_remove(vi, true);
       for (Index vi : candidates) worst[vi] = 0;
@@ -434,6 +461,8 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       stats.sliver_vertices_removed += round_removed;
       ++stamp;
       if (round_removed == 0) break;
+      touched.assign(candidates.begin(), candidates.end());
+      touched.insert(touched.end(), affected.begin() + static_cast<std::ptrdiff_t>(holes_from), affected.end());
     }
     stats.removed_per_pass.push_back(removed);
     if (o.smooth_iterations > 0 && !affected.empty()) {
