@@ -43,14 +43,22 @@ inline double min_angle_cos(double a2, double b2, double c2) {
   return d > 0 ? std::min(1.0, (u + w - s) / (2 * d)) : 1.0;
 }
 
+// A move may turn no face of its vertex by more than this (cosine of 30 degrees): one pass turns
+// faces by a few degrees, and larger turns fold the star onto itself (seen on a protein surface).
+constexpr double kMaxTurnCos = 0.86602540378443865;
+
 // Whether every face [begin, end) of v, with v placed at x, has a smallest angle whose cosine is at
-// most `limit` (stops at the first that has not).
-bool angles_within(const SurfaceMesh& m, Index v, const Vec3& x, const Index* begin, const Index* end, double limit) {
+// most `limit` and turns by at most 30 degrees from its normal in fd (stops at the first that fails).
+template <class FaceRecords>
+bool angles_within(const SurfaceMesh& m, Index v, const Vec3& x, const Index* begin, const Index* end, double limit,
+                   const FaceRecords& fd) {
   for (const Index* f = begin; f != end; ++f) {
     Index a, b;
     others(m.vertices(FaceId(*f)), v, a, b);
     const Vec3 &pa = position(m, a), &pb = position(m, b);
     if (min_angle_cos((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()) > limit) return false;
+    const Vec3 n = (pa - x).cross(pb - x);  // the face (v, a, b) keeps its orientation
+    if (!(n.dot(fd[*f].normal) >= kMaxTurnCos * n.norm())) return false;
   }
   return true;
 }
@@ -189,7 +197,7 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
           }
           ok[i] = false;
           for (int attempt = 0; attempt < 3 && !ok[i]; ++attempt) {
-            if (angles_within(cm, v, moved[i], vf.begin(v), vf.end(v), before + 1e-12) &&
+            if (angles_within(cm, v, moved[i], vf.begin(v), vf.end(v), before + 1e-12, fd) &&
                 local_area(cm, v, moved[i], vf.begin(v), vf.end(v)) <= 1.01 * area0)
               ok[i] = true;
             else

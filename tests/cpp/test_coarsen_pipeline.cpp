@@ -7,8 +7,9 @@
 // them; they come with the self-intersections of these segmentations). Smoothing that keeps the shape keeps such folds, and
 // coarsening refuses to re-triangulate across them (a new face would fold), so their few faces can
 // stay below 15 degrees. The test asserts that every face below 15 degrees touches a pleat, that
-// there are few of them (d001 17, bouton 23 of ~20,000 faces), that such meshes have pleats in the
-// input, and that the others (spines, both T-tubule meshes) end with no angle below 15 degrees.
+// there are few of them (d001 18 of 31,850 faces, bouton 23 of 19,852), that such meshes have
+// pleats in the input, and that the others (spines, both T-tubule meshes) end with no angle below
+// 15 degrees.
 // GAMER_PIPELINE_LOG=1 prints the statistics (bench_pipeline prints the table of the docs).
 #include <gtest/gtest.h>
 

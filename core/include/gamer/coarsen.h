@@ -22,6 +22,17 @@
 // (sharp edges and interface curves are kept exactly); a face the move would fold has its corners
 // put back.
 //
+// Sliver rounds (sliver_angle > 0): after the criterion candidates of a pass, the corners of faces
+// with an angle below sliver_angle are tried, worst face first, in rounds of independent sets (at
+// most 8 per pass, each after the first looking only around the previous one), and removed where
+// the best re-triangulation of the hole has a larger smallest angle than the hole's faces: slivers
+// that moving vertices cannot repair (needles lose an end of their short edge, caps their apex).
+// Volume (keep_volume): a removal changes the enclosed volume by the signed volume of the new
+// faces' cones from the removed vertex (exact; a cap is cut off where the surface is curved); the
+// hole's rim vertices then move along their normals by the distance that gives it back to first
+// order (moving u by d changes the volume by d . C_u / 6, C_u the sum of its faces' area vectors).
+// Masked, marker-interface and boundary rim vertices stay; the move is undone if a face would drop
+// below min(15 degrees, its smallest angle) or turn over.
 // What is never removed (and why, reported per vertex among the candidates whose criterion was met):
 //   boundary (on an edge with one face), nonmanifold (an edge with 3+ faces, or a pinched star),
 //   marker_interface (incident faces carry different markers: removal would merge regions; a kept

@@ -13,9 +13,10 @@
 // cosine, so the guard's "before" values are not recomputed per vertex); the rotation by
 // Rodrigues' formula from the cosine and sine of the angle (no trigonometric calls); the guard
 // takes one square root per face and stops at the first face that fails.
-// With guard, a move that would make the smallest angle of the vertex's faces smaller, or their
-// area more than 1 % larger, is halved (twice) or dropped, so slivers are not made worse and
-// sliver normals (which can point anywhere) cannot throw a vertex off the surface.
+// With guard, a move that would make the smallest angle of the vertex's faces smaller, their area
+// more than 1 % larger, or turn one of them by more than 30 degrees, is halved (twice) or dropped,
+// so slivers are not made worse, sliver normals (which can point anywhere) cannot throw a vertex
+// off the surface, and a star cannot fold onto itself (one pass turns faces by a few degrees).
 // Fixed vertices: boundary, non-manifold, isolated and unselected ones.
 #include <cstddef>
 #include <vector>
@@ -28,8 +29,9 @@ namespace gamer {
 struct NormalSmoothOptions {
   double anisotropy = 1.0;  // k in e^{k n_i.n_j}; 0 = plain average; >= 0
   int iterations = 1;       // passes, >= 0
-  bool guard = true;        // a move may not shrink the smallest angle around its vertex nor grow
-                            // its faces' area by over 1 % (else half, a quarter, or no move);
+  bool guard = true;        // a move may not shrink the smallest angle around its vertex, grow its
+                            // faces' area by over 1 % or turn one by over 30 degrees (else half,
+                            // a quarter, or no move);
                             // false = as the original
 };
 
