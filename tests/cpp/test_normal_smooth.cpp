@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "gamer/geometry.h"
 #include "gamer/normal_smooth.h"
@@ -158,4 +160,34 @@ TEST(NormalSmooth, ErrorsAndCancellation) {
   o.iterations = 0;
   EXPECT_EQ(normal_smooth(m, o).vertices_moved, 0u);
   EXPECT_TRUE(same_arrays(m, before));
+}
+
+TEST(NormalSmooth, GuardTurnsNoFaceByMoreThanThirtyDegrees) {
+  // A spiky sphere with only an independent set of vertices selected, so every face has at most
+  // one moving corner and its turn is exactly what the guard checked. Without the guard the
+  // rotations towards the averaged normals turn some faces further (and can fold a star).
+  const SurfaceArrays a = noisy_sphere(3, 0.25, 5);
+  const SurfaceMesh input = surface_from_arrays(a);
+  std::vector<bool> mask(input.capacity<0>(), false), blocked(input.capacity<0>(), false);
+  input.for_each<0>([&](VertexId v) {
+    if (blocked[v.index]) return;
+    mask[v.index] = true;
+    input.for_each_up(v, [&](EdgeId e) { blocked[input.other_vertex(e, v).index] = true; });
+  });
+  auto largest_turn = [&](const SurfaceMesh& m) {
+    double worst = 0;
+    m.for_each<2>([&](FaceId f) {
+      const double c = face_normal(m, f).dot(face_normal(input, f));
+      worst = std::max(worst, std::acos(std::clamp(c, -1.0, 1.0)) * 180 / kPi);
+    });
+    return worst;
+  };
+  SurfaceMesh guarded = input, free = input;
+  NormalSmoothOptions o;
+  const NormalSmoothStats st = normal_smooth(guarded, o, &mask);
+  EXPECT_GT(st.vertices_moved, 50u);
+  EXPECT_LE(largest_turn(guarded), 30.0 + 1e-6);
+  o.guard = false;
+  normal_smooth(free, o, &mask);
+  EXPECT_GT(largest_turn(free), 30.0);
 }
