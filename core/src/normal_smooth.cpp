@@ -58,7 +58,8 @@ bool angles_within(const SurfaceMesh& m, Index v, const Vec3& x, const Index* be
     const Vec3 &pa = position(m, a), &pb = position(m, b);
     if (min_angle_cos((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()) > limit) return false;
     const Vec3 n = (pa - x).cross(pb - x);  // the face (v, a, b) keeps its orientation
-    if (!(n.dot(fd[*f].normal) >= kMaxTurnCos * n.norm())) return false;
+    const double along = n.dot(fd[*f].normal);  // |n| cos(turn), compared squared (no root)
+    if (!(along > 0 && along * along >= kMaxTurnCos * kMaxTurnCos * n.squaredNorm())) return false;
   }
   return true;
 }
