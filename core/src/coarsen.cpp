@@ -122,13 +122,17 @@ constexpr double kAngleFloor = 15.0 * kPi / 180.0;
 constexpr int kSliverRounds = 8;
 constexpr double kSliverGain = 1e-3;
 
-// Largest corner cosine of a face (the cosine of its smallest angle).
+// Cosine of the smallest angle of a face (1 when degenerate). The smallest angle is opposite the
+// shortest side (law of sines), so one square root suffices.
 double max_corner_cosine(const SurfaceMesh& m, FaceId f) {
   const auto p = corners(m, f);
   const double a2 = (p[1] - p[2]).squaredNorm(), b2 = (p[2] - p[0]).squaredNorm(), c2 = (p[0] - p[1]).squaredNorm();
-  const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
-  if (!(a > 0 && b > 0 && c > 0)) return 1.0;
-  return std::max({(b2 + c2 - a2) / (2 * b * c), (a2 + c2 - b2) / (2 * a * c), (a2 + b2 - c2) / (2 * a * b)});
+  double s, u, w;
+  if (a2 <= b2 && a2 <= c2) s = a2, u = b2, w = c2;
+  else if (b2 <= c2) s = b2, u = a2, w = c2;
+  else s = c2, u = a2, w = b2;
+  const double d = std::sqrt(u * w);
+  return d > 0 && s > 0 ? std::min(1.0, (u + w - s) / (2 * d)) : 1.0;
 }
 
 // Local smoothing after a pass: GAMer smooths the old 1-ring of each removed vertex with its
@@ -246,6 +250,9 @@ void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, 
         const int i = n[0] == u ? 0 : (n[1] == u ? 1 : 2);
         if (n[(i + 1) % 3] != w) return;  // each face of u once: through the edge to its next corner
         c += face_area_vector(m, f);
+        // A face already listed for an earlier rim vertex is checked once.
+        for (Index x : r.moving)
+          if (x == n[(i + 1) % 3] || x == n[(i + 2) % 3]) return;
         r.faces.push_back(f);
       });
       fixed = fixed || count != 2;
@@ -261,7 +268,6 @@ void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, 
   }
   if (r.moving.empty() || !(rate > 0)) return;
   const double distance = amount / rate;
-  // A face at two rim vertices is listed twice; checking it twice is cheaper than sorting.
   // Cosine form of the angle floor: the smallest angle may not fall below min(15 degrees, its own).
   const double cos_floor = std::cos(kAngleFloor);
   r.floor_cos.resize(r.faces.size());
