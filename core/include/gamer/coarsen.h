@@ -22,6 +22,17 @@
 // (sharp edges and interface curves are kept exactly); a face the move would fold has its corners
 // put back.
 //
+// Sliver rounds (sliver_angle > 0): after the criterion candidates of a pass, the corners of faces
+// with an angle below sliver_angle are tried, worst face first, in rounds of independent sets (at
+// most 8 per pass, each after the first looking only around the previous one), and removed where
+// the best re-triangulation of the hole has a larger smallest angle than the hole's faces: slivers
+// that moving vertices cannot repair (needles lose an end of their short edge, caps their apex).
+// Volume (keep_volume): a removal changes the enclosed volume by the signed volume of the new
+// faces' cones from the removed vertex (exact; a cap is cut off where the surface is curved); the
+// hole's rim vertices then move along their normals by the distance that gives it back to first
+// order (moving u by d changes the volume by d . C_u / 6, C_u the sum of its faces' area vectors).
+// Masked, marker-interface and boundary rim vertices stay; the move is undone if a face would drop
+// below min(15 degrees, its smallest angle) or turn over.
 // What is never removed (and why, reported per vertex among the candidates whose criterion was met):
 //   boundary (on an edge with one face), nonmanifold (an edge with 3+ faces, or a pinched star),
 //   marker_interface (incident faces carry different markers: removal would merge regions; a kept
@@ -55,6 +66,9 @@ struct CoarsenOptions {
   int rings = 2;              // LST neighbourhood, 1..5 (flat criterion only)
   int iterations = 1;         // passes; each pass re-evaluates the criterion
   int smooth_iterations = 1;   // local smoothing steps of the holes' link vertices after each pass; 0 = none
+  double sliver_angle = 15.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
+                               // where that raises the smallest angle of their hole; 0 = off
+  bool keep_volume = true;     // give the volume a removal cuts off back to its hole's rim (see above)
   ProgressCallback progress;  // called once per pass; returning false throws Cancelled (mesh unchanged)
 };
 
@@ -64,6 +78,8 @@ struct CoarsenDenseOptions {
   double weight = 10;
   int iterations = 1;
   int smooth_iterations = 1;
+  double sliver_angle = 15.0;
+  bool keep_volume = true;
   ProgressCallback progress;
 };
 // GAMer's coarse_flat: defaults rate 0.016, weight 0.5.
@@ -73,6 +89,8 @@ struct CoarsenFlatOptions {
   int rings = 2;
   int iterations = 1;
   int smooth_iterations = 1;
+  double sliver_angle = 15.0;
+  bool keep_volume = true;
   ProgressCallback progress;
 };
 
@@ -80,6 +98,7 @@ struct CoarsenStats {
   std::size_t vertices_before = 0, vertices_after = 0;
   std::size_t faces_before = 0, faces_after = 0;
   std::vector<std::size_t> removed_per_pass;
+  std::size_t sliver_vertices_removed = 0;  // of those, removed in the sliver rounds
   double min_angle_before_deg = 0, min_angle_after_deg = 0;  // over the whole mesh
   // Vertices whose criterion was met (in the last pass that met it) but that were kept, with the
   // reason; handles of the mesh after the call (kept vertices keep their handles), sorted.
