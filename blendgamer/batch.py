@@ -4,7 +4,7 @@
 
 Jobs:
   check-topology INPUT [--output DIR]
-      Imports a surface mesh (.off .obj .ply .stl) as an object, runs GAMer > Mesh Quality >
+      Imports a surface mesh (.off .obj .ply .stl .mesh .vtk) as an object, runs GAMer > Mesh Quality >
       Check Topology on it, prints the report, and writes DIR/topology.json and DIR/<name>.blend.
   import-molecule INPUT [--method ses|sas|gaussian] [--spacing A] [--probe-radius A]
                   [--hetatm] [--chains AB] [--enclose box|sphere] [--output DIR]
@@ -67,14 +67,10 @@ def _enable_addon():
 
 
 def _import_surface(path, package):
+    """File > Import > Surface mesh as GAMer, without the file browser (same object, same
+    boundaries per marker)."""
     import bpy
-    pygamer = package._pygamer.load()
-    mesh = pygamer.read(path)
-    obj = package.mesh_io.new_object(pathlib.Path(path).stem, mesh.vertices, mesh.faces, mesh.markers)
-    for other in bpy.context.view_layer.objects:
-        other.select_set(False)
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
+    obj, _, _ = package.import_ops.import_surface(bpy.context, str(path))
     return obj
 
 
@@ -147,7 +143,7 @@ def main(argv):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     jobs = parser.add_subparsers(dest="job", required=True)
     check = jobs.add_parser("check-topology", help="import a surface mesh and run Check Topology")
-    check.add_argument("input", help="surface mesh file (.off .obj .ply .stl)")
+    check.add_argument("input", help="surface mesh file (.off .obj .ply .stl .mesh .vtk)")
     check.add_argument("--output", default="gamer-output", help="output folder (default: gamer-output)")
     check.set_defaults(run=job_check_topology)
     mol = jobs.add_parser("import-molecule", help="mesh a molecule through the import operator")

@@ -1,15 +1,21 @@
-"""File > Import operators: molecules and volumes as GAMer surfaces (docs/blender-import.md).
+"""File > Import operators: surface meshes, molecules and volumes as GAMer surfaces
+(docs/blender-import.md).
 
+import_scene.gamer_surface   "Surface mesh as GAMer (.off .obj .ply .stl .mesh .vtk)"
 import_scene.gamer_molecule  "Molecule as GAMer surface (.pdb/.pqr/.cif)"
 import_scene.gamer_volume    "Volume as GAMer surface (.mrc/.map/.tif/.tiff/.npy)"
 
-Thin: the dialog's options go to pygamer.molecular_surface / volume_surface / label_surfaces
-(whose C++ defaults the property defaults repeat; tests/blender/test_import_molecule.py checks
-they agree), the result becomes a new mesh object through mesh_io.new_object, progress goes to
-the window manager's progress indicator. Coordinates are the file's (Angstrom for molecules, the
-volume's unit for volumes): the object sits at the world origin with an identity transform, so
-several imports of one structure line up. On any failure an ERROR report names the file (and
-line) and nothing is added to the scene.
+Thin: the dialog's options go to pygamer.read / molecular_surface / volume_surface /
+label_surfaces (whose C++ defaults the property defaults repeat; tests/blender/
+test_import_molecule.py checks they agree), the result becomes a new mesh object through
+mesh_io.new_object, progress goes to the window manager's progress indicator. Coordinates are the
+file's (Angstrom for molecules, the volume's unit for volumes): the object sits at the world origin
+with an identity transform, so several imports of one structure line up. On any failure an ERROR
+report names the file (and line) and nothing is added to the scene.
+
+The surface importer exists because Blender's own importers cannot carry GAMer's face markers
+(3.4 has no OFF importer at all; OBJ/PLY/STL drop markers): each marker value in the file becomes
+a boundary in the object's boundary list, so it shows in the Boundary Marking panel.
 """
 import os
 
@@ -20,7 +26,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProp
 from bpy.types import Operator
 from bpy_extras.io_utils import ImportHelper
 
-from . import _pygamer, mesh_io
+from . import _pygamer, boundary_ops, mesh_io, metadata
 
 MOLECULE_METHODS = (
     ('SES', "Solvent Excluded (SES)",
@@ -111,6 +117,103 @@ def _cavity_text(stats):
         return "no cavities"
     return f"{len(cav)} cavit{'y' if len(cav) == 1 else 'ies'} " \
         f"({', '.join(f'{c:.4g}' for c in cav[:3])}{', ...' if len(cav) > 3 else ''})"
+
+
+SURFACE_EXTENSIONS = (".off", ".obj", ".ply", ".stl", ".mesh", ".vtk")
+
+
+def add_marker_boundaries(obj, names=None):
+    """Adds a boundary to obj's boundary list for every non-zero face marker v the mesh carries
+    and no listed boundary has, named names[v] (OBJ group names) or "Marker <v>", colours cycling
+    through the Add Boundary palette, and writes the display colours; returns the values added,
+    ascending."""
+    names = names or {}
+    bnds = obj.gamer.boundaries
+    listed = {b.applied_marker for b in bnds}
+    values = sorted(int(v) for v in set(mesh_io.read_markers(obj.data).tolist())
+                    if v != 0 and v not in listed)
+    for value in values:
+        b = bnds.add()
+        b.applied_marker = value          # first, so the marker update sees no change
+        b.marker = value
+        b.name = names.get(value) or f"Marker {value}"
+        b.color = boundary_ops.PALETTE[(len(bnds) - 1) % len(boundary_ops.PALETTE)]
+    if values:
+        boundary_ops.update_marker_colors(obj)
+        metadata.stamp(obj)
+    return values
+
+
+# What the reader's report says it repaired or skipped (report key -> words for the INFO line).
+_READER_NOTES = (("polygons_triangulated", "polygons triangulated"),
+                 ("welded_vertices", "vertices welded"),
+                 ("degenerate_faces_dropped", "degenerate faces dropped"),
+                 ("missing_vertex_faces_dropped", "faces with missing vertices dropped"),
+                 ("duplicate_faces_dropped", "duplicate faces dropped"),
+                 ("non_surface_cells_skipped", "non-surface cells skipped"),
+                 ("unrecognized_lines_skipped", "unrecognized lines skipped"))
+
+
+def import_surface(context, filepath, groups_as_markers=True):
+    """Reads a surface mesh file with pygamer.read into a new object of context.collection (file
+    coordinates, identity transform), selected and active, with one boundary per marker value.
+    Returns (object, marker values, what the reader repaired: list of str); raises pygamer's
+    FileError / MeshError (or ValueError) with the reader's file:line message, having added
+    nothing."""
+    pygamer = _pygamer.load()
+    mesh, report = pygamer.read(filepath, groups_as_markers=groups_as_markers,
+                                return_report=True)
+    if mesh.n_faces == 0:
+        raise ValueError(f"{filepath}: no triangles in the file; nothing imported")
+    stem = os.path.splitext(os.path.basename(filepath))[0]
+    obj, = _add_objects(context, [(stem, mesh)])
+    names = dict(zip(report.get("group_markers", []), report.get("group_names", [])))
+    notes = [f"{report[key]} {words}" for key, words in _READER_NOTES if report.get(key)]
+    return obj, add_marker_boundaries(obj, names), notes
+
+
+class GAMER_OT_import_surface(Operator, ImportHelper):
+    """Import a triangle surface mesh (OFF, OBJ, PLY, STL, Medit MESH, VTK) with its face
+    markers, each marker value as a boundary"""
+    bl_idname = "import_scene.gamer_surface"
+    bl_label = "Import Surface Mesh as GAMer"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    filename_ext = ".off"
+    filter_glob: StringProperty(default=";".join(f"*{e}" for e in SURFACE_EXTENSIONS),
+                                options={'HIDDEN'})
+
+    groups_as_markers: BoolProperty(
+        name="OBJ Groups as Markers", description="OBJ files: each group (g / usemtl) becomes "
+        "a marker 1, 2, ... and a boundary (off: OBJ faces are unmarked)", default=True)
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(self, "groups_as_markers", text="OBJ Groups")
+
+    def execute(self, context):
+        name = os.path.basename(self.filepath)
+        try:
+            pygamer = _pygamer.load()
+        except _pygamer.PygamerUnavailable as exc:
+            self.report({'ERROR'}, f"Import surface: {exc}")
+            return {'CANCELLED'}
+        try:
+            with _Progress(context):      # the reader has no progress callback: begin/end only
+                obj, values, notes = import_surface(context, self.filepath,
+                                                    self.groups_as_markers)
+        except _errors(pygamer) as exc:
+            self.report({'ERROR'}, f"Import surface: {exc}")
+            return {'CANCELLED'}
+        me = obj.data
+        marked = (f"boundaries for markers {', '.join(str(v) for v in values)}" if values
+                  else "no markers")
+        self.report({'INFO'}, f"{obj.name}: {len(me.vertices)} vertices, {len(me.polygons)} "
+                              f"triangles from {name}, {marked}"
+                              + (f" ({', '.join(notes)})" if notes else ""))
+        return {'FINISHED'}
 
 
 class GAMER_OT_import_molecule(Operator, ImportHelper):
@@ -345,13 +448,15 @@ class GAMER_OT_import_volume(Operator, ImportHelper):
 
 
 def _menu_import(self, context):
+    self.layout.operator(GAMER_OT_import_surface.bl_idname,
+                         text="Surface mesh as GAMer (.off .obj .ply .stl .mesh .vtk)")
     self.layout.operator(GAMER_OT_import_molecule.bl_idname,
                          text="Molecule as GAMer surface (.pdb/.pqr/.cif)")
     self.layout.operator(GAMER_OT_import_volume.bl_idname,
                          text="Volume as GAMer surface (.mrc/.map/.tif/.tiff/.npy)")
 
 
-_classes = (GAMER_OT_import_molecule, GAMER_OT_import_volume)
+_classes = (GAMER_OT_import_surface, GAMER_OT_import_molecule, GAMER_OT_import_volume)
 
 
 def register():
