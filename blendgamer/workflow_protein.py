@@ -45,8 +45,8 @@ def add_arguments(parser):
     parser.add_argument("--margin", type=float, default=0.5,
                         help="box margin as a fraction of the protein's largest side (default 0.5)")
     parser.add_argument("--box-edge-length", type=float, default=0.0,
-                        help="edge length of the box's triangles in A (default 0: the protein "
-                        "surface's mean edge length)")
+                        help="edge length of the box's triangles in A (default 0: automatic, "
+                        "the box's longest side / 20)")
     parser.add_argument("--output", default="protein-output",
                         help="output folder (default: protein-output)")
 

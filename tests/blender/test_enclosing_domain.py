@@ -31,8 +31,12 @@ def test_box_contains_both_objects_in_world_coordinates_with_margin():
     a = _ball_object("A", (0, 0, 0), marker=3)
     b = _ball_object("B", (30, -10, 5))
     _select(a, b)
-    assert bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=False, margin=2.5) \
-        == {'FINISHED'}
+    def mean_edge(arr):
+        e = np.concatenate([arr.faces[:, [0, 1]], arr.faces[:, [1, 2]], arr.faces[:, [2, 0]]])
+        return np.linalg.norm(arr.vertices[e[:, 0]] - arr.vertices[e[:, 1]], axis=1).mean()
+    target = np.mean([mean_edge(mesh_io.read_mesh(o, world=True)) for o in (a, b)])
+    assert bpy.ops.gamer.add_enclosing_domain(shape='BOX', relative=False, margin=2.5,
+                                              edge_length=target) == {'FINISHED'}
     box = bpy.context.active_object
     assert box.name == "Enclosing Box" and box not in (a, b)
     arrays, vol = check_closed_oriented(box)
@@ -45,14 +49,57 @@ def test_box_contains_both_objects_in_world_coordinates_with_margin():
     assert set(np.unique(np_markers(box))) == {4}
     assert [(bd.name, bd.marker) for bd in box.gamer.boundaries] == [("Enclosing Domain", 4)]
     assert box.gamer.schema_version >= 1
-    # Edge length matches the enclosed surfaces (world coordinates; 15 % as the core promises).
-    def mean_edge(arr):
-        e = np.concatenate([arr.faces[:, [0, 1]], arr.faces[:, [1, 2]], arr.faces[:, [2, 0]]])
-        return np.linalg.norm(arr.vertices[e[:, 0]] - arr.vertices[e[:, 1]], axis=1).mean()
-    target = np.mean([mean_edge(mesh_io.read_mesh(o, world=True)) for o in (a, b)])
+    # The explicit edge length, the enclosed surfaces' (15 % as the core promises).
     assert mean_edge(arrays) == pytest.approx(target, rel=0.2)
     # The enclosed objects are unchanged.
     assert set(np.unique(np_markers(a))) == {3}
+
+
+def _cube_object(name, size, cuts):
+    """An axis-aligned cube of the given side centred at the origin, each face cut into
+    (cuts + 1)^2 squares, triangulated."""
+    import bmesh
+    bm = bmesh.new()
+    bmesh.ops.create_cube(bm, size=size)
+    if cuts:
+        bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=cuts, use_grid_fill=True)
+    bmesh.ops.triangulate(bm, faces=bm.faces[:])
+    me = bpy.data.meshes.new(name)
+    bm.to_mesh(me)
+    bm.free()
+    obj = bpy.data.objects.new(name, me)
+    bpy.context.scene.collection.objects.link(obj)
+    return obj
+
+
+def _box_faces(side, edge):
+    """Triangles of a cube domain of this side for a target edge (enclosing_domain.h: squares
+    of side edge / 1.138, as many per side as fit to the nearest integer, two triangles each)."""
+    n = max(1, round(side / (edge / 1.138)))
+    return 6 * n * n * 2
+
+
+def test_automatic_edge_length_splits_the_longest_side_into_20_edges():
+    # A fine surface (0.5 squares, mean edge ~0.57) in a 20-wide box: edge 20 / 20 = 1, not 0.57.
+    fine = _cube_object("Fine", 10.0, cuts=19)
+    _select(fine)
+    assert bpy.ops.gamer.add_enclosing_domain(relative=False, margin=5.0) == {'FINISHED'}
+    box = bpy.context.active_object
+    assert len(box.data.polygons) == _box_faces(20.0, 1.0) == 6348
+    # An explicit edge length still wins.
+    _select(fine)
+    assert bpy.ops.gamer.add_enclosing_domain(relative=False, margin=5.0, edge_length=4.0) \
+        == {'FINISHED'}
+    assert len(bpy.context.active_object.data.polygons) == _box_faces(20.0, 4.0) == 432
+
+
+def test_automatic_edge_length_is_never_finer_than_the_surface():
+    # 12 triangles of a 10 cube: mean edge (12 x 10 + 6 x 10 sqrt 2) / 18 = 11.38 > 20 / 20.
+    coarse = _cube_object("Coarse", 10.0, cuts=0)
+    assert len(coarse.data.polygons) == 12
+    _select(coarse)
+    assert bpy.ops.gamer.add_enclosing_domain(relative=True, margin=0.5) == {'FINISHED'}
+    assert len(bpy.context.active_object.data.polygons) == _box_faces(20.0, 11.38) == 48
 
 
 def test_sphere_with_relative_margin_and_explicit_marker():
