@@ -1,12 +1,11 @@
 """Layout of the Boundary Marking panel and of the domain rows of the Tetrahedralization panel
 (the panel classes are in panels.py and call draw_boundary_marking / draw_domains)."""
-import textwrap
-
 import bpy
 from bpy.types import UIList
 
 from . import metadata
 from .boundary_props import active_boundary
+from .panel_text import labelled_prop, wrapped_labels
 
 
 class GAMER_UL_boundaries(UIList):
@@ -27,10 +26,15 @@ class GAMER_UL_domains(UIList):
     """Objects of the scene that are tetrahedralization domains (a filter over bpy.data.objects)."""
 
     def draw_item(self, context, layout, data, item, icon, active_data, active_propname, index):
+        # The whole row for the name (a second label halved it: "Encl..."); the icon says hole or
+        # region, the region's marker is a narrow number column.
         d = item.gamer.domain
         row = layout.row(align=True)
         row.label(text=item.name, icon='SELECT_SUBTRACT' if d.is_hole else 'MESH_DATA')
-        row.label(text="hole" if d.is_hole else f"region {d.region_marker}")
+        if not d.is_hole:
+            sub = row.row()
+            sub.alignment = 'RIGHT'
+            sub.label(text=str(d.region_marker))
 
     def filter_items(self, context, data, propname):
         objects = getattr(data, propname)
@@ -67,13 +71,7 @@ def draw_boundary_marking(layout, context):
     col.separator()
     col.operator("gamer.boundary_remove_all", icon='X', text="")
     if g.boundary_message:
-        col = layout.column(align=True)
-        width = 40
-        if context.region is not None:
-            scale = 7.5 * context.preferences.view.ui_scale
-            width = max(20, int((context.region.width - 40) / scale))
-        for i, line in enumerate(textwrap.wrap(g.boundary_message, width)):
-            col.label(text=line, icon='ERROR' if i == 0 else 'BLANK1')
+        wrapped_labels(layout, context, g.boundary_message, 'ERROR')
 
     b = active_boundary(obj)
     if obj.mode == 'EDIT':
@@ -123,7 +121,7 @@ def draw_domains(layout, context):
     sub = row.row()
     sub.active = d.use_volume_constraint
     sub.prop(d, "volume_constraint")
-    col.prop(d, "region_point")
+    labelled_prop(col, d, "region_point", "Region Point (optional):")
 
 
 _classes = (GAMER_UL_boundaries, GAMER_UL_domains)

@@ -1,10 +1,9 @@
 """The GAMer tab of the 3D viewport sidebar (layout only; no computation here)."""
-import textwrap
-
 import bpy
 from bpy.types import Panel
 
 from . import _pygamer, boundary_panel, coarsen_ops, info, smooth_ops, tet_panel
+from .panel_text import wrapped_labels
 
 
 class GAMerPanelMixin:
@@ -123,13 +122,9 @@ class GAMER_PT_info(GAMerPanelMixin, Panel):
         else:
             col.label(text=f"pygamer {version}")
         layout.label(text="Please cite GAMer:")
-        # Labels do not wrap: break the text to the sidebar width (about 7.5 px per character).
-        width = max(20, int((context.region.width - 30) / (7.5 * context.preferences.view.ui_scale)))
         for citation in info.CITATIONS:
             box = layout.box()
-            col = box.column(align=True)
-            for line in textwrap.wrap(citation["text"], width):
-                col.label(text=line)
+            wrapped_labels(box, context, citation["text"])
             box.operator("wm.url_open", text="Open DOI", icon='URL').url = citation["url"]
 
 

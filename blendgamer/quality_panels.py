@@ -3,6 +3,7 @@ sub-panels of the Mesh Quality panel (panels.GAMER_PT_mesh_quality)."""
 import bpy
 from bpy.types import Panel, UIList
 
+from .panel_text import labelled_prop, wrapped_labels
 from .panels import GAMerPanelMixin
 
 
@@ -25,10 +26,12 @@ class GAMER_PT_quality_checks(GAMerPanelMixin, Panel):
         layout = self.layout
         s = context.scene.gamer_quality
         col = layout.column(align=True)
+        # Short texts: "Degeneracy Tolerance" is cut at the default sidebar width, and "Wheel
+        # Valence" says more than "Wagon Wheel N" (the tooltips keep the full descriptions).
         col.prop(s, "min_angle")
         col.prop(s, "max_angle")
-        col.prop(s, "wagon_wheel_valence")
-        col.prop(s, "degeneracy_tolerance")
+        col.prop(s, "wagon_wheel_valence", text="Wheel Valence")
+        col.prop(s, "degeneracy_tolerance", text="Degen. Tol.")
         grid = layout.grid_flow(columns=2, align=True)
         for check, label in (('ANGLES', "Angles"), ('WAGON_WHEELS', "Wagon Wheels"),
                              ('DEGENERATE', "Degenerate"), ('INTERSECTIONS', "Intersections"),
@@ -40,7 +43,7 @@ class GAMER_PT_quality_checks(GAMerPanelMixin, Panel):
             return
         f = obj.gamer_findings
         if f.summary:
-            layout.label(text=f.summary)
+            wrapped_labels(layout, context, f.summary)
         layout.template_list("GAMER_UL_findings", "", f, "items", f, "active_index", rows=4)
         layout.prop(s, "report_path")
         layout.operator("gamer.mesh_report", icon='TEXT')
@@ -54,19 +57,22 @@ class GAMER_PT_curvature(GAMerPanelMixin, Panel):
     def draw(self, context):
         layout = self.layout
         s = context.scene.gamer_quality
+        # Drop-downs take most of the row and cut their label ("Meth..."): label rows of their own.
         col = layout.column(align=True)
-        col.prop(s, "curvature_method")
-        col.prop(s, "curvature_quantity")
+        labelled_prop(col, s, "curvature_method", "Method:")
+        labelled_prop(col, s, "curvature_quantity", "Quantity:")
+        col.separator()
         col.prop(s, "smoothing_passes")
         layout.prop(s, "range_mode", expand=True)
-        row = layout.row(align=True)
+        # One above the other: side by side, half a sidebar cuts "High %" to "Hig".
+        col = layout.column(align=True)
         if s.range_mode == 'PERCENTILE':
-            row.prop(s, "percentile_low")
-            row.prop(s, "percentile_high")
+            col.prop(s, "percentile_low")
+            col.prop(s, "percentile_high")
         else:
-            row.prop(s, "fixed_min")
-            row.prop(s, "fixed_max")
-        layout.prop(s, "histogram_path")
+            col.prop(s, "fixed_min")
+            col.prop(s, "fixed_max")
+        labelled_prop(layout, s, "histogram_path", "Histogram PNG (optional):")
         layout.operator("gamer.curvature", icon='COLOR')
 
 

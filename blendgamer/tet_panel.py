@@ -1,15 +1,7 @@
 """Layout of the Tetrahedralization panel below the domain list (no computation here):
 TetGen settings, formats, output, the Tetrahedralize button and the status of the last run."""
-import textwrap
-
+from .panel_text import wrapped_labels
 from .tet_props import FORMATS
-
-
-def _wrapped(col, context, text, icon):
-    region_width = context.region.width if context.region is not None else 300
-    width = max(20, int((region_width - 40) / (7.0 * context.preferences.view.ui_scale)))
-    for i, line in enumerate(textwrap.wrap(text, width, break_on_hyphens=False) or [""]):
-        col.label(text=line, icon=icon if i == 0 else 'BLANK1')
 
 
 def draw_tet_settings(layout, context):
@@ -24,16 +16,17 @@ def draw_tet_settings(layout, context):
     col.prop(settings, "quality")
     sub = col.column(align=True)
     sub.active = settings.quality
-    sub.prop(settings, "max_radius_edge_ratio")
+    # "Max Radius-Edge Ratio 1.300" does not fit the default sidebar width (the tooltip has it).
+    sub.prop(settings, "max_radius_edge_ratio", text="Radius-Edge")
     sub.prop(settings, "min_dihedral_angle")
     col = box.column(align=True)
     col.prop(settings, "optimization_level")
     col.prop(settings, "keep_input_surface")
-    row = col.row(align=True)
-    row.prop(settings, "use_max_volume", text="")
-    sub = row.row()
+    # Checkbox and value on one row cut the name ("Global Max Vol"): a row each.
+    col.prop(settings, "use_max_volume")
+    sub = col.row()
     sub.active = settings.use_max_volume
-    sub.prop(settings, "max_volume", text="Global Max Volume")
+    sub.prop(settings, "max_volume", text="Volume")
     col.prop(settings, "second_order")
     col.prop(settings, "time_limit")
 
@@ -51,6 +44,5 @@ def draw_tet_settings(layout, context):
     layout.operator("gamer.tetrahedralize", icon='MESH_ICOSPHERE')
     if settings.status:
         box = layout.box()
-        col = box.column(align=True)
-        col.alert = settings.status_error
-        _wrapped(col, context, settings.status, 'ERROR' if settings.status_error else 'CHECKMARK')
+        wrapped_labels(box, context, settings.status,
+                       'ERROR' if settings.status_error else 'CHECKMARK', settings.status_error)
