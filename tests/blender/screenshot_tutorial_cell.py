@@ -5,8 +5,7 @@ Not a test; make_tutorial_screenshots.sh runs it under xvfb-run:
     blender --factory-startup --enable-event-simulate -P screenshot_tutorial_cell.py -- \
         OUT_DIR single-TT.off TET_DIR
 
-Blender 3.4 reads no OFF files, so the script first converts the mesh to PLY with pygamer (the
-tutorial's first command), then imports it with File > Import > Stanford (.ply).
+The surface is imported with File > Import > Surface mesh as GAMer, straight from the OFF file.
 """
 import os
 import sys
@@ -21,7 +20,6 @@ from screenshot_tutorial_steps import (MARKING, QUALITY, TETRAHEDRALIZATION,  # 
 
 OUT, OFF, TET_DIR = shot.arguments()[:3]
 shot.start_addon()
-from blendgamer import _pygamer  # noqa: E402
 
 MEMBRANE_MARKER, BOX_MARKER = 30, 10
 MEMBRANE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
@@ -29,12 +27,8 @@ tour = steps.Tour(OUT)
 objects = {}
 
 
-def import_ply():
-    os.makedirs(TET_DIR, exist_ok=True)
-    ply = os.path.join(TET_DIR, "single-TT.ply")
-    if not os.path.exists(ply):
-        _pygamer.load().read(OFF).write(ply)
-    bpy.ops.import_mesh.ply(filepath=ply)
+def import_off():
+    bpy.ops.import_scene.gamer_surface(filepath=OFF)
     tt = objects["tt"] = bpy.context.active_object
     frame(tt)
 
@@ -49,9 +43,9 @@ def smooth_and_check():
 
 def back_to_imported():
     """The tutorial says Ctrl+Z; ed.undo cannot run from a timer (its poll fails there), so the
-    script deletes the smoothed object and imports the PLY again, which gives the same mesh."""
+    script deletes the smoothed object and imports the file again, which gives the same mesh."""
     bpy.data.objects.remove(objects["tt"])
-    import_ply()
+    import_off()
 
 
 def coarsen_and_check():
@@ -79,7 +73,7 @@ tour.call(steps.empty_scene)
 tour.call(steps.open_import_menu)
 tour.shot("01-file-import-menu")
 tour.call(steps.close_menu)
-tour.call(import_ply)
+tour.call(import_off)
 tour.call(lambda: steps.check_mesh(objects["tt"]))
 tour.panel(QUALITY)
 tour.shot("02-check-topology")

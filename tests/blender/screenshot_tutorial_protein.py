@@ -41,7 +41,7 @@ def condition(op, **options):
 
 
 def enclosing_box():
-    # Edge length 3 A: 0 (the protein's mean edge, 0.56 A) would give a box of 400,000 triangles.
+    # Edge length 3 A, as the tutorial says (0, automatic, would give about 4.7 A here).
     objects["box"] = steps.enclosing_box(objects["protein"], margin=0.5, edge_length=3.0,
                                          marker=BOX_MARKER, boundary_name="box")
 
