@@ -1,5 +1,5 @@
-// Benchmark of the issue-3 speed targets for smoothing: smooth_surface (6 iterations) and
-// normal_smooth on jittered geodesic spheres of about 100k, 1M and 5M faces; prints times, peak
+// Benchmark of the issue-3 speed targets for smoothing: smooth_surface (6 iterations; with the
+// intersection guard, the default, and without it) and normal_smooth on jittered geodesic spheres of about 100k, 1M and 5M faces; prints times, peak
 // memory (VmHWM) and the growth exponent of the smoothing time.
 //
 // Usage: bench_smooth [faces ...]   (default 100000 1000000 5000000)
@@ -108,8 +108,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) sizes.push_back(std::atol(argv[i]));
   if (sizes.empty()) sizes = {100000, 1000000, 5000000};
   std::printf("threads %d\n", omp_get_max_threads());
-  std::printf("%10s %10s %12s %12s %12s %12s %8s %8s %8s %10s\n", "faces", "vertices", "smooth6 [s]", "cpu [s]",
-              "nsmooth [s]", "cpu [s]", "min0", "min6", "flips", "VmHWM MB");
+  std::printf("%10s %10s %12s %12s %12s %12s %12s %12s %8s %8s %8s %10s\n", "faces", "vertices", "smooth6 [s]",
+              "cpu [s]", "unguarded", "cpu [s]", "nsmooth [s]", "cpu [s]", "min0", "min6", "flips", "VmHWM MB");
   std::vector<std::pair<double, double>> points;
   for (long target : sizes) {
     const int k = std::max(1, int(std::lround(std::sqrt(double(target) / 20.0))));
@@ -117,19 +117,26 @@ int main(int argc, char** argv) {
     jitter(a, 0.2, 1);
     SurfaceMesh mesh = surface_from_arrays(a);
     a = SurfaceArrays();
-    SurfaceMesh copy = mesh;
+    SurfaceMesh copy = mesh, unguarded = mesh;
     SmoothOptions o;
     o.iterations = 6;
+    o.guard_intersections = false;
     auto t0 = std::chrono::steady_clock::now();
     double c0 = cpu_seconds();
+    smooth_surface(unguarded, o);
+    const double tu = seconds_since(t0), cu = cpu_seconds() - c0;
+    unguarded = SurfaceMesh();
+    o.guard_intersections = true;
+    t0 = std::chrono::steady_clock::now();
+    c0 = cpu_seconds();
     const SmoothStats st = smooth_surface(mesh, o);
     const double ts = seconds_since(t0), cs = cpu_seconds() - c0;
     t0 = std::chrono::steady_clock::now();
     c0 = cpu_seconds();
     normal_smooth(copy);
     const double tn = seconds_since(t0), cn = cpu_seconds() - c0;
-    std::printf("%10zu %10zu %12.3f %12.3f %12.4f %12.4f %8.2f %8.2f %8zu %10ld\n", mesh.size<2>(), mesh.size<0>(), ts,
-                cs, tn, cn, st.min_angle_before, st.min_angle_after, st.flips, peak_rss_mb());
+    std::printf("%10zu %10zu %12.3f %12.3f %12.3f %12.3f %12.4f %12.4f %8.2f %8.2f %8zu %10ld\n", mesh.size<2>(),
+                mesh.size<0>(), ts, cs, tu, cu, tn, cn, st.min_angle_before, st.min_angle_after, st.flips, peak_rss_mb());
     std::fflush(stdout);
     points.emplace_back(std::log(double(mesh.size<2>())), std::log(ts));
   }

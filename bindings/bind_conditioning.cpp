@@ -57,6 +57,8 @@ py::dict smooth_stats_dict(const SmoothStats& s) {
   d["vertices_moved"] = s.vertices_moved;
   d["flips"] = s.flips;
   d["flips_per_iteration"] = s.flips_per_iteration;
+  d["moves_put_back"] = s.moves_put_back;
+  d["flips_refused"] = s.flips_refused;
   d["max_displacement"] = s.max_displacement;
   d["min_angle_before"] = s.min_angle_before;
   d["max_angle_before"] = s.max_angle_before;
@@ -71,6 +73,7 @@ py::dict flip_stats_dict(const EdgeFlipStats& s) {
   d["candidates"] = s.candidates;
   d["flipped"] = s.flipped;
   d["rejected_ridge"] = s.rejected_ridge;
+  d["rejected_intersection"] = s.rejected_intersection;
   return d;
 }
 
@@ -113,6 +116,8 @@ void bind_smoothing(py::module_& m) {
       .def_readwrite("noise_weight", &SmoothOptions::noise_weight,
                      "Weight of the normal-noise term added to the angle target, 0..2 (0 = GAMer's target).")
       .def_readwrite("flip_edges", &SmoothOptions::flip_edges, "Run the edge-flip pass in every iteration.")
+      .def_readwrite("guard_intersections", &SmoothOptions::guard_intersections,
+                     "Put back moves and flips that would create a self-intersection.")
       .def_readwrite("preserve_ridges", &SmoothOptions::preserve_ridges,
                      "Keep sharp edges: no flips across them, their vertices fixed.")
       .def_readwrite("ridge_angle", &SmoothOptions::ridge_angle,

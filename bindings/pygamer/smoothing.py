@@ -82,7 +82,9 @@ Options (C++ defaults): {_defaults(SmoothOptions)}; flip: dict or EdgeFlipOption
 ridge_angle is in degrees. Boundary, non-manifold and unselected vertices do not move; with
 preserve_ridges neither do vertices on edges sharper than ridge_angle, and those edges are never
 flipped. Returns a dict: iterations, free_vertices, fixed_vertices, ridge_vertices, vertices_moved,
-flips, flips_per_iteration, max_displacement, min/max_angle_before/after (degrees).
+flips, flips_per_iteration, moves_put_back and flips_refused (by the intersection guard),
+max_displacement,
+min/max_angle_before/after (degrees).
 Raises ValueError for invalid options or mask, TypeError for unknown options."""
 
 
@@ -94,7 +96,8 @@ def flip_edges(mesh, mask=None, **options):
 flip_edges.__doc__ = f"""One pass of independent quality edge flips (the flip step of smooth_surface).
 
 Options (C++ defaults): {_defaults(EdgeFlipOptions)}. A flip needs all four vertices of its quad
-selected by the mask. Returns a dict: edges_considered, candidates, flipped, rejected_ridge."""
+selected by the mask. Returns a dict: edges_considered, candidates, flipped, rejected_ridge,
+rejected_intersection (always 0 here: only smooth_surface guards its flips)."""
 
 
 def normal_smooth(mesh, mask=None, progress=None, **options):

@@ -1,6 +1,9 @@
 #include "gamer/bvh.h"
 
 #include <numeric>
+#include <string>
+
+#include "gamer/error.h"
 
 namespace gamer {
 
@@ -56,6 +59,26 @@ void Bvh::build(const std::vector<Aabb>& boxes, int leaf_size) {
   b.centres.resize(boxes.size());
   for (std::size_t i = 0; i < boxes.size(); ++i) b.centres[i] = boxes[i].center();
   b.build(0, static_cast<Index>(boxes.size()));
+}
+
+void Bvh::refit(const std::vector<Aabb>& boxes) {
+  if (boxes.size() != boxes_.size())
+    throw MeshError("Bvh::refit: " + std::to_string(boxes.size()) + " boxes for a tree over " +
+                    std::to_string(boxes_.size()) + " items");
+  boxes_ = boxes;
+  // Depth-first storage: both children of node i come after it, so a backward sweep sees children
+  // before their parent.
+  for (std::size_t i = nodes_.size(); i-- > 0;) {
+    Node& n = nodes_[i];
+    Aabb box;
+    if (n.leaf()) {
+      for (Index k = n.first; k < n.first + n.count; ++k) box.expand(boxes_[items_[k]]);
+    } else {
+      box.expand(nodes_[i + 1].box);
+      box.expand(nodes_[n.right].box);
+    }
+    n.box = box;
+  }
 }
 
 }  // namespace gamer

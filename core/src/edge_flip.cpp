@@ -160,7 +160,7 @@ std::vector<Index> valences(const SurfaceMesh& m) {
 }
 
 EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vector<bool>* mask,
-                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence) {
+                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence, const FlipHooks* hooks) {
   EdgeFlipStats stats;
   const double cos_ridge = std::cos(o.ridge_angle / kDeg);
   const std::int64_t ne = static_cast<std::int64_t>(m.capacity<1>());
@@ -237,14 +237,19 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
     bool free = true;
     for (Index v : c.quad) free = free && !locked[v];
     if (!free) continue;
+    if (hooks && hooks->allowed && !hooks->allowed(c.quad[0], c.quad[1], c.quad[2], c.quad[3])) {
+      ++stats.rejected_intersection;
+      continue;
+    }
     for (Index v : c.quad) locked[v] = 1;
     const EdgeId e(c.edge);
     Quad q;
     quad_of(m, e, q);
     const int marker = m.data(q.c1).marker;
     m.remove(e);
-    m.insert<2>({q.a, q.n, q.p}, SurfaceFace{marker});
-    m.insert<2>({q.n, q.b, q.p}, SurfaceFace{marker});
+    const FaceId f1 = m.insert<2>({q.a, q.n, q.p}, SurfaceFace{marker});
+    const FaceId f2 = m.insert<2>({q.n, q.b, q.p}, SurfaceFace{marker});
+    if (hooks && hooks->flipped) hooks->flipped(q.c1, q.c2, f1, f2);
     --valence[q.a];
     --valence[q.b];
     ++valence[q.p];

@@ -2,6 +2,7 @@
 // Internal entry points of the flip pass, used by smooth_surface (which keeps the vertex classes and
 // valences across iterations instead of recomputing them).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,16 @@ std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const smooth_d
 // Number of edges at every vertex slot.
 std::vector<Index> valences(const SurfaceMesh& m);
 
+// Asked about every flip of edge (a, b) to (p, n) before it is made (allowed: false refuses it),
+// and told the handles of the two removed and the two new faces after it is made.
+struct FlipHooks {
+  std::function<bool(Index a, Index b, Index p, Index n)> allowed;
+  std::function<void(FaceId old1, FaceId old2, FaceId new1, FaceId new2)> flipped;
+};
+
 // One pass of independent flips; keeps `valence` up to date. Classes do not change under flips.
 EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vector<bool>* mask,
-                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence);
+                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence,
+                        const FlipHooks* hooks = nullptr);
 
 }  // namespace gamer::flip_detail

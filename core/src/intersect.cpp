@@ -98,7 +98,7 @@ bool triangles_meet(const Vec3* t, const Vec3* u) {
 
 // The rules for faces that share vertex names (see intersections.h). fa, fb: vertex names of two
 // non-degenerate faces.
-bool faces_intersect(const std::vector<Vec3>& V, const Triangle& fa, const Triangle& fb) {
+bool faces_meet(const Vec3* t, const Triangle& fa, const Vec3* u, const Triangle& fb) {
   int shared = 0, ia = -1, ib = -1;
   for (int x = 0; x < 3; ++x)
     for (int y = 0; y < 3; ++y)
@@ -107,8 +107,6 @@ bool faces_intersect(const std::vector<Vec3>& V, const Triangle& fa, const Trian
         ia = x;
         ib = y;
       }
-  const Vec3 t[3] = {V[fa[0]], V[fa[1]], V[fa[2]]};
-  const Vec3 u[3] = {V[fb[0]], V[fb[1]], V[fb[2]]};
   if (shared == 0) return triangles_meet(t, u);
   if (shared == 3) return true;
   if (shared == 1) {
@@ -130,6 +128,19 @@ bool faces_intersect(const std::vector<Vec3>& V, const Triangle& fa, const Trian
   if (!projection(e0, e1, a, i, j, o)) return false;
   const int ob2 = o2(e0, e1, b, i, j);
   return ob2 == o;
+}
+
+bool faces_intersect(const std::vector<Vec3>& V, const Triangle& fa, const Triangle& fb) {
+  const Vec3 t[3] = {V[fa[0]], V[fa[1]], V[fa[2]]};
+  const Vec3 u[3] = {V[fb[0]], V[fb[1]], V[fb[2]]};
+  return faces_meet(t, fa, u, fb);
+}
+
+// Floating-point pre-check of triangle_degenerate: a cross product of the edge vectors far above its
+// rounding error (about 1e-15 |u| |w| per component, the subtractions included) is not zero exactly.
+bool clearly_not_degenerate(const std::array<Vec3, 3>& t) {
+  const Vec3 u = t[1] - t[0], w = t[2] - t[0];
+  return u.cross(w).cwiseAbs().maxCoeff() > 1e-10 * u.cwiseAbs().maxCoeff() * w.cwiseAbs().maxCoeff();
 }
 
 Aabb face_box(const std::vector<Vec3>& V, const Triangle& f) {
@@ -175,6 +186,13 @@ bool predicates::segment_intersects_triangle(const Vec3& a, const Vec3& b, const
 bool predicates::triangles_intersect(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u) {
   if (triangle_degenerate(t[0], t[1], t[2]) || triangle_degenerate(u[0], u[1], u[2])) return false;
   return triangles_meet(t.data(), u.data());
+}
+
+bool predicates::faces_intersect(const std::array<Vec3, 3>& t, const Triangle& t_names, const std::array<Vec3, 3>& u,
+                                 const Triangle& u_names) {
+  if (!clearly_not_degenerate(t) && triangle_degenerate(t[0], t[1], t[2])) return false;
+  if (!clearly_not_degenerate(u) && triangle_degenerate(u[0], u[1], u[2])) return false;
+  return faces_meet(t.data(), t_names, u.data(), u_names);
 }
 
 bool predicates::triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r) {

@@ -11,6 +11,7 @@
 #include "edge_flip_detail.h"
 #include "gamer/error.h"
 #include "gamer/geometry.h"
+#include "move_guard.h"
 #include "smooth_detail.h"
 
 namespace gamer {
@@ -159,6 +160,15 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     std::vector<Vec3> normals, umbrellas, moved(movable.size());
     std::vector<char> ok(movable.size()), ever_moved(nv, 0);
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
+    std::vector<Index> step_vertices;
+    std::vector<Vec3> step_old;
+    std::optional<MoveGuard> guard;
+    flip_detail::FlipHooks hooks;
+    if (options.guard_intersections) {
+      guard.emplace(mesh);
+      hooks.allowed = [&](Index a, Index b, Index p, Index n) { return guard->flip_allowed(mesh, a, b, p, n); };
+      hooks.flipped = [&](FaceId o1, FaceId o2, FaceId n1, FaceId n2) { guard->flipped(o1, o2, n1, n2); };
+    }
 
     for (int it = 0; it < options.iterations; ++it) {
       if (it > 0) vf.build(mesh);  // flips changed the faces
@@ -184,16 +194,29 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         for (std::int64_t i = 0; i < nm; ++i) ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight,
                                                                   options.keep_volume, s, moved[i]);
       }
+      step_vertices.clear();
+      step_old.clear();
       for (std::int64_t i = 0; i < nm; ++i) {
         if (!ok[i]) continue;
         Vec3& x = mesh.data(VertexId(movable[i])).position;
         if (moved[i] == x) continue;
-        stats.max_displacement = std::max(stats.max_displacement, (moved[i] - x).norm());
+        step_vertices.push_back(movable[i]);
+        step_old.push_back(x);
         x = moved[i];
-        ever_moved[movable[i]] = 1;
+      }
+      if (guard) stats.moves_put_back += guard->settle(mesh, step_vertices, step_old);
+      for (std::size_t i = 0; i < step_vertices.size(); ++i) {
+        const double d = (position(mesh, step_vertices[i]) - step_old[i]).norm();
+        if (d == 0) continue;
+        stats.max_displacement = std::max(stats.max_displacement, d);
+        ever_moved[step_vertices[i]] = 1;
       }
       std::size_t flips = 0;
-      if (options.flip_edges) flips = flip_detail::flip_pass(mesh, flip, mask, cls, valence).flipped;
+      if (options.flip_edges) {
+        const EdgeFlipStats fs = flip_detail::flip_pass(mesh, flip, mask, cls, valence, guard ? &hooks : nullptr);
+        flips = fs.flipped;
+        stats.flips_refused += fs.rejected_intersection;
+      }
       stats.flips_per_iteration.push_back(flips);
       stats.flips += flips;
       stats.iterations = it + 1;

@@ -50,6 +50,9 @@ class Bvh {
   // Builds over boxes[i] (item i). leaf_size: most items in a leaf.
   explicit Bvh(const std::vector<Aabb>& boxes, int leaf_size = 4) { build(boxes, leaf_size); }
   void build(const std::vector<Aabb>& boxes, int leaf_size = 4);
+  // Replaces the item boxes (same number of items) and recomputes every node box, keeping the tree:
+  // O(n), for items that moved a little (queries stay exact, only their speed depends on how far).
+  void refit(const std::vector<Aabb>& boxes);
 
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<Index>& items() const { return items_; }
@@ -77,10 +80,12 @@ class Bvh {
 
   // Branch-and-bound nearest search: item_distance2(item, best2) returns the squared distance of p
   // to the item (it may return anything >= best2 early). Returns the nearest item and its squared
-  // distance (kInvalidIndex / +inf for an empty tree).
+  // distance (kInvalidIndex / +inf for an empty tree). With a finite max_distance2 only items nearer
+  // than that are looked at (kInvalidIndex / max_distance2 when there is none): a bounded search.
   template <class F>
-  std::pair<Index, double> nearest(const Vec3& p, F&& item_distance2) const {
-    std::pair<Index, double> best{kInvalidIndex, std::numeric_limits<double>::infinity()};
+  std::pair<Index, double> nearest(const Vec3& p, F&& item_distance2,
+                                   double max_distance2 = std::numeric_limits<double>::infinity()) const {
+    std::pair<Index, double> best{kInvalidIndex, max_distance2};
     if (nodes_.empty()) return best;
     std::pair<Index, double> stack[128];
     int top = 0;

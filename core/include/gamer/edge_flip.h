@@ -48,6 +48,7 @@ struct EdgeFlipStats {
   std::size_t candidates = 0;        // edges with a positive score
   std::size_t flipped = 0;           // flips performed (an independent subset of the candidates)
   std::size_t rejected_ridge = 0;    // edges skipped because of preserve_ridges
+  std::size_t rejected_intersection = 0;  // flips refused by smooth_surface's intersection guard
 };
 
 // Throws MeshError naming the first invalid field (what flip_edges checks first).

@@ -48,6 +48,11 @@ int orient2d(double ax, double ay, double bx, double by, double cx, double cy);
 bool segment_intersects_triangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q, const Vec3& r);
 // True when the two closed triangles share a point (exact); false if either is degenerate.
 bool triangles_intersect(const std::array<Vec3, 3>& t, const std::array<Vec3, 3>& u);
+// Two faces given by corner positions and vertex names (equal names are one shared vertex), under
+// the adjacency rules above: what self_intersections reports for the pair. False if either face
+// is degenerate. For checking a few faces after a local change (smoothing guards).
+bool faces_intersect(const std::array<Vec3, 3>& t, const Triangle& t_names, const std::array<Vec3, 3>& u,
+                     const Triangle& u_names);
 // True when the triangle's corners are exactly collinear (or coincide).
 bool triangle_degenerate(const Vec3& p, const Vec3& q, const Vec3& r);
 }  // namespace predicates

@@ -1,0 +1,183 @@
+// Intersection guard for vertex moves (see move_guard.h).
+#include "move_guard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "gamer/distance.h"
+#include "gamer/geometry.h"
+#include "gamer/intersections.h"
+
+namespace gamer::smooth_detail {
+
+namespace {
+
+constexpr std::int64_t kParallelMin = 2048;
+
+Aabb face_box(const SurfaceMesh& m, Index f) {
+  Aabb b;
+  for (Index v : m.vertices(FaceId(f))) b.expand(position(m, v));
+  return b;
+}
+
+bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
+
+}  // namespace
+
+MoveGuard::MoveGuard(const SurfaceMesh& m) {
+  index_faces(m);
+  const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
+  clearance_.assign(static_cast<std::size_t>(nv), 0.0);
+  drift_.assign(static_cast<std::size_t>(nv), 0.0);
+#pragma omp parallel for schedule(dynamic, 256) if (nv > kParallelMin)
+  for (std::int64_t i = 0; i < nv; ++i)
+    if (m.alive(VertexId(static_cast<Index>(i)))) clearance_[i] = clearance(m, static_cast<Index>(i));
+}
+
+void MoveGuard::index_faces(const SurfaceMesh& m) {
+  faces_.clear();
+  item_of_.assign(m.capacity<2>(), kInvalidIndex);
+  m.for_each<2>([&](FaceId f) {
+    item_of_[f.index] = static_cast<Index>(faces_.size());
+    faces_.push_back(f.index);
+  });
+  boxes_.resize(faces_.size());
+  for (std::size_t i = 0; i < faces_.size(); ++i) boxes_[i] = face_box(m, faces_[i]);
+  bvh_.build(boxes_);
+}
+
+void MoveGuard::refit(const SurfaceMesh& m) {
+  const std::int64_t n = static_cast<std::int64_t>(faces_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) boxes_[i] = face_box(m, faces_[i]);
+  bvh_.refit(boxes_);
+}
+
+double MoveGuard::clearance(const SurfaceMesh& m, Index v) const {
+  const Vec3& x = position(m, v);
+  double reach2 = 0;
+  m.for_each_up(VertexId(v), [&](EdgeId e) {
+    reach2 = std::max(reach2, (position(m, m.other_vertex(e, VertexId(v)).index) - x).squaredNorm());
+  });
+  // Nearest face not incident to v (incident faces count as infinitely far), no further than reach.
+  const auto nearest = bvh_.nearest(x, [&](Index item, double) {
+    const Triangle& t = m.vertices(FaceId(faces_[item]));
+    if (has_vertex(t, v)) return std::numeric_limits<double>::infinity();
+    return (closest_point_on_triangle(x, position(m, t[0]), position(m, t[1]), position(m, t[2])) - x).squaredNorm();
+  }, reach2);
+  return std::sqrt(std::min(reach2, nearest.second));
+}
+
+bool MoveGuard::face_clear(const SurfaceMesh& m, const Triangle& t, Index a, Index b) const {
+  const std::array<Vec3, 3> p{position(m, t[0]), position(m, t[1]), position(m, t[2])};
+  Aabb box;
+  for (const Vec3& x : p) box.expand(x);
+  bool clear = true;
+  bvh_.for_each_overlap(box, [&](Index item) {
+    const FaceId g(faces_[item]);
+    if (!clear || !m.alive(g)) return;
+    const Triangle& tg = m.vertices(g);
+    if (has_vertex(tg, a) && has_vertex(tg, b)) return;  // a face the flip removes
+    if (predicates::faces_intersect(p, t, corners(m, g), tg)) clear = false;
+  });
+  return clear;
+}
+
+bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const {
+  return face_clear(m, {a, n, p}, a, b) && face_clear(m, {n, b, p}, a, b);
+}
+
+void MoveGuard::flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2) {
+  const Index i1 = item_of_[old1.index], i2 = item_of_[old2.index];
+  item_of_[old1.index] = item_of_[old2.index] = kInvalidIndex;
+  const std::size_t need = std::max(new1.index, new2.index) + std::size_t(1);
+  if (item_of_.size() < need) item_of_.resize(need, kInvalidIndex);
+  faces_[i1] = new1.index;
+  faces_[i2] = new2.index;
+  item_of_[new1.index] = i1;
+  item_of_[new2.index] = i2;
+}
+
+void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const {
+  m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { out.push_back(f.index); }); });
+}
+
+std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, const std::vector<Vec3>& old) {
+  refit(m);
+  const std::size_t nv = m.capacity<0>();
+  if (clearance_.size() < nv) {  // vertices added since the guard was made: measure them when tested
+    clearance_.resize(nv, 0.0);
+    drift_.resize(nv, 0.0);
+  }
+  std::vector<Index> slot(nv, kInvalidIndex);  // vertex handle -> row of `moved`
+  std::vector<Index> tested, check;
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    const Index v = moved[i];
+    slot[v] = static_cast<Index>(i);
+    drift_[v] += (position(m, v) - old[i]).norm();
+    if (drift_[v] > kCheckFraction * clearance_[v]) {
+      tested.push_back(v);
+      incident_faces(m, v, check);
+    }
+  }
+  // Position of v before the step (reverted vertices are there already).
+  auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
+  std::vector<char> reverted(moved.size(), 0);
+  std::size_t put_back = 0;
+  while (!check.empty()) {
+    std::sort(check.begin(), check.end());
+    check.erase(std::unique(check.begin(), check.end()), check.end());
+    std::vector<std::pair<Index, Index>> fresh;
+    const std::int64_t nc = static_cast<std::int64_t>(check.size());
+#pragma omp parallel if (nc > kParallelMin)
+    {
+      std::vector<std::pair<Index, Index>> local;
+#pragma omp for schedule(dynamic, 64)
+      for (std::int64_t i = 0; i < nc; ++i) {
+        const Index f = check[i];
+        const Triangle& tf = m.vertices(FaceId(f));
+        const auto pf = corners(m, FaceId(f));
+        bvh_.for_each_overlap(boxes_[item_of_[f]], [&](Index item) {
+          const Index g = faces_[item];
+          if (g == f) return;
+          const Triangle& tg = m.vertices(FaceId(g));
+          if (!predicates::faces_intersect(pf, tf, corners(m, FaceId(g)), tg)) return;
+          const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
+          const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
+          if (!predicates::faces_intersect(bf, tf, bg, tg)) local.emplace_back(std::min(f, g), std::max(f, g));
+        });
+      }
+#pragma omp critical
+      fresh.insert(fresh.end(), local.begin(), local.end());
+    }
+    std::sort(fresh.begin(), fresh.end());
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    check.clear();
+    for (const auto& [f, g] : fresh)
+      for (Index face : {f, g})
+        for (Index v : m.vertices(FaceId(face))) {
+          const Index i = slot[v];
+          if (i == kInvalidIndex || reverted[i]) continue;
+          reverted[i] = 1;
+          ++put_back;
+          drift_[v] -= (position(m, v) - old[i]).norm();
+          m.data(VertexId(v)).position = old[i];
+          incident_faces(m, v, check);
+        }
+    if (!check.empty()) {
+      for (Index f : check) boxes_[item_of_[f]] = face_box(m, f);
+      bvh_.refit(boxes_);
+    }
+  }
+  for (Index v : tested)
+    if (!reverted[slot[v]]) {
+      clearance_[v] = clearance(m, v);
+      drift_[v] = 0;
+    }
+  return put_back;
+}
+
+}  // namespace gamer::smooth_detail

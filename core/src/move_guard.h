@@ -1,0 +1,61 @@
+#pragma once
+// Intersection guard for vertex moves (smoothing, normal smoothing): a step of simultaneous vertex
+// moves must not create a self-intersection that was not there before it.
+//
+// Why it is needed: the moves are Jacobi steps, each checked only against its neighbours' old
+// positions, so two neighbours that both move can fold a fan over (on cell meshes with long thin
+// triangles a vertex slides further than the width of a sliver next to it), and a move across
+// the surface can cross a nearby sheet.
+//
+// How it stays cheap: every vertex has a clearance, its distance to the nearest face that is not
+// incident to it (searched only out to its longest edge, which is the clearance when nothing is
+// nearer), and a drift, how far it moved since the clearance was measured. Only the faces of
+// vertices whose drift exceeds kCheckFraction of their clearance are tested exactly (BVH query
+// with the predicates of intersections.h); a pair that intersects now but not at the positions
+// before the step puts the moved corners of both faces back, and the faces of those vertices are
+// tested again, until no new pair is left. The vertices that were tested and kept their move get a
+// fresh clearance. Pairs that already intersected before the step are left alone. Edge flips are
+// checked before they are made: a flip whose new faces meet another face is refused.
+#include <cstddef>
+#include <vector>
+
+#include "gamer/bvh.h"
+#include "gamer/surface_mesh.h"
+
+namespace gamer::smooth_detail {
+
+class MoveGuard {
+ public:
+  // Fraction of its clearance a vertex may drift before its faces are tested exactly: small
+  // enough that two faces drifting towards each other are both tested before they can meet.
+  static constexpr double kCheckFraction = 0.25;
+
+  // Indexes the live faces of m and measures the clearance of every vertex.
+  explicit MoveGuard(const SurfaceMesh& m);
+  // Edge flips (smooth_surface's flip pass): true when the faces (a, n, p) and (n, b, p) that would
+  // replace the two faces of edge (a, b) meet no other face. Call after settle (the index then
+  // holds the current positions).
+  bool flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const;
+  // A flip was made: the new faces take the removed faces' places in the index (they cover the
+  // same quad, so the tree stays good; the next settle refits the boxes).
+  void flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2);
+  // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
+  // step (same order); m holds the new positions. Puts back moves as described above and returns
+  // how many vertices were put back.
+  std::size_t settle(SurfaceMesh& m, const std::vector<Index>& moved, const std::vector<Vec3>& old);
+
+ private:
+  void index_faces(const SurfaceMesh& m);
+  bool face_clear(const SurfaceMesh& m, const Triangle& t, Index a, Index b) const;
+  void refit(const SurfaceMesh& m);
+  double clearance(const SurfaceMesh& m, Index v) const;
+  void incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const;
+
+  Bvh bvh_;
+  std::vector<Index> faces_;   // BVH item -> face handle
+  std::vector<Aabb> boxes_;    // per item
+  std::vector<Index> item_of_;  // face handle -> BVH item
+  std::vector<double> clearance_, drift_;  // per vertex handle
+};
+
+}  // namespace gamer::smooth_detail
