@@ -27,6 +27,23 @@ bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t
 
 }  // namespace
 
+template <class Position>
+bool MoveGuard::meets_any(const SurfaceMesh& m, const Triangle& t, Position&& pos, Index skip_a, Index skip_b) const {
+  const std::array<Vec3, 3> pt{pos(t[0]), pos(t[1]), pos(t[2])};
+  Aabb box;
+  for (const Vec3& x : pt) box.expand(x);
+  for (Index v : t) box.expand(position(m, v));  // the index holds the current boxes
+  bool hit = false;
+  bvh_.for_each_overlap(box, [&](Index item) {
+    const FaceId g(faces_[item]);
+    if (hit || !m.alive(g)) return;
+    const Triangle& tg = m.vertices(g);
+    if (tg == t || (has_vertex(tg, skip_a) && has_vertex(tg, skip_b))) return;
+    hit = predicates::faces_intersect(pt, t, {pos(tg[0]), pos(tg[1]), pos(tg[2])}, tg);
+  });
+  return hit;
+}
+
 MoveGuard::MoveGuard(const SurfaceMesh& m) {
   index_faces(m);
   const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
@@ -71,23 +88,27 @@ double MoveGuard::clearance(const SurfaceMesh& m, Index v) const {
   return std::sqrt(std::min(reach2, nearest.second));
 }
 
-bool MoveGuard::face_clear(const SurfaceMesh& m, const Triangle& t, Index a, Index b) const {
-  const std::array<Vec3, 3> p{position(m, t[0]), position(m, t[1]), position(m, t[2])};
-  Aabb box;
-  for (const Vec3& x : p) box.expand(x);
-  bool clear = true;
-  bvh_.for_each_overlap(box, [&](Index item) {
-    const FaceId g(faces_[item]);
-    if (!clear || !m.alive(g)) return;
-    const Triangle& tg = m.vertices(g);
-    if (has_vertex(tg, a) && has_vertex(tg, b)) return;  // a face the flip removes
-    if (predicates::faces_intersect(p, t, corners(m, g), tg)) clear = false;
-  });
-  return clear;
-}
-
 bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const {
-  return face_clear(m, {a, n, p}, a, b) && face_clear(m, {n, b, p}, a, b);
+  const Triangle old_faces[2] = {{a, b, p}, {b, a, n}}, new_faces[2] = {{a, n, p}, {n, b, p}};
+  bool allowed = true;
+  for (const Triangle& t : new_faces) {
+    const std::array<Vec3, 3> pt{position(m, t[0]), position(m, t[1]), position(m, t[2])};
+    Aabb box;
+    for (const Vec3& x : pt) box.expand(x);
+    bvh_.for_each_overlap(box, [&](Index item) {
+      const FaceId g(faces_[item]);
+      if (!allowed || !m.alive(g)) return;
+      const Triangle& tg = m.vertices(g);
+      if (has_vertex(tg, a) && has_vertex(tg, b)) return;  // a face the flip removes
+      const auto pg = corners(m, g);
+      if (!predicates::faces_intersect(pt, t, pg, tg)) return;
+      allowed = false;
+    });
+  }
+  if (allowed) return true;
+  // A quad that was tangled already (an input that intersects itself) may be flipped.
+  auto now = [&](Index v) -> const Vec3& { return position(m, v); };
+  return meets_any(m, old_faces[0], now, a, b) || meets_any(m, old_faces[1], now, a, b);
 }
 
 void MoveGuard::flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2) {
@@ -126,6 +147,20 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
   // Position of v before the step (reverted vertices are there already).
   auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
   std::vector<char> reverted(moved.size(), 0);
+  // A vertex with a face that met another before the step (a tangled input) keeps its move: the
+  // guard keeps clean parts clean but does not freeze the smoothing of a tangle. Known lazily.
+  std::vector<char> tangle_state(nv, 0);  // 0 unknown, 1 tangled, 2 not
+  std::vector<Index> star;
+  auto tangled = [&](Index v) {
+    if (tangle_state[v] == 0) {
+      star.clear();
+      incident_faces(m, v, star);
+      bool t = false;
+      for (Index f : star) t = t || meets_any(m, m.vertices(FaceId(f)), before, kInvalidIndex, kInvalidIndex);
+      tangle_state[v] = t ? 1 : 2;
+    }
+    return tangle_state[v] == 1;
+  };
   std::size_t put_back = 0;
   while (!check.empty()) {
     std::sort(check.begin(), check.end());
@@ -147,7 +182,11 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
           if (!predicates::faces_intersect(pf, tf, corners(m, FaceId(g)), tg)) return;
           const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
           const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
-          if (!predicates::faces_intersect(bf, tf, bg, tg)) local.emplace_back(std::min(f, g), std::max(f, g));
+          if (predicates::faces_intersect(bf, tf, bg, tg)) return;
+          // A face already tangled before the step (an input that intersects itself) may move on.
+          if (meets_any(m, tf, before, kInvalidIndex, kInvalidIndex) || meets_any(m, tg, before, kInvalidIndex, kInvalidIndex))
+            return;
+          local.emplace_back(std::min(f, g), std::max(f, g));
         });
       }
 #pragma omp critical
@@ -160,7 +199,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
       for (Index face : {f, g})
         for (Index v : m.vertices(FaceId(face))) {
           const Index i = slot[v];
-          if (i == kInvalidIndex || reverted[i]) continue;
+          if (i == kInvalidIndex || reverted[i] || tangled(v)) continue;
           reverted[i] = 1;
           ++put_back;
           drift_[v] -= (position(m, v) - old[i]).norm();

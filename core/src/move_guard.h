@@ -14,8 +14,10 @@
 // with the predicates of intersections.h); a pair that intersects now but not at the positions
 // before the step puts the moved corners of both faces back, and the faces of those vertices are
 // tested again, until no new pair is left. The vertices that were tested and kept their move get a
-// fresh clearance. Pairs that already intersected before the step are left alone. Edge flips are
-// checked before they are made: a flip whose new faces meet another face is refused.
+// fresh clearance. Faces that already intersected something before the step (a tangled input) are
+// left alone: the guard keeps clean parts clean, it does not freeze tangles. Edge flips are checked
+// before they are made: a flip whose new faces meet another face is refused unless its quad was
+// tangled already.
 #include <cstddef>
 #include <vector>
 
@@ -33,7 +35,8 @@ class MoveGuard {
   // Indexes the live faces of m and measures the clearance of every vertex.
   explicit MoveGuard(const SurfaceMesh& m);
   // Edge flips (smooth_surface's flip pass): true when the faces (a, n, p) and (n, b, p) that would
-  // replace the two faces of edge (a, b) meet no other face. Call after settle (the index then
+  // replace the faces (a, b, p), (b, a, n) of edge (a, b) meet no other face, or the old ones met
+  // one already. Call after settle (the index then
   // holds the current positions).
   bool flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const;
   // A flip was made: the new faces take the removed faces' places in the index (they cover the
@@ -46,8 +49,11 @@ class MoveGuard {
 
  private:
   void index_faces(const SurfaceMesh& m);
-  bool face_clear(const SurfaceMesh& m, const Triangle& t, Index a, Index b) const;
   void refit(const SurfaceMesh& m);
+  // True when face t (vertex names), its corners at pos(v), meets another face at pos; faces
+  // containing both skip_a and skip_b are not looked at.
+  template <class Position>
+  bool meets_any(const SurfaceMesh& m, const Triangle& t, Position&& pos, Index skip_a, Index skip_b) const;
   double clearance(const SurfaceMesh& m, Index v) const;
   void incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const;
 
