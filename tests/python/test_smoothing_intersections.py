@@ -1,0 +1,54 @@
+"""smooth_surface's intersection guard through pygamer: the option and its statistics, single-TT
+(which unguarded smoothing makes intersect itself), and the protein pipeline at 0.5 A grid spacing
+(smooth 10, coarsen_dense x2, smooth 10, normal_smooth), which must end without self-intersections
+so tetrahedralize accepts it (test_protein_workflow.py tetrahedralizes the same pipeline at 1.5 A;
+at 0.5 A TetGen alone takes minutes)."""
+import os
+import pathlib
+
+import pytest
+
+import pygamer
+
+DATA = pathlib.Path(os.environ.get("GAMER_DATA_DIR", "/work/shared/data"))
+SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+SINGLE_TT = DATA / "cell_meshes/cru_ttubule/single-TT.off"
+
+
+def test_guard_is_an_option_on_by_default_with_its_statistics():
+    assert pygamer.SmoothOptions().guard_intersections is True
+    assert "guard_intersections=True" in pygamer.smooth_surface.__doc__
+    mesh = pygamer.read(SINGLE_TT)
+    stats = pygamer.smooth_surface(mesh, iterations=1)
+    assert stats["moves_put_back"] > 0 and stats["flips_refused"] >= 0
+    assert pygamer.flip_edges(pygamer.read(SINGLE_TT))["rejected_intersection"] == 0
+
+
+@pytest.mark.parametrize("iterations", [2, 10])
+def test_single_tt_stays_clean(iterations):
+    clean = pygamer.read(SINGLE_TT)
+    assert len(pygamer.self_intersections(clean)) == 0
+    unguarded = clean.copy()
+    pygamer.smooth_surface(unguarded, iterations=iterations, guard_intersections=False)
+    assert len(pygamer.self_intersections(unguarded)) > 0  # what the guard prevents
+    pygamer.smooth_surface(clean, iterations=iterations)
+    clean.validate()
+    assert len(pygamer.self_intersections(clean)) == 0
+
+
+def test_guard_must_be_a_bool():
+    with pytest.raises(TypeError):
+        pygamer.smooth_surface(pygamer.read(SINGLE_TT), guard_intersections="yes")
+
+
+def test_protein_pipeline_at_half_angstrom_ends_without_self_intersections():
+    protein, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=0.5,
+                                           keep_cavities=False)
+    assert len(pygamer.self_intersections(protein)) == 0
+    pygamer.smooth_surface(protein, iterations=10)
+    pygamer.coarsen_dense(protein, iterations=2)
+    pygamer.smooth_surface(protein, iterations=10)
+    pygamer.normal_smooth(protein)
+    protein.validate()
+    assert protein.n_faces > 100000
+    assert len(pygamer.self_intersections(protein)) == 0
