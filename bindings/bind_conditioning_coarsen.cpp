@@ -116,20 +116,23 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("flat_weight", &CoarsenOptions::flat_weight)
       .def_readwrite("rings", &CoarsenOptions::rings)
       .def_readwrite("iterations", &CoarsenOptions::iterations)
-      .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations);
+      .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations)
+      .def_readwrite("guard_intersections", &CoarsenOptions::guard_intersections);
   py::class_<CoarsenDenseOptions>(m, "CoarsenDenseOptions", "Options of coarsen_dense.")
       .def(py::init<>())
       .def_readwrite("rate", &CoarsenDenseOptions::rate)
       .def_readwrite("weight", &CoarsenDenseOptions::weight)
       .def_readwrite("iterations", &CoarsenDenseOptions::iterations)
-      .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations);
+      .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations)
+      .def_readwrite("guard_intersections", &CoarsenDenseOptions::guard_intersections);
   py::class_<CoarsenFlatOptions>(m, "CoarsenFlatOptions", "Options of coarsen_flat.")
       .def(py::init<>())
       .def_readwrite("rate", &CoarsenFlatOptions::rate)
       .def_readwrite("weight", &CoarsenFlatOptions::weight)
       .def_readwrite("rings", &CoarsenFlatOptions::rings)
       .def_readwrite("iterations", &CoarsenFlatOptions::iterations)
-      .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations);
+      .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations)
+      .def_readwrite("guard_intersections", &CoarsenFlatOptions::guard_intersections);
   py::class_<FillHolesOptions>(m, "FillHolesOptions", "Options of fill_holes.")
       .def(py::init<>())
       .def_readwrite("max_hole_edges", &FillHolesOptions::max_hole_edges)

@@ -5,7 +5,7 @@ from . import _core
 
 #: Why a vertex whose criterion was met was kept (the strings of stats["kept_reasons"]).
 KEEP_REASONS = ("boundary", "nonmanifold", "marker_interface", "masked", "no_valid_triangulation",
-                "inconsistent_orientation", "would_lower_min_angle")
+                "inconsistent_orientation", "would_lower_min_angle", "would_intersect")
 
 
 def _mesh(mesh):
@@ -37,10 +37,12 @@ def _options(cls, given):
     return o
 
 
-def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None):
+def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None,
+                  guard_intersections=None):
     """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
 
-    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 2. mask: optional
+    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 2, guard_intersections True
+    (keep a vertex whose re-triangulated hole would meet another face). mask: optional
     (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode selection);
     False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
     vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
@@ -50,32 +52,36 @@ def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iteratio
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
-                                                 smooth_iterations=smooth_iterations))
+                                                 smooth_iterations=smooth_iterations,
+                                                 guard_intersections=guard_intersections))
     return _core._coarsen_dense(mesh, o, _mask(mesh, mask))
 
 
-def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None):
+def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None,
+                 guard_intersections=None):
     """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
 
-    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 2. mask and the
-    returned stats as in coarsen_dense.
+    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 2,
+    guard_intersections True. mask and the returned stats as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
-                                                smooth_iterations=smooth_iterations))
+                                                smooth_iterations=smooth_iterations,
+                                                guard_intersections=guard_intersections))
     return _core._coarsen_flat(mesh, o, _mask(mesh, mask))
 
 
 def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, iterations=None,
-            smooth_iterations=None, mask=None):
+            smooth_iterations=None, mask=None, guard_intersections=None):
     """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
 
     Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1; a weight of
-    0 leaves its factor out. mask and the returned stats as in coarsen_dense.
+    0 leaves its factor out; guard_intersections True. mask and the returned stats as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
-                                            rings=rings, iterations=iterations, smooth_iterations=smooth_iterations))
+                                            rings=rings, iterations=iterations, smooth_iterations=smooth_iterations,
+                                            guard_intersections=guard_intersections))
     return _core._coarsen(mesh, o, _mask(mesh, mask))
 
 

@@ -5,7 +5,9 @@
 #include <numeric>
 #include <string>
 
+#include "gamer/bvh.h"
 #include "gamer/error.h"
+#include "gamer/intersections.h"
 #include "gamer/geometry.h"
 #include "gamer/polygon_triangulation.h"
 #include "gamer/smooth.h"
@@ -21,6 +23,7 @@ const char* to_string(KeepReason r) {
     case KeepReason::no_valid_triangulation: return "no_valid_triangulation";
     case KeepReason::inconsistent_orientation: return "inconsistent_orientation";
     case KeepReason::would_lower_min_angle: return "would_lower_min_angle";
+    case KeepReason::would_intersect: return "would_intersect";
   }
   return "unknown";
 }
@@ -224,6 +227,46 @@ struct RestoreScratch {
   std::vector<double> floor_cos;
 };
 
+// The faces at the start of a pass in a BVH: what a hole's new faces are checked against.
+struct FaceIndex {
+  std::vector<Index> faces;
+  Bvh bvh;
+  void build(const SurfaceMesh& m) {
+    faces.clear();
+    std::vector<Aabb> boxes;
+    m.for_each<2>([&](FaceId f) {
+      faces.push_back(f.index);
+      Aabb b;
+      for (Index u : m.vertices(f)) b.expand(position(m, u));
+      boxes.push_back(b);
+    });
+    bvh.build(boxes);
+  }
+};
+
+// True when a face of the re-triangulated hole of v (link names, their points, triangles as rows of
+// the link) meets a face outside v's star: one indexed at the start of the pass and still there.
+// Faces made earlier in the same pass are not indexed (their holes share no edge with this one).
+bool hole_fill_intersects(const SurfaceMesh& m, const FaceIndex& index, Index v, const std::vector<Index>& link,
+                          const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles) {
+  for (const auto& t : triangles) {
+    const Triangle names{link[t[0]], link[t[1]], link[t[2]]};
+    const std::array<Vec3, 3> p{points[t[0]], points[t[1]], points[t[2]]};
+    Aabb box;
+    for (const Vec3& x : p) box.expand(x);
+    bool hit = false;
+    index.bvh.for_each_overlap(box, [&](Index item) {
+      const FaceId g(index.faces[item]);
+      if (hit || !m.alive(g)) return;
+      const Triangle& tg = m.vertices(g);
+      if (tg[0] == v || tg[1] == v || tg[2] == v) return;  // the star the hole replaces
+      hit = predicates::faces_intersect(p, names, corners(m, g), tg);
+    });
+    if (hit) return true;
+  }
+  return false;
+}
+
 void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
                     const std::vector<bool>* mask, RestoreScratch& r) {
   if (amount == 0) return;
@@ -324,6 +367,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   SmoothWorkspace smooth_ws;
   RestoreScratch restore;
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
+  FaceIndex guard;
 
   const double sliver_cos = o.sliver_angle > 0 ? std::cos(o.sliver_angle * kPi / 180.0) : 1.0;
   // Removes vertex vi if it may go and its hole has a valid re-triangulation that is good enough:
@@ -375,6 +419,10 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_lower_min_angle);
       return false;
     }
+    if (o.guard_intersections && hole_fill_intersects(mesh, guard, vi, star.link, poly.points, tri.triangles)) {
+      if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_intersect);
+      return false;
+    }
     // Remove v and its star, then fill the link polygon with the common marker. With v as the
     // origin the old star adds nothing to the signed volume, so the new faces' cones give its change.
     const Vec3 x = position(mesh, v);
@@ -422,6 +470,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       return crit[a] != crit[b] ? crit[a] < crit[b] : a < b;
     });
     ++stamp;
+    if (o.guard_intersections) guard.build(mesh);
     affected.clear();
     std::size_t removed = 0;
     for (Index vi : candidates) removed += try_remove(vi, false);
@@ -494,6 +543,7 @@ CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& d, cons
   o.smooth_iterations = d.smooth_iterations;
   o.sliver_angle = d.sliver_angle;
   o.keep_volume = d.keep_volume;
+  o.guard_intersections = d.guard_intersections;
   o.progress = d.progress;
   if (!(d.weight > 0)) throw MeshError("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
   return coarsen(mesh, o, mask);
@@ -509,6 +559,7 @@ CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& f, const 
   o.smooth_iterations = f.smooth_iterations;
   o.sliver_angle = f.sliver_angle;
   o.keep_volume = f.keep_volume;
+  o.guard_intersections = f.guard_intersections;
   o.progress = f.progress;
   if (!(f.weight > 0)) throw MeshError("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
   return coarsen(mesh, o, mask);

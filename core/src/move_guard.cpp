@@ -146,7 +146,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
   }
   // Position of v before the step (reverted vertices are there already).
   auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
-  std::vector<char> reverted(moved.size(), 0);
+  std::vector<char> reverted(moved.size(), 0), in_check(m.capacity<2>(), 0);
   // A vertex with a face that met another before the step (a tangled input) keeps its move: the
   // guard keeps clean parts clean but does not freeze the smoothing of a tangle. Known lazily.
   std::vector<char> tangle_state(nv, 0);  // 0 unknown, 1 tangled, 2 not
@@ -167,6 +167,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     check.erase(std::unique(check.begin(), check.end()), check.end());
     std::vector<std::pair<Index, Index>> fresh;
     const std::int64_t nc = static_cast<std::int64_t>(check.size());
+    for (Index f : check) in_check[f] = 1;
 #pragma omp parallel if (nc > kParallelMin)
     {
       std::vector<std::pair<Index, Index>> local;
@@ -177,7 +178,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
         const auto pf = corners(m, FaceId(f));
         bvh_.for_each_overlap(boxes_[item_of_[f]], [&](Index item) {
           const Index g = faces_[item];
-          if (g == f) return;
+          if (g == f || (g < f && in_check[g])) return;  // a pair of two checked faces is tested once
           const Triangle& tg = m.vertices(FaceId(g));
           if (!predicates::faces_intersect(pf, tf, corners(m, FaceId(g)), tg)) return;
           const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
@@ -194,6 +195,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     }
     std::sort(fresh.begin(), fresh.end());
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    for (Index f : check) in_check[f] = 0;
     check.clear();
     for (const auto& [f, g] : fresh)
       for (Index face : {f, g})

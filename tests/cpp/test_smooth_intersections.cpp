@@ -8,6 +8,7 @@
 #include <string>
 
 #include "gamer/bvh.h"
+#include "gamer/coarsen.h"
 #include "gamer/error.h"
 #include "gamer/intersections.h"
 #include "gamer/io.h"
@@ -173,4 +174,11 @@ TEST(FacesIntersect, AdjacencyRulesOnNamedCorners) {
   // Nothing shared: the same points with fresh names cross; a degenerate face never intersects.
   EXPECT_TRUE(faces_intersect(t, {0, 1, 2}, {Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), Vec3(0.3, 0.2, 1)}, {6, 7, 8}));
   EXPECT_FALSE(faces_intersect(t, {0, 1, 2}, {Vec3(0.2, 0.2, -1), Vec3(0.2, 0.2, 1), Vec3(0.2, 0.2, 0)}, {6, 7, 8}));
+}
+
+TEST(CoarsenIntersections, GuardIsOnByDefaultAndItsReasonIsNamed) {
+  EXPECT_TRUE(CoarsenOptions().guard_intersections);
+  EXPECT_TRUE(CoarsenDenseOptions().guard_intersections);
+  EXPECT_TRUE(CoarsenFlatOptions().guard_intersections);
+  EXPECT_STREQ(to_string(KeepReason::would_intersect), "would_intersect");
 }

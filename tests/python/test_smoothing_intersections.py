@@ -52,3 +52,20 @@ def test_protein_pipeline_at_half_angstrom_ends_without_self_intersections():
     protein.validate()
     assert protein.n_faces > 100000
     assert len(pygamer.self_intersections(protein)) == 0
+
+
+def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
+    # 2JHO at 1.5 A after smoothing: unguarded coarsening re-triangulates holes through nearby
+    # folds of the surface; the guard keeps those vertices and names the reason.
+    smoothed, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.5,
+                                            keep_cavities=False)
+    pygamer.smooth_surface(smoothed, iterations=10)
+    assert len(pygamer.self_intersections(smoothed)) == 0
+    unguarded, guarded = smoothed.copy(), smoothed.copy()
+    pygamer.coarsen_dense(unguarded, iterations=2, guard_intersections=False)
+    assert len(pygamer.self_intersections(unguarded)) > 0
+    stats = pygamer.coarsen_dense(guarded, iterations=2)
+    guarded.validate()
+    assert len(pygamer.self_intersections(guarded)) == 0
+    assert "would_intersect" in stats["kept_reasons"].tolist()
+    assert stats["vertices_after"] < 0.9 * stats["vertices_before"]

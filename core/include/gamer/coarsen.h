@@ -26,7 +26,10 @@
 //   boundary (on an edge with one face), nonmanifold (an edge with 3+ faces, or a pinched star),
 //   marker_interface (incident faces carry different markers: removal would merge regions; a kept
 //   interface vertex keeps both sides' markers exact), masked (mask false), and
-//   no_valid_triangulation (every triangulation of the link folds or duplicates an edge/face).
+//   no_valid_triangulation (every triangulation of the link folds or duplicates an edge/face),
+//   would_intersect (guard_intersections: the chosen triangulation of the hole meets a face outside
+//   the star, indexed in a BVH at the start of each pass; so coarsening does not make a clean
+//   surface intersect itself where a thin part or a fold comes close to the hole).
 // Differences from GAMer, on purpose: GAMer copies an arbitrary incident face's marker into the
 // new faces (markers bleed across interfaces) and throws "Hole ring is not closed" on boundary and
 // non-manifold vertices; it re-triangulates by valence order without fold checks.
@@ -45,6 +48,7 @@ enum class KeepReason : std::uint8_t {
   no_valid_triangulation = 4,
   inconsistent_orientation = 5,  // two incident faces disagree on orientation
   would_lower_min_angle = 6,     // the best re-triangulation has an angle below min(15 deg, the star's)
+  would_intersect = 7,           // the best re-triangulation meets another face (guard_intersections)
 };
 const char* to_string(KeepReason r);
 
@@ -58,6 +62,7 @@ struct CoarsenOptions {
   double sliver_angle = 15.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
                                // where that raises the smallest angle of their hole; 0 = off
   bool keep_volume = true;     // give the volume a removal cuts off back to its hole's rim (see above)
+  bool guard_intersections = true;  // keep a vertex whose hole's new faces would meet another face
   ProgressCallback progress;  // called once per pass; returning false throws Cancelled (mesh unchanged)
 };
 
@@ -69,6 +74,7 @@ struct CoarsenDenseOptions {
   int smooth_iterations = 1;
   double sliver_angle = 15.0;
   bool keep_volume = true;
+  bool guard_intersections = true;  // as in CoarsenOptions
   ProgressCallback progress;
 };
 // GAMer's coarse_flat: defaults rate 0.016, weight 0.5.
@@ -80,6 +86,7 @@ struct CoarsenFlatOptions {
   int smooth_iterations = 1;
   double sliver_angle = 15.0;
   bool keep_volume = true;
+  bool guard_intersections = true;  // as in CoarsenOptions
   ProgressCallback progress;
 };
 
