@@ -82,18 +82,23 @@ int main(int argc, char** argv) {
     stats = gamer::coarsen_dense(mesh);  // rate 1.6, weight 10, one pass
     (void)t0;
   });
-  // The timing above includes building the mesh; time the call alone too.
-  double t_call = 1e30, t_cpu = 1e30;
-  for (int r = 0; r < 7; ++r) {
-    gamer::SurfaceMesh mesh = gamer::surface_from_arrays(arrays);
-    const double c0 = thread_cpu_seconds();
-    auto t0 = std::chrono::steady_clock::now();
-    stats = gamer::coarsen_dense(mesh);
-    t_call = std::min(t_call, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    t_cpu = std::min(t_cpu, thread_cpu_seconds() - c0);
+  // The timing above includes building the mesh; time the call alone too, with the intersection
+  // guard (the default) and without it.
+  for (bool guard : {true, false}) {
+    double t_call = 1e30, t_cpu = 1e30;
+    gamer::CoarsenDenseOptions o;
+    o.guard_intersections = guard;
+    for (int r = 0; r < 7; ++r) {
+      gamer::SurfaceMesh mesh = gamer::surface_from_arrays(arrays);
+      const double c0 = thread_cpu_seconds();
+      auto t0 = std::chrono::steady_clock::now();
+      stats = gamer::coarsen_dense(mesh, o);
+      t_call = std::min(t_call, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      t_cpu = std::min(t_cpu, thread_cpu_seconds() - c0);
+    }
+    std::printf("coarsen_dense_one_pass_seconds%s %.4f wall, %.4f cpu (target <= 0.1; original GAMer 1.46; best of 7)\n",
+                guard ? "" : "_unguarded", t_call, t_cpu);
   }
-  std::printf("coarsen_dense_one_pass_seconds %.4f wall, %.4f cpu (target <= 0.1; original GAMer 1.46; best of 7)\n",
-              t_call, t_cpu);
   std::printf("  with mesh construction %.4f\n", t_dense);
   std::printf("  vertices %zu -> %zu, min angle %.2f -> %.2f deg\n", stats.vertices_before, stats.vertices_after,
               stats.min_angle_before_deg, stats.min_angle_after_deg);

@@ -240,7 +240,7 @@ struct FaceIndex {
       for (Index u : m.vertices(f)) b.expand(position(m, u));
       boxes.push_back(b);
     });
-    bvh.build(boxes);
+    bvh.build(boxes, 8);
   }
 };
 

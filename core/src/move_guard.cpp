@@ -63,7 +63,7 @@ void MoveGuard::index_faces(const SurfaceMesh& m) {
   });
   boxes_.resize(faces_.size());
   for (std::size_t i = 0; i < faces_.size(); ++i) boxes_[i] = face_box(m, faces_[i]);
-  bvh_.build(boxes_);
+  bvh_.build(boxes_, 8);
 }
 
 void MoveGuard::refit(const SurfaceMesh& m) {
