@@ -121,14 +121,18 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("rings", &CoarsenOptions::rings, "LST neighbourhood in rings (2), 1..5; flat criterion only.")
       .def_readwrite("iterations", &CoarsenOptions::iterations, "Passes (1), >= 0; each re-evaluates the criterion.")
       .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations,
-                     "Local smoothing steps of the vertices around each removal after a pass (1); 0 = none.");
+                     "Local smoothing steps of the vertices around each removal after a pass (1); 0 = none.")
+      .def_readwrite("guard_intersections", &CoarsenOptions::guard_intersections,
+                     "Keep a vertex whose re-triangulated hole would meet another face (True); kept as would_intersect.");
   py::class_<CoarsenDenseOptions>(m, "CoarsenDenseOptions", "Options of coarsen_dense.")
       .def(py::init<>())
       .def_readwrite("rate", &CoarsenDenseOptions::rate, "Remove a vertex when its criterion is below this (1.6), > 0.")
       .def_readwrite("weight", &CoarsenDenseOptions::weight, "Exponent of longest incident edge / mean edge length (10), >= 0.")
       .def_readwrite("iterations", &CoarsenDenseOptions::iterations, "Passes (1), >= 0.")
       .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations,
-                     "Local smoothing steps after each pass (1); 0 = none.");
+                     "Local smoothing steps after each pass (1); 0 = none.")
+      .def_readwrite("guard_intersections", &CoarsenDenseOptions::guard_intersections,
+                     "Keep a vertex whose re-triangulated hole would meet another face (True); kept as would_intersect.");
   py::class_<CoarsenFlatOptions>(m, "CoarsenFlatOptions", "Options of coarsen_flat.")
       .def(py::init<>())
       .def_readwrite("rate", &CoarsenFlatOptions::rate, "Remove a vertex when its criterion is below this (0.016), > 0.")
@@ -136,7 +140,9 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("rings", &CoarsenFlatOptions::rings, "LST neighbourhood in rings (2), 1..5.")
       .def_readwrite("iterations", &CoarsenFlatOptions::iterations, "Passes (1), >= 0.")
       .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations,
-                     "Local smoothing steps after each pass (1); 0 = none.");
+                     "Local smoothing steps after each pass (1); 0 = none.")
+      .def_readwrite("guard_intersections", &CoarsenFlatOptions::guard_intersections,
+                     "Keep a vertex whose re-triangulated hole would meet another face (True); kept as would_intersect.");
   py::class_<FillHolesOptions>(m, "FillHolesOptions", "Options of fill_holes.")
       .def(py::init<>())
       .def_readwrite("max_hole_edges", &FillHolesOptions::max_hole_edges,

@@ -38,10 +38,12 @@ def _options(cls, given):
     return o
 
 
-def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None, progress=None):
+def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None, progress=None,
+                  guard_intersections=None):
     """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
 
-    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 1. mask: optional
+    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 1, guard_intersections True
+    (keep a vertex whose re-triangulated hole would meet another face). mask: optional
     (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode selection);
     False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
     vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
@@ -55,35 +57,39 @@ def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iteratio
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
-                                                 smooth_iterations=smooth_iterations))
+                                                 smooth_iterations=smooth_iterations,
+                                                 guard_intersections=guard_intersections))
     return _core._coarsen_dense(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
 def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None,
-                 progress=None):
+                 progress=None, guard_intersections=None):
     """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
 
-    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 1. mask,
+    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 1,
+    guard_intersections True. mask,
     progress, the returned stats and the errors raised as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
-                                                smooth_iterations=smooth_iterations))
+                                                smooth_iterations=smooth_iterations,
+                                                 guard_intersections=guard_intersections))
     return _core._coarsen_flat(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
 def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, iterations=None,
-            smooth_iterations=None, mask=None, progress=None):
+            smooth_iterations=None, mask=None, progress=None, guard_intersections=None):
     """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
 
     Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1,
-    smooth_iterations 1; a weight of
+    smooth_iterations 1, guard_intersections True; a weight of
     0 leaves its factor out. mask, progress, the returned stats and the errors raised as in coarsen_dense
     (MeshError also when both weights are 0).
     """
     _mesh(mesh)
     o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
-                                            rings=rings, iterations=iterations, smooth_iterations=smooth_iterations))
+                                            rings=rings, iterations=iterations, smooth_iterations=smooth_iterations,
+                                                 guard_intersections=guard_intersections))
     return _core._coarsen(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
