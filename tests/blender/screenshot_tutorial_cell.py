@@ -34,24 +34,21 @@ def import_off():
 
 
 def smooth_and_check():
-    """Smooth 10 makes this surface self-intersect: the quality checks show it (step 3)."""
+    """Smooth 10, then the quality checks (step 3)."""
     tt = objects["tt"]
     select_only(tt)
     bpy.ops.gamer.smooth_surface(iterations=10)
     steps.check_mesh(tt)
 
 
-def back_to_imported():
-    """The tutorial says Ctrl+Z; ed.undo cannot run from a timer (its poll fails there), so the
-    script deletes the smoothed object and imports the file again, which gives the same mesh."""
-    bpy.data.objects.remove(objects["tt"])
-    import_off()
-
-
-def coarsen_and_check():
-    select_only(objects["tt"])
+def condition_and_check():
+    """Coarse Dense 3, Smooth 10, Normal Smooth, then the quality checks (step 3)."""
+    tt = objects["tt"]
+    select_only(tt)
     bpy.ops.gamer.coarsen_dense(iterations=3)
-    steps.check_mesh(objects["tt"])
+    bpy.ops.gamer.smooth_surface(iterations=10)
+    bpy.ops.gamer.normal_smooth()
+    steps.check_mesh(tt)
 
 
 def mark_membrane():
@@ -78,10 +75,9 @@ tour.call(lambda: steps.check_mesh(objects["tt"]))
 tour.panel(QUALITY)
 tour.shot("02-check-topology")
 tour.call(smooth_and_check)
-tour.shot("03-smooth-self-intersecting")
-tour.call(back_to_imported)
-tour.call(coarsen_and_check)
-tour.shot("04-coarse-dense")
+tour.shot("03-smooth")
+tour.call(condition_and_check)
+tour.shot("04-conditioned")
 tour.call(mark_membrane)
 tour.panel(MARKING)
 tour.shot("05-membrane-marker")
