@@ -238,13 +238,15 @@ struct FaceIndex {
   void build(const SurfaceMesh& m) {
     faces.clear();
     std::vector<Aabb> boxes;
+    faces.reserve(m.size<2>());
+    boxes.reserve(m.size<2>());
     m.for_each<2>([&](FaceId f) {
       faces.push_back(f.index);
       Aabb b;
       for (Index u : m.vertices(f)) b.expand(position(m, u));
       boxes.push_back(b);
     });
-    bvh.build(boxes, 8);
+    bvh.build(std::move(boxes), 8);
   }
 };
 

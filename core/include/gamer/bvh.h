@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "gamer/types.h"
@@ -47,9 +48,10 @@ class Bvh {
   };
 
   Bvh() = default;
-  // Builds over boxes[i] (item i). leaf_size: most items in a leaf.
-  explicit Bvh(const std::vector<Aabb>& boxes, int leaf_size = 4) { build(boxes, leaf_size); }
-  void build(const std::vector<Aabb>& boxes, int leaf_size = 4);
+  // Builds over boxes[i] (item i). leaf_size: most items in a leaf. Pass the boxes as an rvalue
+  // when the caller has no further use for them: the tree keeps them without a copy.
+  explicit Bvh(std::vector<Aabb> boxes, int leaf_size = 4) { build(std::move(boxes), leaf_size); }
+  void build(std::vector<Aabb> boxes, int leaf_size = 4);
   // Replaces the item boxes (same number of items) and recomputes every node box, keeping the tree:
   // O(n), for items that moved a little (queries stay exact, only their speed depends on how far).
   void refit(const std::vector<Aabb>& boxes);

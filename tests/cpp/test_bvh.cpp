@@ -1,0 +1,78 @@
+// Bvh build: a large tree (built in two halves on two threads) is the same tree whatever the thread
+// count, well formed, and its overlap queries find exactly what a brute-force scan finds.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "gamer/bvh.h"
+
+using namespace gamer;
+
+namespace {
+
+std::vector<Aabb> random_boxes(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> at(0, 100), size(0, 1);
+  std::vector<Aabb> boxes(n);
+  for (Aabb& b : boxes) {
+    const Vec3 lo(at(rng), at(rng), at(rng));
+    b.expand(lo);
+    b.expand(Vec3(lo + Vec3(size(rng), size(rng), size(rng))));
+  }
+  return boxes;
+}
+
+Bvh built_with_threads(const std::vector<Aabb>& boxes, int threads) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Bvh tree(boxes, 8);
+  omp_set_num_threads(saved);
+  return tree;
+}
+
+}  // namespace
+
+TEST(Bvh, LargeBuildIsIndependentOfThreadsAndExact) {
+  const std::vector<Aabb> boxes = random_boxes(30000, 3);  // above the parallel build threshold
+  const Bvh one = built_with_threads(boxes, 1), two = built_with_threads(boxes, 2);
+  ASSERT_EQ(one.items(), two.items());
+  ASSERT_EQ(one.nodes().size(), two.nodes().size());
+  for (std::size_t i = 0; i < one.nodes().size(); ++i) {
+    const Bvh::Node &a = one.nodes()[i], &b = two.nodes()[i];
+    EXPECT_EQ(a.right, b.right);
+    EXPECT_EQ(a.first, b.first);
+    EXPECT_EQ(a.count, b.count);
+    EXPECT_EQ(a.box.lo, b.box.lo);
+    EXPECT_EQ(a.box.hi, b.box.hi);
+  }
+  // Well formed: every item in exactly one leaf, leaves no larger than leaf_size, children after
+  // their parent and inside its box.
+  std::vector<int> seen(boxes.size(), 0);
+  const auto& nodes = two.nodes();
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Bvh::Node& n = nodes[i];
+    if (n.leaf()) {
+      EXPECT_LE(n.count, 8u);
+      for (Index k = n.first; k < n.first + n.count; ++k) ++seen[two.items()[k]];
+      continue;
+    }
+    ASSERT_GT(n.right, i + 1);
+    ASSERT_LT(n.right, nodes.size());
+    for (const Bvh::Node* c : {&nodes[i + 1], &nodes[n.right]}) {
+      EXPECT_TRUE((n.box.lo.array() <= c->box.lo.array()).all());
+      EXPECT_TRUE((n.box.hi.array() >= c->box.hi.array()).all());
+    }
+  }
+  EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));
+  for (const Aabb& q : random_boxes(200, 11)) {
+    std::vector<Index> found, brute;
+    two.for_each_overlap(q, [&](Index item) { found.push_back(item); });
+    for (Index i = 0; i < boxes.size(); ++i)
+      if (boxes[i].overlaps(q)) brute.push_back(i);
+    std::sort(found.begin(), found.end());
+    EXPECT_EQ(found, brute);
+  }
+}
