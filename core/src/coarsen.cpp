@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "gamer/bvh.h"
 #include "gamer/error.h"
@@ -253,22 +254,30 @@ struct FaceIndex {
 // True when a face of the re-triangulated hole of v (link names, their points, triangles as rows of
 // the link) meets a face outside v's star: one indexed at the start of the pass and still there.
 // Faces made earlier in the same pass are not indexed (their holes share no edge with this one).
+// One tree walk over the box of the whole hole collects the candidates (`near`, scratch); each new
+// face is then tested against those whose box overlaps its own.
 bool hole_fill_intersects(const SurfaceMesh& m, const FaceIndex& index, Index v, const std::vector<Index>& link,
-                          const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles) {
+                          const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                          std::vector<std::pair<FaceId, Aabb>>& near) {
+  Aabb hole;
+  for (const Vec3& x : points) hole.expand(x);
+  near.clear();
+  index.bvh.for_each_overlap(hole, [&](Index item) {
+    const FaceId g(index.faces[item]);
+    if (!m.alive(g)) return;
+    const Triangle& tg = m.vertices(g);
+    if (tg[0] == v || tg[1] == v || tg[2] == v) return;  // the star the hole replaces
+    Aabb box;
+    for (Index u : tg) box.expand(position(m, u));
+    near.emplace_back(g, box);
+  });
   for (const auto& t : triangles) {
     const Triangle names{link[t[0]], link[t[1]], link[t[2]]};
     const std::array<Vec3, 3> p{points[t[0]], points[t[1]], points[t[2]]};
     Aabb box;
     for (const Vec3& x : p) box.expand(x);
-    bool hit = false;
-    index.bvh.for_each_overlap(box, [&](Index item) {
-      const FaceId g(index.faces[item]);
-      if (hit || !m.alive(g)) return;
-      const Triangle& tg = m.vertices(g);
-      if (tg[0] == v || tg[1] == v || tg[2] == v) return;  // the star the hole replaces
-      hit = predicates::faces_intersect(p, names, corners(m, g), tg);
-    });
-    if (hit) return true;
+    for (const auto& [g, g_box] : near)
+      if (g_box.overlaps(box) && predicates::faces_intersect(p, names, corners(m, g), m.vertices(g))) return true;
   }
   return false;
 }
@@ -376,6 +385,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   RestoreScratch restore;
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
   FaceIndex guard;
+  std::vector<std::pair<FaceId, Aabb>> guard_near;  // hole_fill_intersects scratch
 
   const double sliver_cos = o.sliver_angle > 0 ? std::cos(o.sliver_angle * kPi / 180.0) : 1.0;
   // Removes vertex vi if it may go and its hole has a valid re-triangulation that is good enough:
@@ -427,7 +437,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_lower_min_angle);
       return false;
     }
-    if (o.guard_intersections && hole_fill_intersects(mesh, guard, vi, star.link, poly.points, tri.triangles)) {
+    if (o.guard_intersections && hole_fill_intersects(mesh, guard, vi, star.link, poly.points, tri.triangles, guard_near)) {
       if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_intersect);
       return false;
     }
