@@ -62,7 +62,9 @@ void MoveGuard::index_faces(const SurfaceMesh& m) {
     faces_.push_back(f.index);
   });
   boxes_.resize(faces_.size());
-  for (std::size_t i = 0; i < faces_.size(); ++i) boxes_[i] = face_box(m, faces_[i]);
+  const std::int64_t n = static_cast<std::int64_t>(faces_.size());
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) boxes_[i] = face_box(m, faces_[i]);
   bvh_.build(boxes_, 8);
 }
 
@@ -133,7 +135,9 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     clearance_.resize(nv, 0.0);
     drift_.resize(nv, 0.0);
   }
-  std::vector<Index> slot(nv, kInvalidIndex);  // vertex handle -> row of `moved`
+  // Per-handle scratch kept between steps (sized once, reset below only where it was set).
+  std::vector<Index>& slot = slot_;  // vertex handle -> row of `moved`
+  slot.resize(nv, kInvalidIndex);
   std::vector<Index> tested, check;
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
@@ -146,13 +150,17 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
   }
   // Position of v before the step (reverted vertices are there already).
   auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
-  std::vector<char> reverted(moved.size(), 0), in_check(m.capacity<2>(), 0);
+  std::vector<char> reverted(moved.size(), 0);
+  std::vector<char>& in_check = in_check_;
+  in_check.resize(m.capacity<2>(), 0);
   // A vertex with a face that met another before the step (a tangled input) keeps its move: the
   // guard keeps clean parts clean but does not freeze the smoothing of a tangle. Known lazily.
-  std::vector<char> tangle_state(nv, 0);  // 0 unknown, 1 tangled, 2 not
-  std::vector<Index> star;
+  std::vector<char>& tangle_state = tangle_state_;  // 0 unknown, 1 tangled, 2 not
+  tangle_state.resize(nv, 0);
+  std::vector<Index> star, looked_at;
   auto tangled = [&](Index v) {
     if (tangle_state[v] == 0) {
+      looked_at.push_back(v);
       star.clear();
       incident_faces(m, v, star);
       bool t = false;
@@ -218,6 +226,8 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
       clearance_[v] = clearance(m, v);
       drift_[v] = 0;
     }
+  for (Index v : moved) slot[v] = kInvalidIndex;
+  for (Index v : looked_at) tangle_state[v] = 0;
   return put_back;
 }
 

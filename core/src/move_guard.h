@@ -62,6 +62,11 @@ class MoveGuard {
   std::vector<Aabb> boxes_;    // per item
   std::vector<Index> item_of_;  // face handle -> BVH item
   std::vector<double> clearance_, drift_;  // per vertex handle
+  // settle's scratch, all entries back at their reset value between calls: vertex handle -> row
+  // of `moved` (kInvalidIndex), face handle -> in the current check list (0), vertex handle ->
+  // tangle state (0, unknown).
+  std::vector<Index> slot_;
+  std::vector<char> in_check_, tangle_state_;
 };
 
 }  // namespace gamer::smooth_detail
