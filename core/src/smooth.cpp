@@ -173,16 +173,16 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     for (int it = 0; it < options.iterations; ++it) {
       if (it > 0) vf.build(mesh);  // flips changed the faces
       face_normals(mesh, normals);
-      if (options.noise_weight != 0) {
-        umbrellas.resize(nv);
-        const std::int64_t n_slots = static_cast<std::int64_t>(nv);
+      // Needed with any noise_weight: a folded star moves to its umbrella (vertex_move), and with
+      // noise_weight 0 an empty table there was read out of bounds (a segfault).
+      umbrellas.resize(nv);
+      const std::int64_t n_slots = static_cast<std::int64_t>(nv);
 #pragma omp parallel for schedule(static) if (n_slots > kParallelMin)
-        for (std::int64_t i = 0; i < n_slots; ++i) {
-          const Index v = static_cast<Index>(i);
-          umbrellas[i] = umbrella_vector(mesh, v, [&](auto&& f) {
-            for (const Index* p = vf.begin(v); p != vf.end(v); ++p) f(*p);
-          });
-        }
+      for (std::int64_t i = 0; i < n_slots; ++i) {
+        const Index v = static_cast<Index>(i);
+        umbrellas[i] = umbrella_vector(mesh, v, [&](auto&& f) {
+          for (const Index* p = vf.begin(v); p != vf.end(v); ++p) f(*p);
+        });
       }
       const CsrSource src{&vf, &normals, &umbrellas};
       const SurfaceMesh& cm = mesh;
