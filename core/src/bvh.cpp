@@ -1,9 +1,11 @@
 #include "gamer/bvh.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <numeric>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "gamer/error.h"
 
@@ -14,48 +16,94 @@ namespace {
 // Trees this large build their two top subtrees on two threads.
 constexpr std::size_t kParallelBuildMin = 20000;
 
+// The low 21 bits of x with two zero bits put between each (x = ...cba -> ...00c00b00a).
+std::uint64_t spread_bits(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+// Morton (Z-order) codes of the box centres, 21 bits per axis over the centres' bounding box.
+std::vector<std::uint64_t> morton_codes(const std::vector<Aabb>& boxes) {
+  Aabb bounds;
+  for (const Aabb& b : boxes) bounds.expand(b.center());
+  const Vec3 extent = bounds.hi - bounds.lo;
+  Vec3 scale;
+  for (int k = 0; k < 3; ++k) scale[k] = extent[k] > 0 ? double((1u << 21) - 1) / extent[k] : 0.0;
+  std::vector<std::uint64_t> codes(boxes.size());
+  const std::int64_t n = static_cast<std::int64_t>(boxes.size());
+#pragma omp parallel for schedule(static) if (n > std::int64_t(kParallelBuildMin))
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec3 q = (boxes[i].center() - bounds.lo).cwiseProduct(scale);
+    codes[i] = spread_bits(std::uint64_t(q.x())) | spread_bits(std::uint64_t(q.y())) << 1 |
+               spread_bits(std::uint64_t(q.z())) << 2;
+  }
+  return codes;
+}
+
+// Sorts items (0..n-1 on entry) by code: a stable least-significant-digit radix sort, so equal codes
+// stay in item order and the tree does not depend on anything but the boxes. codes comes back sorted.
+void radix_sort(std::vector<std::uint64_t>& codes, std::vector<Index>& items) {
+  constexpr int kBits = 11, kBuckets = 1 << kBits;
+  std::vector<std::uint64_t> codes_tmp(codes.size());
+  std::vector<Index> items_tmp(items.size());
+  for (int shift = 0; shift < 63; shift += kBits) {
+    std::array<std::size_t, kBuckets + 1> start{};
+    for (std::uint64_t c : codes) ++start[((c >> shift) & (kBuckets - 1)) + 1];
+    if (start[1] == codes.size()) continue;  // every code has digit 0 here: nothing moves
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    for (std::size_t i = 0; i < codes.size(); ++i) {
+      const std::size_t to = start[(codes[i] >> shift) & (kBuckets - 1)]++;
+      codes_tmp[to] = codes[i];
+      items_tmp[to] = items[i];
+    }
+    codes.swap(codes_tmp);
+    items.swap(items_tmp);
+  }
+}
+
+// Builds nodes over runs of the Morton-sorted items: a run is split where the highest bit in which
+// its codes differ changes (an octree-like cut through the middle of its cell), or in half when all
+// its codes are equal.
 struct Builder {
   const std::vector<Aabb>& boxes;
-  const std::vector<Vec3>& centres;
-  std::vector<Index>& items;
-  std::vector<Bvh::Node> nodes;
+  const std::vector<Index>& items;
+  const std::vector<std::uint64_t>& codes;  // codes[k]: code of items[k]
   Index leaf_size;
+  std::vector<Bvh::Node> nodes;
 
-  // Appends a node over items[first, first + count) and returns whether it is to be split (at
-  // `half`, items ordered along the split axis) or stays a leaf.
-  bool add_node(Index first, Index count, Index& half) {
-    Bvh::Node& node = nodes.emplace_back();
-    Aabb box, cbox;
-    for (Index k = first; k < first + count; ++k) {
-      box.expand(boxes[items[k]]);
-      cbox.expand(centres[items[k]]);
-    }
-    node.box = box;
-    const Vec3 spread = cbox.hi - cbox.lo;
-    if (count <= leaf_size || spread.maxCoeff() <= 0) {
-      node.first = first;
-      node.count = count;
-      return false;
-    }
-    int axis = 0;
-    if (spread.y() > spread[axis]) axis = 1;
-    if (spread.z() > spread[axis]) axis = 2;
-    half = count / 2;
-    auto begin = items.begin() + first;
-    // Ties broken by item index so the tree does not depend on the standard library's partition.
-    std::nth_element(begin, begin + half, begin + count, [&](Index a, Index b) {
-      const double ca = centres[a][axis], cb = centres[b][axis];
-      return ca < cb || (ca == cb && a < b);
-    });
-    return true;
+  Index split(Index first, Index count) const {
+    const std::uint64_t a = codes[first], b = codes[first + count - 1];
+    if (a == b) return first + count / 2;
+    const int bit = 63 - __builtin_clzll(a ^ b);
+    const auto begin = codes.begin() + first;
+    return first + static_cast<Index>(std::partition_point(begin, begin + count, [&](std::uint64_t c) {
+                     return ((c >> bit) & 1) == 0;
+                   }) - begin);
   }
 
+  // Appends the subtree over items[first, first + count) and returns its root.
   Index build(Index first, Index count) {
     const Index id = static_cast<Index>(nodes.size());
-    Index half = 0;
-    if (!add_node(first, count, half)) return id;
-    build(first, half);
-    const Index right = build(first + half, count - half);
+    nodes.emplace_back();
+    if (count <= leaf_size) {
+      Aabb box;
+      for (Index k = first; k < first + count; ++k) box.expand(boxes[items[k]]);
+      nodes[id].box = box;
+      nodes[id].first = first;
+      nodes[id].count = count;
+      return id;
+    }
+    const Index mid = split(first, count);
+    build(first, mid - first);
+    const Index right = build(mid, first + count - mid);
+    Aabb box = nodes[id + 1].box;
+    box.expand(nodes[right].box);
+    nodes[id].box = box;
     nodes[id].right = right;
     return id;
   }
@@ -75,34 +123,56 @@ struct Builder {
 
 void Bvh::build(std::vector<Aabb> item_boxes, int leaf_size) {
   boxes_ = std::move(item_boxes);
-  const std::vector<Aabb>& boxes = boxes_;
   nodes_.clear();
-  items_.resize(boxes.size());
+  parent_.clear();
+  leaf_of_.clear();
+  items_.resize(boxes_.size());
   std::iota(items_.begin(), items_.end(), Index(0));
-  if (boxes.empty()) return;
-  std::vector<Vec3> centres(boxes.size());
-  for (std::size_t i = 0; i < boxes.size(); ++i) centres[i] = boxes[i].center();
-  const Index size = static_cast<Index>(std::max(1, leaf_size)), n = static_cast<Index>(boxes.size());
-  Builder root{boxes_, centres, items_, {}, size};
-  root.nodes.reserve(4 * boxes.size() / size + 1);  // median-split leaves hold at least leaf_size / 2 items
-  Index half = 0;
-  if (boxes.size() < kParallelBuildMin) {
+  if (boxes_.empty()) return;
+  std::vector<std::uint64_t> codes = morton_codes(boxes_);
+  radix_sort(codes, items_);
+  const Index size = static_cast<Index>(std::max(1, leaf_size)), n = static_cast<Index>(boxes_.size());
+  // Leaves hold leaf_size / 2 items on average on surface meshes; a short reserve only costs a copy.
+  const std::size_t expected_nodes = 4 * boxes_.size() / size + 16;
+  Builder root{boxes_, items_, codes, size, std::move(nodes_)};
+  root.nodes.reserve(expected_nodes);
+  if (boxes_.size() < kParallelBuildMin) {
     root.build(0, n);
-  } else if (root.add_node(0, n, half)) {
-    // The two halves are built apart (disjoint item ranges) and stored one after the other, so the
-    // tree is the same as a serial build's whatever the thread count.
-    Builder left{boxes_, centres, items_, {}, size}, right{boxes_, centres, items_, {}, size};
+  } else {
+    // The two halves are built apart (disjoint item ranges; the left one in place after the root)
+    // and stored one after the other, so the tree is the same as a serial build's whatever the
+    // thread count.
+    const Index mid = root.split(0, n);
+    root.nodes.emplace_back();
+    Builder right{boxes_, items_, codes, size, {}};
+    right.nodes.reserve(expected_nodes / 2);
 #pragma omp parallel sections
     {
 #pragma omp section
-      left.build(0, half);
+      root.build(0, mid);
 #pragma omp section
-      right.build(half, n - half);
+      right.build(mid, n - mid);
     }
-    root.append(left.nodes);
-    root.nodes[0].right = root.append(right.nodes);
+    const Index r = root.append(right.nodes);
+    Aabb box = root.nodes[1].box;
+    box.expand(root.nodes[r].box);
+    root.nodes[0].box = box;
+    root.nodes[0].right = r;
   }
   nodes_ = std::move(root.nodes);
+}
+
+void Bvh::link_parents() {
+  parent_.assign(nodes_.size(), kInvalidIndex);
+  leaf_of_.resize(boxes_.size());
+  for (Index i = 0; i < static_cast<Index>(nodes_.size()); ++i) {
+    const Node& node = nodes_[i];
+    if (node.leaf()) {
+      for (Index k = node.first; k < node.first + node.count; ++k) leaf_of_[items_[k]] = i;
+    } else {
+      parent_[i + 1] = parent_[node.right] = i;
+    }
+  }
 }
 
 void Bvh::refit(const std::vector<Aabb>& boxes) {
@@ -110,6 +180,16 @@ void Bvh::refit(const std::vector<Aabb>& boxes) {
     throw MeshError("Bvh::refit: " + std::to_string(boxes.size()) + " boxes for a tree over " +
                     std::to_string(boxes_.size()) + " items");
   boxes_ = boxes;
+  refit();
+}
+
+void Bvh::grow(Index item, const Aabb& box) {
+  if (leaf_of_.size() != boxes_.size()) link_parents();  // first grow since the build
+  boxes_[item].expand(box);
+  for (Index i = leaf_of_[item]; i != kInvalidIndex; i = parent_[i]) nodes_[i].box.expand(box);
+}
+
+void Bvh::refit() {
   // Depth-first storage: both children of node i come after it, so a backward sweep sees children
   // before their parent.
   for (std::size_t i = nodes_.size(); i-- > 0;) {

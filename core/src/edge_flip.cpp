@@ -193,7 +193,7 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
       const Vec3 &A = position(cm, q.a), &B = position(cm, q.b), &P = position(cm, q.p), &N = position(cm, q.n);
       const Vec3 n1 = (B - A).cross(P - A), n2 = (A - B).cross(N - B);
       const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
-      const double l1 = n1.norm(), l2 = n2.norm(), k1 = m1.norm(), k2 = m2.norm();
+      const double l1 = n1.norm(), l2 = n2.norm();
       if (o.preserve_ridges && l1 > 0 && l2 > 0 && n1.dot(n2) < cos_ridge * l1 * l2) {
         ++ridge;
         continue;
@@ -203,15 +203,19 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
       if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) continue;
       const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
       const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
-      const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
-      if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) continue;  // degenerate new face
-      if (k1 + k2 > (l1 + l2) * (1.0 + o.max_area_growth)) continue;
       const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
       const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
-      const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
       auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
       const int excess_change =
           2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
+      // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
+      // a score <= 0 below, so they are dropped before the square roots and arc cosines.
+      if (cos_after >= cos_before && excess_change >= 0) continue;
+      const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
+      const double k1 = m1.norm(), k2 = m2.norm();
+      if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) continue;  // degenerate new face
+      if (k1 + k2 > (l1 + l2) * (1.0 + o.max_area_growth)) continue;
+      const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
       // A flip that rescues a poor quad (its smallest angle below keep_min_angle, raised by the flip)
       // is scored by the angle gain alone: valence balance must not keep slivers. Its reverse would
       // lower the angle below keep_min_angle again and is refused below, so flips cannot cycle.

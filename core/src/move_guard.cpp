@@ -46,48 +46,61 @@ bool MoveGuard::meets_any(const SurfaceMesh& m, const Triangle& t, Position&& po
 
 MoveGuard::MoveGuard(const SurfaceMesh& m) {
   index_faces(m);
-  const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
-  clearance_.assign(static_cast<std::size_t>(nv), 0.0);
-  drift_.assign(static_cast<std::size_t>(nv), 0.0);
-#pragma omp parallel for schedule(dynamic, 256) if (nv > kParallelMin)
-  for (std::int64_t i = 0; i < nv; ++i)
-    if (m.alive(VertexId(static_cast<Index>(i)))) clearance_[i] = clearance(m, static_cast<Index>(i));
+  clearance_.assign(m.capacity<0>(), 0.0);
+  drift_.assign(m.capacity<0>(), 0.0);
 }
 
 void MoveGuard::index_faces(const SurfaceMesh& m) {
   faces_.clear();
+  faces_.reserve(m.size<2>());
   item_of_.assign(m.capacity<2>(), kInvalidIndex);
   m.for_each<2>([&](FaceId f) {
     item_of_[f.index] = static_cast<Index>(faces_.size());
     faces_.push_back(f.index);
   });
-  boxes_.resize(faces_.size());
+  std::vector<Aabb> boxes(faces_.size());
   const std::int64_t n = static_cast<std::int64_t>(faces_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) boxes_[i] = face_box(m, faces_[i]);
-  bvh_.build(boxes_, 8);
+  for (std::int64_t i = 0; i < n; ++i) boxes[i] = face_box(m, faces_[i]);
+  bvh_.build(std::move(boxes), 8);
 }
 
 void MoveGuard::refit(const SurfaceMesh& m) {
   const std::int64_t n = static_cast<std::int64_t>(faces_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) boxes_[i] = face_box(m, faces_[i]);
-  bvh_.refit(boxes_);
+  for (std::int64_t i = 0; i < n; ++i) bvh_.set_box(static_cast<Index>(i), face_box(m, faces_[i]));
+  bvh_.refit();
 }
 
-double MoveGuard::clearance(const SurfaceMesh& m, Index v) const {
-  const Vec3& x = position(m, v);
-  double reach2 = 0;
+template <class Position>
+double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach) const {
+  const Vec3& x = pos(v);
+  double longest2 = 0;
   m.for_each_up(VertexId(v), [&](EdgeId e) {
-    reach2 = std::max(reach2, (position(m, m.other_vertex(e, VertexId(v)).index) - x).squaredNorm());
+    longest2 = std::max(longest2, (pos(m.other_vertex(e, VertexId(v)).index) - x).squaredNorm());
   });
-  // Nearest face not incident to v (incident faces count as infinitely far), no further than reach.
+  const auto distance2 = [&](const Triangle& t) {
+    return (closest_point_on_triangle(x, pos(t[0]), pos(t[1]), pos(t[2])) - x).squaredNorm();
+  };
+  // The faces across the outer edges of v's star are usually the nearest ones: starting the search
+  // from them lets the tree skip most others by their box distance alone.
+  double best2 = std::min(longest2, reach * reach);
+  m.for_each_up(VertexId(v), [&](EdgeId e) {
+    m.for_each_up(e, [&](FaceId f) {
+      const Triangle& t = m.vertices(f);
+      const int iv = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+      if (m.other_vertex(e, VertexId(v)).index != t[(iv + 1) % 3]) return;  // each star face once
+      m.for_each_up(m.down(f, iv), [&](FaceId g) {
+        if (g != f && !has_vertex(m.vertices(g), v)) best2 = std::min(best2, distance2(m.vertices(g)));
+      });
+    });
+  });
+  // Nearest face not incident to v (incident faces count as infinitely far), no further than that.
   const auto nearest = bvh_.nearest(x, [&](Index item, double) {
     const Triangle& t = m.vertices(FaceId(faces_[item]));
-    if (has_vertex(t, v)) return std::numeric_limits<double>::infinity();
-    return (closest_point_on_triangle(x, position(m, t[0]), position(m, t[1]), position(m, t[2])) - x).squaredNorm();
-  }, reach2);
-  return std::sqrt(std::min(reach2, nearest.second));
+    return has_vertex(t, v) ? std::numeric_limits<double>::infinity() : distance2(t);
+  }, best2);
+  return std::sqrt(std::min(best2, nearest.second));
 }
 
 bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const {
@@ -122,6 +135,10 @@ void MoveGuard::flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2) {
   faces_[i2] = new2.index;
   item_of_[new1.index] = i1;
   item_of_[new2.index] = i2;
+  Aabb quad = bvh_.box(i1);
+  quad.expand(bvh_.box(i2));
+  bvh_.grow(i1, quad);
+  bvh_.grow(i2, quad);
 }
 
 void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const {
@@ -129,27 +146,43 @@ void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>
 }
 
 std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, const std::vector<Vec3>& old) {
-  refit(m);
   const std::size_t nv = m.capacity<0>();
-  if (clearance_.size() < nv) {  // vertices added since the guard was made: measure them when tested
+  if (clearance_.size() < nv) {  // vertices added since the guard was made: measured when they move
     clearance_.resize(nv, 0.0);
     drift_.resize(nv, 0.0);
   }
   // Per-handle scratch kept between steps (sized once, reset below only where it was set).
   std::vector<Index>& slot = slot_;  // vertex handle -> row of `moved`
   slot.resize(nv, kInvalidIndex);
-  std::vector<Index> tested, check;
+  std::vector<double> step(moved.size());
+  std::vector<Index> remeasure;  // rows of `moved`
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
     slot[v] = static_cast<Index>(i);
-    drift_[v] += (position(m, v) - old[i]).norm();
+    step[i] = (position(m, v) - old[i]).norm();
+    if (drift_[v] + step[i] > kCheckFraction * clearance_[v]) remeasure.push_back(static_cast<Index>(i));
+  }
+  // Position of v before the step (reverted vertices are there already).
+  auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
+  // Clearances the moves would use up are measured again, at the positions before the step (the
+  // index still holds their boxes), out to what the move needs.
+  const std::int64_t nr = static_cast<std::int64_t>(remeasure.size());
+#pragma omp parallel for schedule(dynamic, 256) if (nr > kParallelMin)
+  for (std::int64_t k = 0; k < nr; ++k) {
+    const Index i = remeasure[k], v = moved[i];
+    clearance_[v] = clearance(m, v, before, kMeasureReach * step[i] / kCheckFraction);
+    drift_[v] = 0;
+  }
+  refit(m);
+  std::vector<Index> tested, check;
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    const Index v = moved[i];
+    drift_[v] += step[i];
     if (drift_[v] > kCheckFraction * clearance_[v]) {
       tested.push_back(v);
       incident_faces(m, v, check);
     }
   }
-  // Position of v before the step (reverted vertices are there already).
-  auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
   std::vector<char> reverted(moved.size(), 0);
   std::vector<char>& in_check = in_check_;
   in_check.resize(m.capacity<2>(), 0);
@@ -184,7 +217,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
         const Index f = check[i];
         const Triangle& tf = m.vertices(FaceId(f));
         const auto pf = corners(m, FaceId(f));
-        bvh_.for_each_overlap(boxes_[item_of_[f]], [&](Index item) {
+        bvh_.for_each_overlap(bvh_.box(item_of_[f]), [&](Index item) {
           const Index g = faces_[item];
           if (g == f || (g < f && in_check[g])) return;  // a pair of two checked faces is tested once
           const Triangle& tg = m.vertices(FaceId(g));
@@ -212,20 +245,22 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
           if (i == kInvalidIndex || reverted[i] || tangled(v)) continue;
           reverted[i] = 1;
           ++put_back;
-          drift_[v] -= (position(m, v) - old[i]).norm();
+          drift_[v] -= step[i];
           m.data(VertexId(v)).position = old[i];
           incident_faces(m, v, check);
         }
-    if (!check.empty()) {
-      for (Index f : check) boxes_[item_of_[f]] = face_box(m, f);
-      bvh_.refit(boxes_);
-    }
+    for (Index f : check) bvh_.grow(item_of_[f], face_box(m, f));
   }
-  for (Index v : tested)
-    if (!reverted[slot[v]]) {
-      clearance_[v] = clearance(m, v);
-      drift_[v] = 0;
-    }
+  // The vertices tested that kept their move start again from where they are.
+  const auto now = [&](Index v) -> const Vec3& { return position(m, v); };
+  const std::int64_t nt = static_cast<std::int64_t>(tested.size());
+#pragma omp parallel for schedule(dynamic, 256) if (nt > kParallelMin)
+  for (std::int64_t k = 0; k < nt; ++k) {
+    const Index v = tested[k], i = slot[v];
+    if (reverted[i]) continue;
+    clearance_[v] = clearance(m, v, now, kMeasureReach * step[i] / kCheckFraction);
+    drift_[v] = 0;
+  }
   for (Index v : moved) slot[v] = kInvalidIndex;
   for (Index v : looked_at) tangle_state[v] = 0;
   return put_back;

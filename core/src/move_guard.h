@@ -7,17 +7,18 @@
 // triangles a vertex slides further than the width of a sliver next to it), and a move across
 // the surface can cross a nearby sheet.
 //
-// How it stays cheap: every vertex has a clearance, its distance to the nearest face that is not
-// incident to it (searched only out to its longest edge, which is the clearance when nothing is
-// nearer), and a drift, how far it moved since the clearance was measured. Only the faces of
-// vertices whose drift exceeds kCheckFraction of their clearance are tested exactly (BVH query
-// with the predicates of intersections.h); a pair that intersects now but not at the positions
+// How it stays cheap: every vertex has a clearance, a lower bound on its distance to the nearest face
+// that is not incident to it, and a drift, how far it moved since the clearance was measured. Only
+// the faces of vertices whose drift exceeds kCheckFraction of their clearance are tested exactly (BVH
+// query with the predicates of intersections.h); a pair that intersects now but not at the positions
 // before the step puts the moved corners of both faces back, and the faces of those vertices are
-// tested again, until no new pair is left. The vertices that were tested and kept their move get a
-// fresh clearance. Faces that already intersected something before the step (a tangled input) are
-// left alone: the guard keeps clean parts clean, it does not freeze tangles. Edge flips are checked
-// before they are made: a flip whose new faces meet another face is refused unless its quad was
-// tangled already.
+// tested again, until no new pair is left. Clearances are measured lazily: when a move would use up a
+// vertex's clearance it is measured again at the positions before the step, but only out to
+// kMeasureReach times what the move needs (and never beyond the vertex's longest edge, which is the
+// clearance when nothing is nearer), so the search stays in the vertex's own neighbourhood. Faces that
+// already intersected something before the step (a tangled input) are left alone: the guard keeps
+// clean parts clean, it does not freeze tangles. Edge flips are checked before they are made: a flip
+// whose new faces meet another face is refused unless its quad was tangled already.
 #include <cstddef>
 #include <vector>
 
@@ -31,16 +32,19 @@ class MoveGuard {
   // Fraction of its clearance a vertex may drift before its faces are tested exactly: small
   // enough that two faces drifting towards each other are both tested before they can meet.
   static constexpr double kCheckFraction = 0.25;
+  // A clearance is measured out to this many times the clearance the current move needs, so that it
+  // covers the next few moves of about the same length without being measured again.
+  static constexpr double kMeasureReach = 3.0;
 
-  // Indexes the live faces of m and measures the clearance of every vertex.
+  // Indexes the live faces of m; no clearance is known yet.
   explicit MoveGuard(const SurfaceMesh& m);
   // Edge flips (smooth_surface's flip pass): true when the faces (a, n, p) and (n, b, p) that would
   // replace the faces (a, b, p), (b, a, n) of edge (a, b) meet no other face, or the old ones met
   // one already. Call after settle (the index then
   // holds the current positions).
   bool flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const;
-  // A flip was made: the new faces take the removed faces' places in the index (they cover the
-  // same quad, so the tree stays good; the next settle refits the boxes).
+  // A flip was made: the new faces take the removed faces' places in the index, each with the box
+  // of the whole quad, so later queries of the same flip pass see them.
   void flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2);
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
   // step (same order); m holds the new positions. Puts back moves as described above and returns
@@ -54,12 +58,15 @@ class MoveGuard {
   // containing both skip_a and skip_b are not looked at.
   template <class Position>
   bool meets_any(const SurfaceMesh& m, const Triangle& t, Position&& pos, Index skip_a, Index skip_b) const;
-  double clearance(const SurfaceMesh& m, Index v) const;
+  // Distance from v to the nearest face not incident to v, all at pos(), searched out to `reach`
+  // (returned when nothing is nearer) and never beyond v's longest edge. The index must hold the
+  // boxes of the positions pos() gives.
+  template <class Position>
+  double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach) const;
   void incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const;
 
-  Bvh bvh_;
-  std::vector<Index> faces_;   // BVH item -> face handle
-  std::vector<Aabb> boxes_;    // per item
+  Bvh bvh_;                     // over the live faces, item boxes at the last refit (or grown since)
+  std::vector<Index> faces_;    // BVH item -> face handle
   std::vector<Index> item_of_;  // face handle -> BVH item
   std::vector<double> clearance_, drift_;  // per vertex handle
   // settle's scratch, all entries back at their reset value between calls: vertex handle -> row

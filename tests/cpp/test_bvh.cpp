@@ -76,3 +76,43 @@ TEST(Bvh, LargeBuildIsIndependentOfThreadsAndExact) {
     EXPECT_EQ(found, brute);
   }
 }
+
+// Depth of the deepest leaf (node 0 is the root, children of i are i + 1 and right).
+int depth(const Bvh& tree, Index node = 0) {
+  const Bvh::Node& n = tree.nodes()[node];
+  return n.leaf() ? 0 : 1 + std::max(depth(tree, node + 1), depth(tree, n.right));
+}
+
+TEST(Bvh, ClusteredAndCoincidentBoxesKeepTheTreeShallow) {
+  // Boxes at one point (equal Morton codes: split in halves) plus a geometric cluster, whose octree
+  // cuts go down one level per halving of its cell: the query stacks (128 entries) must suffice.
+  std::vector<Aabb> boxes;
+  for (int i = 0; i < 5000; ++i) boxes.push_back(Aabb{Vec3::Zero(), Vec3::Zero()});
+  for (int i = 0; i < 60; ++i) {
+    const Vec3 p = Vec3::Constant(std::ldexp(1.0, -i));
+    boxes.push_back(Aabb{p, p});
+  }
+  const Bvh tree(boxes, 4);
+  EXPECT_LE(depth(tree), 63 + 13);
+  std::vector<Index> found;
+  tree.for_each_overlap(Aabb{Vec3::Constant(0.5), Vec3::Constant(1.0)}, [&](Index i) { found.push_back(i); });
+  std::sort(found.begin(), found.end());
+  EXPECT_EQ(found, (std::vector<Index>{5000, 5001}));  // 2^0 and 2^-1
+}
+
+TEST(Bvh, GrowMakesAMovedItemFindableWithoutARefit) {
+  const std::vector<Aabb> boxes = random_boxes(30000, 5);
+  Bvh tree(boxes, 8);
+  const Aabb far{Vec3::Constant(500), Vec3::Constant(501)};  // outside every box and node
+  auto found_far = [&] {
+    std::vector<Index> found;
+    tree.for_each_overlap(far, [&](Index i) { found.push_back(i); });
+    return found;
+  };
+  EXPECT_TRUE(found_far().empty());
+  tree.grow(123, far);
+  EXPECT_EQ(found_far(), std::vector<Index>{123});
+  EXPECT_TRUE(tree.box(123).overlaps(boxes[123]));  // grown, not replaced
+  const Vec3 inside = Vec3::Constant(500.5);
+  EXPECT_EQ(tree.nearest(inside, [&](Index i, double) { return tree.box(i).squared_distance(inside); }).first, 123u);
+}

@@ -1,9 +1,11 @@
 #pragma once
-// Bounding volume hierarchy of axis-aligned boxes: the spatial index of the self-intersection check
-// and of point-to-surface distance queries. Built top-down by median split of the box centres along
-// the longest axis of their spread (nth_element), so building is O(n log n) and the tree is balanced
-// (depth ~ log2(n / leaf_size)); an overlap query costs O(log n + k) on well-spread input.
-// Nodes are stored depth first: the left child of node i is i + 1.
+// Bounding volume hierarchy of axis-aligned boxes: the spatial index of the self-intersection check,
+// of the conditioning guards and of point-to-surface distance queries. Built as a linear BVH: the box
+// centres are sorted along a Morton (Z-order) curve by radix sort and every run of the sorted items is
+// cut where the highest bit of its codes changes, which halves its octree cell. Building is O(n)
+// after the sort (about ten times faster than a median split, the trees are as good for the
+// well-spread boxes of a surface), the depth is at most 63 + log2(n); an overlap query costs
+// O(log n + k). Nodes are stored depth first: the left child of node i is i + 1.
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -55,6 +57,14 @@ class Bvh {
   // Replaces the item boxes (same number of items) and recomputes every node box, keeping the tree:
   // O(n), for items that moved a little (queries stay exact, only their speed depends on how far).
   void refit(const std::vector<Aabb>& boxes);
+  // The same in place, for owners that change some boxes: set_box, then refit() before the next query.
+  void set_box(Index item, const Aabb& box) { boxes_[item] = box; }
+  const Aabb& box(Index item) const { return boxes_[item]; }
+  std::size_t size() const { return boxes_.size(); }
+  void refit();
+  // Grows the box of item to contain `box`, and the boxes of the nodes above it: O(depth), for an
+  // item that changed between two refits (queries stay exact; the tree gets a little looser).
+  void grow(Index item, const Aabb& box);
 
   const std::vector<Node>& nodes() const { return nodes_; }
   const std::vector<Index>& items() const { return items_; }
@@ -123,6 +133,9 @@ class Bvh {
   std::vector<Node> nodes_;
   std::vector<Index> items_;
   std::vector<Aabb> boxes_;
+  // Made by the first grow(), so trees that are only queried do not pay for them.
+  std::vector<Index> parent_, leaf_of_;  // node -> parent (kInvalidIndex at the root), item -> leaf
+  void link_parents();
 };
 
 }  // namespace gamer
