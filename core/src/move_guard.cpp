@@ -10,12 +10,12 @@
 #include "gamer/distance.h"
 #include "gamer/geometry.h"
 #include "gamer/intersections.h"
+#include "smooth_detail.h"
 
 namespace gamer::smooth_detail {
 
 namespace {
 
-constexpr std::int64_t kParallelMin = 2048;
 
 Aabb face_box(const SurfaceMesh& m, Index f) {
   Aabb b;
@@ -183,7 +183,11 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
       incident_faces(m, v, check);
     }
   }
-  std::vector<char> reverted(moved.size(), 0);
+  // Per row: how often the move was halved (kHalvings + 1: put back), and in which round last.
+  std::vector<std::uint8_t> shortened(moved.size(), 0);
+  std::vector<std::size_t> shortened_in(moved.size(), 0);
+  std::vector<Vec3> full(moved.size());
+  for (std::size_t i = 0; i < moved.size(); ++i) full[i] = position(m, moved[i]);
   std::vector<char>& in_check = in_check_;
   in_check.resize(m.capacity<2>(), 0);
   // A vertex with a face that met another before the step (a tangled input) keeps its move: the
@@ -202,8 +206,9 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     }
     return tangle_state[v] == 1;
   };
-  std::size_t put_back = 0;
+  std::size_t rounds = 0;
   while (!check.empty()) {
+    ++rounds;
     std::sort(check.begin(), check.end());
     check.erase(std::unique(check.begin(), check.end()), check.end());
     std::vector<std::pair<Index, Index>> fresh;
@@ -238,15 +243,28 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
     for (Index f : check) in_check[f] = 0;
     check.clear();
+    // The moved corners of both faces of a new pair go half of the way back (once per round), and
+    // after kHalvings halvings all of it: a short move keeps most of what smoothing gains.
     for (const auto& [f, g] : fresh)
       for (Index face : {f, g})
         for (Index v : m.vertices(FaceId(face))) {
           const Index i = slot[v];
-          if (i == kInvalidIndex || reverted[i] || tangled(v)) continue;
-          reverted[i] = 1;
-          ++put_back;
-          drift_[v] -= step[i];
-          m.data(VertexId(v)).position = old[i];
+          if (i == kInvalidIndex || shortened[i] > kHalvings || shortened_in[i] == rounds || tangled(v)) continue;
+          shortened_in[i] = rounds;
+          double kept = ++shortened[i] > kHalvings ? 0.0 : std::ldexp(1.0, -shortened[i]);
+          if (kept > 0) {
+            // A shorter move must not make the smallest angle at v worse than where v was (the
+            // smoother checked only the whole move): else it is put back.
+            star.clear();
+            incident_faces(m, v, star);
+            if (local_max_cos(m, v, old[i] + kept * (full[i] - old[i]), star) > local_max_cos(m, v, old[i], star) + 1e-12) {
+              kept = 0;
+              shortened[i] = kHalvings + 1;
+            }
+          }
+          const Vec3 x = old[i] + kept * (full[i] - old[i]);
+          drift_[v] -= (position(m, v) - x).norm();
+          m.data(VertexId(v)).position = x;
           incident_faces(m, v, check);
         }
     for (Index f : check) bvh_.grow(item_of_[f], face_box(m, f));
@@ -257,13 +275,13 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
 #pragma omp parallel for schedule(dynamic, 256) if (nt > kParallelMin)
   for (std::int64_t k = 0; k < nt; ++k) {
     const Index v = tested[k], i = slot[v];
-    if (reverted[i]) continue;
+    if (shortened[i] > kHalvings) continue;
     clearance_[v] = clearance(m, v, now, kMeasureReach * step[i] / kCheckFraction);
     drift_[v] = 0;
   }
   for (Index v : moved) slot[v] = kInvalidIndex;
   for (Index v : looked_at) tangle_state[v] = 0;
-  return put_back;
+  return static_cast<std::size_t>(std::count_if(shortened.begin(), shortened.end(), [](std::uint8_t c) { return c > 0; }));
 }
 
 }  // namespace gamer::smooth_detail

@@ -11,8 +11,9 @@
 // that is not incident to it, and a drift, how far it moved since the clearance was measured. Only
 // the faces of vertices whose drift exceeds kCheckFraction of their clearance are tested exactly (BVH
 // query with the predicates of intersections.h); a pair that intersects now but not at the positions
-// before the step puts the moved corners of both faces back, and the faces of those vertices are
-// tested again, until no new pair is left. Clearances are measured lazily: when a move would use up a
+// before the step shortens the moves of the moved corners of both faces to half (at most kHalvings
+// times, then puts them back), and the faces of those vertices are tested again, until no new pair
+// is left. Clearances are measured lazily: when a move would use up a
 // vertex's clearance it is measured again at the positions before the step, but only out to
 // kMeasureReach times what the move needs (and never beyond the vertex's longest edge, which is the
 // clearance when nothing is nearer), so the search stays in the vertex's own neighbourhood. Faces that
@@ -35,6 +36,9 @@ class MoveGuard {
   // A clearance is measured out to this many times the clearance the current move needs, so that it
   // covers the next few moves of about the same length without being measured again.
   static constexpr double kMeasureReach = 3.0;
+  // A move that makes a new pair is halved this many times before it is put back: most such moves
+  // are a fold of a thin fan, which a shorter move avoids while keeping some of the smoothing.
+  static constexpr int kHalvings = 2;
 
   // Indexes the live faces of m; no clearance is known yet.
   explicit MoveGuard(const SurfaceMesh& m);
@@ -47,8 +51,8 @@ class MoveGuard {
   // of the whole quad, so later queries of the same flip pass see them.
   void flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2);
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
-  // step (same order); m holds the new positions. Puts back moves as described above and returns
-  // how many vertices were put back.
+  // step (same order); m holds the new positions. Shortens or puts back moves as described above
+  // and returns how many vertices had their move shortened or put back.
   std::size_t settle(SurfaceMesh& m, const std::vector<Index>& moved, const std::vector<Vec3>& old);
 
  private:
