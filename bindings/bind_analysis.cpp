@@ -11,6 +11,7 @@
 #include "gamer/distance.h"
 #include "gamer/intersections.h"
 #include "gamer/quality.h"
+#include "without_gil.h"
 
 namespace py = pybind11;
 
@@ -215,12 +216,7 @@ void bind_analysis(py::module_& m) {
   m.def(
       "mesh_quality",
       [](const SurfaceMesh& mesh, const QualityOptions& o) {
-        QualityReport q;
-        {
-          py::gil_scoped_release release;
-          q = mesh_quality(to_arrays(mesh), o);
-        }
-        return quality_dict(q);
+        return quality_dict(without_gil([&] { return mesh_quality(to_arrays(mesh), o); }));
       },
       py::arg("mesh"), py::arg("options") = QualityOptions(),
       "Per-face angles (degrees), areas, aspect ratios, edges and lengths, summaries, histograms, "
@@ -229,22 +225,13 @@ void bind_analysis(py::module_& m) {
   m.def(
       "topology_summary",
       [](const SurfaceMesh& mesh) {
-        TopologySummary t;
-        {
-          py::gil_scoped_release release;
-          t = topology_summary(mesh);
-        }
-        return topology_summary_dict(mesh, t);
+        return topology_summary_dict(mesh, without_gil([&] { return topology_summary(mesh); }));
       },
       py::arg("mesh"), "Solid check, components, Betti numbers, genus, boundary loops.");
   m.def(
       "self_intersections",
       [](const SurfaceMesh& mesh) {
-        std::vector<std::pair<Index, Index>> pairs;
-        {
-          py::gil_scoped_release release;
-          pairs = self_intersections(to_arrays(mesh));
-        }
+        const auto pairs = without_gil([&] { return self_intersections(to_arrays(mesh)); });
         std::vector<std::array<Index, 2>> rows;
         rows.reserve(pairs.size());
         for (const auto& p : pairs) rows.push_back({p.first, p.second});
@@ -256,12 +243,7 @@ void bind_analysis(py::module_& m) {
   m.def(
       "curvature",
       [](const SurfaceMesh& mesh, const CurvatureOptions& o) {
-        CurvatureField c;
-        {
-          py::gil_scoped_release release;
-          c = curvature(to_arrays(mesh), o);
-        }
-        return curvature_dict(c);
+        return curvature_dict(without_gil([&] { return curvature(to_arrays(mesh), o); }));
       },
       py::arg("mesh"), py::arg("options") = CurvatureOptions(),
       "Per-vertex mean, gaussian, k1 >= k2, deviatoric (and principal directions for jets); positive "
@@ -269,11 +251,7 @@ void bind_analysis(py::module_& m) {
   m.def(
       "surface_distance",
       [](const SurfaceMesh& a, const SurfaceMesh& b, const DistanceOptions& o) {
-        SurfaceDistance d;
-        {
-          py::gil_scoped_release release;
-          d = surface_distance(to_arrays(a), to_arrays(b), o);
-        }
+        const SurfaceDistance d = without_gil([&] { return surface_distance(to_arrays(a), to_arrays(b), o); });
         py::dict out;
         out["a_to_b"] = one_sided_dict(d.a_to_b);
         out["b_to_a"] = one_sided_dict(d.b_to_a);

@@ -18,6 +18,7 @@
 #include "gamer/smooth.h"
 #include "gamer/transform.h"
 #include "python_progress.h"
+#include "without_gil.h"
 
 namespace py = pybind11;
 
@@ -79,6 +80,28 @@ py::dict normal_stats_dict(const NormalSmoothStats& s) {
   return d;
 }
 
+py::dict refine_stats_dict(const RefineStats& s) {
+  py::dict d;
+  d["vertices_before"] = s.vertices_before;
+  d["vertices_after"] = s.vertices_after;
+  d["faces_before"] = s.faces_before;
+  d["faces_after"] = s.faces_after;
+  d["faces_split"] = s.faces_split;
+  d["faces_closed"] = s.faces_closed;
+  return d;
+}
+
+// What every masked conditioning binding does around its core call: the row mask becomes a handle
+// mask and the Python progress callable a ProgressCallback (both need the GIL), then
+// run(handle mask or nullptr, callback) runs with the GIL released and its stats become a dict.
+template <class ToDict, class Run>
+py::dict masked_call(const SurfaceMesh& mesh, const MaskArg& mask, const ProgressArg& progress, ToDict to_dict,
+                     Run run) {
+  const auto hm = handle_mask(mesh, mask);
+  const ProgressCallback cb = python_progress(progress);
+  return to_dict(without_gil([&] { return run(hm ? &*hm : nullptr, cb); }));
+}
+
 py::array_t<double> vec3_out(const Vec3& v) {
   py::array_t<double> a(3);
   for (int i = 0; i < 3; ++i) a.mutable_data()[i] = v[i];
@@ -127,61 +150,32 @@ void bind_smoothing(py::module_& m) {
   m.def(
       "_smooth_surface",
       [](SurfaceMesh& mesh, const SmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {
-        const auto hm = handle_mask(mesh, mask);
-        const ProgressCallback cb = python_progress(progress);
-        SmoothStats s;
-        {
-          py::gil_scoped_release release;
-          s = smooth_surface(mesh, o, hm ? &*hm : nullptr, cb);
-        }
-        return smooth_stats_dict(s);
+        return masked_call(mesh, mask, progress, smooth_stats_dict,
+                           [&](auto k, const auto& cb) { return smooth_surface(mesh, o, k, cb); });
       },
       py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
 
   m.def(
       "_flip_edges",
       [](SurfaceMesh& mesh, const EdgeFlipOptions& o, const MaskArg& mask) {
-        const auto hm = handle_mask(mesh, mask);
-        EdgeFlipStats s;
-        {
-          py::gil_scoped_release release;
-          s = flip_edges(mesh, o, hm ? &*hm : nullptr);
-        }
-        return flip_stats_dict(s);
+        return masked_call(mesh, mask, std::nullopt, flip_stats_dict,
+                           [&](auto k, const auto&) { return flip_edges(mesh, o, k); });
       },
       py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
 
   m.def(
       "_normal_smooth",
       [](SurfaceMesh& mesh, const NormalSmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {
-        const auto hm = handle_mask(mesh, mask);
-        const ProgressCallback cb = python_progress(progress);
-        NormalSmoothStats s;
-        {
-          py::gil_scoped_release release;
-          s = normal_smooth(mesh, o, hm ? &*hm : nullptr, cb);
-        }
-        return normal_stats_dict(s);
+        return masked_call(mesh, mask, progress, normal_stats_dict,
+                           [&](auto k, const auto& cb) { return normal_smooth(mesh, o, k, cb); });
       },
       py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
 
   m.def(
       "_refine",
       [](SurfaceMesh& mesh, const MaskArg& mask) {
-        const auto hm = handle_mask(mesh, mask);
-        RefineStats s;
-        {
-          py::gil_scoped_release release;
-          s = refine(mesh, hm ? &*hm : nullptr);
-        }
-        py::dict d;
-        d["vertices_before"] = s.vertices_before;
-        d["vertices_after"] = s.vertices_after;
-        d["faces_before"] = s.faces_before;
-        d["faces_after"] = s.faces_after;
-        d["faces_split"] = s.faces_split;
-        d["faces_closed"] = s.faces_closed;
-        return d;
+        return masked_call(mesh, mask, std::nullopt, refine_stats_dict,
+                           [&](auto k, const auto&) { return refine(mesh, k); });
       },
       py::arg("mesh"), py::arg("mask") = py::none());
 
@@ -218,11 +212,7 @@ void bind_smoothing(py::module_& m) {
   m.def(
       "orient_outward",
       [](SurfaceMesh& mesh) {
-        OrientStats s;
-        {
-          py::gil_scoped_release release;
-          s = orient_outward(mesh);
-        }
+        const OrientStats s = without_gil([&] { return orient_outward(mesh); });
         py::dict d;
         d["components"] = s.components;
         d["closed_components"] = s.closed_components;
@@ -239,11 +229,7 @@ components_turned.)doc");
   m.def(
       "split_components",
       [](const SurfaceMesh& mesh) {
-        std::vector<SurfaceMesh> pieces;
-        {
-          py::gil_scoped_release release;
-          pieces = split_components(mesh);
-        }
+        std::vector<SurfaceMesh> pieces = without_gil([&] { return split_components(mesh); });
         py::list out;
         for (auto& p : pieces) out.append(py::cast(std::move(p)));
         return out;
