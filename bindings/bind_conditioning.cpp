@@ -127,6 +127,9 @@ void bind_smoothing(py::module_& m) {
       .def_readwrite("rings", &SmoothOptions::rings, "LST neighbourhood, 1..5.")
       .def_readwrite("noise_weight", &SmoothOptions::noise_weight,
                      "Weight of the normal-noise term added to the angle target, 0..2 (0 = GAMer's target).")
+      .def_readwrite("keep_volume", &SmoothOptions::keep_volume,
+                     "Take the volume-changing part out of the angle move (False = GAMer's move, which "
+                     "shrinks curved parts).")
       .def_readwrite("flip_edges", &SmoothOptions::flip_edges, "Run the edge-flip pass in every iteration.")
       .def_readwrite("guard_intersections", &SmoothOptions::guard_intersections,
                      "Put back moves and flips that would create a self-intersection.")

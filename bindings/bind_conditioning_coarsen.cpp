@@ -19,6 +19,12 @@ namespace py = pybind11;
 namespace gamer::bindings {
 namespace {
 
+// Docs of the fields every coarsening options struct has.
+constexpr const char* kSliverAngleDoc =
+    "Degrees, [0, 60) (15): corners of faces with a smaller angle are removed too where that raises the smallest "
+    "angle of their hole; 0 = off.";
+constexpr const char* kKeepVolumeDoc = "Give the volume a removal cuts off back to its hole's rim (True).";
+
 std::vector<Index> handle_rows(const SurfaceMesh& m) {
   std::vector<Index> row(m.capacity<0>(), kInvalidIndex);
   Index next = 0;
@@ -53,6 +59,7 @@ py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s) {
   d["faces_before"] = s.faces_before;
   d["faces_after"] = s.faces_after;
   d["removed_per_pass"] = s.removed_per_pass;
+  d["sliver_vertices_removed"] = s.sliver_vertices_removed;
   d["min_angle_before_deg"] = s.min_angle_before_deg;
   d["min_angle_after_deg"] = s.min_angle_after_deg;
   d["kept"] = index_array(kept);
@@ -122,6 +129,10 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("iterations", &CoarsenOptions::iterations, "Passes (1), >= 0; each re-evaluates the criterion.")
       .def_readwrite("smooth_iterations", &CoarsenOptions::smooth_iterations,
                      "Local smoothing steps of the vertices around each removal after a pass (1); 0 = none.")
+      .def_readwrite("sliver_angle", &CoarsenOptions::sliver_angle,
+                     kSliverAngleDoc)
+      .def_readwrite("keep_volume", &CoarsenOptions::keep_volume,
+                     kKeepVolumeDoc)
       .def_readwrite("guard_intersections", &CoarsenOptions::guard_intersections,
                      "Keep a vertex whose re-triangulated hole would meet another face (True); kept as would_intersect.");
   py::class_<CoarsenDenseOptions>(m, "CoarsenDenseOptions", "Options of coarsen_dense.")
@@ -131,6 +142,10 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("iterations", &CoarsenDenseOptions::iterations, "Passes (1), >= 0.")
       .def_readwrite("smooth_iterations", &CoarsenDenseOptions::smooth_iterations,
                      "Local smoothing steps after each pass (1); 0 = none.")
+      .def_readwrite("sliver_angle", &CoarsenDenseOptions::sliver_angle,
+                     kSliverAngleDoc)
+      .def_readwrite("keep_volume", &CoarsenDenseOptions::keep_volume,
+                     kKeepVolumeDoc)
       .def_readwrite("guard_intersections", &CoarsenDenseOptions::guard_intersections,
                      "Keep a vertex whose re-triangulated hole would meet another face (True); kept as would_intersect.");
   py::class_<CoarsenFlatOptions>(m, "CoarsenFlatOptions", "Options of coarsen_flat.")
@@ -141,6 +156,10 @@ void bind_coarsening(py::module_& m) {
       .def_readwrite("iterations", &CoarsenFlatOptions::iterations, "Passes (1), >= 0.")
       .def_readwrite("smooth_iterations", &CoarsenFlatOptions::smooth_iterations,
                      "Local smoothing steps after each pass (1); 0 = none.")
+      .def_readwrite("sliver_angle", &CoarsenFlatOptions::sliver_angle,
+                     kSliverAngleDoc)
+      .def_readwrite("keep_volume", &CoarsenFlatOptions::keep_volume,
+                     kKeepVolumeDoc)
       .def_readwrite("guard_intersections", &CoarsenFlatOptions::guard_intersections,
                      "Keep a vertex whose re-triangulated hole would meet another face (True); kept as would_intersect.");
   py::class_<FillHolesOptions>(m, "FillHolesOptions", "Options of fill_holes.")

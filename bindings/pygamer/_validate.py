@@ -60,3 +60,24 @@ def markers(values, count, name="markers", what="face"):
             raise ValueError(f"{name} row {row} ({what} {row}) is {int(a[row])}, which does not fit in 32-bit "
                              "integers")
     return np.ascontiguousarray(a, dtype=np.int32)
+
+
+# Option values the C++ checks cannot see: pybind11 turns 1 or "no" into a bool silently, and a
+# message that names the function, the option and the value says what to fix.
+def switch(value, name, where):
+    """True or False (numpy bools too); ValueError for anything else."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise ValueError(f"{where}: {name} must be True or False, got {value!r}")
+
+
+def angle_below_60(value, name, where):
+    """A number of degrees in [0, 60) as float; ValueError otherwise (NaN included)."""
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+    if not ok or not 0 <= value < 60:
+        raise ValueError(f"{where}: {name} must be a number of degrees in [0, 60), got {value!r}")
+    return float(value)
+
+
+#: The checks above by option name (smoothing and coarsening options).
+OPTION_CHECKS = {"keep_volume": switch, "sliver_angle": angle_below_60}

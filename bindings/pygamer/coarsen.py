@@ -1,12 +1,15 @@
 """Coarsening (vertex removal) and hole filling. Defaults live in C++ (pygamer._core.*Options)."""
 import numpy as np
 
-from . import _core
+from . import _core, _validate
 from .smoothing import _progress  # the progress check every conditioning call shares
 
 #: Why a vertex whose criterion was met was kept (the strings of stats["kept_reasons"]).
 KEEP_REASONS = ("boundary", "nonmanifold", "marker_interface", "masked", "no_valid_triangulation",
-                "inconsistent_orientation", "would_lower_min_angle")
+                "inconsistent_orientation", "would_lower_min_angle", "would_intersect")
+
+# The C++ defaults, read once: the keyword defaults of the functions below are these fields.
+_DENSE, _FLAT, _BOTH = _core.CoarsenDenseOptions(), _core.CoarsenFlatOptions(), _core.CoarsenOptions()
 
 
 def _mesh(mesh):
@@ -27,69 +30,92 @@ def _mask(mesh, mask):
     return np.ascontiguousarray(a)
 
 
-def _options(cls, given):
+def _options(cls, given, where=None):
+    """An options object with the given fields set (None = keep the C++ default); the options
+    _validate.OPTION_CHECKS knows are checked first (ValueError naming where, the option and the value)."""
     o = cls()
     for name, value in given.items():
         if value is None:
             continue
         if not hasattr(o, name):
             raise TypeError(f"unknown option {name!r}")
+        if name in _validate.OPTION_CHECKS:
+            value = _validate.OPTION_CHECKS[name](value, name, where)
         setattr(o, name, value)
     return o
 
 
-def coarsen_dense(mesh, rate=None, weight=None, iterations=None, smooth_iterations=None, mask=None, progress=None,
-                  guard_intersections=None):
+def coarsen_dense(mesh, rate=_DENSE.rate, weight=_DENSE.weight, iterations=_DENSE.iterations,
+                  smooth_iterations=_DENSE.smooth_iterations, mask=None, progress=None,
+                  guard_intersections=_DENSE.guard_intersections, *, sliver_angle=_DENSE.sliver_angle,
+                  keep_volume=_DENSE.keep_volume):
     """Remove vertices where (longest incident edge / mean edge length)**weight < rate.
 
-    Defaults (C++): rate 1.6, weight 10, iterations 1, smooth_iterations 1, guard_intersections True
-    (keep a vertex whose re-triangulated hole would meet another face). mask: optional
-    (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode selection);
-    False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
-    vertices_before/after, faces_before/after, removed_per_pass (list), min_angle_before/after_deg,
-    kept (int32 rows of vertices whose criterion was met but that were kept), kept_reasons (str
-    array, see KEEP_REASONS), kept_reason_codes (int32) and vertex_source (int32, for each vertex
-    row after the call the row it had before, when the mesh was built from arrays).
+    The defaults are the C++ ones (CoarsenDenseOptions; None also means the default).
+    iterations: passes, each re-evaluating the criterion; smooth_iterations: local smoothing steps
+    of the holes' rim vertices after each pass (0 = none); guard_intersections: keep a vertex whose
+    re-triangulated hole would meet another face (reason would_intersect).
+    sliver_angle: degrees in [0, 60); after the criterion, the corners of faces with a smaller
+    angle are removed too where that raises the smallest angle of their hole (0 = off).
+    keep_volume: give the volume a removal cuts off (a cap where the surface is curved) back by
+    moving the hole's rim along its normals (False = GAMer's removal, which shrinks curved parts).
+    mask: optional (n_vertices,) bool, True where a vertex may be removed or moved (the Edit-Mode
+    selection); False vertices are kept bit for bit. Changes mesh in place and returns a stats dict:
+    vertices_before/after, faces_before/after, removed_per_pass (list), sliver_vertices_removed (of
+    those, by the sliver rounds), min_angle_before/after_deg, kept (int32 rows of vertices whose
+    criterion was met but that were kept), kept_reasons (str array, see KEEP_REASONS),
+    kept_reason_codes (int32) and vertex_source (int32, for each vertex row after the call the row
+    it had before, when the mesh was built from arrays).
     Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, ValueError for a
-    wrong mask, MeshError for invalid option values (e.g. a rate that is not positive).
+    wrong mask, a sliver_angle outside [0, 60) or a keep_volume that is not True or False (naming
+    the value), MeshError for other invalid option values (e.g. a rate that is not positive).
     progress: optional callable(fraction, message), called before every pass and at the end;
     returning False restores the mesh and raises pygamer.Cancelled.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
                                                  smooth_iterations=smooth_iterations,
-                                                 guard_intersections=guard_intersections))
+                                                 guard_intersections=guard_intersections,
+                                                 sliver_angle=sliver_angle, keep_volume=keep_volume),
+                 "coarsen_dense")
     return _core._coarsen_dense(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
-def coarsen_flat(mesh, rate=None, weight=None, rings=None, iterations=None, smooth_iterations=None, mask=None,
-                 progress=None, guard_intersections=None):
-    """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor.
+def coarsen_flat(mesh, rate=_FLAT.rate, weight=_FLAT.weight, rings=_FLAT.rings, iterations=_FLAT.iterations,
+                 smooth_iterations=_FLAT.smooth_iterations, mask=None, progress=None,
+                 guard_intersections=_FLAT.guard_intersections, *, sliver_angle=_FLAT.sliver_angle,
+                 keep_volume=_FLAT.keep_volume):
+    """Remove vertices where (lambda2 / lambda1)**weight < rate, from the local structure tensor
+    over rings rings (1..5).
 
-    Defaults (C++): rate 0.016, weight 0.5, rings 2, iterations 1, smooth_iterations 1,
-    guard_intersections True. mask,
-    progress, the returned stats and the errors raised as in coarsen_dense.
+    The defaults are the C++ ones (CoarsenFlatOptions; None also means the default). The other
+    options, mask, progress, the returned stats and the errors raised as in coarsen_dense.
     """
     _mesh(mesh)
     o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
                                                 smooth_iterations=smooth_iterations,
-                                                 guard_intersections=guard_intersections))
+                                                guard_intersections=guard_intersections,
+                                                sliver_angle=sliver_angle, keep_volume=keep_volume),
+                 "coarsen_flat")
     return _core._coarsen_flat(mesh, o, _mask(mesh, mask), _progress(progress))
 
 
-def coarsen(mesh, rate=None, dense_weight=None, flat_weight=None, rings=None, iterations=None,
-            smooth_iterations=None, mask=None, progress=None, guard_intersections=None):
+def coarsen(mesh, rate=_BOTH.rate, dense_weight=_BOTH.dense_weight, flat_weight=_BOTH.flat_weight,
+            rings=_BOTH.rings, iterations=_BOTH.iterations, smooth_iterations=_BOTH.smooth_iterations, mask=None,
+            progress=None, guard_intersections=_BOTH.guard_intersections, *, sliver_angle=_BOTH.sliver_angle,
+            keep_volume=_BOTH.keep_volume):
     """GAMer's combined coarse: remove where density**dense_weight * flatness**flat_weight < rate.
 
-    Defaults (C++): rate 1.6, dense_weight 10, flat_weight 0.5, rings 2, iterations 1,
-    smooth_iterations 1, guard_intersections True; a weight of
-    0 leaves its factor out. mask, progress, the returned stats and the errors raised as in coarsen_dense
-    (MeshError also when both weights are 0).
+    The defaults are the C++ ones (CoarsenOptions; None also means the default); a weight of 0
+    leaves its factor out. The other options, mask, progress, the returned stats and the errors
+    raised as in coarsen_dense (MeshError also when both weights are 0).
     """
     _mesh(mesh)
     o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
                                             rings=rings, iterations=iterations, smooth_iterations=smooth_iterations,
-                                                 guard_intersections=guard_intersections))
+                                            guard_intersections=guard_intersections,
+                                            sliver_angle=sliver_angle, keep_volume=keep_volume),
+                 "coarsen")
     return _core._coarsen(mesh, o, _mask(mesh, mask), _progress(progress))
 
 

@@ -10,7 +10,7 @@ Every function changes the mesh in place and returns a dict of what it did.
 """
 import numpy as np
 
-from . import _core
+from . import _core, _validate
 from ._core import EdgeFlipOptions, MeshError, NormalSmoothOptions, SmoothOptions, center_radius, centre  # noqa: F401
 from ._core import orient_outward, split_components  # noqa: F401
 
@@ -28,6 +28,8 @@ def _options(cls, where, overrides, check):
             raise TypeError(f"{where}() got an unexpected option {key!r} (valid: {', '.join(valid)})")
         if key == "flip" and isinstance(value, dict):
             value = _options(EdgeFlipOptions, where + " flip", value, None)
+        if key in _validate.OPTION_CHECKS:
+            value = _validate.OPTION_CHECKS[key](value, key, where)
         try:
             setattr(o, key, value)
         except TypeError as e:
@@ -79,12 +81,15 @@ quality edge flips in every iteration (GAMer's smooth; Yu et al. 2008).
 
 Options (C++ defaults): {_defaults(SmoothOptions)}; flip: dict or EdgeFlipOptions with
 {_defaults(EdgeFlipOptions)} (its ridge fields come from preserve_ridges / ridge_angle).
-ridge_angle is in degrees. Boundary, non-manifold and unselected vertices do not move; with
+ridge_angle is in degrees. keep_volume takes the volume-changing part out of the angle move (False
+gives GAMer's move, which shrinks curved parts); noise_weight weighs the normal-noise term (0 gives
+GAMer's target). Boundary, non-manifold and unselected vertices do not move; with
 preserve_ridges neither do vertices on edges sharper than ridge_angle, and those edges are never
 flipped. Returns a dict: iterations, free_vertices, fixed_vertices, ridge_vertices, vertices_moved,
 flips, flips_per_iteration, moves_put_back and flips_refused (by the intersection guard),
 max_displacement, min/max_angle_before/after (degrees).
-Raises ValueError for invalid options or mask, TypeError for unknown options."""
+Raises ValueError for invalid options (naming the option and the value, e.g. a keep_volume that
+is not True or False) or mask, TypeError for unknown options."""
 
 
 def flip_edges(mesh, mask=None, **options):
