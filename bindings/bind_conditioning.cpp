@@ -38,22 +38,29 @@ std::optional<std::vector<bool>> handle_mask(const SurfaceMesh& mesh, const Mask
   return mask;
 }
 
-py::dict smooth_stats_dict(const SmoothStats& s) {
+// The fields SmoothStats and NormalSmoothStats share (same names, same meaning).
+template <class Stats>
+py::dict smoothing_stats_dict(const Stats& s) {
   py::dict d;
   d["iterations"] = s.iterations;
   d["free_vertices"] = s.free_vertices;
-  d["fixed_vertices"] = s.fixed_vertices;
-  d["ridge_vertices"] = s.ridge_vertices;
   d["vertices_moved"] = s.vertices_moved;
-  d["flips"] = s.flips;
-  d["flips_per_iteration"] = s.flips_per_iteration;
-  d["moves_put_back"] = s.moves_put_back;
-  d["flips_refused"] = s.flips_refused;
   d["max_displacement"] = s.max_displacement;
   d["min_angle_before"] = s.min_angle_before;
   d["max_angle_before"] = s.max_angle_before;
   d["min_angle_after"] = s.min_angle_after;
   d["max_angle_after"] = s.max_angle_after;
+  return d;
+}
+
+py::dict smooth_stats_dict(const SmoothStats& s) {
+  py::dict d = smoothing_stats_dict(s);
+  d["fixed_vertices"] = s.fixed_vertices;
+  d["ridge_vertices"] = s.ridge_vertices;
+  d["flips"] = s.flips;
+  d["flips_per_iteration"] = s.flips_per_iteration;
+  d["moves_put_back"] = s.moves_put_back;
+  d["flips_refused"] = s.flips_refused;
   return d;
 }
 
@@ -67,18 +74,7 @@ py::dict flip_stats_dict(const EdgeFlipStats& s) {
   return d;
 }
 
-py::dict normal_stats_dict(const NormalSmoothStats& s) {
-  py::dict d;
-  d["iterations"] = s.iterations;
-  d["free_vertices"] = s.free_vertices;
-  d["vertices_moved"] = s.vertices_moved;
-  d["max_displacement"] = s.max_displacement;
-  d["min_angle_before"] = s.min_angle_before;
-  d["max_angle_before"] = s.max_angle_before;
-  d["min_angle_after"] = s.min_angle_after;
-  d["max_angle_after"] = s.max_angle_after;
-  return d;
-}
+py::dict normal_stats_dict(const NormalSmoothStats& s) { return smoothing_stats_dict(s); }
 
 py::dict refine_stats_dict(const RefineStats& s) {
   py::dict d;
