@@ -13,7 +13,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
-from .conditioning_base import _MeshOperator
+from .conditioning_base import _MeshOperator, _RedoPanel, panel_column
 from .text import plural
 
 MAX_LISTED = 20  # verbose reports list at most this many vertex rows per reason
@@ -24,20 +24,30 @@ def _reason_summary(stats):
     return ", ".join(f"{int(c)} {r.replace('_', ' ')}" for r, c in zip(reasons, counts))
 
 
-class _Coarsen(_MeshOperator):
+class _Coarsen(_RedoPanel, _MeshOperator):
     select_kept: BoolProperty(
         name="Select Kept Vertices",
         description="In Edit Mode, select the vertices that met the criterion but could not be "
                     "removed (boundary, non-manifold, marker interface, no valid re-triangulation) "
                     "instead of the surviving selection", default=False)
+    sliver_angle: FloatProperty(
+        name="Sliver Angle", description="Also remove corners of faces with an angle below this "
+        "(degrees) where that raises the smallest angle of their hole; 0: off (advanced)",
+        default=15.0, min=0.0, max=59.0, soft_max=30.0)
+    keep_volume: BoolProperty(
+        name="Keep Volume", description="Give the volume each removal cuts off back by moving the "
+        "hole's rim along its normals (off: GAMer's removal, which shrinks curved parts; advanced)",
+        default=True)
 
+    advanced_options = ("sliver_angle", "keep_volume")
     function = None  # the pygamer function, spelled like the operator id
 
-    def keywords(self):  # the pygamer keywords of the operator's properties
+    def keywords(self):  # the pygamer keywords of the operator's own properties
         raise NotImplementedError
 
     def work(self):
-        name, kw, select_kept = self.function, self.keywords(), self.select_kept
+        kw = dict(self.keywords(), sliver_angle=self.sliver_angle, keep_volume=self.keep_volume)
+        name, select_kept = self.function, self.select_kept
 
         def call(pygamer, mesh, mask, progress):
             stats = getattr(pygamer, name)(mesh, mask=mask, progress=progress, **kw)
@@ -62,6 +72,8 @@ class _Coarsen(_MeshOperator):
     def details(self, s):
         lines = [f"pass {i}: {plural(n, 'vertex', 'vertices')} removed"
                  for i, n in enumerate(s["removed_per_pass"], start=1)]
+        lines.append(f"{plural(s['sliver_vertices_removed'], 'vertex', 'vertices')} of those at slivers "
+                     f"(faces with an angle below {self.sliver_angle:g} deg)")
         lines.append(f"faces {s['faces_before']} -> {s['faces_after']}")
         reasons = np.asarray(s["kept_reasons"])
         for reason in np.unique(reasons):
@@ -88,6 +100,8 @@ class GAMER_OT_coarsen_dense(_Coarsen, Operator):
                           default=10.0, min=1e-3, max=100.0)
     iterations: IntProperty(name="Iterations", description="Coarsening passes", default=1, min=1, max=100)
 
+    main_options = ("rate", "weight", "iterations", "select_kept")
+
     def keywords(self):
         return dict(rate=self.rate, weight=self.weight, iterations=self.iterations)
 
@@ -108,6 +122,8 @@ class GAMER_OT_coarsen_flat(_Coarsen, Operator):
     rings: IntProperty(name="LST Rings", description="Neighbourhood of the local structure tensor",
                        default=2, min=1, max=5)
     iterations: IntProperty(name="Iterations", description="Coarsening passes", default=1, min=1, max=100)
+
+    main_options = ("rate", "weight", "rings", "iterations", "select_kept")
 
     def keywords(self):
         return dict(rate=self.rate, weight=self.weight, rings=self.rings, iterations=self.iterations)
@@ -166,9 +182,7 @@ _classes = (GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes)
 
 def draw(layout, context):
     """The coarsening and hole-filling rows of the Surface Mesh Conditioning panel."""
-    col = layout.column(align=True)
-    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
-    col.label(text=f"Coarsening ({where})")
+    col = panel_column(layout, context, "Coarsening")
     col.operator("gamer.coarsen_dense", icon='MOD_DECIM')
     col.operator("gamer.coarsen_flat", icon='MOD_DECIM')
     layout.operator("gamer.fill_holes", icon='MOD_TRIANGULATE')

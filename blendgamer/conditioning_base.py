@@ -7,6 +7,7 @@ An operator subclasses _MeshOperator and implements
     summary(self, obj, stats) -> the one-line report;
     details(self, stats) -> the extra report lines of the Verbose option (per iteration or pass,
                   vertex counts, kept vertices with their reasons).
+Operators with advanced options also subclass _RedoPanel, which lays out their redo panel.
 Object Mode works on the whole mesh; Edit Mode only on the selected vertices (the selection is the
 pygamer mask). Markers (the gamer_marker face attribute) are carried through. From a button the
 operators run modal (background_job: worker thread, progress in the status bar, Esc or right-click
@@ -35,6 +36,15 @@ def select_vertices(context, obj, vmask):
     mesh_io.write_selection(obj, vmask, emask, fmask)
 
 
+def panel_column(layout, context, title):
+    """A column of the Surface Mesh Conditioning panel headed "<title> (whole mesh)", or
+    "(selected vertices)" in Edit Mode: what the operators drawn into it work on."""
+    col = layout.column(align=True)
+    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
+    col.label(text=f"{title} ({where})")
+    return col
+
+
 def min_angle_deg(V, F):
     """Smallest corner angle (degrees) of the triangles F over the vertices V, for reports."""
     if len(F) == 0:
@@ -47,6 +57,29 @@ def min_angle_deg(V, F):
         ang = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), (a * b).sum(axis=1))
         best = min(best, float(ang.min()))
     return float(np.degrees(best))
+
+
+class _RedoPanel:
+    """Redo panel of an operator with advanced options: main_options, an Advanced toggle, and
+    when it is on advanced_options and Verbose. active_when maps an option to the switch without
+    which it has no effect (its row is greyed out while the switch is off)."""
+    main_options = ()
+    advanced_options = ()
+    active_when = {}
+
+    show_advanced: BoolProperty(name="Advanced", description="Show the advanced options",
+                                default=False, options={'SKIP_SAVE'})
+
+    def draw(self, context):
+        col = self.layout.column()
+        for name in self.main_options + ("show_advanced",):
+            row = col.row()
+            row.prop(self, name)
+            if name in self.active_when:
+                row.enabled = getattr(self, self.active_when[name])
+        if self.show_advanced:
+            for name in self.advanced_options + ("verbose",):
+                col.prop(self, name)
 
 
 class _MeshOperator(BackgroundOperator):

@@ -11,7 +11,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
-from .conditioning_base import _MeshOperator, min_angle_deg
+from .conditioning_base import _MeshOperator, _RedoPanel, panel_column, min_angle_deg
 from .text import plural
 
 
@@ -22,7 +22,7 @@ def smoothing_details(s):
             f"{s['max_angle_before']:.2f} -> {s['max_angle_after']:.2f} deg"]
 
 
-class GAMER_OT_smooth_surface(_MeshOperator, Operator):
+class GAMER_OT_smooth_surface(_RedoPanel, _MeshOperator, Operator):
     """Angle-weighted vertex smoothing damped by the local structure tensor, with quality edge
     flips (Object Mode: whole mesh; Edit Mode: selected vertices)"""
     bl_idname = "gamer.smooth_surface"
@@ -39,26 +39,19 @@ class GAMER_OT_smooth_surface(_MeshOperator, Operator):
                              "iteration (raises the minimum angle, balances valence)", default=True)
     rings: IntProperty(name="LST Rings", description="Neighbourhood of the local structure tensor "
                        "that damps moves across the surface (advanced)", default=2, min=1, max=5)
+    keep_volume: BoolProperty(name="Keep Volume", description="Take the volume-changing part out of "
+                              "each vertex move (off: GAMer's move, which shrinks curved parts; "
+                              "advanced)", default=True)
     fix_orientation: BoolProperty(name="Fix Orientation First", description="Make the winding "
                                   "consistent and outward before smoothing (advanced)", default=False)
-    show_advanced: BoolProperty(name="Advanced", description="Show the advanced options",
-                                default=False, options={'SKIP_SAVE'})
 
-    def draw(self, context):
-        col = self.layout.column()
-        for name in ("iterations", "preserve_ridges", "ridge_angle", "flip_edges", "show_advanced"):
-            row = col.row()
-            row.prop(self, name)
-            if name == "ridge_angle":
-                row.enabled = self.preserve_ridges
-        if self.show_advanced:
-            col.prop(self, "rings")
-            col.prop(self, "fix_orientation")
-            col.prop(self, "verbose")
+    main_options = ("iterations", "preserve_ridges", "ridge_angle", "flip_edges")
+    advanced_options = ("rings", "keep_volume", "fix_orientation")
+    active_when = {"ridge_angle": "preserve_ridges"}
 
     def work(self):
         kw = dict(iterations=self.iterations, rings=self.rings, preserve_ridges=self.preserve_ridges,
-                  ridge_angle=self.ridge_angle, flip_edges=self.flip_edges)
+                  ridge_angle=self.ridge_angle, flip_edges=self.flip_edges, keep_volume=self.keep_volume)
         fix = self.fix_orientation
 
         def call(pygamer, mesh, mask, progress):
@@ -156,9 +149,7 @@ _classes = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)
 
 def draw(layout, context):
     """The smoothing and refinement rows of the Surface Mesh Conditioning panel."""
-    col = layout.column(align=True)
-    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
-    col.label(text=f"Smoothing ({where})")
+    col = panel_column(layout, context, "Smoothing")
     col.operator("gamer.smooth_surface", icon='MOD_SMOOTH')
     col.operator("gamer.normal_smooth", icon='NORMALS_FACE')
     col.operator("gamer.refine", icon='MOD_SUBSURF')

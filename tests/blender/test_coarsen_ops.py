@@ -1,6 +1,10 @@
 """gamer.coarsen_dense / coarsen_flat / fill_holes give the same result as the pygamer calls, in
 Object Mode (whole mesh) and Edit Mode (selection), carry markers, select what they are asked to,
 and leave the mesh exactly as it was on failure."""
+import os
+import sys
+import types
+
 import bpy
 import numpy as np
 import pytest
@@ -8,8 +12,34 @@ import pytest
 from blendgamer import _pygamer, background_job, mesh_io
 from blendgamer.coarsen_ops import GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes
 from meshes import add_object, grid, snapshot
+from test_domains import FakeLayout
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "python"))
+from needle_meshes import needle_sphere  # noqa: E402
 
 pygamer = _pygamer.load()
+
+
+def rna(cls):
+    return getattr(bpy.ops.gamer, cls.bl_idname.split(".")[1]).get_rna_type()
+
+
+def default(cls, name):
+    return rna(cls).properties[name].default
+
+
+def drawn_redo_panel(cls, show_advanced):
+    """The properties cls.draw lays out, in order, with every property at its default; and the
+    layout log (rows' enabled flags among it)."""
+    log = []
+    values = {p.identifier: p.default for p in rna(cls).properties if p.identifier != "rna_type"}
+    values.update(show_advanced=show_advanced)
+    op = types.SimpleNamespace(layout=FakeLayout(log), main_options=cls.main_options,
+                               advanced_options=cls.advanced_options, active_when=cls.active_when,
+                               **values)
+    cls.draw(op, bpy.context)
+    return [c[1][1] for c in log if c[0] == "prop"], log
 
 
 def icosphere(level):
@@ -130,6 +160,53 @@ def test_coarsen_flat_object_mode_equals_pygamer():
     expect_same(obj, Vr, Fr, Mr)
 
 
+def test_coarsen_property_defaults_equal_pygamer_defaults():
+    for cls, options, names in (
+            (GAMER_OT_coarsen_dense, pygamer._core.CoarsenDenseOptions(),
+             ("rate", "weight", "iterations", "sliver_angle", "keep_volume")),
+            (GAMER_OT_coarsen_flat, pygamer._core.CoarsenFlatOptions(),
+             ("rate", "weight", "rings", "iterations", "sliver_angle", "keep_volume"))):
+        for name in names:
+            assert default(cls, name) == pytest.approx(getattr(options, name)), (cls.bl_idname, name)
+
+
+def needle_object():
+    V, F = needle_sphere()
+    return add_object("needles", V, F)
+
+
+# (operator, options, mesh, rate at which the option matters there): keep_volume on a sphere at a
+# rate that removes hundreds of vertices (caps cut off), sliver_angle on needles at a rate below
+# every criterion (only the sliver rounds remove anything).
+ADVANCED = [("coarsen_dense", dict(keep_volume=False), sphere_object, 1e6),
+            ("coarsen_flat", dict(keep_volume=False), sphere_object, 1.0),
+            ("coarsen_dense", dict(sliver_angle=0.0), needle_object, 1e-9),
+            ("coarsen_flat", dict(sliver_angle=0.0), needle_object, 1e-9),
+            ("coarsen_dense", dict(sliver_angle=30.0), needle_object, 1e-9)]
+
+
+@pytest.mark.parametrize("op,kw,make,rate", ADVANCED)
+def test_advanced_options_change_the_result_and_equal_the_pygamer_call(op, kw, make, rate):
+    obj = make()
+    call = getattr(pygamer, op)
+    V, F, M, stats = library_result(obj, call, rate=rate, **kw)
+    Vd, Fd, Md, _ = library_result(obj, call, rate=rate)   # the same without the option
+    assert Fd.shape != F.shape or not np.allclose(Vd, V, atol=1e-5), "the option changed nothing"
+    assert getattr(bpy.ops.gamer, op)(rate=rate, **kw) == {'FINISHED'}
+    expect_same(obj, V, F, M)
+
+
+@pytest.mark.parametrize("cls", [GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat])
+def test_redo_panel_shows_the_advanced_options_only_when_asked(cls):
+    drawn, _ = drawn_redo_panel(cls, show_advanced=False)
+    assert drawn == [*cls.main_options, "show_advanced"]
+    assert "sliver_angle" not in drawn and "keep_volume" not in drawn
+    drawn, _ = drawn_redo_panel(cls, show_advanced=True)
+    assert drawn[-3:] == ["sliver_angle", "keep_volume", "verbose"]
+    # Every property of the operator is reachable from its redo panel.
+    assert set(drawn) == {p.identifier for p in rna(cls).properties} - {"rna_type"}
+
+
 def test_coarsen_dense_edit_mode_works_on_the_selection_only():
     obj = sphere_object(markers=False)
     me = obj.data
@@ -214,6 +291,8 @@ def test_coarsen_verbose_reports_every_pass_and_the_kept_vertices_by_reason(capf
     assert loud[:2] == [f"Coarse Dense: pass {i}: {n} vertices removed"
                         for i, n in enumerate(stats["removed_per_pass"], start=1)]
     assert f"Coarse Dense: faces {stats['faces_before']} -> {stats['faces_after']}" in loud
+    assert f"Coarse Dense: {stats['sliver_vertices_removed']} vertices of those at slivers (faces with " \
+           "an angle below 15 deg)" in loud
     reasons = stats["kept_reasons"]
     assert "marker_interface" in reasons.tolist()
     for reason in set(reasons.tolist()):

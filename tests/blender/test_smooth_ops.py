@@ -8,8 +8,8 @@ import pytest
 from blendgamer import _pygamer, mesh_io
 from blendgamer.smooth_ops import GAMER_OT_normal_smooth, GAMER_OT_refine, GAMER_OT_smooth_surface
 from meshes import add_object, signed_volume, snapshot
-from test_coarsen_ops import (expect_cancelled_at_second_progress, expect_same, info_lines,
-                              library_result, set_selection, sphere_object)
+from test_coarsen_ops import (default, drawn_redo_panel, expect_cancelled_at_second_progress, expect_same,
+                              info_lines, library_result, rna, set_selection, sphere_object)
 
 pygamer = _pygamer.load()
 OPERATORS = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)
@@ -24,14 +24,6 @@ def noisy_sphere(level=3, markers=True, seed=1):
     return obj
 
 
-def rna(cls):
-    return getattr(bpy.ops.gamer, cls.bl_idname.split(".")[1]).get_rna_type()
-
-
-def default(cls, name):
-    return rna(cls).properties[name].default
-
-
 def test_operators_support_undo_redo_and_have_documented_properties():
     for cls in OPERATORS:
         assert cls.bl_options == {'REGISTER', 'UNDO'}
@@ -43,7 +35,7 @@ def test_operators_support_undo_redo_and_have_documented_properties():
 
 def test_property_defaults_equal_pygamer_defaults():
     s, n = pygamer.SmoothOptions(), pygamer.NormalSmoothOptions()
-    for name in ("iterations", "rings", "preserve_ridges", "flip_edges"):
+    for name in ("iterations", "rings", "preserve_ridges", "flip_edges", "keep_volume"):
         assert default(GAMER_OT_smooth_surface, name) == getattr(s, name), name
     assert default(GAMER_OT_smooth_surface, "ridge_angle") == pytest.approx(s.ridge_angle)
     assert default(GAMER_OT_normal_smooth, "anisotropy") == pytest.approx(n.anisotropy)
@@ -58,6 +50,15 @@ def test_smooth_object_mode_equals_pygamer_and_keeps_markers():
     assert bpy.ops.gamer.smooth_surface(**kw) == {'FINISHED'}
     expect_same(obj, V, F, M)
     assert set(np.unique(M)) == {3, 7}
+
+
+def test_smooth_keep_volume_off_changes_the_result_and_equals_pygamer():
+    obj = noisy_sphere()
+    V, F, M, _ = library_result(obj, pygamer.smooth_surface, iterations=3, keep_volume=False)
+    Vd, _, _, _ = library_result(obj, pygamer.smooth_surface, iterations=3)
+    assert not np.allclose(V, Vd, atol=1e-5)
+    assert bpy.ops.gamer.smooth_surface(iterations=3, keep_volume=False) == {'FINISHED'}
+    expect_same(obj, V, F, M)
 
 
 def test_smooth_fix_orientation_first_equals_orient_then_smooth():
@@ -206,13 +207,9 @@ def test_refine_and_normal_smooth_verbose_details(capfd):
 
 
 def test_smooth_redo_panel_shows_verbose_with_the_advanced_options():
-    import types
-    from test_domains import FakeLayout
-    for advanced in (False, True):
-        log = []
-        op = types.SimpleNamespace(layout=FakeLayout(log), show_advanced=advanced, preserve_ridges=False,
-                                   iterations=6, ridge_angle=60.0, flip_edges=True, rings=2,
-                                   fix_orientation=False, verbose=False)
-        GAMER_OT_smooth_surface.draw(op, bpy.context)
-        drawn = [c[1][1] for c in log if c[0] == "prop"]
-        assert ({"rings", "fix_orientation", "verbose"} <= set(drawn)) == advanced
+    drawn, log = drawn_redo_panel(GAMER_OT_smooth_surface, show_advanced=False)
+    assert drawn == ["iterations", "preserve_ridges", "ridge_angle", "flip_edges", "show_advanced"]
+    assert ("set", "enabled", False) in log      # Ridge Angle greyed out: Preserve Ridges is off
+    drawn, _ = drawn_redo_panel(GAMER_OT_smooth_surface, show_advanced=True)
+    assert drawn[5:] == ["rings", "keep_volume", "fix_orientation", "verbose"]
+    assert set(drawn) == {p.identifier for p in rna(GAMER_OT_smooth_surface).properties} - {"rna_type"}

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import pygamer
+from needle_meshes import needle_sphere
 from test_coarsen import icosphere, volume
 from test_smoothing import min_angle
 
@@ -15,26 +16,6 @@ from test_smoothing import min_angle
 REMOVE_MANY = [(pygamer.coarsen_dense, dict(rate=1e6)), (pygamer.coarsen_flat, dict(rate=1.0)),
                (pygamer.coarsen, dict(rate=1e6))]
 FUNCTIONS = [f for f, _ in REMOVE_MANY]
-
-
-def needle_sphere():
-    """Unit icosphere (level 3) in which some vertices were pulled 85 % of the way towards a
-    neighbour (and back onto the sphere): faces with angles of a few degrees, far apart."""
-    V, F = icosphere(3)
-    V = V.copy()
-    neighbours = {}
-    for f in F:
-        for i in range(3):
-            neighbours.setdefault(int(f[i]), set()).add(int(f[(i + 1) % 3]))
-    moved = set()
-    for v in range(0, len(V), 9):
-        n = min(neighbours[v])
-        if v in moved or n in moved:
-            continue
-        p = V[v] + 0.85 * (V[n] - V[v])
-        V[v] = p / np.linalg.norm(p)
-        moved |= {v, n}
-    return pygamer.SurfaceMesh.from_arrays(V, F)
 
 
 def test_new_options_default_to_the_header_values_and_are_keyword_only():
@@ -73,7 +54,7 @@ def test_sliver_angle_removes_needle_corners_and_0_turns_the_rounds_off(f):
     # rounds; they only remove a vertex where its hole's smallest angle goes up.
     results = {}
     for angle in (0.0, 15.0):
-        m = needle_sphere()
+        m = pygamer.SurfaceMesh.from_arrays(*needle_sphere())
         a0, n0 = min_angle(m), m.n_vertices
         assert a0 < 10
         s = f(m, rate=1e-9, sliver_angle=angle)
