@@ -119,6 +119,49 @@ def _cavity_text(stats):
         f"({', '.join(f'{c:.4g}' for c in cav[:3])}{', ...' if len(cav) > 3 else ''})"
 
 
+def keep_cavities_property(default):
+    """The Keep Cavities option of the molecule and volume dialogs (their pygamer defaults differ)."""
+    return BoolProperty(name="Keep Cavities", description="Keep the surfaces of internal cavities "
+                        "(off: fill them); their volumes are reported either way", default=default)
+
+
+class _GamerImport(ImportHelper):
+    """What the File > Import operators share: pygamer is loaded, the file read by read_file,
+    every failure reported as an ERROR "<report_name>: <what and where>" with nothing added to
+    the scene, success as one INFO line; dialogs lay out with split properties in boxes."""
+    report_name = ""   # "Import surface", ...
+
+    def read_file(self, context, pygamer, name):
+        """Imports self.filepath (file name `name`); returns the INFO line. Raises what
+        _errors(pygamer) lists, having added nothing."""
+        raise NotImplementedError
+
+    def execute(self, context):
+        try:
+            pygamer = _pygamer.load()
+        except _pygamer.PygamerUnavailable as exc:
+            return self._fail(exc)
+        try:
+            message = self.read_file(context, pygamer, os.path.basename(self.filepath))
+        except _errors(pygamer) as exc:
+            return self._fail(exc)
+        self.report({'INFO'}, message)
+        return {'FINISHED'}
+
+    def _fail(self, exc):
+        self.report({'ERROR'}, f"{self.report_name}: {exc}")
+        return {'CANCELLED'}
+
+    def dialog_box(self, title, icon):
+        """A new box headed `title` in the dialog, laid out with split properties."""
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        box = layout.box()
+        box.label(text=title, icon=icon)
+        return box
+
+
 SURFACE_EXTENSIONS = (".off", ".obj", ".ply", ".stl", ".mesh", ".vtk")
 
 
@@ -172,12 +215,13 @@ def import_surface(context, filepath, groups_as_markers=True):
     return obj, add_marker_boundaries(obj, names), notes
 
 
-class GAMER_OT_import_surface(Operator, ImportHelper):
+class GAMER_OT_import_surface(_GamerImport, Operator):
     """Import a triangle surface mesh (OFF, OBJ, PLY, STL, Medit MESH, VTK) with its face
     markers, each marker value as a boundary"""
     bl_idname = "import_scene.gamer_surface"
     bl_label = "Import Surface Mesh as GAMer"
     bl_options = {'REGISTER', 'UNDO'}
+    report_name = "Import surface"
 
     filename_ext = ".off"
     filter_glob: StringProperty(default=";".join(f"*{e}" for e in SURFACE_EXTENSIONS),
@@ -193,34 +237,22 @@ class GAMER_OT_import_surface(Operator, ImportHelper):
         layout.use_property_decorate = False
         layout.prop(self, "groups_as_markers", text="OBJ Groups")
 
-    def execute(self, context):
-        name = os.path.basename(self.filepath)
-        try:
-            pygamer = _pygamer.load()
-        except _pygamer.PygamerUnavailable as exc:
-            self.report({'ERROR'}, f"Import surface: {exc}")
-            return {'CANCELLED'}
-        try:
-            with _Progress(context):      # the reader has no progress callback: begin/end only
-                obj, values, notes = import_surface(context, self.filepath,
-                                                    self.groups_as_markers)
-        except _errors(pygamer) as exc:
-            self.report({'ERROR'}, f"Import surface: {exc}")
-            return {'CANCELLED'}
+    def read_file(self, context, pygamer, name):
+        with _Progress(context):      # the reader has no progress callback: begin/end only
+            obj, values, notes = import_surface(context, self.filepath, self.groups_as_markers)
         me = obj.data
         marked = (f"boundaries for markers {', '.join(str(v) for v in values)}" if values
                   else "no markers")
-        self.report({'INFO'}, f"{obj.name}: {len(me.vertices)} vertices, {len(me.polygons)} "
-                              f"triangles from {name}, {marked}"
-                              + (f" ({', '.join(notes)})" if notes else ""))
-        return {'FINISHED'}
+        return (f"{obj.name}: {len(me.vertices)} vertices, {len(me.polygons)} triangles from "
+                f"{name}, {marked}" + (f" ({', '.join(notes)})" if notes else ""))
 
 
-class GAMER_OT_import_molecule(Operator, ImportHelper):
+class GAMER_OT_import_molecule(_GamerImport, Operator):
     """Import a PDB, PQR or mmCIF structure as a closed molecular surface mesh (Angstrom)"""
     bl_idname = "import_scene.gamer_molecule"
     bl_label = "Import Molecule as GAMer Surface"
     bl_options = {'REGISTER', 'UNDO'}
+    report_name = "Import molecule"
 
     filename_ext = ".pdb"
     filter_glob: StringProperty(default="*.pdb;*.ent;*.pqr;*.cif;*.mmcif", options={'HIDDEN'})
@@ -241,9 +273,7 @@ class GAMER_OT_import_molecule(Operator, ImportHelper):
         name="Isovalue", description="Gaussian density level of the surface (1.0: an isolated "
         "atom gives its van der Waals sphere)", default=1.0, min=0.001, max=100.0, soft_max=5.0,
         precision=3, step=10)
-    keep_cavities: BoolProperty(
-        name="Keep Cavities", description="Keep the surfaces of internal cavities (off: fill "
-        "them); their volumes are reported either way", default=False)
+    keep_cavities: keep_cavities_property(default=False)
     chains: StringProperty(
         name="Chains", description="Chain ids to keep, e.g. \"AB\" or \"A,B\" (empty: all "
         "chains)", default="")
@@ -260,11 +290,7 @@ class GAMER_OT_import_molecule(Operator, ImportHelper):
         default=1, min=0, max=100000)
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
-        box = layout.box()
-        box.label(text="Surface", icon='MESH_ICOSPHERE')
+        box = self.dialog_box("Surface", 'MESH_ICOSPHERE')
         box.prop(self, "method", text="Type")
         box.prop(self, "spacing")
         col = box.column()
@@ -275,8 +301,7 @@ class GAMER_OT_import_molecule(Operator, ImportHelper):
         col.prop(self, "blobbyness")
         col.prop(self, "isovalue")
         box.prop(self, "keep_cavities")
-        box = layout.box()
-        box.label(text="Atoms", icon='FILE_TEXT')
+        box = self.dialog_box("Atoms", 'FILE_TEXT')
         box.prop(self, "chains")
         box.prop(self, "model")
         box.prop(self, "hetatm")
@@ -293,36 +318,25 @@ class GAMER_OT_import_molecule(Operator, ImportHelper):
                     hetatm=self.hetatm, water=self.water, hydrogens=self.hydrogens,
                     model=self.model, chains=self.chains.strip() or None)
 
-    def execute(self, context):
-        name = os.path.basename(self.filepath)
-        try:
-            pygamer = _pygamer.load()
-        except _pygamer.PygamerUnavailable as exc:
-            self.report({'ERROR'}, f"Import molecule: {exc}")
-            return {'CANCELLED'}
-        try:
-            with _Progress(context) as progress:
-                mesh, stats = pygamer.molecular_surface(self.filepath, progress=progress,
-                                                        **self.surface_options())
-            obj, = _add_objects(context, [(os.path.splitext(name)[0], mesh)])
-        except _errors(pygamer) as exc:
-            self.report({'ERROR'}, f"Import molecule: {exc}")
-            return {'CANCELLED'}
-        self.report({'INFO'}, (
-            f"{obj.name}: {self.method} surface of {stats['atoms']} atoms from {name}, "
-            f"{mesh.n_vertices} vertices, {mesh.n_faces} triangles, volume "
-            f"{stats['volume']:.6g} A^3, area {stats['area']:.6g} A^2, {_cavity_text(stats)} "
-            f"{'kept' if self.keep_cavities else 'filled'}, grid {stats['spacing']:g} A, "
-            f"{stats['seconds']:.2f} s"))
-        return {'FINISHED'}
+    def read_file(self, context, pygamer, name):
+        with _Progress(context) as progress:
+            mesh, stats = pygamer.molecular_surface(self.filepath, progress=progress,
+                                                    **self.surface_options())
+        obj, = _add_objects(context, [(os.path.splitext(name)[0], mesh)])
+        return (f"{obj.name}: {self.method} surface of {stats['atoms']} atoms from {name}, "
+                f"{mesh.n_vertices} vertices, {mesh.n_faces} triangles, volume "
+                f"{stats['volume']:.6g} A^3, area {stats['area']:.6g} A^2, {_cavity_text(stats)} "
+                f"{'kept' if self.keep_cavities else 'filled'}, grid {stats['spacing']:g} A, "
+                f"{stats['seconds']:.2f} s")
 
 
-class GAMER_OT_import_volume(Operator, ImportHelper):
+class GAMER_OT_import_volume(_GamerImport, Operator):
     """Import a volume (MRC/CCP4 map, TIFF stack, NumPy array) as closed surface mesh(es) in the
     volume's units"""
     bl_idname = "import_scene.gamer_volume"
     bl_label = "Import Volume as GAMer Surface"
     bl_options = {'REGISTER', 'UNDO'}
+    report_name = "Import volume"
 
     filename_ext = ".mrc"
     filter_glob: StringProperty(default="*.mrc;*.map;*.ccp4;*.rec;*.st;*.tif;*.tiff;*.npy",
@@ -341,9 +355,7 @@ class GAMER_OT_import_volume(Operator, ImportHelper):
         name="Pre-smoothing", description="Gaussian pre-smoothing, standard deviation in the "
         "volume's length unit (0: none; not for labels)", default=0.0, min=0.0, soft_max=10.0,
         precision=3, step=10)
-    keep_cavities: BoolProperty(
-        name="Keep Cavities", description="Keep the surfaces of internal cavities (off: fill "
-        "them)", default=True)
+    keep_cavities: keep_cavities_property(default=True)
     labels: StringProperty(
         name="Labels", description="Labels to mesh, e.g. \"1 3 4\" (empty: every non-zero "
         "label)", default="")
@@ -361,11 +373,7 @@ class GAMER_OT_import_volume(Operator, ImportHelper):
         size=3, default=(0.0, 0.0, 0.0), precision=4, subtype='TRANSLATION')
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
-        box = layout.box()
-        box.label(text="Surface", icon='MESH_ICOSPHERE')
+        box = self.dialog_box("Surface", 'MESH_ICOSPHERE')
         box.prop(self, "mode")
         col = box.column()
         col.active = self.mode in ('ISOVALUE', 'THRESHOLD')
@@ -378,8 +386,7 @@ class GAMER_OT_import_volume(Operator, ImportHelper):
         row = box.row()
         row.active = self.mode == 'LABELS'
         row.prop(self, "labels")
-        box = layout.box()
-        box.label(text="Voxels", icon='LIGHTPROBE_GRID')
+        box = self.dialog_box("Voxels", 'LIGHTPROBE_GRID')
         box.prop(self, "override_voxel_size")
         row = box.row()
         row.active = self.override_voxel_size
@@ -408,43 +415,32 @@ class GAMER_OT_import_volume(Operator, ImportHelper):
             raise ValueError(f"labels must be integers separated by spaces or commas, got "
                              f"'{self.labels}'") from None
 
-    def execute(self, context):
-        name = os.path.basename(self.filepath)
+    def read_file(self, context, pygamer, name):
         stem = os.path.splitext(name)[0]
-        try:
-            pygamer = _pygamer.load()
-        except _pygamer.PygamerUnavailable as exc:
-            self.report({'ERROR'}, f"Import volume: {exc}")
-            return {'CANCELLED'}
-        try:
-            if self.mode == 'LABELS':
-                meshes, stats = pygamer.label_surfaces(self.filepath, self.label_list(),
-                                                       **self.read_options())
-                if not meshes:
-                    raise ValueError(f"{self.filepath}: no non-zero labels to mesh")
-                parts = [(f"{stem}_label{k}", m) for k, m in sorted(meshes.items())]
-            else:
-                with _Progress(context) as progress:
-                    mesh, stats = pygamer.volume_surface(self.filepath, progress=progress,
-                                                         **self.surface_options())
-                if mesh.n_faces == 0:
-                    raise ValueError(
-                        f"{self.filepath}: no voxel is inside at this setting (mode "
-                        f"{self.mode.lower()}, isovalue {self.isovalue:g}); nothing imported")
-                parts = [(stem, mesh)]
-            objects = _add_objects(context, parts)
-        except _errors(pygamer) as exc:
-            self.report({'ERROR'}, f"Import volume: {exc}")
-            return {'CANCELLED'}
+        if self.mode == 'LABELS':
+            meshes, stats = pygamer.label_surfaces(self.filepath, self.label_list(),
+                                                   **self.read_options())
+            if not meshes:
+                raise ValueError(f"{self.filepath}: no non-zero labels to mesh")
+            parts = [(f"{stem}_label{k}", m) for k, m in sorted(meshes.items())]
+        else:
+            with _Progress(context) as progress:
+                mesh, stats = pygamer.volume_surface(self.filepath, progress=progress,
+                                                     **self.surface_options())
+            if mesh.n_faces == 0:
+                raise ValueError(
+                    f"{self.filepath}: no voxel is inside at this setting (mode "
+                    f"{self.mode.lower()}, isovalue {self.isovalue:g}); nothing imported")
+            parts = [(stem, mesh)]
+        objects = _add_objects(context, parts)
         dims = "x".join(str(d) for d in stats["dims"])
         spacing = ", ".join(f"{s:g}" for s in stats["spacing"])
         faces = sum(len(o.data.polygons) for o in objects)
         what = (f"{len(objects)} label surfaces" if self.mode == 'LABELS' else
                 f"volume {stats['volume']:.6g}, {stats['inside_voxels']} voxels inside "
                 f"({stats['voxel_volume']:.6g}), {_cavity_text(stats)}")
-        self.report({'INFO'}, f"{objects[0].name}: {name} ({dims} voxels of {spacing}), "
-                              f"{faces} triangles, {what}")
-        return {'FINISHED'}
+        return (f"{objects[0].name}: {name} ({dims} voxels of {spacing}), {faces} triangles, "
+                f"{what}")
 
 
 def _menu_import(self, context):

@@ -127,3 +127,28 @@ def test_menu_entry_and_file_filter():
     assert bpy.ops.import_scene.gamer_surface.get_rna_type().name == "Import Surface Mesh as GAMer"
     glob = import_ops.GAMER_OT_import_surface.__annotations__["filter_glob"].keywords["default"]
     assert set(glob.split(";")) == {"*.off", "*.obj", "*.ply", "*.stl", "*.mesh", "*.vtk"}
+
+
+@pytest.mark.parametrize("op,what", [("gamer_surface", "surface"), ("gamer_molecule", "molecule"),
+                                     ("gamer_volume", "volume")])
+def test_every_importer_reports_a_missing_pygamer_and_adds_nothing(monkeypatch, tmp_path, op, what):
+    def unavailable():
+        raise _pygamer.PygamerUnavailable("pygamer is not available (test)")
+    monkeypatch.setattr(_pygamer, "load", unavailable)
+    before = scene_snapshot()
+    with pytest.raises(RuntimeError, match=rf"Import {what}: pygamer is not available \(test\)"):
+        getattr(bpy.ops.import_scene, op)(filepath=str(tmp_path / "any.file"))
+    assert scene_snapshot() == before
+
+
+def test_keep_cavities_defaults_equal_pygamer_and_the_option_reads_the_same_in_both_dialogs():
+    pygamer = _pygamer.load()
+    rna = {op: getattr(bpy.ops.import_scene, op).get_rna_type().properties["keep_cavities"]
+           for op in ("gamer_molecule", "gamer_volume")}
+    for op, fn in (("gamer_molecule", pygamer._core.molecular_surface),
+                   ("gamer_volume", pygamer._core.volume_surface)):
+        doc = fn.__doc__.splitlines()[0]
+        assert f"keep_cavities: bool = {rna[op].default}" in doc, op
+    assert rna["gamer_molecule"].default != rna["gamer_volume"].default
+    assert rna["gamer_molecule"].name == rna["gamer_volume"].name == "Keep Cavities"
+    assert rna["gamer_molecule"].description == rna["gamer_volume"].description
