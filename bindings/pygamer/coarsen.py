@@ -30,7 +30,7 @@ def _mask(mesh, mask):
     return np.ascontiguousarray(a)
 
 
-def _options(cls, given, where=None):
+def _options(cls, given, where):
     """An options object with the given fields set (None = keep the C++ default); the options
     _validate.OPTION_CHECKS knows are checked first (ValueError naming where, the option and the value)."""
     o = cls()
@@ -138,5 +138,5 @@ def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, d
                                        or max_hole_edges < 0):
         raise ValueError(f"max_hole_edges must be a non-negative integer, got {max_hole_edges!r}")
     o = _options(_core.FillHolesOptions, dict(max_hole_edges=max_hole_edges, marker=marker, refine=refine,
-                                              fair=fair, density=density))
+                                              fair=fair, density=density), "fill_holes")
     return _core._fill_holes(mesh, o, _progress(progress))
