@@ -18,6 +18,7 @@
 #include "gamer/smooth.h"
 #include "gamer/transform.h"
 #include "python_progress.h"
+#include "without_gil.h"
 
 namespace py = pybind11;
 
@@ -37,22 +38,29 @@ std::optional<std::vector<bool>> handle_mask(const SurfaceMesh& mesh, const Mask
   return mask;
 }
 
-py::dict smooth_stats_dict(const SmoothStats& s) {
+// The fields SmoothStats and NormalSmoothStats share (same names, same meaning).
+template <class Stats>
+py::dict smoothing_stats_dict(const Stats& s) {
   py::dict d;
   d["iterations"] = s.iterations;
   d["free_vertices"] = s.free_vertices;
-  d["fixed_vertices"] = s.fixed_vertices;
-  d["ridge_vertices"] = s.ridge_vertices;
   d["vertices_moved"] = s.vertices_moved;
-  d["flips"] = s.flips;
-  d["flips_per_iteration"] = s.flips_per_iteration;
-  d["moves_put_back"] = s.moves_put_back;
-  d["flips_refused"] = s.flips_refused;
   d["max_displacement"] = s.max_displacement;
   d["min_angle_before"] = s.min_angle_before;
   d["max_angle_before"] = s.max_angle_before;
   d["min_angle_after"] = s.min_angle_after;
   d["max_angle_after"] = s.max_angle_after;
+  return d;
+}
+
+py::dict smooth_stats_dict(const SmoothStats& s) {
+  py::dict d = smoothing_stats_dict(s);
+  d["fixed_vertices"] = s.fixed_vertices;
+  d["ridge_vertices"] = s.ridge_vertices;
+  d["flips"] = s.flips;
+  d["flips_per_iteration"] = s.flips_per_iteration;
+  d["moves_put_back"] = s.moves_put_back;
+  d["flips_refused"] = s.flips_refused;
   return d;
 }
 
@@ -66,17 +74,28 @@ py::dict flip_stats_dict(const EdgeFlipStats& s) {
   return d;
 }
 
-py::dict normal_stats_dict(const NormalSmoothStats& s) {
+py::dict normal_stats_dict(const NormalSmoothStats& s) { return smoothing_stats_dict(s); }
+
+py::dict refine_stats_dict(const RefineStats& s) {
   py::dict d;
-  d["iterations"] = s.iterations;
-  d["free_vertices"] = s.free_vertices;
-  d["vertices_moved"] = s.vertices_moved;
-  d["max_displacement"] = s.max_displacement;
-  d["min_angle_before"] = s.min_angle_before;
-  d["max_angle_before"] = s.max_angle_before;
-  d["min_angle_after"] = s.min_angle_after;
-  d["max_angle_after"] = s.max_angle_after;
+  d["vertices_before"] = s.vertices_before;
+  d["vertices_after"] = s.vertices_after;
+  d["faces_before"] = s.faces_before;
+  d["faces_after"] = s.faces_after;
+  d["faces_split"] = s.faces_split;
+  d["faces_closed"] = s.faces_closed;
   return d;
+}
+
+// What every masked conditioning binding does around its core call: the row mask becomes a handle
+// mask and the Python progress callable a ProgressCallback (both need the GIL), then
+// run(handle mask or nullptr, callback) runs with the GIL released and its stats become a dict.
+template <class ToDict, class Run>
+py::dict masked_call(const SurfaceMesh& mesh, const MaskArg& mask, const ProgressArg& progress, ToDict to_dict,
+                     Run run) {
+  const auto hm = handle_mask(mesh, mask);
+  const ProgressCallback cb = python_progress(progress);
+  return to_dict(without_gil([&] { return run(hm ? &*hm : nullptr, cb); }));
 }
 
 py::array_t<double> vec3_out(const Vec3& v) {
@@ -104,6 +123,9 @@ void bind_smoothing(py::module_& m) {
       .def_readwrite("rings", &SmoothOptions::rings, "LST neighbourhood, 1..5.")
       .def_readwrite("noise_weight", &SmoothOptions::noise_weight,
                      "Weight of the normal-noise term added to the angle target, 0..2 (0 = GAMer's target).")
+      .def_readwrite("keep_volume", &SmoothOptions::keep_volume,
+                     "Take the volume-changing part out of the angle move (False = GAMer's move, which "
+                     "shrinks curved parts).")
       .def_readwrite("flip_edges", &SmoothOptions::flip_edges, "Run the edge-flip pass in every iteration.")
       .def_readwrite("guard_intersections", &SmoothOptions::guard_intersections,
                      "Put back moves and flips that would create a self-intersection.")
@@ -127,61 +149,32 @@ void bind_smoothing(py::module_& m) {
   m.def(
       "_smooth_surface",
       [](SurfaceMesh& mesh, const SmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {
-        const auto hm = handle_mask(mesh, mask);
-        const ProgressCallback cb = python_progress(progress);
-        SmoothStats s;
-        {
-          py::gil_scoped_release release;
-          s = smooth_surface(mesh, o, hm ? &*hm : nullptr, cb);
-        }
-        return smooth_stats_dict(s);
+        return masked_call(mesh, mask, progress, smooth_stats_dict,
+                           [&](auto k, const auto& cb) { return smooth_surface(mesh, o, k, cb); });
       },
       py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
 
   m.def(
       "_flip_edges",
       [](SurfaceMesh& mesh, const EdgeFlipOptions& o, const MaskArg& mask) {
-        const auto hm = handle_mask(mesh, mask);
-        EdgeFlipStats s;
-        {
-          py::gil_scoped_release release;
-          s = flip_edges(mesh, o, hm ? &*hm : nullptr);
-        }
-        return flip_stats_dict(s);
+        return masked_call(mesh, mask, std::nullopt, flip_stats_dict,
+                           [&](auto k, const auto&) { return flip_edges(mesh, o, k); });
       },
       py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none());
 
   m.def(
       "_normal_smooth",
       [](SurfaceMesh& mesh, const NormalSmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {
-        const auto hm = handle_mask(mesh, mask);
-        const ProgressCallback cb = python_progress(progress);
-        NormalSmoothStats s;
-        {
-          py::gil_scoped_release release;
-          s = normal_smooth(mesh, o, hm ? &*hm : nullptr, cb);
-        }
-        return normal_stats_dict(s);
+        return masked_call(mesh, mask, progress, normal_stats_dict,
+                           [&](auto k, const auto& cb) { return normal_smooth(mesh, o, k, cb); });
       },
       py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
 
   m.def(
       "_refine",
       [](SurfaceMesh& mesh, const MaskArg& mask) {
-        const auto hm = handle_mask(mesh, mask);
-        RefineStats s;
-        {
-          py::gil_scoped_release release;
-          s = refine(mesh, hm ? &*hm : nullptr);
-        }
-        py::dict d;
-        d["vertices_before"] = s.vertices_before;
-        d["vertices_after"] = s.vertices_after;
-        d["faces_before"] = s.faces_before;
-        d["faces_after"] = s.faces_after;
-        d["faces_split"] = s.faces_split;
-        d["faces_closed"] = s.faces_closed;
-        return d;
+        return masked_call(mesh, mask, std::nullopt, refine_stats_dict,
+                           [&](auto k, const auto&) { return refine(mesh, k); });
       },
       py::arg("mesh"), py::arg("mask") = py::none());
 
@@ -218,11 +211,7 @@ void bind_smoothing(py::module_& m) {
   m.def(
       "orient_outward",
       [](SurfaceMesh& mesh) {
-        OrientStats s;
-        {
-          py::gil_scoped_release release;
-          s = orient_outward(mesh);
-        }
+        const OrientStats s = without_gil([&] { return orient_outward(mesh); });
         py::dict d;
         d["components"] = s.components;
         d["closed_components"] = s.closed_components;
@@ -239,11 +228,7 @@ components_turned.)doc");
   m.def(
       "split_components",
       [](const SurfaceMesh& mesh) {
-        std::vector<SurfaceMesh> pieces;
-        {
-          py::gil_scoped_release release;
-          pieces = split_components(mesh);
-        }
+        std::vector<SurfaceMesh> pieces = without_gil([&] { return split_components(mesh); });
         py::list out;
         for (auto& p : pieces) out.append(py::cast(std::move(p)));
         return out;
