@@ -192,15 +192,11 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
       ++considered;
       const Vec3 &A = position(cm, q.a), &B = position(cm, q.b), &P = position(cm, q.p), &N = position(cm, q.n);
       const Vec3 n1 = (B - A).cross(P - A), n2 = (A - B).cross(N - B);
-      const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
       const double l1 = n1.norm(), l2 = n2.norm();
       if (o.preserve_ridges && l1 > 0 && l2 > 0 && n1.dot(n2) < cos_ridge * l1 * l2) {
         ++ridge;
         continue;
       }
-      // Never fold: each new face must face the way of the old pair.
-      const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);
-      if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) continue;
       const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
       const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
       const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
@@ -209,8 +205,12 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
       const int excess_change =
           2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
       // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
-      // a score <= 0 below, so they are dropped before the square roots and arc cosines.
+      // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines.
       if (cos_after >= cos_before && excess_change >= 0) continue;
+      // Never fold: each new face must face the way of the old pair.
+      const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
+      const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);
+      if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) continue;
       const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
       const double k1 = m1.norm(), k2 = m2.norm();
       if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) continue;  // degenerate new face

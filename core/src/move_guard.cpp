@@ -16,6 +16,8 @@ namespace gamer::smooth_detail {
 
 namespace {
 
+// Loops of tree queries (a microsecond or more each) pay for a parallel region from this many on.
+constexpr std::int64_t kParallelQueryMin = 256;
 
 Aabb face_box(const SurfaceMesh& m, Index f) {
   Aabb b;
@@ -167,7 +169,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
   // Clearances the moves would use up are measured again, at the positions before the step (the
   // index still holds their boxes), out to what the move needs.
   const std::int64_t nr = static_cast<std::int64_t>(remeasure.size());
-#pragma omp parallel for schedule(dynamic, 256) if (nr > kParallelMin)
+#pragma omp parallel for schedule(dynamic, 32) if (nr > kParallelQueryMin)
   for (std::int64_t k = 0; k < nr; ++k) {
     const Index i = remeasure[k], v = moved[i];
     clearance_[v] = clearance(m, v, before, kMeasureReach * step[i] / kCheckFraction);
@@ -214,7 +216,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     std::vector<std::pair<Index, Index>> fresh;
     const std::int64_t nc = static_cast<std::int64_t>(check.size());
     for (Index f : check) in_check[f] = 1;
-#pragma omp parallel if (nc > kParallelMin)
+#pragma omp parallel if (nc > kParallelQueryMin)
     {
       std::vector<std::pair<Index, Index>> local;
 #pragma omp for schedule(dynamic, 64)
@@ -272,7 +274,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
   // The vertices tested that kept their move start again from where they are.
   const auto now = [&](Index v) -> const Vec3& { return position(m, v); };
   const std::int64_t nt = static_cast<std::int64_t>(tested.size());
-#pragma omp parallel for schedule(dynamic, 256) if (nt > kParallelMin)
+#pragma omp parallel for schedule(dynamic, 32) if (nt > kParallelQueryMin)
   for (std::int64_t k = 0; k < nt; ++k) {
     const Index v = tested[k], i = slot[v];
     if (shortened[i] > kHalvings) continue;

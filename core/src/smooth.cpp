@@ -171,7 +171,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     }
 
     for (int it = 0; it < options.iterations; ++it) {
-      if (it > 0) vf.build(mesh);  // flips changed the faces
+      if (it > 0 && stats.flips_per_iteration.back() > 0) vf.build(mesh);  // flips changed the faces
       face_normals(mesh, normals);
       // Needed with any noise_weight: a folded star moves to its umbrella (vertex_move), and with
       // noise_weight 0 an empty table there was read out of bounds (a segfault).

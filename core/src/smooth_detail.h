@@ -264,14 +264,14 @@ inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<Neighb
 }
 
 // Largest cosine among the three corners of a triangle given squared side lengths opposite each
-// corner (the smallest angle has the largest cosine).
+// corner: the cosine of the smallest angle, which is opposite the shortest side (one square root
+// instead of three; this runs for every edge of every flip pass). 1 for a degenerate triangle.
 inline double max_corner_cos(double a2, double b2, double c2) {
-  const double a = std::sqrt(a2), b = std::sqrt(b2), c = std::sqrt(c2);
-  if (!(a > 0 && b > 0 && c > 0)) return 1.0;
-  const double ca = (b2 + c2 - a2) / (2 * b * c);
-  const double cb = (a2 + c2 - b2) / (2 * a * c);
-  const double cc = (a2 + b2 - c2) / (2 * a * b);
-  return std::min(1.0, std::max(ca, std::max(cb, cc)));
+  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
+  double shortest = a2, p = b2, q = c2;
+  if (b2 < shortest) shortest = b2, p = a2, q = c2;
+  if (c2 < shortest) shortest = c2, p = a2, q = b2;
+  return std::min(1.0, (p + q - shortest) / (2 * std::sqrt(p * q)));
 }
 
 // Largest corner cosine (smallest angle) over the faces of v (deduplicated list) with v placed at x.

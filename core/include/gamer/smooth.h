@@ -35,8 +35,9 @@
 //   neighbours can fold a fan over, and a move across the surface can cross a nearby sheet. After
 //   each step the faces of every vertex that moved further than a quarter of its clearance (distance
 //   to the nearest face not incident to it) since it was last checked are tested exactly, and the
-//   moved corners of every face pair that intersects now but not before the step are put back, until
-//   none is left (move_guard.h); a flip whose new faces would meet another face is refused.
+//   moves of the moved corners of every face pair that intersects now but not before the step are
+//   shortened to half, a quarter, then put back, until none is left (move_guard.h); a flip whose new
+//   faces would meet another face is refused.
 // Fixed vertices: boundary vertices (on an edge with one face), non-manifold vertices (on an edge
 // with three or more faces, or a pinch / bow-tie), isolated vertices, vertices not selected by the
 // mask, and with preserve_ridges every vertex on a sharp edge of the input (dihedral angle above
@@ -61,7 +62,7 @@ struct SmoothOptions {
   double noise_weight = 1.0;     // normal noise term added to the target (see above), 0..2; 0 = GAMer's
   bool keep_volume = true;       // take the volume-changing part out of the angle move (see above); false = GAMer's
   bool flip_edges = true;        // run the edge-flip pass in every iteration
-  bool guard_intersections = true;  // no new self-intersections: moves that make faces intersect are put back (see below)
+  bool guard_intersections = true;  // no new self-intersections: moves that make faces intersect are shortened or put back (see below)
   bool preserve_ridges = false;  // keep sharp edges: no flips across them, their vertices fixed
   double ridge_angle = 60.0;     // degrees between face normals above which an edge is sharp, (0, 180)
   EdgeFlipOptions flip;          // remaining flip settings; its ridge fields are taken from above
@@ -74,7 +75,7 @@ struct SmoothStats {
   std::size_t ridge_vertices = 0;   // of those, fixed because they are on a sharp edge
   std::size_t vertices_moved = 0;   // distinct vertices whose position changed
   std::size_t flips = 0;            // edge flips over all iterations
-  std::size_t moves_put_back = 0;   // vertex moves undone by the intersection guard, over all iterations
+  std::size_t moves_put_back = 0;   // vertex moves shortened or undone by the intersection guard, over all iterations
   std::size_t flips_refused = 0;    // flips the intersection guard refused (their new faces met another face)
   std::vector<std::size_t> flips_per_iteration;
   double max_displacement = 0;      // largest single-step move of a vertex
