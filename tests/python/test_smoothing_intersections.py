@@ -55,9 +55,9 @@ def test_protein_pipeline_at_half_angstrom_ends_without_self_intersections():
 
 
 def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
-    # 2JHO at 1.5 A after smoothing: unguarded coarsening re-triangulates holes through nearby
-    # folds of the surface; the guard keeps those vertices and names the reason.
-    smoothed, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.5,
+    # 2JHO at 1 A after smoothing: unguarded coarsening re-triangulates holes through nearby
+    # folds of the surface (5 pairs); the guard keeps those vertices and names the reason.
+    smoothed, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.0,
                                             keep_cavities=False)
     pygamer.smooth_surface(smoothed, iterations=10)
     assert len(pygamer.self_intersections(smoothed)) == 0
