@@ -67,6 +67,19 @@ TEST(SmoothIntersections, SingleTTStaysCleanAfterTwoAndTenIterations) {
   }
 }
 
+TEST(SmoothIntersections, GuardCostsSingleTTLittleQuality) {
+  // The guard shortens a move that makes a new pair before it puts it back: after 10 iterations the
+  // smallest angle is about what unguarded smoothing reaches (0.97 degrees; putting whole moves back
+  // left 0.31), and the input's 0.21 degrees is raised.
+  const SurfaceMesh input = surface_from_arrays(read_surface(data_dir() + "/cell_meshes/cru_ttubule/single-TT.off"));
+  SurfaceMesh unguarded = input, guarded = input;
+  const SmoothStats su = smoothed(unguarded, 10, false), sg = smoothed(guarded, 10, true);
+  EXPECT_FALSE(self_intersections(unguarded).empty());
+  EXPECT_TRUE(self_intersections(guarded).empty());
+  EXPECT_GT(sg.min_angle_after, 0.9 * su.min_angle_after);
+  EXPECT_GT(sg.min_angle_after, 3 * sg.min_angle_before);
+}
+
 TEST(SmoothIntersections, ThinSlabSheetsDoNotCross) {
   for (double h : {1.0 / 100, 1.0 / 50}) {
     const SurfaceMesh input = thin_slab(h);
