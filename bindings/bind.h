@@ -8,6 +8,7 @@ void bind_mesh(pybind11::module_& m);
 void bind_io(pybind11::module_& m);
 void bind_conditioning(pybind11::module_& m);
 void bind_coarsening(pybind11::module_& m);  // bind_conditioning_coarsen.cpp, called by bind_conditioning
+void bind_repair(pybind11::module_& m);
 void bind_analysis(pybind11::module_& m);
 void bind_tetrahedralize(pybind11::module_& m);
 void bind_molecule(pybind11::module_& m);

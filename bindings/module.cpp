@@ -9,6 +9,7 @@ PYBIND11_MODULE(_core, m) {
   bind_mesh(m);
   bind_io(m);
   bind_conditioning(m);
+  bind_repair(m);
   bind_analysis(m);
   bind_tetrahedralize(m);
   bind_molecule(m);

@@ -10,6 +10,7 @@ from .coarsen import KEEP_REASONS, coarsen, coarsen_dense, coarsen_flat, fill_ho
 from .smoothing import (  # noqa: F401
     EdgeFlipOptions, NormalSmoothOptions, SmoothOptions, center_radius, centre, flip_edges, normal_smooth,
     orient_outward, refine, scale, smooth_surface, split_components, transform, translate)
+from .repair import RepairIntersectionsOptions, repair_self_intersections  # noqa: F401
 from .molecules import (enclosing_box, enclosing_sphere, label_surfaces, molecular_surface,  # noqa: F401
                         read_molecule, read_volume, volume_surface)
 from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvature,  # noqa: F401

@@ -1,0 +1,76 @@
+// pygamer._core: repair_self_intersections. The Python wrapper in pygamer/repair.py takes keyword
+// options and fills RepairIntersectionsOptions, whose defaults live here in C++ only.
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "array_convert.h"
+#include "bind.h"
+#include "gamer/repair_intersections.h"
+#include "python_progress.h"
+
+namespace py = pybind11;
+
+namespace gamer::bindings {
+namespace {
+
+py::dict repair_dict(const SurfaceMesh& m, const RepairIntersectionsStats& s) {
+  // Face handles -> rows of mesh.faces (live faces in handle order).
+  std::vector<Index> row(m.capacity<2>(), kInvalidIndex);
+  Index next = 0;
+  m.for_each<2>([&](FaceId f) { row[f.index] = next++; });
+  std::vector<Index> left(s.faces_left.size());
+  for (std::size_t i = 0; i < left.size(); ++i) left[i] = row[s.faces_left[i]];
+  py::dict d;
+  d["pairs_before"] = s.pairs_before;
+  d["pairs_after"] = s.pairs_after;
+  d["pleat_faces_before"] = s.pleat_faces_before;
+  d["pleat_faces_after"] = s.pleat_faces_after;
+  d["faces_before"] = s.faces_before;
+  d["faces_after"] = s.faces_after;
+  d["faces_removed"] = s.faces_removed;
+  d["faces_added"] = s.faces_added;
+  d["vertices_removed"] = s.vertices_removed;
+  d["vertices_added"] = s.vertices_added;
+  d["holes_filled"] = s.holes_filled;
+  d["specks_dropped"] = s.specks_dropped;
+  d["pleat_regions_kept"] = s.pleat_regions_kept;
+  d["iterations"] = s.iterations;
+  d["volume_before"] = s.volume_before;
+  d["volume_after"] = s.volume_after;
+  d["euler_before"] = s.euler_before;
+  d["euler_after"] = s.euler_after;
+  d["faces_left"] = index_array(left);
+  return d;
+}
+
+}  // namespace
+
+void bind_repair(py::module_& m) {
+  py::class_<RepairIntersectionsOptions>(m, "RepairIntersectionsOptions",
+                                         "Options of repair_self_intersections (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("rings", &RepairIntersectionsOptions::rings,
+                     "Vertex rings cut around each intersecting face (1), 0..10; one more in each later iteration.")
+      .def_readwrite("pleat_angle", &RepairIntersectionsOptions::pleat_angle,
+                     "Degrees, 0..180 (120): also cut the faces of edges whose two normals differ by more; 0 = "
+                     "intersections only.")
+      .def_readwrite("max_iterations", &RepairIntersectionsOptions::max_iterations,
+                     "Find-cut-fill rounds (8), >= 1; what is left after them is reported.")
+      .def_readwrite("max_growth", &RepairIntersectionsOptions::max_growth,
+                     "Extra rings tried when a hole cannot be filled (4), >= 0.")
+      .def_readwrite("max_speck_faces", &RepairIntersectionsOptions::max_speck_faces,
+                     "Pieces cut off with at most this many faces are dropped (50); 0 = none.")
+      .def_readwrite("max_hole_edges", &RepairIntersectionsOptions::max_hole_edges,
+                     "Largest hole fill_holes may fill (100000); a larger one makes the repair fail.");
+  m.def("_repair_self_intersections", [](SurfaceMesh& mesh, RepairIntersectionsOptions o, const ProgressArg& progress) {
+    o.progress = python_progress(progress);
+    RepairIntersectionsStats s;
+    {
+      py::gil_scoped_release release;
+      s = repair_self_intersections(mesh, o);
+    }
+    return repair_dict(mesh, s);
+  }, py::arg("mesh"), py::arg("options"), py::arg("progress") = py::none());
+}
+
+}  // namespace gamer::bindings
