@@ -27,6 +27,7 @@ class GAMER_PT_surface_conditioning(GAMerPanelMixin, Panel):
     def draw(self, context):
         smooth_ops.draw(self.layout, context)
         coarsen_ops.draw(self.layout, context)
+        self.layout.operator("gamer.repair_self_intersections", icon='MOD_MESHDEFORM')
 
 
 class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):

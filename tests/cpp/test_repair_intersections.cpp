@@ -167,14 +167,16 @@ TEST(RepairIntersections, PleatsAreCutOnlyWithAPleatAngle) {
 }
 
 TEST(RepairIntersections, IterationLimitReportsWhatIsLeft) {
-  SurfaceMesh m = surface_from_arrays(read_surface(data_path("cell_meshes/bouton_1_scholl.obj")));
+  // One round without extra rings: on d001 the patches of some tangles still cross other faces
+  // (the default's later, wider rounds remove them); on the bouton pleats are left.
   RepairIntersectionsOptions one;
   one.max_iterations = 1;
+  one.rings = 0;
+  SurfaceMesh m = surface_from_arrays(read_surface(data_path("cell_meshes/d001_dendrite.obj")));
   const RepairIntersectionsStats s = repair_self_intersections(m, one);
   EXPECT_EQ(s.iterations, 1u);
-  EXPECT_GT(s.pleat_faces_after, 0u) << "one round leaves pleats on the bouton (the default takes more)";
-  EXPECT_EQ(s.pleat_faces_after, faces_at_pleats(m, 120));
   const auto pairs = self_intersections(m);
+  EXPECT_GT(pairs.size(), 0u);
   EXPECT_EQ(s.pairs_after, pairs.size());
   std::vector<Index> faces;
   for (const auto& p : pairs) {
@@ -184,7 +186,14 @@ TEST(RepairIntersections, IterationLimitReportsWhatIsLeft) {
   std::sort(faces.begin(), faces.end());
   faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   EXPECT_EQ(s.faces_left, faces);
+  EXPECT_EQ(s.pleat_faces_after, faces_at_pleats(m, 120));
   expect_closed_manifold_oriented(m);
+
+  SurfaceMesh b = surface_from_arrays(read_surface(data_path("cell_meshes/bouton_1_scholl.obj")));
+  const RepairIntersectionsStats sb = repair_self_intersections(b, one);
+  EXPECT_EQ(sb.iterations, 1u);
+  EXPECT_GT(sb.pleat_faces_after, 0u);
+  EXPECT_EQ(sb.pleat_faces_after, faces_at_pleats(b, 120));
 }
 
 // ------------------------------------------------------------------ the real tangled cell meshes

@@ -76,11 +76,11 @@ def test_clean_surface_is_returned_bit_for_bit():
 
 
 def test_one_iteration_reports_what_is_left_as_face_rows():
-    mesh = pygamer.read(BOUTON)
+    mesh = pygamer.read(DATA / "cell_meshes/d001_dendrite.obj")
     s = pygamer.repair_self_intersections(mesh, max_iterations=1, rings=0)
     assert s["iterations"] == 1
     pairs = pygamer.self_intersections(mesh)
-    assert s["pairs_after"] == len(pairs)
+    assert s["pairs_after"] == len(pairs) > 0
     assert np.array_equal(s["faces_left"], np.unique(pairs))
 
 
