@@ -279,6 +279,29 @@ struct Round {
   std::string failure;           // why a hole could not be filled (then the round failed)
 };
 
+// A component whose faces would all be cut is tangled throughout: dropped when it is a speck,
+// otherwise the repair cannot keep it (throws).
+void check_no_component_vanishes(const SurfaceMesh& m, const std::vector<FaceId>& faces, std::size_t speck, Round& r) {
+  std::vector<Index> comp;
+  const std::size_t n = m.components(&comp);
+  std::vector<std::size_t> size(n, 0), cut(n, 0);
+  m.for_each<2>([&](FaceId f) { ++size[comp[f.index]]; });
+  for (FaceId f : faces) ++cut[comp[f.index]];
+  for (std::size_t c = 0; c < n; ++c) {
+    if (cut[c] < size[c]) continue;
+    if (size[c] <= speck) {
+      ++r.specks;
+      continue;
+    }
+    Vec3 at = Vec3::Zero();
+    m.for_each<2>([&](FaceId f) {
+      if (comp[f.index] == c) at = position(m, m.vertices(f)[0]);
+    });
+    throw MeshError(std::string(kWhere) + "a whole component (" + std::to_string(size[c]) + " faces, near " +
+                    point_text(at) + ") is tangled throughout and would be cut away; the mesh is unchanged");
+  }
+}
+
 // Cuts the faces of `intersecting` grown by `rings` and those of `pleats` grown by `pleat_rings`,
 // then fills the holes. A region without an intersecting face is left uncut when it separates the
 // surface (a ring around a tube: filling both rims would split the tube in two). Returns false
@@ -312,6 +335,7 @@ bool cut_and_fill(SurfaceMesh& m, const FaceMarks& intersecting, const std::vect
     for (Index v : m.vertices(f)) rim_region[v] = g;
   });
   if (faces.empty()) return true;
+  check_no_component_vanishes(m, faces, o.max_speck_faces, r);
   CutCounts c = remove_faces(m, faces);
   if (o.max_speck_faces > 0) {
     const CutCounts s = remove_faces(m, speck_faces(m, o.max_speck_faces, &r.specks));
@@ -406,6 +430,8 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
     throw MeshError(std::string(kWhere) + "the result would not be manifold (" +
                     std::to_string(t.nonmanifold_edges.size()) + " non-manifold edges, " +
                     std::to_string(t.nonmanifold_vertices.size()) + " pinched vertices); the mesh is unchanged");
+  if (work.size<2>() == 0)
+    throw MeshError(std::string(kWhere) + "the repair would leave no face: the whole surface is tangled; the mesh is unchanged");
   work = compacted(work);
   pairs = pairs_of(work);
   st.pairs_after = pairs.size();

@@ -196,6 +196,37 @@ TEST(RepairIntersections, IterationLimitReportsWhatIsLeft) {
   EXPECT_EQ(sb.pleat_faces_after, faces_at_pleats(b, 120));
 }
 
+// Two unit right tetrahedra, the second moved by (0.2, 0.2, 0.2): they cross each other.
+SurfaceArrays overlapping_tetrahedra(const Vec3& at) {
+  SurfaceArrays a;
+  const Vec3 corner[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (const Vec3& shift : {Vec3(0, 0, 0), Vec3(0.2, 0.2, 0.2)})
+    for (const Vec3& c : corner) a.vertices.push_back(at + shift + c);
+  for (Index k : {0u, 4u})
+    for (const Triangle& t : {Triangle{0, 2, 1}, Triangle{0, 1, 3}, Triangle{0, 3, 2}, Triangle{1, 2, 3}})
+      a.faces.push_back({t[0] + k, t[1] + k, t[2] + k});
+  return a;
+}
+
+TEST(RepairIntersections, ATangledSpeckComponentIsDropped) {
+  SurfaceArrays a = pierced_sphere(Vec3::UnitZ());
+  const SurfaceArrays tets = overlapping_tetrahedra(Vec3(5, 0, 0));
+  const Index n = static_cast<Index>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), tets.vertices.begin(), tets.vertices.end());
+  for (const Triangle& t : tets.faces) {
+    a.faces.push_back({t[0] + n, t[1] + n, t[2] + n});
+    a.markers.push_back(3);
+  }
+  SurfaceMesh m = surface_from_arrays(a);
+  ASSERT_EQ(m.components(), 3u);
+  const RepairIntersectionsStats s = repair_self_intersections(m);
+  EXPECT_EQ(s.specks_dropped, 2u);
+  EXPECT_EQ(s.pairs_after, 0u);
+  EXPECT_EQ(m.components(), 1u);
+  EXPECT_EQ(testing::marker_counts(m).count(3), 0u);
+  expect_closed_manifold_oriented(m);
+}
+
 // ------------------------------------------------------------------ the real tangled cell meshes
 
 struct Case {
@@ -351,6 +382,18 @@ TEST(RepairIntersectionsErrors, HoleThatCannotBeFilledLeavesTheMeshUnchanged) {
   const std::string e = error_of(m, [&] { repair_self_intersections(m, o); });
   EXPECT_EQ(e.rfind("repair_self_intersections: the result would not be closed: a hole of ", 0), 0u) << e;
   EXPECT_NE(e.find(" could not be filled (too_large); the mesh is unchanged"), std::string::npos) << e;
+}
+
+TEST(RepairIntersectionsErrors, ASurfaceTangledThroughoutIsRefused) {
+  SurfaceMesh m = surface_from_arrays(overlapping_tetrahedra(Vec3::Zero()));
+  EXPECT_EQ(error_of(m, [&] { repair_self_intersections(m); }),
+            "repair_self_intersections: the repair would leave no face: the whole surface is tangled; the mesh is "
+            "unchanged");
+  RepairIntersectionsOptions keep_specks;
+  keep_specks.max_speck_faces = 0;
+  const std::string e = error_of(m, [&] { repair_self_intersections(m, keep_specks); });
+  EXPECT_EQ(e.rfind("repair_self_intersections: a whole component (4 faces, near (", 0), 0u) << e;
+  EXPECT_NE(e.find(") is tangled throughout and would be cut away; the mesh is unchanged"), std::string::npos) << e;
 }
 
 TEST(RepairIntersectionsErrors, CancelledLeavesTheMeshUnchanged) {

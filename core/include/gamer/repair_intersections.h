@@ -17,7 +17,9 @@
 //      separate the surface (its rim touches two pieces larger than a speck): a ring of pleats
 //      around a neck is left rather than cutting the neck;
 //   4. removes the marked faces and the edges and vertices left without faces, then every piece
-//      cut off by this (a component with a boundary and at most max_speck_faces faces);
+//      cut off by this (a component with a boundary and at most max_speck_faces faces); a whole
+//      component that is tangled throughout is dropped the same way when it is a speck, otherwise
+//      the repair fails;
 //   5. fills every hole with fill_holes (refined to the surrounding edge length and faired); if a
 //      hole cannot be filled the round is redone with one more ring (up to max_growth times),
 //      then the repair fails.
@@ -66,8 +68,8 @@ struct RepairIntersectionsStats {
 
 // Throws MeshError with the mesh unchanged: for invalid options; for an input with defects that is
 // not closed, not manifold or not consistently oriented; when a hole cannot be filled (the result
-// would not be closed) or the result would not be manifold. Throws Cancelled when progress
-// returns false.
+// would not be closed), the result would not be manifold, a component larger than a speck would be
+// cut away whole, or no face would be left. Throws Cancelled when progress returns false.
 RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const RepairIntersectionsOptions& options = {});
 
 }  // namespace gamer
