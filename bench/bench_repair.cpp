@@ -45,10 +45,11 @@ int main(int argc, char** argv) {
       coarsen_dense(m, cd);
       smooth_surface(m, s10);
       normal_smooth(m);
-      const std::size_t pleats_in = pleat_angle > 0 ? s.pleat_faces_before : 0;
-      const std::size_t pleats_out = pleat_angle > 0 ? s.pleat_faces_after : 0;
-      std::printf("| %s | %.0f | %zu → %zu | %zu → %zu | %zu / %zu | %+.3f %% | %lld → %lld | %.2f | %.2f | %zu | %zu |\n",
-                  name, pleat_angle, s.pairs_before, s.pairs_after, pleats_in, pleats_out, s.faces_removed, s.faces_added,
+      const std::string pleats = pleat_angle > 0 ? std::to_string(s.pleat_faces_before) + " → " +
+                                                       std::to_string(s.pleat_faces_after)
+                                                 : "not cut";
+      std::printf("| %s | %.0f | %zu → %zu | %s | %zu / %zu | %+.3f %% | %lld → %lld | %.2f | %.2f | %zu | %zu |\n",
+                  name, pleat_angle, s.pairs_before, s.pairs_after, pleats.c_str(), s.faces_removed, s.faces_added,
                   100 * (s.volume_after / s.volume_before - 1), s.euler_before, s.euler_after, seconds,
                   angle_range_degrees(m).min, small_angle_faces(m).below, self_intersections(m).size());
       std::fflush(stdout);

@@ -32,5 +32,6 @@ progress: optional callable(fraction, message), called before every iteration an
 returning False raises pygamer.Cancelled with the mesh unchanged.
 Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, MeshError (mesh
 unchanged) for an invalid option value, an input with intersections that is not closed, manifold
-and consistently oriented, or a hole that cannot be filled.
+and consistently oriented, a hole that cannot be filled, a component larger than max_speck_faces
+that would be cut away whole, or no face left.
 """

@@ -82,6 +82,16 @@ def one_face_flipped():
     return pygamer.SurfaceMesh.from_arrays(V, G)
 
 
+def pierced_sphere():
+    """A 1,280-face sphere around the tetrahedron whose top vertex is pushed through the bottom."""
+    sphere = pygamer.enclosing_sphere([tet()], edge_length=0.2)
+    W = sphere.vertices.copy()
+    centre, top = W.mean(axis=0), np.argmax(W[:, 2])
+    W[top] = centre + 1.3 * (centre - W[top])
+    sphere.set_vertices(W)
+    return sphere
+
+
 def outside_region_point():
     m = tet()
     m.region_point = (5, 5, 5)
@@ -113,6 +123,12 @@ PYGAMER = {
     "tetgen-out-of-memory": lambda d: with_child_fault("oom", lambda: pygamer.tetrahedralize(tet())),
     "tetgen-time-limit": lambda d: with_child_fault("hang", lambda: pygamer.tetrahedralize(tet(), time_limit=0.5)),
     "cancelled": lambda d: printed(lambda: pygamer.smooth_surface(tet(), progress=lambda f, m: False)),
+    "repair-not-closed": lambda d: printed(lambda: pygamer.repair_self_intersections(
+        pygamer.SurfaceMesh.from_arrays(np.vstack([V, V + 0.2]), np.vstack([F[1:], F + 4])))),
+    "repair-hole-not-filled": lambda d: printed(lambda: pygamer.repair_self_intersections(
+        pierced_sphere(), max_hole_edges=3)),
+    "repair-tangled-throughout": lambda d: printed(lambda: pygamer.repair_self_intersections(
+        pygamer.SurfaceMesh.from_arrays(np.vstack([V, V + 0.2]), np.vstack([F, F + 4])))),
 }
 
 
@@ -155,6 +171,7 @@ ADDON_ONLY = {
     "addon-marker-taken": "boundary_ops.py",
     "addon-nothing-selected": "conditioning_base.py",
     "addon-no-faces-selected": "boundary_ops.py",
+    "addon-repair-report": "repair_ops.py",
     "addon-newer-metadata": "metadata.py",
 }
 
