@@ -55,8 +55,6 @@ void check_input(const SurfaceMesh& m) {
                     "; run orient_outward first");
 }
 
-std::vector<std::pair<FaceId, FaceId>> pairs_of(const SurfaceMesh& m) { return self_intersections(m); }
-
 // Faces of the edges whose two faces' normals differ by more than angle_deg (0 = none), sorted.
 std::vector<Index> pleat_faces(const SurfaceMesh& m, double angle_deg) {
   std::vector<Index> out;
@@ -79,17 +77,27 @@ std::vector<Index> pleat_faces(const SurfaceMesh& m, double angle_deg) {
 // The faces to cut, by face slot.
 using FaceMarks = std::vector<std::uint8_t>;
 
+// Vertices of the marked faces, sorted.
+std::vector<Index> cut_vertices(const SurfaceMesh& m, const FaceMarks& cut) {
+  std::vector<Index> verts;
+  m.for_each<2>([&](FaceId f) {
+    if (cut[f.index])
+      for (Index v : m.vertices(f)) verts.push_back(v);
+  });
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  return verts;
+}
+
+// Marks every face around v.
+void cut_star(const SurfaceMesh& m, Index v, FaceMarks& cut) {
+  m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { cut[f.index] = 1; }); });
+}
+
 // Adds every face that shares a vertex with a marked face, `rings` times.
 void grow_rings(const SurfaceMesh& m, FaceMarks& cut, int rings) {
-  for (int r = 0; r < rings; ++r) {
-    std::vector<Index> verts;
-    m.for_each<2>([&](FaceId f) {
-      if (cut[f.index])
-        for (Index v : m.vertices(f)) verts.push_back(v);
-    });
-    for (Index v : verts)
-      m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { cut[f.index] = 1; }); });
-  }
+  for (int r = 0; r < rings; ++r)
+    for (Index v : cut_vertices(m, cut)) cut_star(m, v, cut);
 }
 
 // Grows the cut at every vertex where it would not leave exactly one kept fan and one removed fan.
@@ -98,14 +106,7 @@ void grow_rings(const SurfaceMesh& m, FaceMarks& cut, int rings) {
 void make_rims_simple(const SurfaceMesh& m, FaceMarks& cut) {
   for (bool changed = true; changed;) {
     changed = false;
-    std::vector<Index> verts;
-    m.for_each<2>([&](FaceId f) {
-      if (cut[f.index])
-        for (Index v : m.vertices(f)) verts.push_back(v);
-    });
-    std::sort(verts.begin(), verts.end());
-    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-    for (Index v : verts) {
+    for (Index v : cut_vertices(m, cut)) {
       int mixed = 0;
       bool kept = false;
       m.for_each_up(VertexId(v), [&](EdgeId e) {
@@ -118,7 +119,7 @@ void make_rims_simple(const SurfaceMesh& m, FaceMarks& cut) {
         if (c > 0 && c < n) ++mixed;
       });
       if (kept && mixed != 2) {
-        m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { cut[f.index] = 1; }); });
+        cut_star(m, v, cut);
         changed = true;
       }
     }
@@ -385,7 +386,7 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
   st.faces_before = st.faces_after = mesh.size<2>();
   st.volume_before = st.volume_after = signed_volume(mesh);
   st.euler_before = st.euler_after = mesh.euler_characteristic();
-  auto pairs = pairs_of(mesh);
+  auto pairs = self_intersections(mesh);
   std::vector<Index> pleats = pleat_faces(mesh, o.pleat_angle);
   st.pairs_before = st.pairs_after = pairs.size();
   st.pleat_faces_before = st.pleat_faces_after = pleats.size();
@@ -418,7 +419,7 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
     st.holes_filled += r.holes;
     st.specks_dropped += r.specks;
     ++st.iterations;
-    pairs = pairs_of(work);
+    pairs = self_intersections(work);
     pleats = pleat_faces(work, o.pleat_angle);
   }
 
@@ -433,7 +434,7 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
   if (work.size<2>() == 0)
     throw MeshError(std::string(kWhere) + "the repair would leave no face: the whole surface is tangled; the mesh is unchanged");
   work = compacted(work);
-  pairs = pairs_of(work);
+  pairs = self_intersections(work);
   st.pairs_after = pairs.size();
   st.pleat_faces_after = pleat_faces(work, o.pleat_angle).size();
   const FaceMarks left = faces_of_pairs(work, pairs);
