@@ -139,3 +139,17 @@ def test_progress_cancel_and_errors_leave_the_mesh_unchanged():
     seen = []
     pygamer.repair_self_intersections(mesh, progress=lambda f, m: seen.append(f))
     assert seen[0] == 0.0 and seen[-1] == 1.0 and seen == sorted(seen)
+
+
+def test_tetrahedralize_refuses_the_tangled_bouton_and_accepts_it_repaired_and_conditioned():
+    mesh = pygamer.read(BOUTON)
+    with pytest.raises(pygamer.MeshError, match="domain 0 is self-intersecting"):
+        pygamer.tetrahedralize(mesh.copy())
+    pygamer.repair_self_intersections(mesh)
+    pygamer.smooth_surface(mesh, iterations=10)
+    pygamer.coarsen_dense(mesh, iterations=3)
+    pygamer.smooth_surface(mesh, iterations=10)
+    pygamer.normal_smooth(mesh)
+    tets, stats = pygamer.tetrahedralize(mesh)
+    assert tets.n_cells > 0 and stats["num_regions"] == 1
+    assert stats["input_faces"] == mesh.n_faces          # the surface went in as it is
