@@ -27,7 +27,8 @@ void check_options(const RepairIntersectionsOptions& o) {
   if (o.max_iterations < 1)
     throw MeshError(std::string(kWhere) + "max_iterations must be >= 1, got " + std::to_string(o.max_iterations));
   if (!(o.pleat_angle >= 0 && o.pleat_angle <= 180))
-    throw MeshError(std::string(kWhere) + "pleat_angle must be in 0..180 degrees, got " + std::to_string(o.pleat_angle));
+    throw MeshError(std::string(kWhere) + "pleat_angle must be in 0..180 degrees, got " +
+                    std::to_string(o.pleat_angle));
   if (o.max_growth < 0)
     throw MeshError(std::string(kWhere) + "max_growth must be >= 0, got " + std::to_string(o.max_growth));
 }
@@ -408,7 +409,8 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
       r = Round{};
       ok = cut_and_fill(attempt, intersecting, pleats, o.rings + it + g, g, o, r);
     }
-    if (!ok) throw MeshError(std::string(kWhere) + "the result would not be closed: " + r.failure + "; the mesh is unchanged");
+    if (!ok)
+      throw MeshError(std::string(kWhere) + "the result would not be closed: " + r.failure + "; the mesh is unchanged");
     st.pleat_regions_kept = r.regions_kept;
     if (r.faces_removed == 0) break;  // only pleats that are not discs are left
     work = std::move(attempt);
@@ -432,7 +434,8 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
                     std::to_string(t.nonmanifold_edges.size()) + " non-manifold edges, " +
                     std::to_string(t.nonmanifold_vertices.size()) + " pinched vertices); the mesh is unchanged");
   if (work.size<2>() == 0)
-    throw MeshError(std::string(kWhere) + "the repair would leave no face: the whole surface is tangled; the mesh is unchanged");
+    throw MeshError(std::string(kWhere) +
+                    "the repair would leave no face: the whole surface is tangled; the mesh is unchanged");
   work = compacted(work);
   pairs = self_intersections(work);
   st.pairs_after = pairs.size();

@@ -89,8 +89,9 @@ def test_options_defaults_and_checks():
     assert (o.rings, o.pleat_angle, o.max_iterations, o.max_growth, o.max_speck_faces) == (1, 120.0, 8, 4, 50)
     assert "pleat_angle=120.0" in pygamer.repair_self_intersections.__doc__
     mesh = pygamer.read(SPINE)
-    with pytest.raises(TypeError, match=r"repair_self_intersections\(\) got an unexpected option 'ring' \(valid: "
-                                        r"max_growth, max_hole_edges, max_iterations, max_speck_faces, pleat_angle, rings\)"):
+    valid = "max_growth, max_hole_edges, max_iterations, max_speck_faces, pleat_angle, rings"
+    with pytest.raises(TypeError, match=rf"repair_self_intersections\(\) got an unexpected option 'ring' \(valid: "
+                                        rf"{valid}\)"):
         pygamer.repair_self_intersections(mesh, ring=2)
     with pytest.raises(TypeError, match="option 'rings' has the wrong type"):
         pygamer.repair_self_intersections(mesh, rings="two")
