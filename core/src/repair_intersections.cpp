@@ -425,12 +425,12 @@ RepairIntersectionsStats repair_self_intersections(SurfaceMesh& mesh, const Repa
     pleats = pleat_faces(work, o.pleat_angle);
   }
 
+  // Every hole was filled and every rim was one simple loop, so this holds by construction; it is
+  // checked because the caller is promised a closed manifold.
   const TopologyReport t = topology(work);
-  if (!t.closed())
-    throw MeshError(std::string(kWhere) + "the result would not be closed (" + std::to_string(t.boundary_edges.size()) +
-                    " boundary edges); the mesh is unchanged");
-  if (!t.manifold())
-    throw MeshError(std::string(kWhere) + "the result would not be manifold (" +
+  if (!t.closed() || !t.manifold())
+    throw MeshError(std::string(kWhere) + "the result would not be a closed manifold (" +
+                    std::to_string(t.boundary_edges.size()) + " boundary edges, " +
                     std::to_string(t.nonmanifold_edges.size()) + " non-manifold edges, " +
                     std::to_string(t.nonmanifold_vertices.size()) + " pinched vertices); the mesh is unchanged");
   if (work.size<2>() == 0)

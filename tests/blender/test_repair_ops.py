@@ -102,3 +102,14 @@ def test_the_conditioning_panel_shows_the_operator():
     log = []
     panels.GAMER_PT_surface_conditioning.draw(types.SimpleNamespace(layout=Recorder(log)), bpy.context)
     assert ("operator", ("gamer.repair_self_intersections",)) in [(n, a) for n, a, k in log]
+
+
+def test_clean_mesh_keeps_its_geometry_bit_for_bit():
+    V, F = icosphere(3)
+    obj = add_object("clean", V, F)
+    before = snapshot(obj)
+    assert bpy.ops.gamer.repair_self_intersections() == {'FINISHED'}
+    after = snapshot(obj)
+    assert after[:4] == before[:4]               # coordinates, loops, edges, selection
+    # Like every conditioning operator it writes the marker attribute back (all unmarked here).
+    assert not mesh_io.read_mesh(obj).markers.any()
