@@ -156,8 +156,11 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
   // Per-handle scratch kept between steps (sized once, reset below only where it was set).
   std::vector<Index>& slot = slot_;  // vertex handle -> row of `moved`
   slot.resize(nv, kInvalidIndex);
-  std::vector<double> step(moved.size());
-  std::vector<Index> remeasure;  // rows of `moved`
+  // Per-step scratch lives in the guard: fresh memory costs a page fault per 4 KiB on first touch.
+  std::vector<double>& step = step_;
+  step.resize(moved.size());
+  std::vector<Index>& remeasure = remeasure_;  // rows of `moved`
+  remeasure.clear();
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
     slot[v] = static_cast<Index>(i);
@@ -176,7 +179,10 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     drift_[v] = 0;
   }
   refit(m);
-  std::vector<Index> tested, check;
+  std::vector<Index>& tested = tested_;
+  std::vector<Index>& check = check_;
+  tested.clear();
+  check.clear();
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
     drift_[v] += step[i];
@@ -186,9 +192,12 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     }
   }
   // Per row: how often the move was halved (kHalvings + 1: put back), and in which round last.
-  std::vector<std::uint8_t> shortened(moved.size(), 0);
-  std::vector<std::size_t> shortened_in(moved.size(), 0);
-  std::vector<Vec3> full(moved.size());
+  std::vector<std::uint8_t>& shortened = shortened_;
+  std::vector<std::uint32_t>& shortened_in = shortened_in_;
+  std::vector<Vec3>& full = full_;
+  shortened.assign(moved.size(), 0);
+  shortened_in.assign(moved.size(), 0);
+  full.resize(moved.size());
   for (std::size_t i = 0; i < moved.size(); ++i) full[i] = position(m, moved[i]);
   std::vector<char>& in_check = in_check_;
   in_check.resize(m.capacity<2>(), 0);
@@ -208,7 +217,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     }
     return tangle_state[v] == 1;
   };
-  std::size_t rounds = 0;
+  std::uint32_t rounds = 0;
   while (!check.empty()) {
     ++rounds;
     std::sort(check.begin(), check.end());

@@ -21,6 +21,7 @@
 // clean parts clean, it does not freeze tangles. Edge flips are checked before they are made: a flip
 // whose new faces meet another face is refused unless its quad was tangled already.
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "gamer/bvh.h"
@@ -78,6 +79,12 @@ class MoveGuard {
   // tangle state (0, unknown).
   std::vector<Index> slot_;
   std::vector<char> in_check_, tangle_state_;
+  // Per row of `moved`: move length, halvings so far, the round of the last one, the whole move.
+  std::vector<double> step_;
+  std::vector<std::uint8_t> shortened_;
+  std::vector<std::uint32_t> shortened_in_;
+  std::vector<Vec3> full_;
+  std::vector<Index> remeasure_, tested_, check_;
 };
 
 }  // namespace gamer::smooth_detail
