@@ -6,12 +6,11 @@
 #include <string>
 #include <utility>
 
-#include "gamer/bvh.h"
 #include "gamer/error.h"
-#include "gamer/intersections.h"
 #include "gamer/geometry.h"
 #include "gamer/polygon_triangulation.h"
 #include "gamer/smooth.h"
+#include "coarsen_guard.h"
 
 namespace gamer {
 
@@ -52,6 +51,9 @@ double min_face_angle_deg(const SurfaceMesh& mesh) {
 }
 
 namespace {
+
+using coarsen_detail::FaceGrid;
+using coarsen_detail::GuardScratch;
 
 constexpr std::uint8_t kNoReason = 255;
 
@@ -139,161 +141,37 @@ double max_corner_cosine(const SurfaceMesh& m, FaceId f) {
   return d > 0 && s > 0 ? std::min(1.0, (u + w - s) / (2 * d)) : 1.0;
 }
 
-// Local smoothing after a pass: GAMer smooths the old 1-ring of each removed vertex with its
-// LST-damped angle-weighted move; smooth_vertices (smooth.h) is that move without flips. Masked
-// vertices are left out. A face that the move would fold (its normal turning by more than 90
-// degrees) or whose smallest angle would drop below min(15 degrees, what it had) gets its corners
-// put back, so the guarantees of the re-triangulation survive.
-void smooth_affected(SurfaceMesh& m, const std::vector<Index>& verts, int iterations, int rings,
-                     const std::vector<bool>* mask, SmoothWorkspace& ws) {
-  std::vector<VertexId> list;
-  std::vector<Vec3> normal_of;  // area-weighted normal before smoothing, per listed vertex
-  list.reserve(verts.size());
-  for (Index vi : verts) {
-    const VertexId v(vi);
-    if (!m.alive(v) || (mask && !(*mask)[vi])) continue;
-    // Feature vertices stay: on a ridge or corner (a face normal more than 25 degrees from the
-    // mean normal) or on a marker interface, so sharp edges and interface curves are kept exactly.
-    Vec3 sum = Vec3::Zero();
-    bool feature = false;
-    int marker = 0, count = 0;
-    m.for_each_up(v, [&](EdgeId e) {
-      m.for_each_up(e, [&](FaceId f) {
-        sum += face_area_vector(m, f);
-        if (count++ == 0) marker = m.data(f).marker;
-        else if (m.data(f).marker != marker) feature = true;
-      });
-    });
-    if (feature || !(sum.squaredNorm() > 0)) continue;
-    const Vec3 n = sum.normalized();
-    m.for_each_up(v, [&](EdgeId e) {
-      m.for_each_up(e, [&](FaceId f) {
-        if (face_normal(m, f).dot(n) < kRidgeCos) feature = true;
-      });
-    });
-    if (feature) continue;
-    list.push_back(v);
-    normal_of.push_back(n);
+// The intersection guard (coarsen_guard.h): the pass's face grid, kept up to date with every change.
+struct Guard {
+  FaceGrid grid;
+  GuardScratch scratch;
+  void index(const SurfaceMesh& m, const std::vector<FaceId>& faces) {
+    for (FaceId f : faces) grid.update(m, f);
   }
-  if (list.empty()) return;
-  std::vector<Vec3> old_pos(list.size());
-  for (std::size_t i = 0; i < list.size(); ++i) old_pos[i] = position(m, list[i]);
-  std::vector<FaceId> faces;
-  for (VertexId v : list)
-    m.for_each_up(v, [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { faces.push_back(f); }); });
-  std::sort(faces.begin(), faces.end());
-  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-  std::vector<Vec3> old_normal(faces.size());
-  for (std::size_t i = 0; i < faces.size(); ++i) old_normal[i] = face_area_vector(m, faces[i]);
-  // The smallest angle each face may end with: what it had, or 15 degrees if it had more, so the
-  // smoothing never lowers the mesh's minimum angle below min(15 degrees, its minimum before).
-  auto min_angle = [&](FaceId f) {
-    const auto a = face_angles(m, f);
-    return std::min({a[0], a[1], a[2]});
-  };
-  std::vector<double> angle_floor(faces.size());
-  for (std::size_t i = 0; i < faces.size(); ++i) angle_floor[i] = std::min(kAngleFloor, min_angle(faces[i]));
-  VertexSmoothOptions so;
-  so.iterations = iterations;
-  so.rings = rings;
-  smooth_vertices(m, list, so, &ws);
-  // Keep only the tangential part of each move: the hole's surroundings slide along the surface
-  // (a flat side stays exactly flat) and the volume is kept.
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const Vec3 d = position(m, list[i]) - old_pos[i];
-    m.data(list[i]).position = old_pos[i] + (d - d.dot(normal_of[i]) * normal_of[i]);
-  }
-  auto revert = [&](Index v) {
-    auto it = std::lower_bound(list.begin(), list.end(), VertexId(v));
-    if (it != list.end() && *it == VertexId(v)) m.data(*it).position = old_pos[it - list.begin()];
-  };
-  for (int round = 0; round < 3; ++round) {
-    bool any = false;
-    for (std::size_t i = 0; i < faces.size(); ++i)
-      if (!(face_area_vector(m, faces[i]).dot(old_normal[i]) > 0) || min_angle(faces[i]) < angle_floor[i]) {
-        for (Index v : m.vertices(faces[i])) revert(v);
-        any = true;
-      }
-    if (!any) return;
-  }
-  for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position = old_pos[i];  // give up: undo all
-}
+};
 
-// Moves the link vertices of a filled hole along their normals so that the enclosed volume
-// changes by `amount` (first order: moving u by d changes it by d . C_u / 6, C_u the sum of its
-// faces' area vectors (b - a) x (c - a)), all by the same distance: removing a vertex from a curved
-// region cuts off a cap, and this gives the cap's volume back to the hole's rim. Masked vertices,
-// vertices on a marker interface or a boundary stay. Undone when a face would lose angle below
-// min(15 degrees, what it had) or turn over.
-struct RestoreScratch {
+// Volume restoring (keep_volume): removing a vertex from a curved region cuts off a cap (its volume
+// `amount` is the signed volume of the new faces' cones from the removed vertex); it is given back by
+// moving the hole's rim (link) vertices along their normals, all by the distance that restores it to
+// first order (moving u by d changes the volume by d . C_u / 6, C_u the sum of its faces' area
+// vectors (b - a) x (c - a)). Masked vertices and vertices on a marker interface or a boundary stay.
+// The moves are only recorded here, appended to `lifts`; settle_rims makes them at the end of the
+// pass together with the smoothing, as one move that is checked once.
+struct LiftScratch {
   std::vector<Index> moving;
-  std::vector<Vec3> normal, before;
-  std::vector<FaceId> faces;
-  std::vector<double> floor_cos;
+  std::vector<Vec3> normal;
 };
 
-// The faces at the start of a pass in a BVH: what a hole's new faces are checked against.
-struct FaceIndex {
-  std::vector<Index> faces;
-  Bvh bvh;
-  void build(const SurfaceMesh& m) {
-    faces.clear();
-    std::vector<Aabb> boxes;
-    faces.reserve(m.size<2>());
-    boxes.reserve(m.size<2>());
-    m.for_each<2>([&](FaceId f) {
-      faces.push_back(f.index);
-      Aabb b;
-      for (Index u : m.vertices(f)) b.expand(position(m, u));
-      boxes.push_back(b);
-    });
-    bvh.build(std::move(boxes), 8);
-  }
-};
-
-// True when a face of the re-triangulated hole of v (link names, their points, triangles as rows of
-// the link) meets a face outside v's star: one indexed at the start of the pass and still there.
-// Faces made earlier in the same pass are not indexed (their holes share no edge with this one).
-// One tree walk over the box of the whole hole collects the candidates (`near`, scratch); each new
-// face is then tested against those whose box overlaps its own.
-bool hole_fill_intersects(const SurfaceMesh& m, const FaceIndex& index, Index v, const std::vector<Index>& link,
-                          const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                          std::vector<std::pair<FaceId, Aabb>>& near) {
-  Aabb hole;
-  for (const Vec3& x : points) hole.expand(x);
-  near.clear();
-  index.bvh.for_each_overlap(hole, [&](Index item) {
-    const FaceId g(index.faces[item]);
-    if (!m.alive(g)) return;
-    const Triangle& tg = m.vertices(g);
-    if (tg[0] == v || tg[1] == v || tg[2] == v) return;  // the star the hole replaces
-    Aabb box;
-    for (Index u : tg) box.expand(position(m, u));
-    near.emplace_back(g, box);
-  });
-  for (const auto& t : triangles) {
-    const Triangle names{link[t[0]], link[t[1]], link[t[2]]};
-    const std::array<Vec3, 3> p{points[t[0]], points[t[1]], points[t[2]]};
-    Aabb box;
-    for (const Vec3& x : p) box.expand(x);
-    for (const auto& [g, g_box] : near)
-      if (g_box.overlaps(box) && predicates::faces_intersect(p, names, corners(m, g), m.vertices(g))) return true;
-  }
-  return false;
-}
-
-void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
-                    const std::vector<bool>* mask, RestoreScratch& r) {
+void record_lift(const SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
+                 const std::vector<bool>* mask, std::vector<std::pair<Index, Vec3>>& lifts, LiftScratch& r) {
   if (amount == 0) return;
   r.moving.clear();
   r.normal.clear();
-  r.faces.clear();
   double rate = 0;  // volume change per unit of distance
   for (Index u : link) {
     if (mask && !(*mask)[u]) continue;
     Vec3 c = Vec3::Zero();
     bool fixed = false;
-    const std::size_t first = r.faces.size();
     m.for_each_up(VertexId(u), [&](EdgeId e) {
       const Index w = m.other_vertex(e, VertexId(u)).index;
       int count = 0;
@@ -302,42 +180,157 @@ void restore_volume(SurfaceMesh& m, const std::vector<Index>& link, int marker, 
         fixed = fixed || m.data(f).marker != marker;
         const auto& n = m.vertices(f);
         const int i = n[0] == u ? 0 : (n[1] == u ? 1 : 2);
-        if (n[(i + 1) % 3] != w) return;  // each face of u once: through the edge to its next corner
-        c += face_area_vector(m, f);
-        // A face already listed for an earlier rim vertex is checked once.
-        for (Index x : r.moving)
-          if (x == n[(i + 1) % 3] || x == n[(i + 2) % 3]) return;
-        r.faces.push_back(f);
+        if (n[(i + 1) % 3] == w) c += face_area_vector(m, f);  // each face of u once: via the edge to its next corner
       });
       fixed = fixed || count != 2;
     });
     const double len = c.norm();
-    if (fixed || !(len > 0)) {
-      r.faces.resize(first);
-      continue;
-    }
+    if (fixed || !(len > 0)) continue;
     r.moving.push_back(u);
     r.normal.push_back(c / len);
     rate += len / 6.0;
   }
   if (r.moving.empty() || !(rate > 0)) return;
   const double distance = amount / rate;
-  // Cosine form of the angle floor: the smallest angle may not fall below min(15 degrees, its own).
-  const double cos_floor = std::cos(kAngleFloor);
-  r.floor_cos.resize(r.faces.size());
-  r.before.resize(r.faces.size());
-  for (std::size_t i = 0; i < r.faces.size(); ++i) {
-    r.floor_cos[i] = std::max(cos_floor, max_corner_cosine(m, r.faces[i]));
-    r.before[i] = face_area_vector(m, r.faces[i]);
+  for (std::size_t i = 0; i < r.moving.size(); ++i) lifts.emplace_back(r.moving[i], distance * r.normal[i]);
+}
+
+// True when a vertex must not be smoothed: on a ridge or corner (a face normal more than 25 degrees
+// from the mean normal) or on a marker interface, so sharp edges and interface curves are kept
+// exactly. Otherwise n is its area-weighted mean normal.
+bool feature_vertex(const SurfaceMesh& m, VertexId v, Vec3& n) {
+  Vec3 sum = Vec3::Zero();
+  bool feature = false;
+  int marker = 0, count = 0;
+  m.for_each_up(v, [&](EdgeId e) {
+    m.for_each_up(e, [&](FaceId f) {
+      sum += face_area_vector(m, f);
+      if (count++ == 0) marker = m.data(f).marker;
+      else if (m.data(f).marker != marker) feature = true;
+    });
+  });
+  if (feature || !(sum.squaredNorm() > 0)) return true;
+  n = sum.normalized();
+  m.for_each_up(v, [&](EdgeId e) {
+    m.for_each_up(e, [&](FaceId f) { feature = feature || face_normal(m, f).dot(n) < kRidgeCos; });
+  });
+  return feature;
+}
+
+// End of a pass: the rims of the holes get their recorded volume-restoring moves (lifts, summed per
+// vertex) and `iterations` local smoothing steps, as one Jacobi move. GAMer smooths the old 1-ring of
+// each removed vertex with its LST-damped angle-weighted move; smooth_vertices (smooth.h) is that move
+// without flips, of which only the part tangent to the surface (the vertex's area-weighted normal
+// before the move) is kept, so flat regions stay exactly flat and the volume is kept. Feature
+// vertices (see feature_vertex) are lifted but not smoothed; masked vertices do neither.
+// Repair, in rounds: a face that folds (its normal turning by more than 90 degrees) or whose smallest
+// angle drops below min(15 degrees, what it had) gets its corners put back, and so do (guard) the
+// corners of two faces that intersect now and did not before the move; after 3 rounds with repairs
+// the whole move is undone. So the guarantees of the re-triangulation survive.
+// holes: the link vertices of each hole one after the other, hole k from hole_starts[k] on.
+void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vector<Index>& hole_starts,
+                 std::vector<std::pair<Index, Vec3>>& lifts, int iterations, int rings, const std::vector<bool>* mask,
+                 SmoothWorkspace& ws, Guard* guard) {
+  std::vector<VertexId> list;  // the rim vertices that may move, sorted
+  for (Index v : holes)
+    if (m.alive(VertexId(v)) && !(mask && !(*mask)[v])) list.push_back(VertexId(v));
+  std::sort(list.begin(), list.end());
+  list.erase(std::unique(list.begin(), list.end()), list.end());
+  auto row_of = [&](Index v) {
+    auto it = std::lower_bound(list.begin(), list.end(), VertexId(v));
+    return it != list.end() && *it == VertexId(v) ? std::size_t(it - list.begin()) : list.size();
+  };
+  std::vector<Vec3> lift(list.size(), Vec3::Zero());
+  // Summed in the order they were recorded (stable), so the sums do not depend on the sort.
+  std::stable_sort(lifts.begin(), lifts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [v, d] : lifts) {
+    const std::size_t i = row_of(v);
+    if (i < list.size()) lift[i] += d;
   }
-  for (std::size_t i = 0; i < r.moving.size(); ++i) m.data(VertexId(r.moving[i])).position += distance * r.normal[i];
-  for (std::size_t i = 0; i < r.faces.size(); ++i)
-    if (max_corner_cosine(m, r.faces[i]) > r.floor_cos[i] + 1e-12 ||
-        !(face_area_vector(m, r.faces[i]).dot(r.before[i]) > 0)) {
-      for (std::size_t k = 0; k < r.moving.size(); ++k)
-        m.data(VertexId(r.moving[k])).position -= distance * r.normal[k];
-      return;
+  lifts.clear();
+  std::vector<VertexId> smooth_list;
+  std::vector<Vec3> normal_of;  // per smoothed vertex
+  if (iterations > 0)
+    for (VertexId v : list) {
+      Vec3 n;
+      if (feature_vertex(m, v, n)) continue;
+      smooth_list.push_back(v);
+      normal_of.push_back(n);
     }
+  if (list.empty()) return;
+  std::vector<Vec3> old_pos(list.size());
+  for (std::size_t i = 0; i < list.size(); ++i) old_pos[i] = position(m, list[i]);
+  std::vector<FaceId> faces;
+  for (VertexId v : list)
+    m.for_each_up(v, [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { faces.push_back(f); }); });
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  // Each face's normal before, and the cosine of the smallest angle it may end with: what it had, or
+  // 15 degrees if it had more (the smallest angle's cosine is the largest).
+  const double cos_floor = std::cos(kAngleFloor);
+  std::vector<Vec3> old_normal(faces.size());
+  std::vector<double> floor_cos(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    old_normal[i] = face_area_vector(m, faces[i]);
+    floor_cos[i] = std::max(cos_floor, max_corner_cosine(m, faces[i]));
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position += lift[i];
+  if (!smooth_list.empty()) {
+    std::vector<Vec3> lifted(smooth_list.size());
+    for (std::size_t i = 0; i < smooth_list.size(); ++i) lifted[i] = position(m, smooth_list[i]);
+    VertexSmoothOptions so;
+    so.iterations = iterations;
+    so.rings = rings;
+    smooth_vertices(m, smooth_list, so, &ws);
+    for (std::size_t i = 0; i < smooth_list.size(); ++i) {
+      const Vec3 d = position(m, smooth_list[i]) - lifted[i];
+      m.data(smooth_list[i]).position = lifted[i] + (d - d.dot(normal_of[i]) * normal_of[i]);
+    }
+  }
+  auto revert = [&](Index v) {
+    const std::size_t i = row_of(v);
+    if (i < list.size()) m.data(list[i]).position = old_pos[i];
+  };
+  // The guard checks the moved vertices hole by hole (one grid query each), each vertex once.
+  std::vector<Index> moved, group_starts;
+  std::vector<Vec3> moved_from;
+  std::vector<char> taken;
+  for (int round = 0; round < 3; ++round) {
+    bool any = false;
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      if (!(face_area_vector(m, faces[i]).dot(old_normal[i]) > 0) || max_corner_cosine(m, faces[i]) > floor_cos[i] + 1e-12) {
+        for (Index v : m.vertices(faces[i])) revert(v);
+        any = true;
+      }
+    if (guard) {
+      guard->index(m, faces);
+      moved.clear();
+      moved_from.clear();
+      group_starts.clear();
+      taken.assign(list.size(), 0);
+      for (std::size_t k = 0; k < hole_starts.size(); ++k) {
+        const std::size_t end = k + 1 < hole_starts.size() ? hole_starts[k + 1] : holes.size();
+        const std::size_t start = moved.size();
+        for (std::size_t h = hole_starts[k]; h < end; ++h) {
+          const std::size_t i = row_of(holes[h]);
+          if (i == list.size() || taken[i] || position(m, list[i]) == old_pos[i]) continue;
+          taken[i] = 1;
+          moved.push_back(list[i].index);
+          moved_from.push_back(old_pos[i]);
+        }
+        if (moved.size() > start) group_starts.push_back(static_cast<Index>(start));
+      }
+      if (coarsen_detail::moves_make_intersections(m, guard->grid, moved, moved_from, group_starts, guard->scratch)) {
+        for (const auto& [f, g] : guard->scratch.pairs)
+          for (FaceId face : {f, g})
+            for (Index v : m.vertices(face)) revert(v);
+        any = true;
+      }
+    }
+    if (!any) return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position = old_pos[i];  // give up: undo all
+  if (guard) guard->index(m, faces);
 }
 
 void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int smooth_iterations,
@@ -374,7 +367,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   std::vector<std::uint8_t> reason(cap, kNoReason);
   std::vector<double> crit(cap, 0.0);
   std::vector<double> worst(cap, 0.0);  // sliver rounds: cosine of the smallest angle at a vertex
-  std::vector<Index> candidates, affected, touched;
+  std::vector<Index> candidates, affected, hole_starts, touched;
   std::vector<Index> blocked(cap, 0);
   Index stamp = 0;
   StarInfo star;
@@ -382,10 +375,11 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   PolygonTriangulationScratch scratch;
   PolygonInput poly;
   SmoothWorkspace smooth_ws;
-  RestoreScratch restore;
+  LiftScratch lift_scratch;
+  std::vector<std::pair<Index, Vec3>> lifts;  // volume-restoring moves of the pass (record_lift)
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
-  FaceIndex guard;
-  std::vector<std::pair<FaceId, Aabb>> guard_near;  // hole_fill_intersects scratch
+  Guard guard_storage;
+  Guard* const guard = o.guard_intersections ? &guard_storage : nullptr;
 
   const double sliver_cos = o.sliver_angle > 0 ? std::cos(o.sliver_angle * kPi / 180.0) : 1.0;
   // Removes vertex vi if it may go and its hole has a valid re-triangulation that is good enough:
@@ -437,7 +431,8 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_lower_min_angle);
       return false;
     }
-    if (o.guard_intersections && hole_fill_intersects(mesh, guard, vi, star.link, poly.points, tri.triangles, guard_near)) {
+    if (guard && coarsen_detail::hole_meets_faces(mesh, guard->grid, vi, star.link, poly.points, tri.triangles,
+                                                  guard->scratch)) {
       if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::would_intersect);
       return false;
     }
@@ -449,10 +444,13 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       change += (poly.points[t[0]] - x).dot((poly.points[t[1]] - x).cross(poly.points[t[2]] - x)) / 6.0;
     mesh.for_each_up(v, [&](EdgeId e) { blocked[mesh.other_vertex(e, v).index] = stamp; });
     mesh.remove(v);
-    for (const auto& t : tri.triangles)
-      mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
-    if (o.keep_volume) restore_volume(mesh, star.link, star.marker, -change, mask, restore);
+    for (const auto& t : tri.triangles) {
+      const FaceId f = mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
+      if (guard) guard->grid.update(mesh, f);
+    }
+    if (o.keep_volume) record_lift(mesh, star.link, star.marker, -change, mask, lifts, lift_scratch);
     reason[vi] = kNoReason;
+    hole_starts.push_back(static_cast<Index>(affected.size()));
     affected.insert(affected.end(), star.link.begin(), star.link.end());
     return true;
   };
@@ -488,8 +486,9 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       return crit[a] != crit[b] ? crit[a] < crit[b] : a < b;
     });
     ++stamp;
-    if (o.guard_intersections) guard.build(mesh);
+    if (guard) guard->grid.build(mesh, mean);
     affected.clear();
+    hole_starts.clear();
     std::size_t removed = 0;
     for (Index vi : candidates) removed += try_remove(vi, false);
     // Sliver rounds: the corners of faces with an angle below sliver_angle, worst face first, are
@@ -532,11 +531,8 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       touched.insert(touched.end(), affected.begin() + static_cast<std::ptrdiff_t>(holes_from), affected.end());
     }
     stats.removed_per_pass.push_back(removed);
-    if (o.smooth_iterations > 0 && !affected.empty()) {
-      std::sort(affected.begin(), affected.end());
-      affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
-      smooth_affected(mesh, affected, o.smooth_iterations, o.rings, mask, smooth_ws);
-    }
+    if ((o.smooth_iterations > 0 || !lifts.empty()) && !affected.empty())
+      settle_rims(mesh, affected, hole_starts, lifts, o.smooth_iterations, o.rings, mask, smooth_ws, guard);
     if (removed == 0) break;
   }
   if (o.progress) o.progress(1.0, "coarsen done");

@@ -1,0 +1,129 @@
+#pragma once
+// Intersection guard of coarsening (coarsen.h, guard_intersections): a spatial index of the faces
+// that follows every change a pass makes, and the exact checks of its three kinds of change against
+// it: a hole's new faces, the volume-restoring move of a hole's rim, and the local smoothing moves.
+//
+// Why its own index and not a BVH: a pass removes thousands of vertices one after the other and
+// each removal is checked against what the pass has made so far, so the index must take new and
+// moved faces at once; and building a tree over every face was most of the guard's cost (one pass
+// on the 100k-face benchmark sphere: a 25-40 ms build for a 90 ms pass).
+//
+// FaceGrid is a loose hierarchical hash grid: a face whose box has its longest side <= cell * 2^L
+// (smallest such L) is stored once, in the level-L cell (side cell * 2^L) that holds its box centre,
+// so its box lies within half a cell of that centre. A box query looks, at each level in use, at the
+// cells whose centre could belong to a face overlapping the box. Cells are hashed into buckets
+// (linked lists in one entry pool), so building is one pass over the faces and a face made or moved
+// is indexed by appending an entry. Entries are never removed: an entry counts only while its face is
+// alive and registered in that bucket (each face remembers its bucket), so stale ones are skipped.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "gamer/bvh.h"
+#include "gamer/geometry.h"
+#include "gamer/surface_mesh.h"
+
+namespace gamer::coarsen_detail {
+
+class FaceGrid {
+ public:
+  // Indexes every live face of m; cell: side of the finest cells (> 0, e.g. the mean edge length).
+  void build(const SurfaceMesh& m, double cell);
+  // Face f was made or its corners moved: index it where it is now (no-op if its bucket is the same).
+  void update(const SurfaceMesh& m, FaceId f);
+  // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`.
+  template <class Visit>
+  void for_each_overlap(const SurfaceMesh& m, const Aabb& box, Visit&& visit);
+
+ private:
+  struct Entry {
+    Index face, next;
+  };
+  static constexpr int kLevels = 48;
+  static constexpr double kMaxCoordinate = 1e15;  // cell coordinates beyond this (or NaN) are clamped
+  // Bucket of face f where it is now, and its level.
+  Index bucket_of(const SurfaceMesh& m, FaceId f, int& level) const;
+  Index bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const;
+  void link(Index f, Index b);
+
+  double cell_ = 1;
+  Index mask_ = 0;
+  std::uint64_t levels_used_ = 0;
+  std::vector<Index> head_;         // bucket -> first entry
+  std::vector<Entry> pool_;
+  std::vector<Index> registered_;   // face handle -> its bucket (kInvalidIndex: not indexed)
+  std::vector<std::uint32_t> seen_;  // face handle -> query stamp
+  std::uint32_t stamp_ = 0;
+};
+
+// Scratch of the checks, reused across calls (per-vertex slots reset after each use).
+struct GuardScratch {
+  std::vector<std::pair<FaceId, Aabb>> near;
+  std::vector<Index> slot;   // vertex handle -> row of `moved` (kInvalidIndex)
+  std::vector<FaceId> owned;
+  std::vector<std::pair<FaceId, FaceId>> pairs;
+};
+
+// True when a new face of a re-triangulated hole meets a face outside the star of v (the removed
+// vertex) under the adjacency rules of intersections.h. link: the hole's vertex names, points their
+// positions, triangles rows of link. The grid must hold every face as it is now.
+bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::vector<Index>& link,
+                      const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                      GuardScratch& s);
+
+// The vertices `moved` were at `old` (same order) and are now where m has them; the grid holds every
+// face as it is now. Fills s.pairs with the pairs of faces, one of them incident to a moved vertex,
+// that intersect now but did not at the old positions (each pair once, in a deterministic order).
+// Returns whether there is any. group_starts: rows of `moved` where a group of nearby vertices (one
+// hole's rim) starts, the first 0; each group makes one grid query around its faces.
+bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::vector<Index>& moved,
+                              const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& s);
+
+template <class Visit>
+void FaceGrid::for_each_overlap(const SurfaceMesh& m, const Aabb& box, Visit&& visit) {
+  if (++stamp_ == 0) {  // wrapped: no face may look seen
+    std::fill(seen_.begin(), seen_.end(), 0u);
+    stamp_ = 1;
+  }
+  auto walk = [&](Index b) {
+    for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next) {
+      const Index g = pool_[e].face;
+      if (seen_[g] == stamp_ || registered_[g] != b || !m.alive(FaceId(g))) continue;
+      seen_[g] = stamp_;
+      Aabb gb;
+      for (Index u : m.vertices(FaceId(g))) gb.expand(position(m, u));
+      if (gb.overlaps(box)) visit(FaceId(g), gb);
+    }
+  };
+  for (int level = 0; level < kLevels; ++level) {
+    if (!(levels_used_ >> level & 1u)) continue;
+    const double side = std::ldexp(cell_, level);
+    // Cell range per axis, counted in doubles first so that a huge (or non-finite) box cannot
+    // overflow the integer coordinates: such a box walks every bucket once instead.
+    double lo_d[3], hi_d[3], cells = 1;
+    for (int k = 0; k < 3; ++k) {
+      lo_d[k] = std::floor((box.lo[k] - 0.5 * side) / side);
+      hi_d[k] = std::floor((box.hi[k] + 0.5 * side) / side);
+      cells *= hi_d[k] - lo_d[k] + 1;
+      if (!(std::abs(lo_d[k]) < kMaxCoordinate && std::abs(hi_d[k]) < kMaxCoordinate)) cells = HUGE_VAL;
+    }
+    if (!(cells <= double(head_.size()))) {
+      for (Index b = 0; b < head_.size(); ++b) walk(b);
+      continue;
+    }
+    std::int64_t lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = static_cast<std::int64_t>(lo_d[k]);
+      hi[k] = static_cast<std::int64_t>(hi_d[k]);
+    }
+    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int64_t z = lo[2]; z <= hi[2]; ++z) walk(bucket(level, x, y, z));
+  }
+}
+
+}  // namespace gamer::coarsen_detail
+
