@@ -443,6 +443,8 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
     for (const auto& t : tri.triangles)
       change += (poly.points[t[0]] - x).dot((poly.points[t[1]] - x).cross(poly.points[t[2]] - x)) / 6.0;
     mesh.for_each_up(v, [&](EdgeId e) { blocked[mesh.other_vertex(e, v).index] = stamp; });
+    if (guard)
+      for (FaceId f : star.faces) guard->grid.forget(f);
     mesh.remove(v);
     for (const auto& t : tri.triangles) {
       const FaceId f = mesh.insert<2>({star.link[t[0]], star.link[t[1]], star.link[t[2]]}, SurfaceFace{star.marker});
@@ -486,7 +488,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       return crit[a] != crit[b] ? crit[a] < crit[b] : a < b;
     });
     ++stamp;
-    if (guard) guard->grid.build(mesh, mean);
+    if (guard) guard->grid.build(mesh, 2 * mean);
     affected.clear();
     hole_starts.clear();
     std::size_t removed = 0;

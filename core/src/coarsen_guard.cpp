@@ -25,7 +25,74 @@ Aabb box_of(const std::array<Vec3, 3>& p) {
   return b;
 }
 
+// Corner of t other than w, after w in winding order (k = 1) or before it (k = 2).
+Index corner_after(const Triangle& t, Index w, int k) {
+  const int i = t[0] == w ? 0 : (t[1] == w ? 1 : 2);
+  return t[(i + k) % 3];
+}
+
+// The spokes of the faces around w as the mesh has them now, skipping faces that contain `skip`.
+void mesh_spokes(const SurfaceMesh& m, Index w, Index skip, std::vector<Spoke>& out) {
+  m.for_each_up(VertexId(w), [&](EdgeId e) {
+    const Index x = m.other_vertex(e, VertexId(w)).index;
+    m.for_each_up(e, [&](FaceId f) {
+      const Triangle& t = m.vertices(f);
+      if (corner_after(t, w, 1) != x || has_vertex(t, skip)) return;  // each face once: via the edge to p
+      const Index q = corner_after(t, w, 2);
+      out.push_back({x, q, position(m, x), position(m, q)});
+    });
+  });
+}
+
+// Whether faces sharing a vertex are certified apart by the fan around one of their shared vertices
+// (fan_embedded, cached per vertex in s.fan for the current positions).
+bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle& b, GuardScratch& s) {
+  for (Index w : a) {
+    if (!has_vertex(b, w)) continue;
+    if (s.fan[w] == 0) {
+      s.spokes.clear();
+      mesh_spokes(m, w, kInvalidIndex, s.spokes);
+      s.fan[w] = fan_embedded(position(m, w), s.spokes) ? 1 : 2;
+      s.fan_known.push_back(w);
+    }
+    if (s.fan[w] == 1) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
+  const std::size_t n = spokes.size();
+  if (n < 3) return false;
+  // One closed chain: every spoke's p is exactly one spoke's q, and no p repeats.
+  for (std::size_t i = 0; i < n; ++i) {
+    int as_p = 0, as_q = 0;
+    for (const Spoke& t : spokes) {
+      as_p += t.p == spokes[i].p;
+      as_q += t.q == spokes[i].p;
+    }
+    if (as_p != 1 || as_q != 1) return false;
+  }
+  Vec3 normal = Vec3::Zero();
+  for (const Spoke& t : spokes) normal += (t.at_p - w).cross(t.at_q - w);
+  const double len = normal.norm();
+  if (!(len > 0)) return false;
+  normal /= len;
+  const Vec3 e1 = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
+  const Vec3 e2 = normal.cross(e1);
+  // Winding number of the projected chain about w: signed crossings of the ray x > 0, y = 0 (the
+  // half-open rule on y counts a point on the ray once for the two spokes that share it).
+  int winding = 0;
+  for (const Spoke& t : spokes) {
+    const Vec3 dp = t.at_p - w, dq = t.at_q - w;
+    const double px = dp.dot(e1), py = dp.dot(e2), qx = dq.dot(e1), qy = dq.dot(e2);
+    const double cross = px * qy - py * qx;
+    if (!(cross > 0 && cross * cross > 1e-18 * (px * px + py * py) * (qx * qx + qy * qy))) return false;
+    if ((py < 0) != (qy < 0) && px + (qx - px) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
+  }
+  return winding == 1;
+}
 
 Index FaceGrid::bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const {
   // A 64-bit mix of the cell's coordinates and level (splitmix64 finaliser): neighbouring cells
@@ -41,26 +108,18 @@ Index FaceGrid::bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z
   return static_cast<Index>(h) & mask_;
 }
 
-Index FaceGrid::bucket_of(const SurfaceMesh& m, FaceId f, int& level) const {
-  Aabb box;
-  for (Index u : m.vertices(f)) box.expand(position(m, u));
+Index FaceGrid::bucket_of(const Aabb& box, int& level) const {
   const double extent = (box.hi - box.lo).maxCoeff();
   level = 0;
-  while (level + 1 < kLevels && !(extent <= std::ldexp(cell_, level))) ++level;
-  const double side = std::ldexp(cell_, level);
+  while (level + 1 < kLevels && !(extent <= side_[level])) ++level;
+  const double side = side_[level];
   const Vec3 c = box.center();
   return bucket(level, cell_coordinate(c.x(), side, kMaxCoordinate), cell_coordinate(c.y(), side, kMaxCoordinate),
                 cell_coordinate(c.z(), side, kMaxCoordinate));
 }
 
-void FaceGrid::link(Index f, Index b) {
-  pool_.push_back({f, head_[b]});
-  head_[b] = static_cast<Index>(pool_.size() - 1);
-  registered_[f] = b;
-}
-
 void FaceGrid::build(const SurfaceMesh& m, double cell) {
-  cell_ = cell;
+  for (int level = 0; level < kLevels; ++level) side_[level] = std::ldexp(cell, level);
   levels_used_ = 0;
   std::size_t buckets = 1024;
   while (buckets < m.size<2>()) buckets *= 2;
@@ -68,22 +127,23 @@ void FaceGrid::build(const SurfaceMesh& m, double cell) {
   head_.assign(buckets, kInvalidIndex);
   pool_.clear();
   pool_.reserve(m.size<2>() + m.size<2>() / 2);
-  registered_.assign(m.capacity<2>(), kInvalidIndex);
-  seen_.assign(m.capacity<2>(), 0u);
+  faces_.assign(m.capacity<2>(), FaceRecord());
   stamp_ = 0;
   m.for_each<2>([&](FaceId f) { update(m, f); });
 }
 
 void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
-  if (registered_.size() <= f.index) {
-    const std::size_t n = std::max<std::size_t>(m.capacity<2>(), f.index + std::size_t(1));
-    registered_.resize(n, kInvalidIndex);
-    seen_.resize(n, 0u);
-  }
+  if (faces_.size() <= f.index) faces_.resize(std::max<std::size_t>(m.capacity<2>(), f.index + std::size_t(1)));
+  FaceRecord& r = faces_[f.index];
+  r.box = Aabb();
+  for (Index u : m.vertices(f)) r.box.expand(position(m, u));
   int level = 0;
-  const Index b = bucket_of(m, f, level);
+  const Index b = bucket_of(r.box, level);
   levels_used_ |= std::uint64_t(1) << level;
-  if (registered_[f.index] != b) link(f.index, b);
+  if (r.bucket == b) return;
+  pool_.push_back({f.index, head_[b]});
+  head_[b] = static_cast<Index>(pool_.size() - 1);
+  r.bucket = b;
 }
 
 bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::vector<Index>& link,
@@ -92,15 +152,38 @@ bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::
   Aabb hole;
   for (const Vec3& x : points) hole.expand(x);
   s.near.clear();
-  grid.for_each_overlap(m, hole, [&](FaceId g, const Aabb& box) {
+  grid.for_each_overlap(hole, [&](FaceId g, const Aabb& box) {
     if (!has_vertex(m.vertices(g), v)) s.near.emplace_back(g, box);  // not the star the hole replaces
   });
+  // Fan of link vertex i after the fill (its faces without v, and the new faces at it), certified
+  // lazily: 0 unknown, 1 embedded, 2 not.
+  std::array<char, 64> fan_state{};
+  auto fan_after_fill = [&](std::size_t i) {
+    if (i >= fan_state.size()) return false;
+    if (fan_state[i] == 0) {
+      s.spokes.clear();
+      mesh_spokes(m, link[i], v, s.spokes);
+      for (const auto& t : triangles)
+        for (int k = 0; k < 3; ++k)
+          if (std::size_t(t[k]) == i) {
+            const int a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+            s.spokes.push_back({link[a], link[b], points[a], points[b]});
+          }
+      fan_state[i] = fan_embedded(points[i], s.spokes) ? 1 : 2;
+    }
+    return fan_state[i] == 1;
+  };
   for (const auto& t : triangles) {
     const Triangle names{link[t[0]], link[t[1]], link[t[2]]};
     const std::array<Vec3, 3> p{points[t[0]], points[t[1]], points[t[2]]};
     const Aabb box = box_of(p);
-    for (const auto& [g, g_box] : s.near)
-      if (g_box.overlaps(box) && predicates::faces_intersect(p, names, corners(m, g), m.vertices(g))) return true;
+    for (const auto& [g, g_box] : s.near) {
+      if (!g_box.overlaps(box)) continue;
+      const Triangle& tg = m.vertices(g);
+      bool certified = false;
+      for (int k = 0; k < 3 && !certified; ++k) certified = has_vertex(tg, names[k]) && fan_after_fill(t[k]);
+      if (!certified && predicates::faces_intersect(p, names, corners(m, g), tg)) return true;
+    }
   }
   return false;
 }
@@ -109,6 +192,7 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
                               const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& s) {
   s.pairs.clear();
   if (s.slot.size() < m.capacity<0>()) s.slot.resize(m.capacity<0>(), kInvalidIndex);
+  if (s.fan.size() < m.capacity<0>()) s.fan.resize(m.capacity<0>(), 0);
   for (std::size_t i = 0; i < moved.size(); ++i) s.slot[moved[i]] = static_cast<Index>(i);
   // A face with moved corners is owned by the first of them in `moved` (its smallest row); a pair of
   // two such faces is tested once, by the owner of the one with the smaller (row, handle).
@@ -135,18 +219,23 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
       });
     if (s.owned.empty()) continue;
     s.near.clear();
-    grid.for_each_overlap(m, region, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
+    grid.for_each_overlap(region, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
+    // Sorted by the low x of their boxes, so each face looks only at those that start before it ends.
+    std::sort(s.near.begin(), s.near.end(), [](const auto& a, const auto& b) {
+      return a.second.lo.x() < b.second.lo.x() || (a.second.lo.x() == b.second.lo.x() && a.first < b.first);
+    });
     for (FaceId f : s.owned) {
       const Index fr = owner_row(f);
       const Triangle& tf = m.vertices(f);
       const std::array<Vec3, 3> pf = corners(m, f);
       const Aabb fb = box_of(pf);
       for (const auto& [g, g_box] : s.near) {
+        if (g_box.lo.x() > fb.hi.x()) break;
         if (g == f || !g_box.overlaps(fb)) continue;
         const Index gr = owner_row(g);
         if (gr < fr || (gr == fr && g < f)) continue;  // tested from g's side
         const Triangle& tg = m.vertices(g);
-        if (!predicates::faces_intersect(pf, tf, corners(m, g), tg)) continue;
+        if (shared_fan_embedded(m, tf, tg, s) || !predicates::faces_intersect(pf, tf, corners(m, g), tg)) continue;
         const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
         const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
         if (!predicates::faces_intersect(bf, tf, bg, tg)) s.pairs.emplace_back(f, g);
@@ -154,6 +243,8 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     }
   }
   for (Index u : moved) s.slot[u] = kInvalidIndex;
+  for (Index w : s.fan_known) s.fan[w] = 0;
+  s.fan_known.clear();
   return !s.pairs.empty();
 }
 

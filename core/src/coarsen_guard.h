@@ -14,7 +14,8 @@
 // cells whose centre could belong to a face overlapping the box. Cells are hashed into buckets
 // (linked lists in one entry pool), so building is one pass over the faces and a face made or moved
 // is indexed by appending an entry. Entries are never removed: an entry counts only while its face is
-// alive and registered in that bucket (each face remembers its bucket), so stale ones are skipped.
+// registered in that bucket (each face remembers its bucket and box), so stale ones are skipped; a
+// face removed from the mesh is forgotten.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -23,7 +24,6 @@
 #include <vector>
 
 #include "gamer/bvh.h"
-#include "gamer/geometry.h"
 #include "gamer/surface_mesh.h"
 
 namespace gamer::coarsen_detail {
@@ -32,11 +32,13 @@ class FaceGrid {
  public:
   // Indexes every live face of m; cell: side of the finest cells (> 0, e.g. the mean edge length).
   void build(const SurfaceMesh& m, double cell);
-  // Face f was made or its corners moved: index it where it is now (no-op if its bucket is the same).
+  // Face f was made or its corners moved: index it where it is now.
   void update(const SurfaceMesh& m, FaceId f);
+  // Face f is about to be removed from the mesh: it is no longer found.
+  void forget(FaceId f) { faces_[f.index].bucket = kInvalidIndex; }
   // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`.
   template <class Visit>
-  void for_each_overlap(const SurfaceMesh& m, const Aabb& box, Visit&& visit);
+  void for_each_overlap(const Aabb& box, Visit&& visit);
 
  private:
   struct Entry {
@@ -44,25 +46,48 @@ class FaceGrid {
   };
   static constexpr int kLevels = 48;
   static constexpr double kMaxCoordinate = 1e15;  // cell coordinates beyond this (or NaN) are clamped
-  // Bucket of face f where it is now, and its level.
-  Index bucket_of(const SurfaceMesh& m, FaceId f, int& level) const;
+  // What the grid knows of a face handle: where it is registered (kInvalidIndex: nowhere, or removed),
+  // its box there, and the stamp of the last query that saw it. One record, so a query reads one
+  // place per candidate and never the mesh.
+  struct FaceRecord {
+    Aabb box;
+    Index bucket = kInvalidIndex;
+    std::uint32_t seen = 0;
+  };
+  // Bucket of a face with this box, and its level.
+  Index bucket_of(const Aabb& box, int& level) const;
   Index bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const;
-  void link(Index f, Index b);
 
-  double cell_ = 1;
+  std::array<double, kLevels> side_{};  // cell side per level: cell * 2^level
   Index mask_ = 0;
   std::uint64_t levels_used_ = 0;
   std::vector<Index> head_;         // bucket -> first entry
   std::vector<Entry> pool_;
-  std::vector<Index> registered_;   // face handle -> its bucket (kInvalidIndex: not indexed)
-  std::vector<std::uint32_t> seen_;  // face handle -> query stamp
+  std::vector<FaceRecord> faces_;  // per face handle
   std::uint32_t stamp_ = 0;
 };
 
 // Scratch of the checks, reused across calls (per-vertex slots reset after each use).
+// One face around a vertex w, by its other two corners in winding order (w, p, q).
+struct Spoke {
+  Index p, q;
+  Vec3 at_p, at_q;
+};
+
+// True when the faces around w (spokes) form one closed fan that, projected onto the plane of its
+// mean normal, turns exactly once around w with every triangle positively oriented (by a margin far
+// above rounding). Then their projections are angular sectors that tile the turn once, so two of them
+// meet only in w and in a shared edge, with their other points on opposite sides: no pair of faces
+// sharing w intersects under the adjacency rules of intersections.h. This certificate replaces the
+// exact test of each such pair (most pairs around a smooth patch).
+bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes);
+
 struct GuardScratch {
   std::vector<std::pair<FaceId, Aabb>> near;
-  std::vector<Index> slot;   // vertex handle -> row of `moved` (kInvalidIndex)
+  std::vector<Index> slot;        // vertex handle -> row of `moved` (kInvalidIndex)
+  std::vector<char> fan;          // vertex handle -> 0 unknown, 1 fan embedded, 2 not
+  std::vector<Index> fan_known;   // the handles whose `fan` entry is set
+  std::vector<Spoke> spokes;
   std::vector<FaceId> owned;
   std::vector<std::pair<FaceId, FaceId>> pairs;
 };
@@ -83,24 +108,22 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
                               const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& s);
 
 template <class Visit>
-void FaceGrid::for_each_overlap(const SurfaceMesh& m, const Aabb& box, Visit&& visit) {
+void FaceGrid::for_each_overlap(const Aabb& box, Visit&& visit) {
   if (++stamp_ == 0) {  // wrapped: no face may look seen
-    std::fill(seen_.begin(), seen_.end(), 0u);
+    for (FaceRecord& r : faces_) r.seen = 0;
     stamp_ = 1;
   }
   auto walk = [&](Index b) {
     for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next) {
-      const Index g = pool_[e].face;
-      if (seen_[g] == stamp_ || registered_[g] != b || !m.alive(FaceId(g))) continue;
-      seen_[g] = stamp_;
-      Aabb gb;
-      for (Index u : m.vertices(FaceId(g))) gb.expand(position(m, u));
-      if (gb.overlaps(box)) visit(FaceId(g), gb);
+      FaceRecord& r = faces_[pool_[e].face];
+      if (r.bucket != b || r.seen == stamp_) continue;  // stale entry, or seen in this query
+      r.seen = stamp_;
+      if (r.box.overlaps(box)) visit(FaceId(pool_[e].face), r.box);
     }
   };
   for (int level = 0; level < kLevels; ++level) {
     if (!(levels_used_ >> level & 1u)) continue;
-    const double side = std::ldexp(cell_, level);
+    const double side = side_[level];
     // Cell range per axis, counted in doubles first so that a huge (or non-finite) box cannot
     // overflow the integer coordinates: such a box walks every bucket once instead.
     double lo_d[3], hi_d[3], cells = 1;
