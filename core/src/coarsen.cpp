@@ -552,31 +552,21 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
 
 CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& d, const std::vector<bool>* mask) {
   CoarsenOptions o;
+  static_cast<CoarsenCommonOptions&>(o) = d;
   o.rate = d.rate;
   o.dense_weight = d.weight;
   o.flat_weight = 0;
-  o.iterations = d.iterations;
-  o.smooth_iterations = d.smooth_iterations;
-  o.sliver_angle = d.sliver_angle;
-  o.keep_volume = d.keep_volume;
-  o.guard_intersections = d.guard_intersections;
-  o.progress = d.progress;
   if (!(d.weight > 0)) throw MeshError("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
   return coarsen(mesh, o, mask);
 }
 
 CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& f, const std::vector<bool>* mask) {
   CoarsenOptions o;
+  static_cast<CoarsenCommonOptions&>(o) = f;
   o.rate = f.rate;
   o.dense_weight = 0;
   o.flat_weight = f.weight;
   o.rings = f.rings;
-  o.iterations = f.iterations;
-  o.smooth_iterations = f.smooth_iterations;
-  o.sliver_angle = f.sliver_angle;
-  o.keep_volume = f.keep_volume;
-  o.guard_intersections = f.guard_intersections;
-  o.progress = f.progress;
   if (!(f.weight > 0)) throw MeshError("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
   return coarsen(mesh, o, mask);
 }

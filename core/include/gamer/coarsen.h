@@ -19,8 +19,8 @@
 // only the part tangent to the surface (the vertex's area-weighted normal before the move) is
 // kept, so flat regions stay exactly flat. Masked vertices, vertices on a ridge or corner (a face
 // normal more than 25 degrees from their mean normal) and marker-interface vertices do not move
-// (sharp edges and interface curves are kept exactly); a face the move would fold has its corners
-// put back.
+// (sharp edges and interface curves are kept exactly); a face the move would fold, or whose smallest
+// angle would drop below min(15 degrees, its own), has its corners put back.
 //
 // Sliver rounds (sliver_angle > 0): after the criterion candidates of a pass, the corners of faces
 // with an angle below sliver_angle are tried, worst face first, in rounds of independent sets (at
@@ -31,16 +31,21 @@
 // faces' cones from the removed vertex (exact; a cap is cut off where the surface is curved); the
 // hole's rim vertices then move along their normals by the distance that gives it back to first
 // order (moving u by d changes the volume by d . C_u / 6, C_u the sum of its faces' area vectors).
-// Masked, marker-interface and boundary rim vertices stay; the move is undone if a face would drop
-// below min(15 degrees, its smallest angle) or turn over.
+// Masked, marker-interface and boundary rim vertices stay. These moves are made at the end of the
+// pass together with the smoothing, as one move (summed per vertex) under the same repairs.
+// Intersection guard (guard_intersections): no pass makes two faces intersect that did not
+// (intersections.h's rules). The faces are in a spatial index that follows every change of the pass
+// (coarsen_guard.h), so each hole's chosen triangulation is checked against the faces as they are,
+// those made earlier in the pass included, and the end-of-pass move puts back the corners of any
+// pair of faces that intersect after it and did not before.
 // What is never removed (and why, reported per vertex among the candidates whose criterion was met):
 //   boundary (on an edge with one face), nonmanifold (an edge with 3+ faces, or a pinched star),
 //   marker_interface (incident faces carry different markers: removal would merge regions; a kept
 //   interface vertex keeps both sides' markers exact), masked (mask false), and
 //   no_valid_triangulation (every triangulation of the link folds or duplicates an edge/face),
 //   would_intersect (guard_intersections: the chosen triangulation of the hole meets a face outside
-//   the star, indexed in a BVH at the start of each pass; so coarsening does not make a clean
-//   surface intersect itself where a thin part or a fold comes close to the hole).
+//   the star; so coarsening does not make a clean surface intersect itself where a thin part or a
+//   fold comes close to the hole).
 // Differences from GAMer, on purpose: GAMer copies an arbitrary incident face's marker into the
 // new faces (markers bleed across interfaces) and throws "Hole ring is not closed" on boundary and
 // non-manifold vertices; it re-triangulates by valence order without fold checks.
@@ -63,42 +68,35 @@ enum class KeepReason : std::uint8_t {
 };
 const char* to_string(KeepReason r);
 
-struct CoarsenOptions {
-  double rate = 1.6;          // remove v when its criterion is below this
-  double dense_weight = 10;   // exponent of (longest incident edge / mean edge length); 0 = not used
-  double flat_weight = 0.5;   // exponent of lambda2/lambda1 of the LST; 0 = not used
-  int rings = 2;              // LST neighbourhood, 1..5 (flat criterion only)
-  int iterations = 1;         // passes; each pass re-evaluates the criterion
+// What coarsen, coarsen_dense and coarsen_flat share (each options struct below derives from it, so
+// `o.keep_volume = false` works on all three).
+struct CoarsenCommonOptions {
+  int iterations = 1;          // passes; each pass re-evaluates the criterion
   int smooth_iterations = 1;   // local smoothing steps of the holes' link vertices after each pass; 0 = none
   double sliver_angle = 15.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
                                // where that raises the smallest angle of their hole; 0 = off
   bool keep_volume = true;     // give the volume a removal cuts off back to its hole's rim (see above)
-  bool guard_intersections = true;  // keep a vertex whose hole's new faces would meet another face
-  ProgressCallback progress;  // called once per pass; returning false throws Cancelled (mesh unchanged)
+  bool guard_intersections = true;  // no pass makes two faces intersect that did not (see above)
+  ProgressCallback progress;   // called once per pass; returning false throws Cancelled (mesh unchanged)
+};
+
+struct CoarsenOptions : CoarsenCommonOptions {
+  double rate = 1.6;          // remove v when its criterion is below this
+  double dense_weight = 10;   // exponent of (longest incident edge / mean edge length); 0 = not used
+  double flat_weight = 0.5;   // exponent of lambda2/lambda1 of the LST; 0 = not used
+  int rings = 2;              // LST neighbourhood, 1..5 (flat criterion only)
 };
 
 // GAMer's coarse_dense: defaults rate 1.6, weight 10.
-struct CoarsenDenseOptions {
+struct CoarsenDenseOptions : CoarsenCommonOptions {
   double rate = 1.6;
   double weight = 10;
-  int iterations = 1;
-  int smooth_iterations = 1;
-  double sliver_angle = 15.0;
-  bool keep_volume = true;
-  bool guard_intersections = true;  // as in CoarsenOptions
-  ProgressCallback progress;
 };
 // GAMer's coarse_flat: defaults rate 0.016, weight 0.5.
-struct CoarsenFlatOptions {
+struct CoarsenFlatOptions : CoarsenCommonOptions {
   double rate = 0.016;
   double weight = 0.5;
   int rings = 2;
-  int iterations = 1;
-  int smooth_iterations = 1;
-  double sliver_angle = 15.0;
-  bool keep_volume = true;
-  bool guard_intersections = true;  // as in CoarsenOptions
-  ProgressCallback progress;
 };
 
 struct CoarsenStats {

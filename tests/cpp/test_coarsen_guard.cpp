@@ -1,0 +1,334 @@
+// Coarsening's intersection guard (coarsen.h guard_intersections, core/src/coarsen_guard.h): no pass
+// makes two faces intersect that did not, counted after every pass with gamer's own intersection
+// finder (self_intersections). Two mechanisms it closes: holes re-triangulated in the same pass
+// crossing each other (single-TT recipe; the sliver rounds re-triangulate next to earlier holes of
+// the pass), and the end-of-pass rim moves (volume restoring, local smoothing) pushing a sheet
+// through a nearby one (a sphere in a shell; a thin slab). Then the guard's parts: the face grid against a brute-force
+// box search, the fan certificate, and the move check.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "../../core/src/coarsen_guard.h"
+#include "gamer/coarsen.h"
+#include "gamer/geometry.h"
+#include "gamer/intersections.h"
+#include "gamer/io.h"
+#include "gamer/primitives.h"
+#include "gamer/smooth.h"
+
+namespace gamer {
+namespace {
+
+std::string data_path(const std::string& rel) {
+  const char* env = std::getenv("GAMER_DATA_DIR");
+  return std::string(env ? env : GAMER_DATA_DIR) + "/" + rel;
+}
+
+// Self-intersecting pairs after every pass of a coarsen_dense call (the progress callback runs before
+// each pass and once at the end, so entry k > 0 is the count after pass k).
+template <class Options>
+std::vector<std::size_t> pairs_after_each_pass(SurfaceMesh& m, Options o, CoarsenStats* stats = nullptr) {
+  std::vector<std::size_t> counts;
+  o.progress = [&](double, const std::string&) {
+    counts.push_back(self_intersections(m).size());
+    return true;
+  };
+  const CoarsenStats st = coarsen_dense(m, o);
+  if (stats) *stats = st;
+  counts.erase(counts.begin());  // the count before the first pass
+  return counts;
+}
+
+// Flat box [0,1]^2 x [0,h] (16 x 16 squares a side) whose top and bottom sheets are jittered inside
+// (z by 0.2 h, x and y by 0.2 of a square), then smoothed 5 iterations (guarded): a clean surface
+// with two sheets h apart, far closer than an edge (1/16).
+SurfaceMesh smoothed_thin_slab(double h) {
+  const int n = 16;
+  SurfaceArrays a = box(Vec3(0, 0, 0), Vec3(1, 1, h), n);
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (Vec3& p : a.vertices) {
+    if (!(p.x() > 0 && p.x() < 1 && p.y() > 0 && p.y() < 1 && (p.z() == 0 || p.z() == h))) continue;
+    p.z() += 0.2 * h * u(gen);
+    p.x() += 0.2 / n * u(gen);
+    p.y() += 0.2 / n * u(gen);
+  }
+  SurfaceMesh m = surface_from_arrays(a);
+  SmoothOptions so;
+  so.iterations = 5;
+  smooth_surface(m, so);
+  return m;
+}
+
+TEST(CoarsenGuard, SingleTTRecipeMakesNoNewPairInAnyPass) {
+  // The tutorial's recipe: smooth 10, coarsen dense x3. Before the grid followed the pass, holes were
+  // checked only against the faces at its start and the second pass left 3 intersecting pairs.
+  SurfaceMesh m = surface_from_arrays(read_surface(data_path("cell_meshes/cru_ttubule/single-TT.off")));
+  SmoothOptions so;
+  so.iterations = 10;
+  smooth_surface(m, so);
+  ASSERT_TRUE(self_intersections(m).empty());
+  CoarsenDenseOptions o;
+  o.iterations = 3;
+  CoarsenStats st;
+  const std::vector<std::size_t> counts = pairs_after_each_pass(m, o, &st);
+  EXPECT_EQ(counts, std::vector<std::size_t>(3, 0));
+  m.validate();
+  EXPECT_GT(st.vertices_before - st.vertices_after, 3000u);  // the guard keeps a few vertices, not the coarsening
+}
+
+TEST(CoarsenGuard, RimMovesDoNotPushTheSphereThroughAShellAroundIt) {
+  // A sphere (icosphere level 3) inside a fine shell 2e-4 outside it (level 5, masked: it stays). A
+  // hole's new faces are chords, inside; the rim moves are what reach the shell: restoring the cut
+  // cap pushes the rim out along its normals by more than 2e-4, and the smoothing slides rim vertices
+  // along their tangent planes, which lie outside the sphere. Unguarded rim moves (the state before
+  // this guard) left 2868 and 20 intersecting pairs here.
+  SurfaceArrays a = icosphere(3);
+  const Index inner = static_cast<Index>(a.vertices.size());
+  const SurfaceArrays shell = icosphere(5, 1.0 + 2e-4);
+  a.vertices.insert(a.vertices.end(), shell.vertices.begin(), shell.vertices.end());
+  for (Triangle t : shell.faces) a.faces.push_back({t[0] + inner, t[1] + inner, t[2] + inner});
+  const SurfaceMesh input = surface_from_arrays(a);
+  ASSERT_TRUE(self_intersections(input).empty());
+  std::vector<bool> mask(input.capacity<0>(), false);
+  std::fill(mask.begin(), mask.begin() + inner, true);
+  for (const auto& [keep_volume, smooth_iterations] : {std::pair{true, 0}, std::pair{false, 1}, std::pair{true, 1}}) {
+    SurfaceMesh m = input;
+    CoarsenDenseOptions o;
+    o.rate = 1e30;  // every sphere vertex is a candidate (the shell's short edges set the mean)
+    o.sliver_angle = 0;
+    o.keep_volume = keep_volume;
+    o.smooth_iterations = smooth_iterations;
+    const CoarsenStats st = coarsen_dense(m, o, &mask);
+    EXPECT_TRUE(self_intersections(m).empty()) << "keep_volume " << keep_volume << " smooth " << smooth_iterations;
+    EXPECT_GT(st.vertices_before - st.vertices_after, 100u);  // removals go on; only moves are put back
+    m.validate();
+    // Every sphere vertex stays inside the shell; the smoothing still moves some (the guard puts back
+    // the moves that cross, not all of them; the restoring moves all cross here).
+    double moved = 0, radius = 0;
+    input.for_each<0>([&](VertexId v) {
+      if (v.index >= inner || !m.alive(v)) return;
+      moved = std::max(moved, (position(m, v) - position(input, v)).norm());
+      radius = std::max(radius, position(m, v).norm());
+    });
+    EXPECT_LT(radius, 1.0 + 2e-4);
+    if (!keep_volume) {
+      EXPECT_GT(moved, 0.0);
+    }
+  }
+}
+
+TEST(CoarsenGuard, ThinSlabSheetsStayApartInEveryPass) {
+  for (double h : {1.0 / 100, 1.0 / 30}) {
+    const SurfaceMesh slab = smoothed_thin_slab(h);
+    ASSERT_TRUE(self_intersections(slab).empty()) << h;
+    // What the guard prevents: unguarded, the rims of the holes end up through the other sheet.
+    SurfaceMesh unguarded = slab;
+    CoarsenDenseOptions off;
+    off.iterations = 3;
+    off.guard_intersections = false;
+    coarsen_dense(unguarded, off);
+    EXPECT_GT(self_intersections(unguarded).size(), 0u) << h;
+    // Each kind of rim move on its own and both together (the default).
+    for (const auto& [keep_volume, smooth_iterations] : {std::pair{true, 1}, std::pair{true, 0}, std::pair{false, 1}}) {
+      SurfaceMesh m = slab;
+      CoarsenDenseOptions o;
+      o.iterations = 3;
+      o.keep_volume = keep_volume;
+      o.smooth_iterations = smooth_iterations;
+      CoarsenStats st;
+      EXPECT_EQ(pairs_after_each_pass(m, o, &st), std::vector<std::size_t>(3, 0))
+          << "h " << h << " keep_volume " << keep_volume << " smooth_iterations " << smooth_iterations;
+      m.validate();
+      EXPECT_LT(st.vertices_after, st.vertices_before / 2);
+    }
+  }
+}
+
+TEST(CoarsenGuard, OptionsShareOneBase) {
+  // The fields every coarsening call shares live in CoarsenCommonOptions, with one set of defaults.
+  CoarsenDenseOptions d;
+  CoarsenFlatOptions f;
+  CoarsenOptions c;
+  for (const CoarsenCommonOptions* o : {static_cast<const CoarsenCommonOptions*>(&d),
+                                        static_cast<const CoarsenCommonOptions*>(&f),
+                                        static_cast<const CoarsenCommonOptions*>(&c)}) {
+    EXPECT_EQ(o->iterations, 1);
+    EXPECT_EQ(o->smooth_iterations, 1);
+    EXPECT_EQ(o->sliver_angle, 15.0);
+    EXPECT_TRUE(o->keep_volume);
+    EXPECT_TRUE(o->guard_intersections);
+  }
+  // coarsen_dense passes them on: a cancelled call throws (progress), zero passes change nothing.
+  SurfaceMesh m = surface_from_arrays(icosphere(2));
+  const SurfaceMesh before = m;
+  d.iterations = 0;
+  EXPECT_EQ(coarsen_dense(m, d).vertices_after, before.size<0>());
+  d.iterations = 1;
+  d.progress = [](double, const std::string&) { return false; };
+  EXPECT_THROW(coarsen_dense(m, d), Cancelled);
+  EXPECT_EQ(m.size<0>(), before.size<0>());
+}
+
+// --- the guard's parts ---------------------------------------------------------------------------
+
+using coarsen_detail::FaceGrid;
+using coarsen_detail::GuardScratch;
+using coarsen_detail::Spoke;
+
+std::set<Index> grid_query(FaceGrid& grid, const Aabb& box) {
+  std::set<Index> out;
+  grid.for_each_overlap(box, [&](FaceId f, const Aabb&) { EXPECT_TRUE(out.insert(f.index).second) << "twice"; });
+  return out;
+}
+
+std::set<Index> brute_force_query(const SurfaceMesh& m, const Aabb& box) {
+  std::set<Index> out;
+  m.for_each<2>([&](FaceId f) {
+    Aabb b;
+    for (Index u : m.vertices(f)) b.expand(position(m, u));
+    if (b.overlaps(box)) out.insert(f.index);
+  });
+  return out;
+}
+
+Aabb box_around(const Vec3& c, double r) {
+  Aabb b;
+  b.expand(c - Vec3::Constant(r));
+  b.expand(c + Vec3::Constant(r));
+  return b;
+}
+
+TEST(CoarsenGuardGrid, FindsExactlyTheOverlappingFacesAfterMovesAndRemovals) {
+  // Faces of very different sizes (a fine sphere inside a coarse one, 200 times larger, so several
+  // levels are in use) and query boxes from tiny to larger than everything.
+  SurfaceArrays a = icosphere(3, 0.01);
+  const SurfaceArrays big = icosphere(1, 2.0);
+  const Index off = static_cast<Index>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), big.vertices.begin(), big.vertices.end());
+  for (Triangle t : big.faces) a.faces.push_back({t[0] + off, t[1] + off, t[2] + off});
+  SurfaceMesh m = surface_from_arrays(a);
+  FaceGrid grid;
+  grid.build(m, mean_edge_length(m));
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-2.5, 2.5), r(0, 1);
+  auto check = [&](const char* when) {
+    for (int q = 0; q < 200; ++q) {
+      const Aabb box = box_around(Vec3(u(gen), u(gen), u(gen)) * (q % 2 ? 0.01 : 1.0), std::pow(10.0, -4 + 5 * r(gen)));
+      ASSERT_EQ(grid_query(grid, box), brute_force_query(m, box)) << when << " query " << q;
+    }
+  };
+  check("built");
+  // Move every vertex of the small sphere out to radius 1.5 (its faces grow 150 times, changing
+  // level and cell) and tell the grid.
+  for (Index v = 0; v < off; ++v) m.data(VertexId(v)).position *= 150.0;
+  m.for_each<2>([&](FaceId f) {
+    if (m.vertices(f)[0] < off) grid.update(m, f);
+  });
+  check("moved");
+  // Remove a vertex of each sphere: its faces are forgotten first, the hole is left open.
+  for (Index v : {Index(0), off}) {
+    m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { grid.forget(f); }); });
+    m.remove(VertexId(v));
+  }
+  check("removed");
+  // A box with an infinite side, and one far beyond the cells' coordinate range, walk every bucket.
+  Aabb everything;
+  everything.expand(Vec3::Constant(-std::numeric_limits<double>::infinity()));
+  everything.expand(Vec3::Constant(std::numeric_limits<double>::infinity()));
+  EXPECT_EQ(grid_query(grid, everything).size(), m.size<2>());
+  EXPECT_TRUE(grid_query(grid, box_around(Vec3::Constant(1e30), 1.0)).empty());
+}
+
+constexpr double kDegree = 3.14159265358979323846 / 180;
+
+// The fan of w = 0 through points at these angles (degrees) around the z axis, odd ones at height z.
+std::vector<Spoke> fan_at(const std::vector<double>& degrees, double z_of_odd) {
+  const int n = static_cast<int>(degrees.size());
+  std::vector<Vec3> p;
+  for (int i = 0; i < n; ++i) p.emplace_back(std::cos(degrees[i] * kDegree), std::sin(degrees[i] * kDegree), i % 2 ? z_of_odd : 0.0);
+  std::vector<Spoke> s;
+  for (int i = 0; i < n; ++i) s.push_back({Index(i + 1), Index((i + 1) % n + 1), p[i], p[(i + 1) % n]});
+  return s;
+}
+
+std::vector<Spoke> regular_fan(int n, double z_of_odd) {
+  std::vector<double> degrees;
+  for (int i = 0; i < n; ++i) degrees.push_back(360.0 * i / n);
+  return fan_at(degrees, z_of_odd);
+}
+
+TEST(CoarsenGuardFan, CertifiesFansThatTurnOnceAndNothingElse) {
+  const Vec3 w = Vec3::Zero();
+  EXPECT_TRUE(coarsen_detail::fan_embedded(w, regular_fan(6, 0.0)));   // flat
+  EXPECT_TRUE(coarsen_detail::fan_embedded(w, regular_fan(8, 0.7)));   // a crown, far from flat
+  std::vector<Spoke> open = regular_fan(6, 0.0);
+  open.pop_back();
+  EXPECT_FALSE(coarsen_detail::fan_embedded(w, open));  // not closed
+  // The third point pushed past the fourth: the triangle between them turns over (a fold).
+  EXPECT_TRUE(coarsen_detail::fan_embedded(w, fan_at({0, 60, 170, 180, 240, 300}, 0.0)));
+  EXPECT_FALSE(coarsen_detail::fan_embedded(w, fan_at({0, 60, 200, 180, 240, 300}, 0.0)));
+  EXPECT_FALSE(coarsen_detail::fan_embedded(w, regular_fan(2, 0.0)));  // too few
+  // Twelve spokes going round twice (a closed chain through 12 names): winding 2.
+  std::vector<Spoke> twice;
+  for (int i = 0; i < 12; ++i) {
+    const double a = 60.0 * i * kDegree, b = 60.0 * (i + 1) * kDegree;
+    twice.push_back({Index(i + 1), Index((i + 1) % 12 + 1), Vec3(std::cos(a), std::sin(a), 0.01 * i),
+                     Vec3(std::cos(b), std::sin(b), 0.01 * ((i + 1) % 12))});
+  }
+  EXPECT_FALSE(coarsen_detail::fan_embedded(w, twice));
+  std::vector<Spoke> flat_spoke = regular_fan(6, 0.0);
+  flat_spoke[1].at_q = flat_spoke[1].at_p * 2.0;  // collinear with w: zero area
+  EXPECT_FALSE(coarsen_detail::fan_embedded(w, flat_spoke));
+}
+
+TEST(CoarsenGuardMoves, ReportsOnlyPairsTheMoveMade) {
+  // Two unit squares (two triangles each) 0.1 apart, and a third square crossing the upper one.
+  SurfaceArrays a;
+  auto square = [&](double z, double x0) {
+    const Index b = static_cast<Index>(a.vertices.size());
+    a.vertices.insert(a.vertices.end(), {Vec3(x0, 0, z), Vec3(x0 + 1, 0, z), Vec3(x0 + 1, 1, z), Vec3(x0, 1, z)});
+    a.faces.push_back({b, b + 1, b + 2});
+    a.faces.push_back({b, b + 2, b + 3});
+  };
+  square(0.0, 0.0);
+  square(0.1, 0.0);
+  SurfaceMesh m = surface_from_arrays(a);
+  FaceGrid grid;
+  grid.build(m, 1.0);
+  GuardScratch s;
+  const std::vector<Index> group{0};
+  // Corner 2 of the lower square up through the upper square: a new pair.
+  const Vec3 old = position(m, Index(2));
+  m.data(VertexId(2)).position = Vec3(0.9, 0.9, 0.3);
+  m.for_each<2>([&](FaceId f) { grid.update(m, f); });
+  EXPECT_TRUE(coarsen_detail::moves_make_intersections(m, grid, {2}, {old}, group, s));
+  ASSERT_FALSE(s.pairs.empty());
+  for (const auto& [f, g] : s.pairs) {
+    const bool lower_f = m.vertices(f)[0] < 4, lower_g = m.vertices(g)[0] < 4;
+    EXPECT_NE(lower_f, lower_g);  // always one face of each square
+  }
+  // The same position reached from a start that already intersected: not new, not reported.
+  const Vec3 crossing(0.8, 0.8, 0.2);
+  m.data(VertexId(2)).position = crossing;
+  m.for_each<2>([&](FaceId f) { grid.update(m, f); });
+  m.data(VertexId(2)).position = Vec3(0.9, 0.9, 0.3);
+  m.for_each<2>([&](FaceId f) { grid.update(m, f); });
+  EXPECT_FALSE(coarsen_detail::moves_make_intersections(m, grid, {2}, {crossing}, group, s));
+  // A small move that stays below the upper square: nothing.
+  m.data(VertexId(2)).position = Vec3(1, 1, 0.05);
+  m.for_each<2>([&](FaceId f) { grid.update(m, f); });
+  EXPECT_FALSE(coarsen_detail::moves_make_intersections(m, grid, {2}, {old}, group, s));
+  EXPECT_TRUE(s.pairs.empty());
+}
+
+}  // namespace
+}  // namespace gamer
