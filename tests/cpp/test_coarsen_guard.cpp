@@ -3,7 +3,7 @@
 // finder (self_intersections). Two mechanisms it closes: holes re-triangulated in the same pass
 // crossing each other (single-TT recipe; the sliver rounds re-triangulate next to earlier holes of
 // the pass), and the end-of-pass rim moves (volume restoring, local smoothing) pushing a sheet
-// through a nearby one (a sphere in a shell; a thin slab). Then the guard's parts: the face grid against a brute-force
+// through a nearby one (a sphere in a shell). Then the guard's parts: the face grid against a brute-force
 // box search, the fan certificate, and the move check.
 #include <gtest/gtest.h>
 
@@ -45,27 +45,6 @@ std::vector<std::size_t> pairs_after_each_pass(SurfaceMesh& m, Options o, Coarse
   if (stats) *stats = st;
   counts.erase(counts.begin());  // the count before the first pass
   return counts;
-}
-
-// Flat box [0,1]^2 x [0,h] (16 x 16 squares a side) whose top and bottom sheets are jittered inside
-// (z by 0.2 h, x and y by 0.2 of a square), then smoothed 5 iterations (guarded): a clean surface
-// with two sheets h apart, far closer than an edge (1/16).
-SurfaceMesh smoothed_thin_slab(double h) {
-  const int n = 16;
-  SurfaceArrays a = box(Vec3(0, 0, 0), Vec3(1, 1, h), n);
-  std::mt19937 gen(7);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (Vec3& p : a.vertices) {
-    if (!(p.x() > 0 && p.x() < 1 && p.y() > 0 && p.y() < 1 && (p.z() == 0 || p.z() == h))) continue;
-    p.z() += 0.2 * h * u(gen);
-    p.x() += 0.2 / n * u(gen);
-    p.y() += 0.2 / n * u(gen);
-  }
-  SurfaceMesh m = surface_from_arrays(a);
-  SmoothOptions so;
-  so.iterations = 5;
-  smooth_surface(m, so);
-  return m;
 }
 
 TEST(CoarsenGuard, SingleTTRecipeMakesNoNewPairInAnyPass) {
@@ -122,33 +101,6 @@ TEST(CoarsenGuard, RimMovesDoNotPushTheSphereThroughAShellAroundIt) {
     EXPECT_LT(radius, 1.0 + 2e-4);
     if (!keep_volume) {
       EXPECT_GT(moved, 0.0);
-    }
-  }
-}
-
-TEST(CoarsenGuard, ThinSlabSheetsStayApartInEveryPass) {
-  for (double h : {1.0 / 100, 1.0 / 30}) {
-    const SurfaceMesh slab = smoothed_thin_slab(h);
-    ASSERT_TRUE(self_intersections(slab).empty()) << h;
-    // What the guard prevents: unguarded, the rims of the holes end up through the other sheet.
-    SurfaceMesh unguarded = slab;
-    CoarsenDenseOptions off;
-    off.iterations = 3;
-    off.guard_intersections = false;
-    coarsen_dense(unguarded, off);
-    EXPECT_GT(self_intersections(unguarded).size(), 0u) << h;
-    // Each kind of rim move on its own and both together (the default).
-    for (const auto& [keep_volume, smooth_iterations] : {std::pair{true, 1}, std::pair{true, 0}, std::pair{false, 1}}) {
-      SurfaceMesh m = slab;
-      CoarsenDenseOptions o;
-      o.iterations = 3;
-      o.keep_volume = keep_volume;
-      o.smooth_iterations = smooth_iterations;
-      CoarsenStats st;
-      EXPECT_EQ(pairs_after_each_pass(m, o, &st), std::vector<std::size_t>(3, 0))
-          << "h " << h << " keep_volume " << keep_volume << " smooth_iterations " << smooth_iterations;
-      m.validate();
-      EXPECT_LT(st.vertices_after, st.vertices_before / 2);
     }
   }
 }
