@@ -4,12 +4,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include <omp.h>
+
 #include "gamer/geometry.h"
 #include "gamer/intersections.h"
 
 namespace gamer::coarsen_detail {
 
 namespace {
+
+// Groups of the end-of-pass check worth sharing between threads.
+constexpr std::int64_t kParallelGroups = 256;
 
 bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
 
@@ -46,7 +51,7 @@ void mesh_spokes(const SurfaceMesh& m, Index w, Index skip, std::vector<Spoke>& 
 
 // Whether faces sharing a vertex are certified apart by the fan around one of their shared vertices
 // (fan_embedded, cached per vertex in s.fan for the current positions).
-bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle& b, GuardScratch& s) {
+bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle& b, CheckScratch& s) {
   for (Index w : a) {
     if (!has_vertex(b, w)) continue;
     if (s.fan[w] == 0) {
@@ -128,7 +133,6 @@ void FaceGrid::build(const SurfaceMesh& m, double cell) {
   pool_.clear();
   pool_.reserve(m.size<2>() + m.size<2>() / 2);
   faces_.assign(m.capacity<2>(), FaceRecord());
-  stamp_ = 0;
   m.for_each<2>([&](FaceId f) { update(m, f); });
 }
 
@@ -141,18 +145,21 @@ void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
   const Index b = bucket_of(r.box, level);
   levels_used_ |= std::uint64_t(1) << level;
   if (r.bucket == b) return;
+  r.bucket = b;
+  for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next)
+    if (pool_[e].face == f.index) return;  // its entry from an earlier stay in this bucket
   pool_.push_back({f.index, head_[b]});
   head_[b] = static_cast<Index>(pool_.size() - 1);
-  r.bucket = b;
 }
 
 bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::vector<Index>& link,
                       const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
-                      GuardScratch& s) {
+                      GuardScratch& guard_scratch) {
+  CheckScratch& s = guard_scratch.threads[0];
   Aabb hole;
   for (const Vec3& x : points) hole.expand(x);
   s.near.clear();
-  grid.for_each_overlap(hole, [&](FaceId g, const Aabb& box) {
+  grid.for_each_overlap(hole, s.buckets, [&](FaceId g, const Aabb& box) {
     if (!has_vertex(m.vertices(g), v)) s.near.emplace_back(g, box);  // not the star the hole replaces
   });
   // Fan of link vertex i after the fill (its faces without v, and the new faces at it), certified
@@ -189,37 +196,36 @@ bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::
 }
 
 bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::vector<Index>& moved,
-                              const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& s) {
-  s.pairs.clear();
-  if (s.slot.size() < m.capacity<0>()) s.slot.resize(m.capacity<0>(), kInvalidIndex);
-  if (s.fan.size() < m.capacity<0>()) s.fan.resize(m.capacity<0>(), 0);
-  for (std::size_t i = 0; i < moved.size(); ++i) s.slot[moved[i]] = static_cast<Index>(i);
+                              const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& gs) {
+  gs.pairs.clear();
+  if (gs.slot.size() < m.capacity<0>()) gs.slot.resize(m.capacity<0>(), kInvalidIndex);
+  for (std::size_t i = 0; i < moved.size(); ++i) gs.slot[moved[i]] = static_cast<Index>(i);
+  const std::vector<Index>& slot = gs.slot;
   // A face with moved corners is owned by the first of them in `moved` (its smallest row); a pair of
   // two such faces is tested once, by the owner of the one with the smaller (row, handle).
   auto owner_row = [&](FaceId f) {
     Index row = kInvalidIndex;
-    for (Index u : m.vertices(f)) row = std::min(row, s.slot[u]);
+    for (Index u : m.vertices(f)) row = std::min(row, slot[u]);
     return row;
   };
-  auto before = [&](Index u) -> const Vec3& { return s.slot[u] != kInvalidIndex ? old[s.slot[u]] : position(m, u); };
-  for (std::size_t k = 0; k < group_starts.size(); ++k) {
+  auto before = [&](Index u) -> const Vec3& { return slot[u] != kInvalidIndex ? old[slot[u]] : position(m, u); };
+  // One group: its faces (those owned by its rows), one grid query around them, the pair tests.
+  auto check_group = [&](std::size_t k, CheckScratch& s) {
     const Index first = group_starts[k];
     const Index end = k + 1 < group_starts.size() ? group_starts[k + 1] : static_cast<Index>(moved.size());
-    // The group's faces (those owned by its rows) and the box around them: one grid query per group.
     s.owned.clear();
     Aabb region;
     for (Index i = first; i < end; ++i)
       m.for_each_up(VertexId(moved[i]), [&](EdgeId e) {
         m.for_each_up(e, [&](FaceId f) {
-          const Index row = owner_row(f);
-          if (row != i || std::find(s.owned.begin(), s.owned.end(), f) != s.owned.end()) return;
+          if (owner_row(f) != i || std::find(s.owned.begin(), s.owned.end(), f) != s.owned.end()) return;
           s.owned.push_back(f);
           for (Index w : m.vertices(f)) region.expand(position(m, w));
         });
       });
-    if (s.owned.empty()) continue;
+    if (s.owned.empty()) return;
     s.near.clear();
-    grid.for_each_overlap(region, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
+    grid.for_each_overlap(region, s.buckets, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
     // Sorted by the low x of their boxes, so each face looks only at those that start before it ends.
     std::sort(s.near.begin(), s.near.end(), [](const auto& a, const auto& b) {
       return a.second.lo.x() < b.second.lo.x() || (a.second.lo.x() == b.second.lo.x() && a.first < b.first);
@@ -241,11 +247,27 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
         if (!predicates::faces_intersect(bf, tf, bg, tg)) s.pairs.emplace_back(f, g);
       }
     }
+  };
+  const std::int64_t groups = static_cast<std::int64_t>(group_starts.size());
+  const int threads = groups >= kParallelGroups ? std::max(1, omp_get_max_threads()) : 1;
+  if (gs.threads.size() < std::size_t(threads)) gs.threads.resize(std::size_t(threads));
+  for (int t = 0; t < threads; ++t) {
+    CheckScratch& s = gs.threads[std::size_t(t)];
+    s.pairs.clear();
+    if (s.fan.size() < m.capacity<0>()) s.fan.resize(m.capacity<0>(), 0);
   }
-  for (Index u : moved) s.slot[u] = kInvalidIndex;
-  for (Index w : s.fan_known) s.fan[w] = 0;
-  s.fan_known.clear();
-  return !s.pairs.empty();
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 32) if (threads > 1)
+  for (std::int64_t k = 0; k < groups; ++k) check_group(static_cast<std::size_t>(k), gs.threads[std::size_t(omp_get_thread_num())]);
+  // Every pair once (each is tested by one group); sorted, so the order is the thread count's no more.
+  for (int t = 0; t < threads; ++t) {
+    CheckScratch& s = gs.threads[std::size_t(t)];
+    gs.pairs.insert(gs.pairs.end(), s.pairs.begin(), s.pairs.end());
+    for (Index w : s.fan_known) s.fan[w] = 0;
+    s.fan_known.clear();
+  }
+  std::sort(gs.pairs.begin(), gs.pairs.end());
+  for (Index u : moved) gs.slot[u] = kInvalidIndex;
+  return !gs.pairs.empty();
 }
 
 }  // namespace gamer::coarsen_detail

@@ -15,7 +15,8 @@
 // (linked lists in one entry pool), so building is one pass over the faces and a face made or moved
 // is indexed by appending an entry. Entries are never removed: an entry counts only while its face is
 // registered in that bucket (each face remembers its bucket and box), so stale ones are skipped; a
-// face removed from the mesh is forgotten.
+// face removed from the mesh is forgotten. A bucket holds at most one entry per face and a query
+// walks each bucket once, so it meets each face once without marking anything.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -37,8 +38,9 @@ class FaceGrid {
   // Face f is about to be removed from the mesh: it is no longer found.
   void forget(FaceId f) { faces_[f.index].bucket = kInvalidIndex; }
   // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`.
+  // buckets: scratch. Reads only, so threads may query at once (each with its own scratch).
   template <class Visit>
-  void for_each_overlap(const Aabb& box, Visit&& visit);
+  void for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const;
 
  private:
   struct Entry {
@@ -46,13 +48,11 @@ class FaceGrid {
   };
   static constexpr int kLevels = 48;
   static constexpr double kMaxCoordinate = 1e15;  // cell coordinates beyond this (or NaN) are clamped
-  // What the grid knows of a face handle: where it is registered (kInvalidIndex: nowhere, or removed),
-  // its box there, and the stamp of the last query that saw it. One record, so a query reads one
-  // place per candidate and never the mesh.
+  // What the grid knows of a face handle: where it is registered (kInvalidIndex: nowhere, or removed)
+  // and its box there. One record, so a query reads one place per candidate and never the mesh.
   struct FaceRecord {
     Aabb box;
     Index bucket = kInvalidIndex;
-    std::uint32_t seen = 0;
   };
   // Bucket of a face with this box, and its level.
   Index bucket_of(const Aabb& box, int& level) const;
@@ -64,7 +64,6 @@ class FaceGrid {
   std::vector<Index> head_;         // bucket -> first entry
   std::vector<Entry> pool_;
   std::vector<FaceRecord> faces_;  // per face handle
-  std::uint32_t stamp_ = 0;
 };
 
 // Scratch of the checks, reused across calls (per-vertex slots reset after each use).
@@ -82,14 +81,21 @@ struct Spoke {
 // exact test of each such pair (most pairs around a smooth patch).
 bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes);
 
-struct GuardScratch {
+// Scratch of one thread of the checks.
+struct CheckScratch {
   std::vector<std::pair<FaceId, Aabb>> near;
-  std::vector<Index> slot;        // vertex handle -> row of `moved` (kInvalidIndex)
-  std::vector<char> fan;          // vertex handle -> 0 unknown, 1 fan embedded, 2 not
-  std::vector<Index> fan_known;   // the handles whose `fan` entry is set
+  std::vector<Index> buckets;
+  std::vector<char> fan;         // vertex handle -> 0 unknown, 1 fan embedded, 2 not
+  std::vector<Index> fan_known;  // the handles whose `fan` entry is set
   std::vector<Spoke> spokes;
   std::vector<FaceId> owned;
   std::vector<std::pair<FaceId, FaceId>> pairs;
+};
+
+struct GuardScratch {
+  std::vector<Index> slot;  // vertex handle -> row of `moved` (kInvalidIndex)
+  std::vector<CheckScratch> threads{1};
+  std::vector<std::pair<FaceId, FaceId>> pairs;  // moves_make_intersections' result
 };
 
 // True when a new face of a re-triangulated hole meets a face outside the star of v (the removed
@@ -103,24 +109,20 @@ bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::
 // face as it is now. Fills s.pairs with the pairs of faces, one of them incident to a moved vertex,
 // that intersect now but did not at the old positions (each pair once, in a deterministic order).
 // Returns whether there is any. group_starts: rows of `moved` where a group of nearby vertices (one
-// hole's rim) starts, the first 0; each group makes one grid query around its faces.
+// hole's rim) starts, the first 0; each group makes one grid query around its faces. The groups are
+// checked in parallel (OpenMP) when there are many; the result does not depend on the thread count.
 bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::vector<Index>& moved,
                               const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& s);
 
 template <class Visit>
-void FaceGrid::for_each_overlap(const Aabb& box, Visit&& visit) {
-  if (++stamp_ == 0) {  // wrapped: no face may look seen
-    for (FaceRecord& r : faces_) r.seen = 0;
-    stamp_ = 1;
-  }
+void FaceGrid::for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const {
   auto walk = [&](Index b) {
     for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next) {
-      FaceRecord& r = faces_[pool_[e].face];
-      if (r.bucket != b || r.seen == stamp_) continue;  // stale entry, or seen in this query
-      r.seen = stamp_;
-      if (r.box.overlaps(box)) visit(FaceId(pool_[e].face), r.box);
+      const FaceRecord& r = faces_[pool_[e].face];
+      if (r.bucket == b && r.box.overlaps(box)) visit(FaceId(pool_[e].face), r.box);  // else a stale entry
     }
   };
+  buckets.clear();
   for (int level = 0; level < kLevels; ++level) {
     if (!(levels_used_ >> level & 1u)) continue;
     const double side = side_[level];
@@ -135,17 +137,19 @@ void FaceGrid::for_each_overlap(const Aabb& box, Visit&& visit) {
     }
     if (!(cells <= double(head_.size()))) {
       for (Index b = 0; b < head_.size(); ++b) walk(b);
-      continue;
+      return;
     }
-    std::int64_t lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = static_cast<std::int64_t>(lo_d[k]);
-      hi[k] = static_cast<std::int64_t>(hi_d[k]);
-    }
-    for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (std::int64_t z = lo[2]; z <= hi[2]; ++z) walk(bucket(level, x, y, z));
+    const auto x0 = static_cast<std::int64_t>(lo_d[0]), x1 = static_cast<std::int64_t>(hi_d[0]);
+    const auto y0 = static_cast<std::int64_t>(lo_d[1]), y1 = static_cast<std::int64_t>(hi_d[1]);
+    const auto z0 = static_cast<std::int64_t>(lo_d[2]), z1 = static_cast<std::int64_t>(hi_d[2]);
+    for (std::int64_t x = x0; x <= x1; ++x)
+      for (std::int64_t y = y0; y <= y1; ++y)
+        for (std::int64_t z = z0; z <= z1; ++z) buckets.push_back(bucket(level, x, y, z));
   }
+  // Cells of different levels (or far apart) may share a bucket: each bucket is walked once.
+  std::sort(buckets.begin(), buckets.end());
+  buckets.erase(std::unique(buckets.begin(), buckets.end()), buckets.end());
+  for (Index b : buckets) walk(b);
 }
 
 }  // namespace gamer::coarsen_detail

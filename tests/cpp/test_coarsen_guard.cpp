@@ -6,6 +6,7 @@
 // through a nearby one (a sphere in a shell). Then the guard's parts: the face grid against a brute-force
 // box search, the fan certificate, and the move check.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -105,6 +106,29 @@ TEST(CoarsenGuard, RimMovesDoNotPushTheSphereThroughAShellAroundIt) {
   }
 }
 
+TEST(CoarsenGuard, SameResultWhateverTheThreadCount) {
+  // The end-of-pass check runs its hole groups in parallel when there are many (here about a
+  // thousand holes a pass); what it puts back must not depend on how many threads ran it.
+  SurfaceArrays a = icosphere(5);
+  std::mt19937 gen(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (Vec3& p : a.vertices) p *= 1.0 + 0.003 * g(gen);
+  auto run = [&](int threads) {
+    SurfaceMesh m = surface_from_arrays(a);
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    CoarsenDenseOptions o;
+    o.iterations = 2;
+    coarsen_dense(m, o);
+    omp_set_num_threads(saved);
+    return to_arrays(m);
+  };
+  const SurfaceArrays one = run(1), two = run(2);
+  EXPECT_LT(one.vertices.size(), a.vertices.size() * 9 / 10);
+  EXPECT_EQ(one.faces, two.faces);
+  EXPECT_EQ(one.vertices, two.vertices);  // bit for bit
+}
+
 TEST(CoarsenGuard, OptionsShareOneBase) {
   // The fields every coarsening call shares live in CoarsenCommonOptions, with one set of defaults.
   CoarsenDenseOptions d;
@@ -136,9 +160,10 @@ using coarsen_detail::FaceGrid;
 using coarsen_detail::GuardScratch;
 using coarsen_detail::Spoke;
 
-std::set<Index> grid_query(FaceGrid& grid, const Aabb& box) {
+std::set<Index> grid_query(const FaceGrid& grid, const Aabb& box) {
   std::set<Index> out;
-  grid.for_each_overlap(box, [&](FaceId f, const Aabb&) { EXPECT_TRUE(out.insert(f.index).second) << "twice"; });
+  std::vector<Index> buckets;
+  grid.for_each_overlap(box, buckets, [&](FaceId f, const Aabb&) { EXPECT_TRUE(out.insert(f.index).second) << "twice"; });
   return out;
 }
 
