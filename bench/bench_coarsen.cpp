@@ -1,7 +1,10 @@
 // Benchmark of the coarsening target (issue 3, speed): coarsen_dense rate 1.6, one pass, on a
 // ~100k-face jittered icosphere, target <= 0.1 s (the original GAMer: 1.46 s on the same machine
-// class). Also times coarsen_flat and fill_holes on the same sphere.
+// class). Also times coarsen_flat and fill_holes on the same sphere. The guarded pass is timed on all
+// threads (the default) and on one (its end-of-pass check shares hole groups between threads; on a
+// machine whose other core is busy one thread is faster).
 // Usage: bench_coarsen [geodesic frequency, default 71 -> 100,820 faces]
+#include <omp.h>
 #include <time.h>
 
 #include <chrono>
@@ -12,6 +15,7 @@
 #include <random>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "gamer/coarsen.h"
 #include "gamer/fill_holes.h"
@@ -83,11 +87,13 @@ int main(int argc, char** argv) {
     (void)t0;
   });
   // The timing above includes building the mesh; time the call alone too, with the intersection
-  // guard (the default) and without it.
-  for (bool guard : {true, false}) {
+  // guard (the default) on all threads and on one, and without it.
+  const int all_threads = omp_get_max_threads();
+  for (const auto& [guard, threads] : {std::pair{true, all_threads}, std::pair{true, 1}, std::pair{false, all_threads}}) {
     double t_call = 1e30, t_cpu = 1e30;
     gamer::CoarsenDenseOptions o;
     o.guard_intersections = guard;
+    omp_set_num_threads(threads);
     for (int r = 0; r < 7; ++r) {
       gamer::SurfaceMesh mesh = gamer::surface_from_arrays(arrays);
       const double c0 = thread_cpu_seconds();
@@ -96,9 +102,11 @@ int main(int argc, char** argv) {
       t_call = std::min(t_call, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       t_cpu = std::min(t_cpu, thread_cpu_seconds() - c0);
     }
-    std::printf("coarsen_dense_one_pass_seconds%s %.4f wall, %.4f cpu (target <= 0.1; original GAMer 1.46; best of 7)\n",
-                guard ? "" : "_unguarded", t_call, t_cpu);
+    std::printf("coarsen_dense_one_pass_seconds%s %.4f wall, %.4f cpu of the calling thread, %d thread(s) (target <= 0.1; "
+                "original GAMer 1.46; best of 7)\n",
+                guard ? "" : "_unguarded", t_call, t_cpu, threads);
   }
+  omp_set_num_threads(all_threads);
   std::printf("  with mesh construction %.4f\n", t_dense);
   std::printf("  vertices %zu -> %zu, min angle %.2f -> %.2f deg\n", stats.vertices_before, stats.vertices_after,
               stats.min_angle_before_deg, stats.min_angle_after_deg);
