@@ -260,11 +260,15 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
   if (list.empty()) return;
   std::vector<Vec3> old_pos(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) old_pos[i] = position(m, list[i]);
-  std::vector<FaceId> faces;
+  std::vector<FaceId> faces;  // every face of a listed vertex once, in the order first met
+  std::vector<char> listed(m.capacity<2>(), 0);
   for (VertexId v : list)
-    m.for_each_up(v, [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { faces.push_back(f); }); });
-  std::sort(faces.begin(), faces.end());
-  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    m.for_each_up(v, [&](EdgeId e) {
+      m.for_each_up(e, [&](FaceId f) {
+        if (!listed[f.index]) faces.push_back(f);
+        listed[f.index] = 1;
+      });
+    });
   // Each face's normal before, and the cosine of the smallest angle it may end with: what it had, or
   // 15 degrees if it had more (the smallest angle's cosine is the largest).
   const double cos_floor = std::cos(kAngleFloor);

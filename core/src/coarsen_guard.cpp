@@ -133,7 +133,15 @@ void FaceGrid::build(const SurfaceMesh& m, double cell) {
   pool_.clear();
   pool_.reserve(m.size<2>() + m.size<2>() / 2);
   faces_.assign(m.capacity<2>(), FaceRecord());
-  m.for_each<2>([&](FaceId f) { update(m, f); });
+  m.for_each<2>([&](FaceId f) {
+    FaceRecord& r = faces_[f.index];
+    for (Index u : m.vertices(f)) r.box.expand(position(m, u));
+    int level = 0;
+    r.bucket = bucket_of(r.box, level);
+    levels_used_ |= std::uint64_t(1) << level;
+    pool_.push_back({f.index, head_[r.bucket]});  // a new grid: no entry to look for first
+    head_[r.bucket] = static_cast<Index>(pool_.size() - 1);
+  });
 }
 
 void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
