@@ -1,7 +1,8 @@
 #pragma once
 // Intersection guard of coarsening (coarsen.h, guard_intersections): a spatial index of the faces
-// that follows every change a pass makes, and the exact checks of its three kinds of change against
-// it: a hole's new faces, the volume-restoring move of a hole's rim, and the local smoothing moves.
+// that follows every change a pass makes, and the checks of its two kinds of change against it: a
+// hole's new faces (before they are made), and the end-of-pass move of the holes' rims (volume
+// restoring and local smoothing together, after it is made, so its repairs can put corners back).
 //
 // Why its own index and not a BVH: a pass removes thousands of vertices one after the other and
 // each removal is checked against what the pass has made so far, so the index must take new and
