@@ -155,15 +155,20 @@ struct Guard {
 // moving the hole's rim (link) vertices along their normals, all by the distance that restores it to
 // first order (moving u by d changes the volume by d . C_u / 6, C_u the sum of its faces' area
 // vectors (b - a) x (c - a)). Masked vertices and vertices on a marker interface or a boundary stay.
-// The moves are only recorded here, appended to `lifts`; settle_rims makes them at the end of the
-// pass together with the smoothing, as one move that is checked once.
+// The moves are only recorded here; settle_rims makes them at the end of the pass together with the
+// smoothing, as one move that is checked once.
+struct Lifts {
+  std::vector<std::pair<Index, Vec3>> moves;  // (vertex, displacement), several per vertex possible
+  double volume = 0;                          // what they are to give back, summed over the holes
+};
+
 struct LiftScratch {
   std::vector<Index> moving;
   std::vector<Vec3> normal;
 };
 
 void record_lift(const SurfaceMesh& m, const std::vector<Index>& link, int marker, double amount,
-                 const std::vector<bool>* mask, std::vector<std::pair<Index, Vec3>>& lifts, LiftScratch& r) {
+                 const std::vector<bool>* mask, Lifts& lifts, LiftScratch& r) {
   if (amount == 0) return;
   r.moving.clear();
   r.normal.clear();
@@ -192,7 +197,8 @@ void record_lift(const SurfaceMesh& m, const std::vector<Index>& link, int marke
   }
   if (r.moving.empty() || !(rate > 0)) return;
   const double distance = amount / rate;
-  for (std::size_t i = 0; i < r.moving.size(); ++i) lifts.emplace_back(r.moving[i], distance * r.normal[i]);
+  for (std::size_t i = 0; i < r.moving.size(); ++i) lifts.moves.emplace_back(r.moving[i], distance * r.normal[i]);
+  lifts.volume += amount;
 }
 
 // True when a vertex must not be smoothed: on a ridge or corner (a face normal more than 25 degrees
@@ -229,7 +235,7 @@ bool feature_vertex(const SurfaceMesh& m, VertexId v, Vec3& n) {
 // the whole move is undone. So the guarantees of the re-triangulation survive.
 // holes: the link vertices of each hole one after the other, hole k from hole_starts[k] on.
 void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vector<Index>& hole_starts,
-                 std::vector<std::pair<Index, Vec3>>& lifts, int iterations, int rings, const std::vector<bool>* mask,
+                 Lifts& lifts, int iterations, int rings, const std::vector<bool>* mask,
                  SmoothWorkspace& ws, Guard* guard) {
   std::vector<VertexId> list;  // the rim vertices that may move, sorted
   for (Index v : holes)
@@ -242,12 +248,13 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
   };
   std::vector<Vec3> lift(list.size(), Vec3::Zero());
   // Summed in the order they were recorded (stable), so the sums do not depend on the sort.
-  std::stable_sort(lifts.begin(), lifts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (const auto& [v, d] : lifts) {
+  std::stable_sort(lifts.moves.begin(), lifts.moves.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [v, d] : lifts.moves) {
     const std::size_t i = row_of(v);
     if (i < list.size()) lift[i] += d;
   }
-  lifts.clear();
+  const double lift_volume = lifts.volume;
+  lifts = Lifts();
   std::vector<VertexId> smooth_list;
   std::vector<Vec3> normal_of;  // per smoothed vertex
   if (iterations > 0)
@@ -278,7 +285,24 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
     old_normal[i] = face_area_vector(m, faces[i]);
     floor_cos[i] = std::max(cos_floor, max_corner_cosine(m, faces[i]));
   }
-  for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position += lift[i];
+  // The lifts, scaled so that they give back what they were recorded for: each was sized on its own,
+  // from its hole's rim as it was then, and a vertex shared by two rims gets both (the exact change
+  // of the enclosed volume is that of the cones of the faces around the moved vertices).
+  auto cones = [&] {
+    double v = 0;
+    for (FaceId f : faces) {
+      const auto p = corners(m, f);
+      v += p[0].dot(p[1].cross(p[2])) / 6.0;
+    }
+    return v;
+  };
+  if (lift_volume != 0) {
+    const double before = cones();
+    for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position += lift[i];
+    const double made = cones() - before;
+    const double scale = made != 0 ? std::clamp(lift_volume / made, 0.5, 2.0) : 1.0;
+    for (std::size_t i = 0; i < list.size(); ++i) m.data(list[i]).position = old_pos[i] + scale * lift[i];
+  }
   if (!smooth_list.empty()) {
     std::vector<Vec3> lifted(smooth_list.size());
     for (std::size_t i = 0; i < smooth_list.size(); ++i) lifted[i] = position(m, smooth_list[i]);
@@ -380,7 +404,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   PolygonInput poly;
   SmoothWorkspace smooth_ws;
   LiftScratch lift_scratch;
-  std::vector<std::pair<Index, Vec3>> lifts;  // volume-restoring moves of the pass (record_lift)
+  Lifts lifts;  // volume-restoring moves of the pass (record_lift)
   PolygonTriangulationOptions popt;  // max-min angle, no fold against removed faces or v's normal
   Guard guard_storage;
   Guard* const guard = o.guard_intersections ? &guard_storage : nullptr;
@@ -537,7 +561,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       touched.insert(touched.end(), affected.begin() + static_cast<std::ptrdiff_t>(holes_from), affected.end());
     }
     stats.removed_per_pass.push_back(removed);
-    if ((o.smooth_iterations > 0 || !lifts.empty()) && !affected.empty())
+    if ((o.smooth_iterations > 0 || !lifts.moves.empty()) && !affected.empty())
       settle_rims(mesh, affected, hole_starts, lifts, o.smooth_iterations, o.rings, mask, smooth_ws, guard);
     if (removed == 0) break;
   }
