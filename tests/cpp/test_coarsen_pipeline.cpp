@@ -12,7 +12,7 @@
 // 15 degrees. single-TT (230 faces at pleats in the input) ended above 15 degrees too until the
 // smoothing guard changed (shortened moves) and coarsening made its volume moves at the end of each
 // pass: each alone keeps it above 15 (17.2 and 21.6 degrees), together 3 faces at a pleat end at
-// 12.4 degrees, so it is held to the pleat rule like d001 and bouton.
+// 12.8 degrees, so it is held to the pleat rule like d001 and bouton.
 // GAMER_PIPELINE_LOG=1 prints the statistics (bench_pipeline prints the table of the docs).
 #include <gtest/gtest.h>
 

@@ -32,7 +32,8 @@
 // hole's rim vertices then move along their normals by the distance that gives it back to first
 // order (moving u by d changes the volume by d . C_u / 6, C_u the sum of its faces' area vectors).
 // Masked, marker-interface and boundary rim vertices stay. These moves are made at the end of the
-// pass together with the smoothing, as one move (summed per vertex) under the same repairs.
+// pass together with the smoothing, as one move (summed per vertex, scaled by one factor so that
+// they give back exactly the volume cut off) under the same repairs.
 // Intersection guard (guard_intersections): no pass makes two faces intersect that did not
 // (intersections.h's rules). The faces are in a spatial index that follows every change of the pass
 // (coarsen_guard.h), so each hole's chosen triangulation is checked against the faces as they are,
