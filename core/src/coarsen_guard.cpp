@@ -1,0 +1,281 @@
+// Intersection guard of coarsening (see coarsen_guard.h).
+#include "coarsen_guard.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <omp.h>
+
+#include "gamer/geometry.h"
+#include "gamer/intersections.h"
+
+namespace gamer::coarsen_detail {
+
+namespace {
+
+// Groups of the end-of-pass check worth sharing between threads.
+constexpr std::int64_t kParallelGroups = 256;
+
+bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
+
+// Integer cell coordinate of x / side, clamped (a non-finite position goes to cell 0).
+std::int64_t cell_coordinate(double x, double side, double limit) {
+  const double c = std::floor(x / side);
+  return std::isfinite(c) ? static_cast<std::int64_t>(std::clamp(c, -limit, limit)) : 0;
+}
+
+Aabb box_of(const std::array<Vec3, 3>& p) {
+  Aabb b;
+  for (const Vec3& x : p) b.expand(x);
+  return b;
+}
+
+// Corner of t other than w, after w in winding order (k = 1) or before it (k = 2).
+Index corner_after(const Triangle& t, Index w, int k) {
+  const int i = t[0] == w ? 0 : (t[1] == w ? 1 : 2);
+  return t[(i + k) % 3];
+}
+
+// The spokes of the faces around w as the mesh has them now, skipping faces that contain `skip`.
+void mesh_spokes(const SurfaceMesh& m, Index w, Index skip, std::vector<Spoke>& out) {
+  m.for_each_up(VertexId(w), [&](EdgeId e) {
+    const Index x = m.other_vertex(e, VertexId(w)).index;
+    m.for_each_up(e, [&](FaceId f) {
+      const Triangle& t = m.vertices(f);
+      if (corner_after(t, w, 1) != x || has_vertex(t, skip)) return;  // each face once: via the edge to p
+      const Index q = corner_after(t, w, 2);
+      out.push_back({x, q, position(m, x), position(m, q)});
+    });
+  });
+}
+
+// Whether faces sharing a vertex are certified apart by the fan around one of their shared vertices
+// (fan_embedded, cached per vertex in s.fan for the current positions).
+bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle& b, CheckScratch& s) {
+  for (Index w : a) {
+    if (!has_vertex(b, w)) continue;
+    if (s.fan[w] == 0) {
+      s.spokes.clear();
+      mesh_spokes(m, w, kInvalidIndex, s.spokes);
+      s.fan[w] = fan_embedded(position(m, w), s.spokes) ? 1 : 2;
+      s.fan_known.push_back(w);
+    }
+    if (s.fan[w] == 1) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
+  const std::size_t n = spokes.size();
+  if (n < 3) return false;
+  // One closed chain: every spoke's p is exactly one spoke's q, and no p repeats.
+  for (std::size_t i = 0; i < n; ++i) {
+    int as_p = 0, as_q = 0;
+    for (const Spoke& t : spokes) {
+      as_p += t.p == spokes[i].p;
+      as_q += t.q == spokes[i].p;
+    }
+    if (as_p != 1 || as_q != 1) return false;
+  }
+  Vec3 normal = Vec3::Zero();
+  for (const Spoke& t : spokes) normal += (t.at_p - w).cross(t.at_q - w);
+  const double len = normal.norm();
+  if (!(len > 0)) return false;
+  normal /= len;
+  const Vec3 e1 = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
+  const Vec3 e2 = normal.cross(e1);
+  // Winding number of the projected chain about w: signed crossings of the ray x > 0, y = 0 (the
+  // half-open rule on y counts a point on the ray once for the two spokes that share it).
+  int winding = 0;
+  for (const Spoke& t : spokes) {
+    const Vec3 dp = t.at_p - w, dq = t.at_q - w;
+    const double px = dp.dot(e1), py = dp.dot(e2), qx = dq.dot(e1), qy = dq.dot(e2);
+    const double cross = px * qy - py * qx;
+    if (!(cross > 0 && cross * cross > 1e-18 * (px * px + py * py) * (qx * qx + qy * qy))) return false;
+    if ((py < 0) != (qy < 0) && px + (qx - px) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
+  }
+  return winding == 1;
+}
+
+Index FaceGrid::bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const {
+  // A 64-bit mix of the cell's coordinates and level (splitmix64 finaliser): neighbouring cells
+  // land in unrelated buckets.
+  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
+                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
+                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull ^ static_cast<std::uint64_t>(level);
+  h ^= h >> 30;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 27;
+  h *= 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  return static_cast<Index>(h) & mask_;
+}
+
+Index FaceGrid::bucket_of(const Aabb& box, int& level) const {
+  const double extent = (box.hi - box.lo).maxCoeff();
+  level = 0;
+  while (level + 1 < kLevels && !(extent <= side_[level])) ++level;
+  const double side = side_[level];
+  const Vec3 c = box.center();
+  return bucket(level, cell_coordinate(c.x(), side, kMaxCoordinate), cell_coordinate(c.y(), side, kMaxCoordinate),
+                cell_coordinate(c.z(), side, kMaxCoordinate));
+}
+
+void FaceGrid::build(const SurfaceMesh& m, double cell) {
+  for (int level = 0; level < kLevels; ++level) side_[level] = std::ldexp(cell, level);
+  levels_used_ = 0;
+  std::size_t buckets = 1024;
+  while (buckets < m.size<2>()) buckets *= 2;
+  mask_ = static_cast<Index>(buckets - 1);
+  head_.assign(buckets, kInvalidIndex);
+  pool_.clear();
+  pool_.reserve(m.size<2>() + m.size<2>() / 2);
+  faces_.assign(m.capacity<2>(), FaceRecord());
+  m.for_each<2>([&](FaceId f) {
+    FaceRecord& r = faces_[f.index];
+    for (Index u : m.vertices(f)) r.box.expand(position(m, u));
+    int level = 0;
+    r.bucket = bucket_of(r.box, level);
+    levels_used_ |= std::uint64_t(1) << level;
+    pool_.push_back({f.index, head_[r.bucket]});  // a new grid: no entry to look for first
+    head_[r.bucket] = static_cast<Index>(pool_.size() - 1);
+  });
+}
+
+void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
+  if (faces_.size() <= f.index) faces_.resize(std::max<std::size_t>(m.capacity<2>(), f.index + std::size_t(1)));
+  FaceRecord& r = faces_[f.index];
+  r.box = Aabb();
+  for (Index u : m.vertices(f)) r.box.expand(position(m, u));
+  int level = 0;
+  const Index b = bucket_of(r.box, level);
+  levels_used_ |= std::uint64_t(1) << level;
+  if (r.bucket == b) return;
+  r.bucket = b;
+  for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next)
+    if (pool_[e].face == f.index) return;  // its entry from an earlier stay in this bucket
+  pool_.push_back({f.index, head_[b]});
+  head_[b] = static_cast<Index>(pool_.size() - 1);
+}
+
+bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::vector<Index>& link,
+                      const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
+                      GuardScratch& guard_scratch) {
+  CheckScratch& s = guard_scratch.threads[0];
+  Aabb hole;
+  for (const Vec3& x : points) hole.expand(x);
+  s.near.clear();
+  grid.for_each_overlap(hole, s.buckets, [&](FaceId g, const Aabb& box) {
+    if (!has_vertex(m.vertices(g), v)) s.near.emplace_back(g, box);  // not the star the hole replaces
+  });
+  // Fan of link vertex i after the fill (its faces without v, and the new faces at it), certified
+  // lazily: 0 unknown, 1 embedded, 2 not.
+  std::array<char, 64> fan_state{};
+  auto fan_after_fill = [&](std::size_t i) {
+    if (i >= fan_state.size()) return false;
+    if (fan_state[i] == 0) {
+      s.spokes.clear();
+      mesh_spokes(m, link[i], v, s.spokes);
+      for (const auto& t : triangles)
+        for (int k = 0; k < 3; ++k)
+          if (std::size_t(t[k]) == i) {
+            const int a = t[(k + 1) % 3], b = t[(k + 2) % 3];
+            s.spokes.push_back({link[a], link[b], points[a], points[b]});
+          }
+      fan_state[i] = fan_embedded(points[i], s.spokes) ? 1 : 2;
+    }
+    return fan_state[i] == 1;
+  };
+  for (const auto& t : triangles) {
+    const Triangle names{link[t[0]], link[t[1]], link[t[2]]};
+    const std::array<Vec3, 3> p{points[t[0]], points[t[1]], points[t[2]]};
+    const Aabb box = box_of(p);
+    for (const auto& [g, g_box] : s.near) {
+      if (!g_box.overlaps(box)) continue;
+      const Triangle& tg = m.vertices(g);
+      bool certified = false;
+      for (int k = 0; k < 3 && !certified; ++k) certified = has_vertex(tg, names[k]) && fan_after_fill(t[k]);
+      if (!certified && predicates::faces_intersect(p, names, corners(m, g), tg)) return true;
+    }
+  }
+  return false;
+}
+
+bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::vector<Index>& moved,
+                              const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& gs) {
+  gs.pairs.clear();
+  if (gs.slot.size() < m.capacity<0>()) gs.slot.resize(m.capacity<0>(), kInvalidIndex);
+  for (std::size_t i = 0; i < moved.size(); ++i) gs.slot[moved[i]] = static_cast<Index>(i);
+  const std::vector<Index>& slot = gs.slot;
+  // A face with moved corners is owned by the first of them in `moved` (its smallest row); a pair of
+  // two such faces is tested once, by the owner of the one with the smaller (row, handle).
+  auto owner_row = [&](FaceId f) {
+    Index row = kInvalidIndex;
+    for (Index u : m.vertices(f)) row = std::min(row, slot[u]);
+    return row;
+  };
+  auto before = [&](Index u) -> const Vec3& { return slot[u] != kInvalidIndex ? old[slot[u]] : position(m, u); };
+  // One group: its faces (those owned by its rows), one grid query around them, the pair tests.
+  auto check_group = [&](std::size_t k, CheckScratch& s) {
+    const Index first = group_starts[k];
+    const Index end = k + 1 < group_starts.size() ? group_starts[k + 1] : static_cast<Index>(moved.size());
+    s.owned.clear();
+    Aabb region;
+    for (Index i = first; i < end; ++i)
+      m.for_each_up(VertexId(moved[i]), [&](EdgeId e) {
+        m.for_each_up(e, [&](FaceId f) {
+          if (owner_row(f) != i || std::find(s.owned.begin(), s.owned.end(), f) != s.owned.end()) return;
+          s.owned.push_back(f);
+          for (Index w : m.vertices(f)) region.expand(position(m, w));
+        });
+      });
+    if (s.owned.empty()) return;
+    s.near.clear();
+    grid.for_each_overlap(region, s.buckets, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
+    // Sorted by the low x of their boxes, so each face looks only at those that start before it ends.
+    std::sort(s.near.begin(), s.near.end(), [](const auto& a, const auto& b) {
+      return a.second.lo.x() < b.second.lo.x() || (a.second.lo.x() == b.second.lo.x() && a.first < b.first);
+    });
+    for (FaceId f : s.owned) {
+      const Index fr = owner_row(f);
+      const Triangle& tf = m.vertices(f);
+      const std::array<Vec3, 3> pf = corners(m, f);
+      const Aabb fb = box_of(pf);
+      for (const auto& [g, g_box] : s.near) {
+        if (g_box.lo.x() > fb.hi.x()) break;
+        if (g == f || !g_box.overlaps(fb)) continue;
+        const Index gr = owner_row(g);
+        if (gr < fr || (gr == fr && g < f)) continue;  // tested from g's side
+        const Triangle& tg = m.vertices(g);
+        if (shared_fan_embedded(m, tf, tg, s) || !predicates::faces_intersect(pf, tf, corners(m, g), tg)) continue;
+        const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
+        const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
+        if (!predicates::faces_intersect(bf, tf, bg, tg)) s.pairs.emplace_back(f, g);
+      }
+    }
+  };
+  const std::int64_t groups = static_cast<std::int64_t>(group_starts.size());
+  const int threads = groups >= kParallelGroups ? std::max(1, omp_get_max_threads()) : 1;
+  if (gs.threads.size() < std::size_t(threads)) gs.threads.resize(std::size_t(threads));
+  for (int t = 0; t < threads; ++t) {
+    CheckScratch& s = gs.threads[std::size_t(t)];
+    s.pairs.clear();
+    if (s.fan.size() < m.capacity<0>()) s.fan.resize(m.capacity<0>(), 0);
+  }
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 32) if (threads > 1)
+  for (std::int64_t k = 0; k < groups; ++k) check_group(static_cast<std::size_t>(k), gs.threads[std::size_t(omp_get_thread_num())]);
+  // Every pair once (each is tested by one group); sorted, so the order is the thread count's no more.
+  for (int t = 0; t < threads; ++t) {
+    CheckScratch& s = gs.threads[std::size_t(t)];
+    gs.pairs.insert(gs.pairs.end(), s.pairs.begin(), s.pairs.end());
+    for (Index w : s.fan_known) s.fan[w] = 0;
+    s.fan_known.clear();
+  }
+  std::sort(gs.pairs.begin(), gs.pairs.end());
+  for (Index u : moved) gs.slot[u] = kInvalidIndex;
+  return !gs.pairs.empty();
+}
+
+}  // namespace gamer::coarsen_detail
