@@ -4,5 +4,7 @@ foreach(src ${GAMER_BENCH_SOURCES})
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
   target_link_libraries(${name} PRIVATE gamer::core)
+  # Shared with the tests: the conditioning recipe of the pipeline tables (tests/cpp/cell_pipeline.h).
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests/cpp")
   gamer_warnings(${name})
 endforeach()

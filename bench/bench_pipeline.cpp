@@ -8,11 +8,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "gamer/coarsen.h"
 #include "gamer/geometry.h"
 #include "gamer/io.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/smooth.h"
+
+#include "cell_pipeline.h"  // tests/cpp: the recipe the pipeline tests hold the meshes to
 
 using namespace gamer;
 
@@ -38,14 +37,7 @@ int main(int argc, char** argv) {
     const SmallAngleFaces s0 = small_angle_faces(m);
     const double vol0 = signed_volume(m);
     const auto t0 = std::chrono::steady_clock::now();
-    SmoothOptions s10;
-    s10.iterations = 10;
-    smooth_surface(m, s10);
-    CoarsenDenseOptions cd;
-    cd.iterations = 3;
-    coarsen_dense(m, cd);
-    smooth_surface(m, s10);
-    normal_smooth(m);
+    gamer::testing::run_cell_pipeline(m);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const AngleRange a1 = angle_range_degrees(m);
     const SmallAngleFaces s1 = small_angle_faces(m);

@@ -9,13 +9,12 @@
 #include <cstdlib>
 #include <string>
 
-#include "gamer/coarsen.h"
 #include "gamer/geometry.h"
 #include "gamer/intersections.h"
 #include "gamer/io.h"
-#include "gamer/normal_smooth.h"
 #include "gamer/repair_intersections.h"
-#include "gamer/smooth.h"
+
+#include "cell_pipeline.h"  // tests/cpp: the recipe the pipeline tests hold the meshes to
 
 using namespace gamer;
 
@@ -37,14 +36,7 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const RepairIntersectionsStats s = repair_self_intersections(m, o);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      SmoothOptions s10;
-      s10.iterations = 10;
-      smooth_surface(m, s10);
-      CoarsenDenseOptions cd;
-      cd.iterations = 3;
-      coarsen_dense(m, cd);
-      smooth_surface(m, s10);
-      normal_smooth(m);
+      gamer::testing::run_cell_pipeline(m);
       const std::string pleats = pleat_angle > 0 ? std::to_string(s.pleat_faces_before) + " → " +
                                                        std::to_string(s.pleat_faces_after)
                                                  : "not cut";

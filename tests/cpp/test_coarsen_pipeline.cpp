@@ -24,8 +24,7 @@
 #include "gamer/coarsen.h"
 #include "gamer/geometry.h"
 #include "gamer/io.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/smooth.h"
+#include "cell_pipeline.h"
 #include "mesh_checks.h"
 
 namespace gamer {
@@ -60,15 +59,8 @@ TEST_P(Pipeline, SmoothCoarsenSmoothNormalSmoothKeepsVolumeAndRaisesAnglesTo15) 
     EXPECT_GT(small_angle_faces(m, 180.0).at_pleat, 0u) << "no pleat in the input";
   }
 
-  SmoothOptions s10;
-  s10.iterations = 10;
-  smooth_surface(m, s10);
-  CoarsenDenseOptions cd;
-  cd.iterations = 3;
-  const CoarsenStats cs = coarsen_dense(m, cd);
+  const CoarsenStats cs = testing::run_cell_pipeline(m);
   EXPECT_GE(cs.min_angle_after_deg + 1e-9, std::min(15.0, cs.min_angle_before_deg));
-  smooth_surface(m, s10);
-  normal_smooth(m);
 
   testing::expect_topology_kept(m, topo);
   const double vol1 = signed_volume(m);

@@ -10,14 +10,12 @@
 #include <limits>
 #include <string>
 
-#include "gamer/coarsen.h"
 #include "gamer/geometry.h"
 #include "gamer/intersections.h"
 #include "gamer/io.h"
-#include "gamer/normal_smooth.h"
 #include "gamer/refine.h"
 #include "gamer/repair_intersections.h"
-#include "gamer/smooth.h"
+#include "cell_pipeline.h"
 #include "mesh_checks.h"
 
 namespace gamer {
@@ -252,14 +250,7 @@ TEST_P(RepairReal, NoIntersectionLeftAndThePipelineThenKeepsEveryAngleAbove15) {
 
   // The pipeline of test_coarsen_pipeline.cpp.
   const double vol1 = signed_volume(m);
-  SmoothOptions s10;
-  s10.iterations = 10;
-  smooth_surface(m, s10);
-  CoarsenDenseOptions cd;
-  cd.iterations = 3;
-  coarsen_dense(m, cd);
-  smooth_surface(m, s10);
-  normal_smooth(m);
+  testing::run_cell_pipeline(m);
   EXPECT_NO_THROW(m.validate());
   EXPECT_GE(min_face_angle_deg(m), 15.0);
   EXPECT_EQ(small_angle_faces(m).below, 0u);
