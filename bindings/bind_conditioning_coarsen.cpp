@@ -13,6 +13,7 @@
 #include "gamer/coarsen.h"
 #include "gamer/fill_holes.h"
 #include "python_progress.h"
+#include "without_gil.h"
 
 namespace py = pybind11;
 
@@ -107,12 +108,7 @@ py::dict run_coarsen(SurfaceMesh& mesh, Options o, const std::optional<py::array
   std::vector<bool> by_handle;
   if (mask) by_handle = mask_by_handle(mesh, *mask);
   o.progress = python_progress(progress);
-  CoarsenStats s;
-  {
-    py::gil_scoped_release release;
-    s = fn(mesh, o, mask ? &by_handle : nullptr);
-  }
-  return coarsen_dict(mesh, s);
+  return coarsen_dict(mesh, without_gil([&] { return fn(mesh, o, mask ? &by_handle : nullptr); }));
 }
 
 }  // namespace
@@ -189,12 +185,7 @@ void bind_coarsening(py::module_& m) {
   }, py::arg("mesh"), py::arg("options"), py::arg("mask") = py::none(), py::arg("progress") = py::none());
   m.def("_fill_holes", [](SurfaceMesh& mesh, FillHolesOptions o, const ProgressArg& progress) {
     o.progress = python_progress(progress);
-    FillHolesStats s;
-    {
-      py::gil_scoped_release release;
-      s = fill_holes(mesh, o);
-    }
-    return fill_dict(mesh, s);
+    return fill_dict(mesh, without_gil([&] { return fill_holes(mesh, o); }));
   }, py::arg("mesh"), py::arg("options"), py::arg("progress") = py::none());
 }
 

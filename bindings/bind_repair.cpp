@@ -7,6 +7,7 @@
 #include "bind.h"
 #include "gamer/repair_intersections.h"
 #include "python_progress.h"
+#include "without_gil.h"
 
 namespace py = pybind11;
 
@@ -64,12 +65,7 @@ void bind_repair(py::module_& m) {
                      "Largest hole fill_holes may fill (100000); a larger one makes the repair fail.");
   m.def("_repair_self_intersections", [](SurfaceMesh& mesh, RepairIntersectionsOptions o, const ProgressArg& progress) {
     o.progress = python_progress(progress);
-    RepairIntersectionsStats s;
-    {
-      py::gil_scoped_release release;
-      s = repair_self_intersections(mesh, o);
-    }
-    return repair_dict(mesh, s);
+    return repair_dict(mesh, without_gil([&] { return repair_self_intersections(mesh, o); }));
   }, py::arg("mesh"), py::arg("options"), py::arg("progress") = py::none());
 }
 
