@@ -11,13 +11,11 @@
 #include <string>
 
 #include "gamer/io.h"
+#include "test_data.h"
 
 namespace gamer::io_test {
 
-inline std::string data_dir() {
-  const char* env = std::getenv("GAMER_DATA_DIR");
-  return env ? env : GAMER_DATA_DIR;
-}
+using gamer::testing::data_dir;
 
 // A file in this process's own temporary directory, removed when the test program exits.
 inline std::string temp_path(const std::string& leaf) {

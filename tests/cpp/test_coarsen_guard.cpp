@@ -24,14 +24,12 @@
 #include "gamer/io.h"
 #include "gamer/primitives.h"
 #include "gamer/smooth.h"
+#include "test_data.h"
 
 namespace gamer {
 namespace {
 
-std::string data_path(const std::string& rel) {
-  const char* env = std::getenv("GAMER_DATA_DIR");
-  return std::string(env ? env : GAMER_DATA_DIR) + "/" + rel;
-}
+using gamer::testing::data_path;
 
 // Self-intersecting pairs after every pass of a coarsen_dense call (the progress callback runs before
 // each pass and once at the end, so entry k > 0 is the count after pass k).

@@ -26,14 +26,12 @@
 #include "gamer/io.h"
 #include "cell_pipeline.h"
 #include "mesh_checks.h"
+#include "test_data.h"
 
 namespace gamer {
 namespace {
 
-std::string data_path(const std::string& rel) {
-  const char* env = std::getenv("GAMER_DATA_DIR");
-  return std::string(env ? env : GAMER_DATA_DIR) + "/" + rel;
-}
+using gamer::testing::data_path;
 
 struct Case {
   const char* path;

@@ -17,14 +17,12 @@
 #include "gamer/repair_intersections.h"
 #include "cell_pipeline.h"
 #include "mesh_checks.h"
+#include "test_data.h"
 
 namespace gamer {
 namespace {
 
-std::string data_path(const std::string& rel) {
-  const char* env = std::getenv("GAMER_DATA_DIR");
-  return std::string(env ? env : GAMER_DATA_DIR) + "/" + rel;
-}
+using gamer::testing::data_path;
 
 // Unit icosphere (level 3) whose vertex farthest along `dir` is moved to -1.3 * dir: its fan
 // passes through the far side of the sphere. Faces with centroid z > 0 get marker 1, the others 2.

@@ -12,16 +12,14 @@
 #include "gamer/primitives.h"
 #include "gamer/smooth.h"
 #include "mesh_checks.h"
+#include "test_data.h"
 
 using namespace gamer;
 using namespace gamer::testing;
 
 namespace {
 
-std::string data_dir() {
-  const char* env = std::getenv("GAMER_DATA_DIR");
-  return env ? env : GAMER_DATA_DIR;
-}
+using gamer::testing::data_dir;
 
 // Faces whose area vector points towards the centre of a sphere around the origin.
 int inward_faces(const SurfaceMesh& m) {

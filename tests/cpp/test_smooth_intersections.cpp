@@ -14,15 +14,13 @@
 #include "gamer/io.h"
 #include "gamer/primitives.h"
 #include "gamer/smooth.h"
+#include "test_data.h"
 
 using namespace gamer;
 
 namespace {
 
-std::string data_dir() {
-  const char* env = std::getenv("GAMER_DATA_DIR");
-  return env ? env : GAMER_DATA_DIR;
-}
+using gamer::testing::data_dir;
 
 SmoothStats smoothed(SurfaceMesh& m, int iterations, bool guard) {
   SmoothOptions o;
