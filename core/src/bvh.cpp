@@ -28,13 +28,13 @@ std::uint64_t spread_bits(std::uint64_t x) {
 }
 
 // Morton (Z-order) codes of the box centres, 21 bits per axis over the centres' bounding box.
-std::vector<std::uint64_t> morton_codes(const std::vector<Aabb>& boxes) {
+LargeVector<std::uint64_t> morton_codes(const LargeVector<Aabb>& boxes) {
   Aabb bounds;
   for (const Aabb& b : boxes) bounds.expand(b.center());
   const Vec3 extent = bounds.hi - bounds.lo;
   Vec3 scale;
   for (int k = 0; k < 3; ++k) scale[k] = extent[k] > 0 ? double((1u << 21) - 1) / extent[k] : 0.0;
-  std::vector<std::uint64_t> codes(boxes.size());
+  LargeVector<std::uint64_t> codes(boxes.size());
   const std::int64_t n = static_cast<std::int64_t>(boxes.size());
 #pragma omp parallel for schedule(static) if (n > std::int64_t(kParallelBuildMin))
   for (std::int64_t i = 0; i < n; ++i) {
@@ -47,10 +47,10 @@ std::vector<std::uint64_t> morton_codes(const std::vector<Aabb>& boxes) {
 
 // Sorts items (0..n-1 on entry) by code: a stable least-significant-digit radix sort, so equal codes
 // stay in item order and the tree does not depend on anything but the boxes. codes comes back sorted.
-void radix_sort(std::vector<std::uint64_t>& codes, std::vector<Index>& items) {
+void radix_sort(LargeVector<std::uint64_t>& codes, LargeVector<Index>& items) {
   constexpr int kBits = 11, kBuckets = 1 << kBits;
-  std::vector<std::uint64_t> codes_tmp(codes.size());
-  std::vector<Index> items_tmp(items.size());
+  LargeVector<std::uint64_t> codes_tmp(codes.size());
+  LargeVector<Index> items_tmp(items.size());
   for (int shift = 0; shift < 63; shift += kBits) {
     std::array<std::size_t, kBuckets + 1> start{};
     for (std::uint64_t c : codes) ++start[((c >> shift) & (kBuckets - 1)) + 1];
@@ -70,11 +70,11 @@ void radix_sort(std::vector<std::uint64_t>& codes, std::vector<Index>& items) {
 // its codes differ changes (an octree-like cut through the middle of its cell), or in half when all
 // its codes are equal.
 struct Builder {
-  const std::vector<Aabb>& boxes;
-  const std::vector<Index>& items;
-  const std::vector<std::uint64_t>& codes;  // codes[k]: code of items[k]
+  const LargeVector<Aabb>& boxes;
+  const LargeVector<Index>& items;
+  const LargeVector<std::uint64_t>& codes;  // codes[k]: code of items[k]
   Index leaf_size;
-  std::vector<Bvh::Node> nodes;
+  LargeVector<Bvh::Node> nodes;
 
   Index split(Index first, Index count) const {
     const std::uint64_t a = codes[first], b = codes[first + count - 1];
@@ -109,7 +109,7 @@ struct Builder {
   }
 
   // Moves another builder's subtree to the end of this one's nodes (its child links shifted).
-  Index append(const std::vector<Bvh::Node>& sub) {
+  Index append(const LargeVector<Bvh::Node>& sub) {
     const Index offset = static_cast<Index>(nodes.size());
     for (Bvh::Node n : sub) {
       if (!n.leaf()) n.right += offset;
@@ -121,7 +121,7 @@ struct Builder {
 
 }  // namespace
 
-void Bvh::build(std::vector<Aabb> item_boxes, int leaf_size) {
+void Bvh::build(LargeVector<Aabb> item_boxes, int leaf_size) {
   boxes_ = std::move(item_boxes);
   nodes_.clear();
   parent_.clear();
@@ -129,7 +129,7 @@ void Bvh::build(std::vector<Aabb> item_boxes, int leaf_size) {
   items_.resize(boxes_.size());
   std::iota(items_.begin(), items_.end(), Index(0));
   if (boxes_.empty()) return;
-  std::vector<std::uint64_t> codes = morton_codes(boxes_);
+  LargeVector<std::uint64_t> codes = morton_codes(boxes_);
   radix_sort(codes, items_);
   const Index size = static_cast<Index>(std::max(1, leaf_size)), n = static_cast<Index>(boxes_.size());
   // Leaves hold leaf_size / 2 items on average on surface meshes; a short reserve only costs a copy.
@@ -175,7 +175,7 @@ void Bvh::link_parents() {
   }
 }
 
-void Bvh::refit(const std::vector<Aabb>& boxes) {
+void Bvh::refit(const LargeVector<Aabb>& boxes) {
   if (boxes.size() != boxes_.size())
     throw MeshError("Bvh::refit: " + std::to_string(boxes.size()) + " boxes for a tree over " +
                     std::to_string(boxes_.size()) + " items");

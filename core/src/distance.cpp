@@ -92,7 +92,7 @@ Aabb bounds(const SurfaceArrays& s) {
 SurfaceDistanceIndex::SurfaceDistanceIndex(const SurfaceArrays& surface)
     : vertices_(surface.vertices), faces_(surface.faces) {
   check_surface(surface, "B");
-  std::vector<Aabb> boxes(faces_.size());
+  LargeVector<Aabb> boxes(faces_.size());
   for (std::size_t f = 0; f < faces_.size(); ++f)
     for (Index v : faces_[f]) boxes[f].expand(vertices_[v]);
   bvh_.build(boxes);

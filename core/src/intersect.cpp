@@ -206,7 +206,7 @@ std::vector<FacePair> intersecting_face_pairs(const SurfaceArrays& arrays, const
   const auto& F = arrays.faces;
   const std::size_t n = F.size();
   const double tol = options.tolerance, tol2 = tol * tol;
-  std::vector<Aabb> boxes(n);
+  LargeVector<Aabb> boxes(n);
   std::vector<std::uint8_t> degenerate(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t f = 0; f < static_cast<std::ptrdiff_t>(n); ++f) {
@@ -280,7 +280,7 @@ std::vector<std::pair<Index, Index>> self_intersections_brute_force(const Surfac
   const auto& F = arrays.faces;
   std::vector<std::pair<Index, Index>> out;
   std::vector<std::uint8_t> degenerate(F.size());
-  std::vector<Aabb> boxes(F.size());
+  LargeVector<Aabb> boxes(F.size());
   for (std::size_t f = 0; f < F.size(); ++f) {
     degenerate[f] = triangle_degenerate(V[F[f][0]], V[F[f][1]], V[F[f][2]]);
     boxes[f] = face_box(V, F[f]);

@@ -60,7 +60,7 @@ void MoveGuard::index_faces(const SurfaceMesh& m) {
     item_of_[f.index] = static_cast<Index>(faces_.size());
     faces_.push_back(f.index);
   });
-  std::vector<Aabb> boxes(faces_.size());
+  LargeVector<Aabb> boxes(faces_.size());
   const std::int64_t n = static_cast<std::int64_t>(faces_.size());
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) boxes[i] = face_box(m, faces_[i]);
@@ -143,23 +143,23 @@ void MoveGuard::flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2) {
   bvh_.grow(i2, quad);
 }
 
-void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const {
+void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const {
   m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { out.push_back(f.index); }); });
 }
 
-std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, const std::vector<Vec3>& old) {
+std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old) {
   const std::size_t nv = m.capacity<0>();
   if (clearance_.size() < nv) {  // vertices added since the guard was made: measured when they move
     clearance_.resize(nv, 0.0);
     drift_.resize(nv, 0.0);
   }
   // Per-handle scratch kept between steps (sized once, reset below only where it was set).
-  std::vector<Index>& slot = slot_;  // vertex handle -> row of `moved`
+  LargeVector<Index>& slot = slot_;  // vertex handle -> row of `moved`
   slot.resize(nv, kInvalidIndex);
   // Per-step scratch lives in the guard: fresh memory costs a page fault per 4 KiB on first touch.
-  std::vector<double>& step = step_;
+  LargeVector<double>& step = step_;
   step.resize(moved.size());
-  std::vector<Index>& remeasure = remeasure_;  // rows of `moved`
+  LargeVector<Index>& remeasure = remeasure_;  // rows of `moved`
   remeasure.clear();
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
@@ -179,8 +179,8 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     drift_[v] = 0;
   }
   refit(m);
-  std::vector<Index>& tested = tested_;
-  std::vector<Index>& check = check_;
+  LargeVector<Index>& tested = tested_;
+  LargeVector<Index>& check = check_;
   tested.clear();
   check.clear();
   for (std::size_t i = 0; i < moved.size(); ++i) {
@@ -192,20 +192,20 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const std::vector<Index>& moved, c
     }
   }
   // Per row: how often the move was halved (kHalvings + 1: put back), and in which round last.
-  std::vector<std::uint8_t>& shortened = shortened_;
-  std::vector<std::uint32_t>& shortened_in = shortened_in_;
-  std::vector<Vec3>& full = full_;
+  LargeVector<std::uint8_t>& shortened = shortened_;
+  LargeVector<std::uint32_t>& shortened_in = shortened_in_;
+  LargeVector<Vec3>& full = full_;
   shortened.assign(moved.size(), 0);
   shortened_in.assign(moved.size(), 0);
   full.resize(moved.size());
   for (std::size_t i = 0; i < moved.size(); ++i) full[i] = position(m, moved[i]);
-  std::vector<char>& in_check = in_check_;
+  LargeVector<char>& in_check = in_check_;
   in_check.resize(m.capacity<2>(), 0);
   // A vertex with a face that met another before the step (a tangled input) keeps its move: the
   // guard keeps clean parts clean but does not freeze the smoothing of a tangle. Known lazily.
-  std::vector<char>& tangle_state = tangle_state_;  // 0 unknown, 1 tangled, 2 not
+  LargeVector<char>& tangle_state = tangle_state_;  // 0 unknown, 1 tangled, 2 not
   tangle_state.resize(nv, 0);
-  std::vector<Index> star, looked_at;
+  LargeVector<Index> star, looked_at;
   auto tangled = [&](Index v) {
     if (tangle_state[v] == 0) {
       looked_at.push_back(v);

@@ -54,7 +54,7 @@ class MoveGuard {
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
   // step (same order); m holds the new positions. Shortens or puts back moves as described above
   // and returns how many vertices had their move shortened or put back.
-  std::size_t settle(SurfaceMesh& m, const std::vector<Index>& moved, const std::vector<Vec3>& old);
+  std::size_t settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old);
 
  private:
   void index_faces(const SurfaceMesh& m);
@@ -68,23 +68,23 @@ class MoveGuard {
   // boxes of the positions pos() gives.
   template <class Position>
   double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach) const;
-  void incident_faces(const SurfaceMesh& m, Index v, std::vector<Index>& out) const;
+  void incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const;
 
   Bvh bvh_;                     // over the live faces, item boxes at the last refit (or grown since)
-  std::vector<Index> faces_;    // BVH item -> face handle
-  std::vector<Index> item_of_;  // face handle -> BVH item
-  std::vector<double> clearance_, drift_;  // per vertex handle
+  LargeVector<Index> faces_;    // BVH item -> face handle
+  LargeVector<Index> item_of_;  // face handle -> BVH item
+  LargeVector<double> clearance_, drift_;  // per vertex handle
   // settle's scratch, all entries back at their reset value between calls: vertex handle -> row
   // of `moved` (kInvalidIndex), face handle -> in the current check list (0), vertex handle ->
   // tangle state (0, unknown).
-  std::vector<Index> slot_;
-  std::vector<char> in_check_, tangle_state_;
+  LargeVector<Index> slot_;
+  LargeVector<char> in_check_, tangle_state_;
   // Per row of `moved`: move length, halvings so far, the round of the last one, the whole move.
-  std::vector<double> step_;
-  std::vector<std::uint8_t> shortened_;
-  std::vector<std::uint32_t> shortened_in_;
-  std::vector<Vec3> full_;
-  std::vector<Index> remeasure_, tested_, check_;
+  LargeVector<double> step_;
+  LargeVector<std::uint8_t> shortened_;
+  LargeVector<std::uint32_t> shortened_in_;
+  LargeVector<Vec3> full_;
+  LargeVector<Index> remeasure_, tested_, check_;
 };
 
 }  // namespace gamer::smooth_detail

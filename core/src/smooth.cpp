@@ -82,7 +82,7 @@ void check_rings(int rings, const char* where) {
     throw MeshError(std::string(where) + ": rings must be in 1..5, got " + std::to_string(rings));
 }
 
-void face_normals(const SurfaceMesh& m, std::vector<Vec3>& normals) {
+void face_normals(const SurfaceMesh& m, LargeVector<Vec3>& normals) {
   const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
   normals.resize(static_cast<std::size_t>(nf));
 #pragma omp parallel for schedule(static) if (nf > kParallelMin)
@@ -145,7 +145,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
           for (Index v : mesh.vertices(e)) ridge[v] = 1;
       });
     }
-    std::vector<Index> movable;
+    LargeVector<Index> movable;
     mesh.for_each<0>([&](VertexId v) {
       if (ridge[v.index]) ++stats.ridge_vertices;
       const bool selected = !mask || (*mask)[v.index];
@@ -157,11 +157,11 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
 
     const int threads = omp_get_max_threads();
     std::vector<StampStore> stamps(static_cast<std::size_t>(threads));
-    std::vector<Vec3> normals, umbrellas, moved(movable.size());
-    std::vector<char> ok(movable.size()), ever_moved(nv, 0);
+    LargeVector<Vec3> normals, umbrellas, moved(movable.size());
+    LargeVector<char> ok(movable.size()), ever_moved(nv, 0);
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
-    std::vector<Index> step_vertices;
-    std::vector<Vec3> step_old;
+    LargeVector<Index> step_vertices;
+    LargeVector<Vec3> step_old;
     std::optional<MoveGuard> guard;
     flip_detail::FlipHooks hooks;
     if (options.guard_intersections) {

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "gamer/geometry.h"
+#include "gamer/large_vector.h"
 #include "gamer/surface_mesh.h"
 
 namespace gamer::smooth_detail {
@@ -22,7 +23,7 @@ constexpr std::int64_t kParallelMin = 4096;
 // Visit marks over vertex and face handles sharing one counter: next() starts a new visit,
 // insert_*() is true the first time a handle is seen in it.
 struct StampStore {
-  std::vector<Index> vertex, face;
+  LargeVector<Index> vertex, face;
   Index current = 0;
   void next(std::size_t n_vertices, std::size_t n_faces) {
     if (vertex.size() < n_vertices) vertex.resize(n_vertices, 0);
@@ -47,8 +48,8 @@ struct StampStore {
 
 // Vertex -> incident faces in CSR form, faces of a vertex in increasing handle order.
 struct VertexFaces {
-  std::vector<Index> offset;  // capacity<0>() + 1
-  std::vector<Index> face;
+  LargeVector<Index> offset;  // capacity<0>() + 1
+  LargeVector<Index> face;
   void build(const SurfaceMesh& m) {
     const std::size_t nv = m.capacity<0>();
     offset.assign(nv + 1, 0);
@@ -57,7 +58,7 @@ struct VertexFaces {
     });
     for (std::size_t v = 0; v < nv; ++v) offset[v + 1] += offset[v];
     face.resize(offset[nv]);
-    std::vector<Index> fill(offset.begin(), offset.end() - 1);
+    LargeVector<Index> fill(offset.begin(), offset.end() - 1);
     m.for_each<2>([&](FaceId f) {
       for (Index v : m.vertices(f)) face[fill[v]++] = f.index;
     });
@@ -161,8 +162,8 @@ struct MoveScratch {
 // Adjacency through the CSR and precomputed unit face normals.
 struct CsrSource {
   const VertexFaces* vf;
-  const std::vector<Vec3>* normals;
-  const std::vector<Vec3>* umbrellas;  // umbrella_vector() of every vertex slot
+  const LargeVector<Vec3>* normals;
+  const LargeVector<Vec3>* umbrellas;  // umbrella_vector() of every vertex slot
   template <class F>
   void for_each_face(const SurfaceMesh&, Index v, F&& f) const {
     for (const Index* p = vf->begin(v); p != vf->end(v); ++p) f(*p);
@@ -275,7 +276,8 @@ inline double max_corner_cos(double a2, double b2, double c2) {
 }
 
 // Largest corner cosine (smallest angle) over the faces of v (deduplicated list) with v placed at x.
-inline double local_max_cos(const SurfaceMesh& m, Index v, const Vec3& x, const std::vector<Index>& faces) {
+template <class FaceList>
+double local_max_cos(const SurfaceMesh& m, Index v, const Vec3& x, const FaceList& faces) {
   double worst = -1;
   for (Index f : faces) {
     Index a, b;

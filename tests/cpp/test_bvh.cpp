@@ -13,10 +13,10 @@ using namespace gamer;
 
 namespace {
 
-std::vector<Aabb> random_boxes(std::size_t n, unsigned seed) {
+LargeVector<Aabb> random_boxes(std::size_t n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> at(0, 100), size(0, 1);
-  std::vector<Aabb> boxes(n);
+  LargeVector<Aabb> boxes(n);
   for (Aabb& b : boxes) {
     const Vec3 lo(at(rng), at(rng), at(rng));
     b.expand(lo);
@@ -25,7 +25,7 @@ std::vector<Aabb> random_boxes(std::size_t n, unsigned seed) {
   return boxes;
 }
 
-Bvh built_with_threads(const std::vector<Aabb>& boxes, int threads) {
+Bvh built_with_threads(const LargeVector<Aabb>& boxes, int threads) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   Bvh tree(boxes, 8);
@@ -36,7 +36,7 @@ Bvh built_with_threads(const std::vector<Aabb>& boxes, int threads) {
 }  // namespace
 
 TEST(Bvh, LargeBuildIsIndependentOfThreadsAndExact) {
-  const std::vector<Aabb> boxes = random_boxes(30000, 3);  // above the parallel build threshold
+  const LargeVector<Aabb> boxes = random_boxes(30000, 3);  // above the parallel build threshold
   const Bvh one = built_with_threads(boxes, 1), two = built_with_threads(boxes, 2);
   ASSERT_EQ(one.items(), two.items());
   ASSERT_EQ(one.nodes().size(), two.nodes().size());
@@ -86,7 +86,7 @@ int depth(const Bvh& tree, Index node = 0) {
 TEST(Bvh, ClusteredAndCoincidentBoxesKeepTheTreeShallow) {
   // Boxes at one point (equal Morton codes: split in halves) plus a geometric cluster, whose octree
   // cuts go down one level per halving of its cell: the query stacks (128 entries) must suffice.
-  std::vector<Aabb> boxes;
+  LargeVector<Aabb> boxes;
   for (int i = 0; i < 5000; ++i) boxes.push_back(Aabb{Vec3::Zero(), Vec3::Zero()});
   for (int i = 0; i < 60; ++i) {
     const Vec3 p = Vec3::Constant(std::ldexp(1.0, -i));
@@ -101,7 +101,7 @@ TEST(Bvh, ClusteredAndCoincidentBoxesKeepTheTreeShallow) {
 }
 
 TEST(Bvh, GrowMakesAMovedItemFindableWithoutARefit) {
-  const std::vector<Aabb> boxes = random_boxes(30000, 5);
+  const LargeVector<Aabb> boxes = random_boxes(30000, 5);
   Bvh tree(boxes, 8);
   const Aabb far{Vec3::Constant(500), Vec3::Constant(501)};  // outside every box and node
   auto found_far = [&] {

@@ -122,7 +122,7 @@ TEST(BvhRefit, QueriesAfterRefitMatchBruteForce) {
   std::mt19937 gen(5);
   std::uniform_real_distribution<double> u(0, 10);
   auto random_boxes = [&] {
-    std::vector<Aabb> boxes(200);
+    LargeVector<Aabb> boxes(200);
     for (Aabb& b : boxes) {
       const Vec3 c(u(gen), u(gen), u(gen));
       b.expand(c);
@@ -131,7 +131,7 @@ TEST(BvhRefit, QueriesAfterRefitMatchBruteForce) {
     return boxes;
   };
   Bvh bvh(random_boxes());
-  const std::vector<Aabb> moved = random_boxes();  // every box somewhere else: worst case for the tree
+  const LargeVector<Aabb> moved = random_boxes();  // every box somewhere else: worst case for the tree
   bvh.refit(moved);
   for (int q = 0; q < 50; ++q) {
     Aabb query;
@@ -148,9 +148,9 @@ TEST(BvhRefit, QueriesAfterRefitMatchBruteForce) {
 }
 
 TEST(BvhRefit, WrongNumberOfBoxesThrows) {
-  Bvh bvh(std::vector<Aabb>(3, Aabb{Vec3::Zero(), Vec3::Ones()}));
+  Bvh bvh(LargeVector<Aabb>(3, Aabb{Vec3::Zero(), Vec3::Ones()}));
   try {
-    bvh.refit(std::vector<Aabb>(2));
+    bvh.refit(LargeVector<Aabb>(2));
     FAIL() << "no throw";
   } catch (const MeshError& e) {
     EXPECT_NE(std::string(e.what()).find("2 boxes for a tree over 3 items"), std::string::npos) << e.what();
@@ -159,7 +159,7 @@ TEST(BvhRefit, WrongNumberOfBoxesThrows) {
 
 TEST(BvhNearest, BoundedSearchFindsOnlyNearerItems) {
   // Unit boxes at x = 0, 10, 20: from (4, 0.5, 0.5) the nearest is item 0 at distance 3.
-  std::vector<Aabb> boxes;
+  LargeVector<Aabb> boxes;
   for (int i = 0; i < 3; ++i) boxes.push_back(Aabb{Vec3(10.0 * i, 0, 0), Vec3(10.0 * i + 1, 1, 1)});
   const Bvh bvh(boxes);
   const Vec3 p(4, 0.5, 0.5);

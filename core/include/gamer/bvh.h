@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "gamer/large_vector.h"
 #include "gamer/types.h"
 
 namespace gamer {
@@ -52,11 +53,11 @@ class Bvh {
   Bvh() = default;
   // Builds over boxes[i] (item i). leaf_size: most items in a leaf. Pass the boxes as an rvalue
   // when the caller has no further use for them: the tree keeps them without a copy.
-  explicit Bvh(std::vector<Aabb> boxes, int leaf_size = 4) { build(std::move(boxes), leaf_size); }
-  void build(std::vector<Aabb> boxes, int leaf_size = 4);
+  explicit Bvh(LargeVector<Aabb> boxes, int leaf_size = 4) { build(std::move(boxes), leaf_size); }
+  void build(LargeVector<Aabb> boxes, int leaf_size = 4);
   // Replaces the item boxes (same number of items) and recomputes every node box, keeping the tree:
   // O(n), for items that moved a little (queries stay exact, only their speed depends on how far).
-  void refit(const std::vector<Aabb>& boxes);
+  void refit(const LargeVector<Aabb>& boxes);
   // The same in place, for owners that change some boxes: set_box, then refit() before the next query.
   void set_box(Index item, const Aabb& box) { boxes_[item] = box; }
   const Aabb& box(Index item) const { return boxes_[item]; }
@@ -66,8 +67,8 @@ class Bvh {
   // item that changed between two refits (queries stay exact; the tree gets a little looser).
   void grow(Index item, const Aabb& box);
 
-  const std::vector<Node>& nodes() const { return nodes_; }
-  const std::vector<Index>& items() const { return items_; }
+  const LargeVector<Node>& nodes() const { return nodes_; }
+  const LargeVector<Index>& items() const { return items_; }
   bool empty() const { return nodes_.empty(); }
 
   // Calls f(item) for every item whose box overlaps `query` (closed boxes).
@@ -130,11 +131,11 @@ class Bvh {
   }
 
  private:
-  std::vector<Node> nodes_;
-  std::vector<Index> items_;
-  std::vector<Aabb> boxes_;
+  LargeVector<Node> nodes_;
+  LargeVector<Index> items_;
+  LargeVector<Aabb> boxes_;
   // Made by the first grow(), so trees that are only queried do not pay for them.
-  std::vector<Index> parent_, leaf_of_;  // node -> parent (kInvalidIndex at the root), item -> leaf
+  LargeVector<Index> parent_, leaf_of_;  // node -> parent (kInvalidIndex at the root), item -> leaf
   void link_parents();
 };
 

@@ -28,6 +28,8 @@
 #include <utility>
 #include <vector>
 
+#include "gamer/large_vector.h"
+
 #include "gamer/error.h"
 #include "gamer/types.h"
 
@@ -333,11 +335,11 @@ class SimplicialComplex {
   // ---------------------------------------------------------------- storage
   template <int K>
   struct Store {
-    std::vector<Names<K>> verts;                 // K >= 1
-    std::vector<Names<K>> facets;                // K >= 2 (edges use verts)
-    std::vector<Names<K>> next_up;               // K >= 1: next coface slot of facet i
-    std::vector<Index> first_up;                 // K < Dim: first coface slot, kInvalidIndex if none
-    std::vector<std::uint8_t> live;              // K == 0 only; other levels mark dead by verts[0]
+    LargeVector<Names<K>> verts;                 // K >= 1
+    LargeVector<Names<K>> facets;                // K >= 2 (edges use verts)
+    LargeVector<Names<K>> next_up;               // K >= 1: next coface slot of facet i
+    LargeVector<Index> first_up;                 // K < Dim: first coface slot, kInvalidIndex if none
+    LargeVector<std::uint8_t> live;              // K == 0 only; other levels mark dead by verts[0]
     std::vector<Index> free_list;
     std::size_t count = 0;
 
@@ -351,7 +353,7 @@ class SimplicialComplex {
   static auto make_stores(std::index_sequence<I...>) -> std::tuple<Store<static_cast<int>(I)>...>;
   template <std::size_t... I>
   static auto make_data(std::index_sequence<I...>)
-      -> std::tuple<std::vector<Data<static_cast<int>(I)>>...>;
+      -> std::tuple<LargeVector<Data<static_cast<int>(I)>>...>;
   using Stores = decltype(make_stores(std::make_index_sequence<Dim + 1>()));
   using DataVectors = decltype(make_data(std::make_index_sequence<Dim + 1>()));
 
