@@ -199,14 +199,17 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
       }
       const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
       const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
-      const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
-      const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
       auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
       const int excess_change =
           2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
       // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
-      // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines.
-      if (cos_after >= cos_before && excess_change >= 0) continue;
+      // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines (and
+      // told by the cosines' keys, without square roots).
+      if (excess_change >= 0 && std::max(max_corner_cos_key(pn2, ap2, an2), max_corner_cos_key(bp2, pn2, bn2)) >=
+                                    std::max(max_corner_cos_key(bp2, ap2, ab2), max_corner_cos_key(an2, bn2, ab2)))
+        continue;
+      const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
+      const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
       // Never fold: each new face must face the way of the old pair.
       const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
       const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);

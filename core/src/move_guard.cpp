@@ -268,7 +268,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
             // smoother checked only the whole move): else it is put back.
             star.clear();
             incident_faces(m, v, star);
-            if (local_max_cos(m, v, old[i] + kept * (full[i] - old[i]), star) > local_max_cos(m, v, old[i], star) + 1e-12) {
+            if (local_angle_key(m, v, old[i] + kept * (full[i] - old[i]), star) > local_angle_key(m, v, old[i], star) + 1e-12) {
               kept = 0;
               shortened[i] = kHalvings + 1;
             }

@@ -156,6 +156,7 @@ struct MoveScratch {
   std::vector<NeighbourEntry> table;
   std::vector<Index> seen, ring, faces, queue;
   std::vector<char> reached;
+  std::vector<Vec3> face_vectors;
   StampStore* stamps = nullptr;  // sized to the mesh; one per thread
 };
 
@@ -201,7 +202,7 @@ struct MeshSource {
 };
 
 // LST of v: sum of n n^T over the distinct faces incident to v and its neighbours up to rings-1
-// edges away. Starts a new visit of s.stamps.
+// edges away. s.table must hold v's neighbour table (its first ring). Starts a new visit of s.stamps.
 template <class Source>
 Eigen::Matrix3d lst(const SurfaceMesh& m, const Source& src, Index v, int rings, MoveScratch& s) {
   StampStore& st = *s.stamps;
@@ -209,8 +210,11 @@ Eigen::Matrix3d lst(const SurfaceMesh& m, const Source& src, Index v, int rings,
   s.ring.clear();
   s.ring.push_back(v);
   st.insert_vertex(v);
-  std::size_t begin = 0;
-  for (int d = 1; d < rings; ++d) {
+  if (rings > 1)
+    for (const auto& e : s.table)
+      if (st.insert_vertex(e.s)) s.ring.push_back(e.s);
+  std::size_t begin = 1;
+  for (int d = 2; d < rings; ++d) {
     const std::size_t end = s.ring.size();
     for (std::size_t i = begin; i < end; ++i)
       src.for_each_face(m, s.ring[i], [&](Index f) {
@@ -244,18 +248,22 @@ inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<Neighb
   double wsum = 0;
   for (const auto& e : table) {
     const Vec3& ps = position(m, e.s);
-    Vec3 u = position(m, e.opposite[0]) - ps, w = position(m, e.opposite[1]) - ps;
-    const double lu = u.norm(), lw = w.norm();
+    const Vec3 pu = position(m, e.opposite[0]) - ps, pw = position(m, e.opposite[1]) - ps;
+    const double lu = pu.norm(), lw = pw.norm();
     if (!(lu > 0) || !(lw > 0)) continue;  // zero-length edge: no information
-    u /= lu;
-    w /= lw;
+    const double inv = 1.0 / (lu * lw);
+    const Vec3 u = pu * (lw * inv), w = pw * (lu * inv);  // unit vectors, one division for both
     const double alpha = 1.0 + u.dot(w);
-    Vec3 bis = u + w;
+    const Vec3 bis = u + w;
+    // The plane's normal (u x w) x bis, left unnormalised: x - ((x - s) . P) P / (P . P) projects
+    // onto the plane all the same.
     Vec3 perp = u.cross(w).cross(bis);
-    const double lp = perp.norm();
-    if (lp > 1e-12 * bis.norm() && lp > 0) perp /= lp;
-    else perp = u;  // degenerate angle: GAMer's fallback
-    const Vec3 xi = x - (x - ps).dot(perp) * perp;
+    double lp2 = perp.squaredNorm();
+    if (!(lp2 > 1e-24 * bis.squaredNorm() && lp2 > 0)) {
+      perp = u;  // degenerate angle: GAMer's fallback
+      lp2 = 1;
+    }
+    const Vec3 xi = x - ((x - ps).dot(perp) / lp2) * perp;
     sum += alpha * xi;
     wsum += alpha;
   }
@@ -275,31 +283,58 @@ inline double max_corner_cos(double a2, double b2, double c2) {
   return std::min(1.0, (p + q - shortest) / (2 * std::sqrt(p * q)));
 }
 
-// Largest corner cosine (smallest angle) over the faces of v (deduplicated list) with v placed at x.
+// For comparisons only: c |c| of max_corner_cos's c, which orders triangles the same way (it
+// grows as the smallest angle shrinks) without the square root. 1 for a degenerate triangle.
+inline double max_corner_cos_key(double a2, double b2, double c2) {
+  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
+  double shortest = a2, p = b2, q = c2;
+  if (b2 < shortest) shortest = b2, p = a2, q = c2;
+  if (c2 < shortest) shortest = c2, p = a2, q = b2;
+  const double num = p + q - shortest;
+  return std::min(1.0, num * std::abs(num) / (4 * p * q));
+}
+
+// max_corner_cos_key of v's worst face (deduplicated list) with v placed at x: grows as the
+// smallest angle around v shrinks.
 template <class FaceList>
-double local_max_cos(const SurfaceMesh& m, Index v, const Vec3& x, const FaceList& faces) {
+double local_angle_key(const SurfaceMesh& m, Index v, const Vec3& x, const FaceList& faces) {
   double worst = -1;
   for (Index f : faces) {
     Index a, b;
     others(m.vertices(FaceId(f)), v, a, b);
     const Vec3 &pa = position(m, a), &pb = position(m, b);
-    worst = std::max(worst, max_corner_cos((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()));
+    worst = std::max(worst, max_corner_cos_key((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()));
   }
   return worst;
 }
 
-// True when a face of v's star, with v placed at x, turns against the star's area vector (the sum
-// of its faces' area vectors): the surface folds back on itself at v (a pleat or a spike).
-inline bool star_folded(const SurfaceMesh& m, Index v, const Vec3& x, const std::vector<Index>& faces) {
-  auto face_vector = [&](Index f) {
+// v's star at its position x, from one pass over its faces: their area vectors (a, b the other
+// corners of a face in oriented order: (a - x) x (b - x)), their sum, and the angle key of the
+// worst face.
+struct StarAtX {
+  Vec3 area = Vec3::Zero();
+  double angle_key = -1;
+};
+template <class FaceList>
+StarAtX star_at_x(const SurfaceMesh& m, Index v, const Vec3& x, const FaceList& faces, std::vector<Vec3>& face_vectors) {
+  StarAtX star;
+  face_vectors.clear();
+  for (Index f : faces) {
     Index a, b;
     others(m.vertices(FaceId(f)), v, a, b);
-    return Vec3((position(m, a) - x).cross(position(m, b) - x));
-  };
-  Vec3 area = Vec3::Zero();
-  for (Index f : faces) area += face_vector(f);
-  for (Index f : faces)
-    if (face_vector(f).dot(area) < 0) return true;
+    const Vec3 &pa = position(m, a), &pb = position(m, b);
+    face_vectors.push_back((pa - x).cross(pb - x));
+    star.area += face_vectors.back();
+    star.angle_key = std::max(star.angle_key, max_corner_cos_key((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()));
+  }
+  return star;
+}
+
+// True when a face of the star turns against the star's area vector (the sum of its faces' area
+// vectors): the surface folds back on itself at v (a pleat or a spike).
+inline bool star_folded(const std::vector<Vec3>& face_vectors, const Vec3& area) {
+  for (const Vec3& fv : face_vectors)
+    if (fv.dot(area) < 0) return true;
   return false;
 }
 
@@ -319,52 +354,43 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
   Vec3 target;
   if (!angle_target(m, v, s.table, target)) return false;
   const Vec3& x = position(m, v);
-  Vec3 d = target - x;
-  const SymmetricEigen eig = eigen_decreasing(lst(m, src, v, rings, s));
-  auto damped = [&](const Vec3& u) {
-    Vec3 out = Vec3::Zero();
-    for (int k = 0; k < 3; ++k) {
-      const Vec3 e = eig.vectors.col(k);
-      out += (e.dot(u) / (1.0 + std::max(eig.values[k], 0.0))) * e;
-    }
-    return out;
-  };
+  const StarAtX star = star_at_x(m, v, x, s.seen, s.face_vectors);
   Vec3 moved = x;
-  if (star_folded(m, v, x, s.seen)) {
+  if (star_folded(s.face_vectors, star.area)) {
     // The LST cannot tell a pleat from a feature (its normals spread in every direction, so every
     // direction is damped), and a folded star is no feature: move to the neighbours' centroid.
     moved += src.umbrella(m, v);
   } else {
-    Vec3 step = damped(d);
+    const Eigen::Matrix3d t = lst(m, src, v, rings, s);
+    // (I + T)^-1 scales the components of a move along T's eigenvectors by 1 / (1 + lambda_k): the
+    // damping, without an eigen-decomposition (T is positive semi-definite, so I + T is invertible
+    // with eigenvalues >= 1, a well-conditioned 3x3 inverse).
+    const Eigen::Matrix3d damping = (Eigen::Matrix3d::Identity() + t).inverse();
+    Vec3 step = damping * (target - x);
     if (keep_volume) {
       // Moving x by u changes the enclosed volume by u . A / 6, A = sum over the faces (x, a, b) of
       // (a - x) x (b - x) (the other corners fixed). The angle move shrinks curved surfaces like a
       // Laplacian; its component along A is taken out, so the local volume is kept to first order.
-      Vec3 area = Vec3::Zero();
-      for (Index f : s.seen) {
-        Index a, b;
-        others(m.vertices(FaceId(f)), v, a, b);
-        area += (position(m, a) - x).cross(position(m, b) - x);
-      }
-      const double a2 = area.squaredNorm();
-      if (a2 > 0) step -= (step.dot(area) / a2) * area;
+      const double a2 = star.area.squaredNorm();
+      if (a2 > 0) step -= (step.dot(star.area) / a2) * star.area;
     }
     if (noise_weight != 0) {
       // Normal part of the bi-Laplacian along the dominant LST direction (the surface normal).
       Vec3 mean = Vec3::Zero();
       for (const auto& e : s.table) mean += src.umbrella(m, e.s);
       const Vec3 b = src.umbrella(m, v) - mean / double(s.table.size());
-      const Vec3 nv = eig.vectors.col(0);
-      step += damped(noise_weight * nv.dot(b) * nv);
+      // (An eigenvector by power iteration from the star's area vector was cheaper, but where it had
+      // not converged, at ridges and pleats, the real cell meshes ended with smaller angles.)
+      const Vec3 nv = eigen_decreasing(t).vectors.col(0);
+      step += damping * (noise_weight * nv.dot(b) * nv);
     }
     moved += step;
   }
   if (!moved.allFinite()) return false;
   // Quality guard: the smallest angle of the faces around v (neighbours where they are now) must not
   // get smaller; otherwise try half and a quarter of the move, else stay.
-  const double before = local_max_cos(m, v, x, s.seen);
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (local_max_cos(m, v, moved, s.seen) <= before + 1e-12) {
+    if (local_angle_key(m, v, moved, s.seen) <= star.angle_key + 1e-12) {
       new_position = moved;
       return true;
     }

@@ -14,10 +14,11 @@
 //   The displacement d = t - x is written in the eigenbasis (e_k, lambda_k) of the local structure
 //   tensor T = sum n n^T over the unit normals of the faces incident to x and its neighbours up to
 //   rings-1 edges away (geometry.h local_structure_tensor), and scaled by 1 / (1 + lambda_k):
-//   x' = x + sum_k (e_k . d) / (1 + lambda_k) e_k. Motion across the surface (large lambda) is damped,
-//   motion along it is not, so the shape and the volume are kept.
+//   x' = x + sum_k (e_k . d) / (1 + lambda_k) e_k, computed as x + (I + T)^-1 d (the same, without an
+//   eigen-decomposition). Motion across the surface (large lambda) is damped, motion along it is
+//   not, so the shape and the volume are kept.
 //   Additions to the original: (1) noise term: noise_weight * (n . B) n is added to d before damping,
-//   with n the angle-weighted vertex normal and B = U(x) - mean over neighbours s of U(s), U the
+//   with n the eigenvector of T's largest eigenvalue (the surface normal) and B = U(x) - mean over neighbours s of U(s), U the
 //   umbrella vector (neighbour centroid minus vertex); this discrete bi-Laplacian removes normal
 //   noise (spikes) but leaves constant curvature alone, so spheres and cylinders do not shrink.
 //   (2) volume: with keep_volume the damped angle move loses its component along A = sum over the
