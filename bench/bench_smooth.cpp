@@ -1,6 +1,8 @@
 // Benchmark of the issue-3 speed targets for smoothing: smooth_surface (6 iterations; with the
-// intersection guard, the default, and without it) and normal_smooth on jittered geodesic spheres of about 100k, 1M and 5M faces; prints times, peak
-// memory (VmHWM) and the growth exponent of the smoothing time.
+// intersection guard, the default, and without it) and normal_smooth on jittered geodesic spheres of
+// about 100k, 1M and 5M faces; prints times (normal_smooth as a first call and as a later one), the
+// peak memory (VmHWM) up to the end of the guarded run, with one mesh alive at a time, and the growth
+// exponent of the smoothing time.
 //
 // Usage: bench_smooth [faces ...]   (default 100000 1000000 5000000)
 //        OMP_NUM_THREADS controls the threads (the targets are for 2).
@@ -109,15 +111,24 @@ int main(int argc, char** argv) {
   if (sizes.empty()) sizes = {100000, 1000000, 5000000};
   std::printf("threads %d\n", omp_get_max_threads());
   std::printf("%10s %10s %12s %12s %12s %12s %12s %12s %8s %8s %8s %10s\n", "faces", "vertices", "smooth6 [s]",
-              "cpu [s]", "unguarded", "cpu [s]", "nsmooth [s]", "cpu [s]", "min0", "min6", "flips", "VmHWM MB");
+              "cpu [s]", "unguarded", "cpu [s]", "nsm. first", "nsm. later", "min0", "min6", "flips", "VmHWM MB");
   std::vector<std::pair<double, double>> points;
   for (long target : sizes) {
     const int k = std::max(1, int(std::lround(std::sqrt(double(target) / 20.0))));
     SurfaceArrays a = geodesic_sphere(k);
     jitter(a, 0.2, 1);
-    SurfaceMesh mesh = surface_from_arrays(a);
-    a = SurfaceArrays();
-    SurfaceMesh copy = mesh, unguarded = mesh;
+    // One mesh at a time, each built from the arrays, so that the peak memory is that of a user's
+    // smoothing call (the mesh, the input arrays kept for the next run, the call's own arrays).
+    // normal_smooth runs first, in a process whose heap has not held such arrays yet (a first call:
+    // its fresh memory costs page faults), and again at the end (a later call).
+    const auto normal_smooth_seconds = [&a] {
+      SurfaceMesh copy = surface_from_arrays(a);
+      const auto start = std::chrono::steady_clock::now();
+      normal_smooth(copy);
+      return seconds_since(start);
+    };
+    const double tn_first = normal_smooth_seconds();
+    SurfaceMesh unguarded = surface_from_arrays(a);
     SmoothOptions o;
     o.iterations = 6;
     o.guard_intersections = false;
@@ -126,19 +137,20 @@ int main(int argc, char** argv) {
     smooth_surface(unguarded, o);
     const double tu = seconds_since(t0), cu = cpu_seconds() - c0;
     unguarded = SurfaceMesh();
+    SurfaceMesh mesh = surface_from_arrays(a);
     o.guard_intersections = true;
     t0 = std::chrono::steady_clock::now();
     c0 = cpu_seconds();
     const SmoothStats st = smooth_surface(mesh, o);
     const double ts = seconds_since(t0), cs = cpu_seconds() - c0;
-    t0 = std::chrono::steady_clock::now();
-    c0 = cpu_seconds();
-    normal_smooth(copy);
-    const double tn = seconds_since(t0), cn = cpu_seconds() - c0;
-    std::printf("%10zu %10zu %12.3f %12.3f %12.3f %12.3f %12.4f %12.4f %8.2f %8.2f %8zu %10ld\n", mesh.size<2>(),
-                mesh.size<0>(), ts, cs, tu, cu, tn, cn, st.min_angle_before, st.min_angle_after, st.flips, peak_rss_mb());
+    const long peak_mb = peak_rss_mb();
+    const std::size_t faces = mesh.size<2>(), vertices = mesh.size<0>();
+    mesh = SurfaceMesh();
+    const double tn_later = normal_smooth_seconds();
+    std::printf("%10zu %10zu %12.3f %12.3f %12.3f %12.3f %12.4f %12.4f %8.2f %8.2f %8zu %10ld\n", faces, vertices, ts,
+                cs, tu, cu, tn_first, tn_later, st.min_angle_before, st.min_angle_after, st.flips, peak_mb);
     std::fflush(stdout);
-    points.emplace_back(std::log(double(mesh.size<2>())), std::log(ts));
+    points.emplace_back(std::log(double(faces)), std::log(ts));
   }
   if (points.size() >= 2) {
     // Least-squares slope of log(time) against log(faces).

@@ -110,8 +110,8 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     });
     stats.free_vertices = movable.size();
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
-    std::vector<FaceData> fd(static_cast<std::size_t>(nf));
-    std::vector<Vec3> moved(movable.size());
+    LargeVector<FaceData> fd(static_cast<std::size_t>(nf));  // 64 bytes a face: huge pages (large_vector.h)
+    LargeVector<Vec3> moved(movable.size());
     std::vector<char> ok(movable.size()), ever(nv, 0);
     const SurfaceMesh& cm = mesh;
     for (int it = 0; it < options.iterations; ++it) {
