@@ -275,23 +275,30 @@ inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<Neighb
 // Largest cosine among the three corners of a triangle given squared side lengths opposite each
 // corner: the cosine of the smallest angle, which is opposite the shortest side (one square root
 // instead of three; this runs for every edge of every flip pass). 1 for a degenerate triangle.
-inline double max_corner_cos(double a2, double b2, double c2) {
-  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
+// The law of cosines at the smallest corner: numerator p + q - s and the squared side lengths p, q
+// adjacent to it (s the shortest, opposite it), so that its cosine is num / (2 sqrt(p q)).
+struct SmallestCorner {
+  double num, p, q;
+};
+inline SmallestCorner smallest_corner(double a2, double b2, double c2) {
   double shortest = a2, p = b2, q = c2;
   if (b2 < shortest) shortest = b2, p = a2, q = c2;
   if (c2 < shortest) shortest = c2, p = a2, q = b2;
-  return std::min(1.0, (p + q - shortest) / (2 * std::sqrt(p * q)));
+  return {p + q - shortest, p, q};
+}
+
+inline double max_corner_cos(double a2, double b2, double c2) {
+  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
+  const SmallestCorner c = smallest_corner(a2, b2, c2);
+  return std::min(1.0, c.num / (2 * std::sqrt(c.p * c.q)));
 }
 
 // For comparisons only: c |c| of max_corner_cos's c, which orders triangles the same way (it
 // grows as the smallest angle shrinks) without the square root. 1 for a degenerate triangle.
 inline double max_corner_cos_key(double a2, double b2, double c2) {
   if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
-  double shortest = a2, p = b2, q = c2;
-  if (b2 < shortest) shortest = b2, p = a2, q = c2;
-  if (c2 < shortest) shortest = c2, p = a2, q = b2;
-  const double num = p + q - shortest;
-  return std::min(1.0, num * std::abs(num) / (4 * p * q));
+  const SmallestCorner c = smallest_corner(a2, b2, c2);
+  return std::min(1.0, c.num * std::abs(c.num) / (4 * c.p * c.q));
 }
 
 // max_corner_cos_key of v's worst face (deduplicated list) with v placed at x: grows as the
@@ -308,26 +315,19 @@ double local_angle_key(const SurfaceMesh& m, Index v, const Vec3& x, const FaceL
   return worst;
 }
 
-// v's star at its position x, from one pass over its faces: their area vectors (a, b the other
-// corners of a face in oriented order: (a - x) x (b - x)), their sum, and the angle key of the
-// worst face.
-struct StarAtX {
-  Vec3 area = Vec3::Zero();
-  double angle_key = -1;
-};
+// The area vectors of v's faces (deduplicated list) with v placed at x: (a - x) x (b - x) for the
+// other corners a, b in oriented order, into face_vectors; returns their sum.
 template <class FaceList>
-StarAtX star_at_x(const SurfaceMesh& m, Index v, const Vec3& x, const FaceList& faces, std::vector<Vec3>& face_vectors) {
-  StarAtX star;
+Vec3 star_area_vectors(const SurfaceMesh& m, Index v, const Vec3& x, const FaceList& faces, std::vector<Vec3>& face_vectors) {
+  Vec3 area = Vec3::Zero();
   face_vectors.clear();
   for (Index f : faces) {
     Index a, b;
     others(m.vertices(FaceId(f)), v, a, b);
-    const Vec3 &pa = position(m, a), &pb = position(m, b);
-    face_vectors.push_back((pa - x).cross(pb - x));
-    star.area += face_vectors.back();
-    star.angle_key = std::max(star.angle_key, max_corner_cos_key((pa - pb).squaredNorm(), (x - pb).squaredNorm(), (x - pa).squaredNorm()));
+    face_vectors.push_back((position(m, a) - x).cross(position(m, b) - x));
+    area += face_vectors.back();
   }
-  return star;
+  return area;
 }
 
 // True when a face of the star turns against the star's area vector (the sum of its faces' area
@@ -354,9 +354,9 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
   Vec3 target;
   if (!angle_target(m, v, s.table, target)) return false;
   const Vec3& x = position(m, v);
-  const StarAtX star = star_at_x(m, v, x, s.seen, s.face_vectors);
+  const Vec3 star_area = star_area_vectors(m, v, x, s.seen, s.face_vectors);
   Vec3 moved = x;
-  if (star_folded(s.face_vectors, star.area)) {
+  if (star_folded(s.face_vectors, star_area)) {
     // The LST cannot tell a pleat from a feature (its normals spread in every direction, so every
     // direction is damped), and a folded star is no feature: move to the neighbours' centroid.
     moved += src.umbrella(m, v);
@@ -371,8 +371,8 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
       // Moving x by u changes the enclosed volume by u . A / 6, A = sum over the faces (x, a, b) of
       // (a - x) x (b - x) (the other corners fixed). The angle move shrinks curved surfaces like a
       // Laplacian; its component along A is taken out, so the local volume is kept to first order.
-      const double a2 = star.area.squaredNorm();
-      if (a2 > 0) step -= (step.dot(star.area) / a2) * star.area;
+      const double a2 = star_area.squaredNorm();
+      if (a2 > 0) step -= (step.dot(star_area) / a2) * star_area;
     }
     if (noise_weight != 0) {
       // Normal part of the bi-Laplacian along the dominant LST direction (the surface normal).
@@ -389,8 +389,9 @@ bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, do
   if (!moved.allFinite()) return false;
   // Quality guard: the smallest angle of the faces around v (neighbours where they are now) must not
   // get smaller; otherwise try half and a quarter of the move, else stay.
+  const double before = local_angle_key(m, v, x, s.seen);
   for (int attempt = 0; attempt < 3; ++attempt) {
-    if (local_angle_key(m, v, moved, s.seen) <= star.angle_key + 1e-12) {
+    if (local_angle_key(m, v, moved, s.seen) <= before + 1e-12) {
       new_position = moved;
       return true;
     }
