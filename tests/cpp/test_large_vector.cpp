@@ -1,4 +1,4 @@
-// LargeVector: buffers from 2 MiB up come from their own huge-page-aligned mapping, smaller ones
+// LargeVector: buffers from 1 MiB up come from their own huge-page-aligned mapping, smaller ones
 // from operator new; either way it is an ordinary vector (contents kept across growth, copies,
 // moves and shrinking below the threshold).
 #include <gtest/gtest.h>
@@ -17,12 +17,13 @@ bool huge_aligned(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % 
 }  // namespace
 
 TEST(LargeVector, BigBuffersAreHugePageAlignedSmallOnesAreNot) {
-  const LargeVector<std::uint32_t> big(kHugePageBytes / sizeof(std::uint32_t) + 1, 7u);
+  const LargeVector<std::uint32_t> big(kHugeBufferMin / sizeof(std::uint32_t), 7u);
   EXPECT_TRUE(huge_aligned(big.data()));
+  EXPECT_EQ(big.back(), 7u);
   // A small buffer comes from operator new; it may be aligned by chance, but not all ten are.
   int aligned = 0;
   for (int i = 0; i < 10; ++i) {
-    const LargeVector<std::uint32_t> small(1000, 1u);
+    const LargeVector<std::uint32_t> small(kHugeBufferMin / sizeof(std::uint32_t) - 1, 1u);
     aligned += huge_aligned(small.data());
   }
   EXPECT_LT(aligned, 10);

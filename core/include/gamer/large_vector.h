@@ -1,16 +1,19 @@
 #pragma once
 // LargeVector<T>: std::vector whose big buffers sit on transparent huge pages.
 //
-// Why: the mesh storage and the per-call arrays of the conditioning loops are tens of megabytes to
+// Why: the mesh storage and the per-call arrays of the conditioning loops are megabytes to
 // gigabytes, written once and then read in mesh order, which is random in memory. With 4 KiB pages
 // every first touch of a page is a page fault (measured at 10-15 us each on the benchmark VM) and
 // most random reads of a large mesh miss the TLB. A 2 MiB page needs one fault and one TLB entry for
-// 512 small ones: smoothing 100k faces ran about 15 % faster, normal smoothing 1M faces 40 %
-// (docs/benchmarks.md). Linux only grants huge pages to 2 MiB-aligned ranges of a mapping that
-// asked for them (madvise, the default "madvise" mode of transparent_hugepage), so buffers from
-// kHugePageBytes up are allocated aligned and advised; smaller ones, and every buffer elsewhere, go
-// to operator new as usual (and every buffer off Linux). The advice is a hint: where the kernel
-// grants no huge page the buffer is an ordinary one.
+// 512 small ones (docs/data-model.md, docs/benchmarks.md). Linux only grants huge pages to 2 MiB-
+// aligned ranges of a mapping that asked for them (madvise, the default "madvise" mode of
+// transparent_hugepage), so buffers from kHugeBufferMin up get their own mapping, aligned, rounded
+// up to whole huge pages and advised; smaller ones, and every buffer off Linux, go to operator new
+// as usual. The advice is a hint: where the kernel grants no huge page the buffer is an ordinary one.
+// kHugeBufferMin is half a huge page: such a buffer saves 256 faults for one, at the price of at
+// most doubling its memory (guarded smoothing of 100k faces ran 8 % faster than with a 2 MiB
+// threshold, peak 50 MB instead of 39 MB; a 512 KiB threshold was slower again, zeroing whole huge
+// pages for small arrays).
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -23,6 +26,7 @@
 namespace gamer {
 
 inline constexpr std::size_t kHugePageBytes = std::size_t(2) << 20;
+inline constexpr std::size_t kHugeBufferMin = kHugePageBytes / 2;
 
 template <class T>
 struct HugePageAllocator {
@@ -67,7 +71,7 @@ struct HugePageAllocator {
   bool operator!=(const HugePageAllocator<U>&) const noexcept { return false; }
 
  private:
-  static bool is_huge(std::size_t bytes) { return bytes >= kHugePageBytes; }
+  static bool is_huge(std::size_t bytes) { return bytes >= kHugeBufferMin; }
   static std::size_t rounded(std::size_t bytes) { return (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes; }
 };
 
