@@ -272,11 +272,9 @@ inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<Neighb
   return true;
 }
 
-// Largest cosine among the three corners of a triangle given squared side lengths opposite each
-// corner: the cosine of the smallest angle, which is opposite the shortest side (one square root
-// instead of three; this runs for every edge of every flip pass). 1 for a degenerate triangle.
-// The law of cosines at the smallest corner: numerator p + q - s and the squared side lengths p, q
-// adjacent to it (s the shortest, opposite it), so that its cosine is num / (2 sqrt(p q)).
+// The law of cosines at the smallest corner of a triangle given squared side lengths opposite each
+// corner: numerator p + q - s and the squared side lengths p, q adjacent to it (s the shortest,
+// opposite it), so that its cosine is num / (2 sqrt(p q)).
 struct SmallestCorner {
   double num, p, q;
 };
@@ -287,6 +285,9 @@ inline SmallestCorner smallest_corner(double a2, double b2, double c2) {
   return {p + q - shortest, p, q};
 }
 
+// Largest cosine among the three corners of a triangle given squared side lengths opposite each
+// corner: the cosine of the smallest angle, which is opposite the shortest side (one square root
+// instead of three; this runs for every edge of every flip pass). 1 for a degenerate triangle.
 inline double max_corner_cos(double a2, double b2, double c2) {
   if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
   const SmallestCorner c = smallest_corner(a2, b2, c2);
