@@ -18,9 +18,10 @@
 //   eigen-decomposition). Motion across the surface (large lambda) is damped, motion along it is
 //   not, so the shape and the volume are kept.
 //   Additions to the original: (1) noise term: noise_weight * (n . B) n is added to d before damping,
-//   with n the eigenvector of T's largest eigenvalue (the surface normal) and B = U(x) - mean over neighbours s of U(s), U the
-//   umbrella vector (neighbour centroid minus vertex); this discrete bi-Laplacian removes normal
-//   noise (spikes) but leaves constant curvature alone, so spheres and cylinders do not shrink.
+//   with n the eigenvector of T's largest eigenvalue (the surface normal) and B = U(x) - mean over
+//   neighbours s of U(s), U the umbrella vector (neighbour centroid minus vertex); this discrete
+//   bi-Laplacian removes normal noise (spikes) but leaves constant curvature alone, so spheres and
+//   cylinders do not shrink.
 //   (2) volume: with keep_volume the damped angle move loses its component along A = sum over the
 //   faces (x, a, b) of (a - x) x (b - x): moving x by d changes the enclosed volume by d . A / 6, so
 //   the angle move (which, like a Laplacian, shrinks curved surfaces) keeps the local volume to first
