@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include <omp.h>
+
 #include "gamer/error.h"
 #include "gamer/geometry.h"
 #include "gamer/polygon_triangulation.h"
@@ -31,10 +33,13 @@ const char* to_string(KeepReason r) {
 double min_face_angle_deg(const SurfaceMesh& mesh) {
   // The smallest angle of a triangle is opposite its shortest side (law of sines); its cosine
   // follows from the law of cosines, and the smallest angle of the mesh has the largest cosine,
-  // so one acos at the end suffices.
+  // so one acos at the end suffices (and the maximum does not depend on the order of the faces).
   double best_cos = -1.0;
-  bool any = false;
-  mesh.for_each<2>([&](FaceId f) {
+  const std::int64_t slots = static_cast<std::int64_t>(mesh.capacity<2>());
+#pragma omp parallel for schedule(static) reduction(max : best_cos) if (slots > 16384)
+  for (std::int64_t i = 0; i < slots; ++i) {
+    const FaceId f(static_cast<Index>(i));
+    if (!mesh.alive(f)) continue;
     const auto p = corners(mesh, f);
     const double a = (p[1] - p[2]).squaredNorm(), b = (p[2] - p[0]).squaredNorm(), c = (p[0] - p[1]).squaredNorm();
     double s, u, w;
@@ -42,11 +47,9 @@ double min_face_angle_deg(const SurfaceMesh& mesh) {
     else if (b <= c) s = b, u = a, w = c;
     else s = c, u = a, w = b;
     const double denom = 2.0 * std::sqrt(u * w);
-    const double cosine = denom > 0 ? (u + w - s) / denom : 1.0;  // degenerate: angle 0
-    best_cos = std::max(best_cos, cosine);
-    any = true;
-  });
-  if (!any) return 180.0;
+    best_cos = std::max(best_cos, denom > 0 ? (u + w - s) / denom : 1.0);  // degenerate: angle 0
+  }
+  if (mesh.size<2>() == 0) return 180.0;
   return std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
 }
 
@@ -126,6 +129,8 @@ constexpr double kAngleFloor = 15.0 * kPi / 180.0;
 // Sliver rounds per pass (each removes an independent set; they stop early when one removes nothing)
 // and the smallest gain (radians) of the smallest angle that justifies removing a sliver corner.
 constexpr int kSliverRounds = 8;
+// Vertex slots above which the criterion is evaluated in parallel.
+constexpr std::int64_t kParallelVertices = 4096;
 constexpr double kSliverGain = 1e-3;
 
 // Cosine of the smallest angle of a face (1 when degenerate). The smallest angle is opposite the
@@ -361,6 +366,27 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
   if (guard) guard->index(m, faces);
 }
 
+// The removal criterion of vertex v: the product of the dense factor (longest incident edge / mean
+// edge length)^dense_weight and the flat factor (lambda2 / lambda1 of the LST)^flat_weight, each
+// used when its weight is > 0. Returns o.rate (never a candidate) for a vertex without edges, faces
+// or LST.
+double criterion(const SurfaceMesh& mesh, VertexId v, double mean, const CoarsenOptions& o, SurfaceMesh::VisitMarks& marks) {
+  double c = 1.0;
+  if (o.dense_weight > 0) {
+    double longest = 0;
+    mesh.for_each_up(v, [&](EdgeId e) { longest = std::max(longest, edge_length(mesh, e)); });
+    if (longest == 0) return o.rate;  // isolated vertex
+    c *= std::pow(longest / mean, o.dense_weight);
+  }
+  if (o.flat_weight > 0) {
+    if (mesh.up_count(v) == 0) return o.rate;
+    const SymmetricEigen eig = eigen_decreasing(local_structure_tensor(mesh, v, o.rings, &marks));
+    if (!(eig.values[0] > 0)) return o.rate;
+    c *= std::pow(std::max(eig.values[1], 0.0) / eig.values[0], o.flat_weight);
+  }
+  return c;
+}
+
 void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int smooth_iterations,
                    double sliver_angle) {
   if (!(rate > 0) || !std::isfinite(rate)) throw MeshError("coarsen: rate must be a positive number, got " + std::to_string(rate));
@@ -399,7 +425,6 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   std::vector<Index> blocked(cap, 0);
   Index stamp = 0;
   StarInfo star;
-  SurfaceMesh::VisitMarks marks;
   PolygonTriangulationScratch scratch;
   PolygonInput poly;
   SmoothWorkspace smooth_ws;
@@ -492,26 +517,20 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
     }
     const double mean = mean_edge_length(mesh);
     if (!(mean > 0)) break;
+    // The criterion of every vertex (in parallel: it reads only), then the candidates in slot order.
+    const std::int64_t slots = static_cast<std::int64_t>(cap);
+#pragma omp parallel if (slots > kParallelVertices)
+    {
+      SurfaceMesh::VisitMarks thread_marks;
+#pragma omp for schedule(static)
+      for (std::int64_t i = 0; i < slots; ++i) {
+        const VertexId v(static_cast<Index>(i));
+        crit[i] = mesh.alive(v) ? criterion(mesh, v, mean, o, thread_marks) : o.rate;
+      }
+    }
     candidates.clear();
-    mesh.for_each<0>([&](VertexId v) {
-      double c = 1.0;
-      if (o.dense_weight > 0) {
-        double longest = 0;
-        mesh.for_each_up(v, [&](EdgeId e) { longest = std::max(longest, edge_length(mesh, e)); });
-        if (longest == 0) return;  // isolated vertex
-        c *= std::pow(longest / mean, o.dense_weight);
-      }
-      if (o.flat_weight > 0) {
-        if (mesh.up_count(v) == 0) return;
-        const SymmetricEigen eig = eigen_decreasing(local_structure_tensor(mesh, v, o.rings, &marks));
-        if (!(eig.values[0] > 0)) return;
-        c *= std::pow(std::max(eig.values[1], 0.0) / eig.values[0], o.flat_weight);
-      }
-      if (c < o.rate) {
-        crit[v.index] = c;
-        candidates.push_back(v.index);
-      }
-    });
+    for (Index i = 0; i < cap; ++i)
+      if (crit[i] < o.rate) candidates.push_back(i);
     std::sort(candidates.begin(), candidates.end(), [&](Index a, Index b) {
       return crit[a] != crit[b] ? crit[a] < crit[b] : a < b;
     });

@@ -30,6 +30,8 @@ Aabb box_of(const std::array<Vec3, 3>& p) {
   return b;
 }
 
+Aabb face_box(const SurfaceMesh& m, FaceId f) { return box_of(corners(m, f)); }
+
 // Corner of t other than w, after w in winding order (k = 1) or before it (k = 2).
 Index corner_after(const Triangle& t, Index w, int k) {
   const int i = t[0] == w ? 0 : (t[1] == w ? 1 : 2);
@@ -131,33 +133,47 @@ void FaceGrid::build(const SurfaceMesh& m, double cell) {
   mask_ = static_cast<Index>(buckets - 1);
   head_.assign(buckets, kInvalidIndex);
   pool_.clear();
-  pool_.reserve(m.size<2>() + m.size<2>() / 2);
+  pool_.reserve(m.size<2>());
   faces_.assign(m.capacity<2>(), FaceRecord());
-  m.for_each<2>([&](FaceId f) {
-    FaceRecord& r = faces_[f.index];
-    for (Index u : m.vertices(f)) r.box.expand(position(m, u));
-    int level = 0;
-    r.bucket = bucket_of(r.box, level);
-    levels_used_ |= std::uint64_t(1) << level;
-    pool_.push_back({f.index, head_[r.bucket]});  // a new grid: no entry to look for first
-    head_[r.bucket] = static_cast<Index>(pool_.size() - 1);
-  });
+  m.for_each<2>([&](FaceId f) { update(m, f); });
+}
+
+void FaceGrid::unlink(Index b, Index e) {
+  if (head_[b] == e) {
+    head_[b] = pool_[e].next;
+    return;
+  }
+  Index p = head_[b];
+  while (pool_[p].next != e) p = pool_[p].next;
+  pool_[p].next = pool_[e].next;
+}
+
+void FaceGrid::forget(FaceId f) {
+  FaceRecord& r = faces_[f.index];
+  if (r.bucket == kInvalidIndex) return;
+  unlink(r.bucket, r.entry);
+  r.bucket = kInvalidIndex;
 }
 
 void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
   if (faces_.size() <= f.index) faces_.resize(std::max<std::size_t>(m.capacity<2>(), f.index + std::size_t(1)));
   FaceRecord& r = faces_[f.index];
-  r.box = Aabb();
-  for (Index u : m.vertices(f)) r.box.expand(position(m, u));
+  const Aabb box = face_box(m, f);
   int level = 0;
-  const Index b = bucket_of(r.box, level);
+  const Index b = bucket_of(box, level);
   levels_used_ |= std::uint64_t(1) << level;
-  if (r.bucket == b) return;
+  if (r.bucket == b) {
+    pool_[r.entry].box = box;
+    return;
+  }
+  if (r.bucket != kInvalidIndex) unlink(r.bucket, r.entry);
+  if (r.entry == kInvalidIndex) {
+    r.entry = static_cast<Index>(pool_.size());
+    pool_.emplace_back();
+  }
+  pool_[r.entry] = {box, f.index, head_[b]};
+  head_[b] = r.entry;
   r.bucket = b;
-  for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next)
-    if (pool_[e].face == f.index) return;  // its entry from an earlier stay in this bucket
-  pool_.push_back({f.index, head_[b]});
-  head_[b] = static_cast<Index>(pool_.size() - 1);
 }
 
 bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::vector<Index>& link,

@@ -12,12 +12,10 @@
 // FaceGrid is a loose hierarchical hash grid: a face whose box has its longest side <= cell * 2^L
 // (smallest such L) is stored once, in the level-L cell (side cell * 2^L) that holds its box centre,
 // so its box lies within half a cell of that centre. A box query looks, at each level in use, at the
-// cells whose centre could belong to a face overlapping the box. Cells are hashed into buckets
-// (linked lists in one entry pool), so building is one pass over the faces and a face made or moved
-// is indexed by appending an entry. Entries are never removed: an entry counts only while its face is
-// registered in that bucket (each face remembers its bucket and box), so stale ones are skipped; a
-// face removed from the mesh is forgotten. A bucket holds at most one entry per face and a query
-// walks each bucket once, so it meets each face once without marking anything.
+// cells whose centre could belong to a face overlapping the box. Cells are hashed into buckets, each
+// a linked list of entries that hold their face's box, so a query reads the entries and nothing else.
+// A face made or moved is unlinked from its old bucket and linked into its new one in its own entry,
+// so a bucket holds each of its faces exactly once and a query meets each face once.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -37,7 +35,7 @@ class FaceGrid {
   // Face f was made or its corners moved: index it where it is now.
   void update(const SurfaceMesh& m, FaceId f);
   // Face f is about to be removed from the mesh: it is no longer found.
-  void forget(FaceId f) { faces_[f.index].bucket = kInvalidIndex; }
+  void forget(FaceId f);
   // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`.
   // buckets: scratch. Reads only, so threads may query at once (each with its own scratch).
   template <class Visit>
@@ -45,24 +43,26 @@ class FaceGrid {
 
  private:
   struct Entry {
+    Aabb box;
     Index face, next;
   };
   static constexpr int kLevels = 48;
   static constexpr double kMaxCoordinate = 1e15;  // cell coordinates beyond this (or NaN) are clamped
-  // What the grid knows of a face handle: where it is registered (kInvalidIndex: nowhere, or removed)
-  // and its box there. One record, so a query reads one place per candidate and never the mesh.
+  // Where a face handle is registered (kInvalidIndex: nowhere) and its entry, kept when the face is
+  // forgotten so that the handle's next face reuses it.
   struct FaceRecord {
-    Aabb box;
     Index bucket = kInvalidIndex;
+    Index entry = kInvalidIndex;
   };
   // Bucket of a face with this box, and its level.
   Index bucket_of(const Aabb& box, int& level) const;
   Index bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const;
+  void unlink(Index bucket, Index entry);
 
   std::array<double, kLevels> side_{};  // cell side per level: cell * 2^level
   Index mask_ = 0;
   std::uint64_t levels_used_ = 0;
-  std::vector<Index> head_;         // bucket -> first entry
+  std::vector<Index> head_;  // bucket -> first entry
   std::vector<Entry> pool_;
   std::vector<FaceRecord> faces_;  // per face handle
 };
@@ -118,10 +118,8 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
 template <class Visit>
 void FaceGrid::for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const {
   auto walk = [&](Index b) {
-    for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next) {
-      const FaceRecord& r = faces_[pool_[e].face];
-      if (r.bucket == b && r.box.overlaps(box)) visit(FaceId(pool_[e].face), r.box);  // else a stale entry
-    }
+    for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next)
+      if (pool_[e].box.overlaps(box)) visit(FaceId(pool_[e].face), pool_[e].box);
   };
   buckets.clear();
   for (int level = 0; level < kLevels; ++level) {
@@ -145,7 +143,10 @@ void FaceGrid::for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Vi
     const auto z0 = static_cast<std::int64_t>(lo_d[2]), z1 = static_cast<std::int64_t>(hi_d[2]);
     for (std::int64_t x = x0; x <= x1; ++x)
       for (std::int64_t y = y0; y <= y1; ++y)
-        for (std::int64_t z = z0; z <= z1; ++z) buckets.push_back(bucket(level, x, y, z));
+        for (std::int64_t z = z0; z <= z1; ++z) {
+          const Index b = bucket(level, x, y, z);
+          if (head_[b] != kInvalidIndex) buckets.push_back(b);  // most cells near a surface are empty
+        }
   }
   // Cells of different levels (or far apart) may share a bucket: each bucket is walked once.
   std::sort(buckets.begin(), buckets.end());

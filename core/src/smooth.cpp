@@ -18,9 +18,16 @@ namespace gamer {
 
 using namespace smooth_detail;
 
+// One scratch and one stamp store per thread of smooth_vertices (the stamps are sized to the mesh).
 struct SmoothWorkspace::Impl {
-  MoveScratch scratch;
-  StampStore stamps;
+  std::vector<MoveScratch> scratch;
+  std::vector<StampStore> stamps;
+  void fit(std::size_t threads) {
+    if (scratch.size() >= threads) return;
+    scratch.resize(threads);
+    stamps.resize(threads);
+    for (std::size_t t = 0; t < threads; ++t) scratch[t].stamps = &stamps[t];
+  }
 };
 SmoothWorkspace::SmoothWorkspace() : impl(std::make_unique<Impl>()) {}
 SmoothWorkspace::~SmoothWorkspace() = default;
@@ -245,24 +252,39 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
     throw MeshError("smooth_vertices: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
   SmoothWorkspace local_ws;
   SmoothWorkspace::Impl& ws = workspace ? *workspace->impl : *local_ws.impl;
-  MoveScratch& s = ws.scratch;
-  s.stamps = &ws.stamps;
-  // Distinct live interior vertices, in the given order.
+  // Distinct live vertices in the given order; then the interior ones among them.
+  ws.fit(1);
+  StampStore& dedupe = ws.stamps[0];
+  dedupe.next(mesh.capacity<0>(), mesh.capacity<2>());
   std::vector<Index> list;
-  ws.stamps.next(mesh.capacity<0>(), mesh.capacity<2>());
+  for (VertexId v : vertices)
+    if (mesh.alive(v) && dedupe.insert_vertex(v.index)) list.push_back(v.index);
+  const std::int64_t n = static_cast<std::int64_t>(list.size());
+  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
+  ws.fit(static_cast<std::size_t>(threads));
   const MeshSource src;
-  for (VertexId v : vertices) {
-    if (!mesh.alive(v) || !ws.stamps.insert_vertex(v.index)) continue;
-    s.faces.clear();
-    src.for_each_face(mesh, v.index, [&](Index f) { s.faces.push_back(f); });
-    neighbour_table(mesh, v.index, s.faces, s.table, s.seen);
-    if (classify(mesh, v.index, s.seen, s.table, s.queue, s.reached) == kInterior) list.push_back(v.index);
-  }
-  std::vector<Vec3> moved(list.size());
+  const SurfaceMesh& cm = mesh;
   std::vector<char> ok(list.size()), changed(list.size(), 0);
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  for (std::int64_t i = 0; i < n; ++i) {
+    MoveScratch& s = ws.scratch[static_cast<std::size_t>(omp_get_thread_num())];
+    s.faces.clear();
+    src.for_each_face(cm, list[i], [&](Index f) { s.faces.push_back(f); });
+    neighbour_table(cm, list[i], s.faces, s.table, s.seen);
+    ok[i] = classify(cm, list[i], s.seen, s.table, s.queue, s.reached) == kInterior;
+  }
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < list.size(); ++i)
+    if (ok[i]) list[kept++] = list[i];
+  list.resize(kept);
+  const std::int64_t nm = static_cast<std::int64_t>(kept);
+  // Jacobi steps: every move is computed from the same positions, so threads may share the list.
+  std::vector<Vec3> moved(list.size());
   for (int it = 0; it < options.iterations; ++it) {
-    for (std::size_t i = 0; i < list.size(); ++i) ok[i] = vertex_move(mesh, src, list[i], options.rings, options.noise_weight, options.keep_volume, s,
-                                                                     moved[i]);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 256) if (threads > 1)
+    for (std::int64_t i = 0; i < nm; ++i)
+      ok[i] = vertex_move(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume,
+                          ws.scratch[static_cast<std::size_t>(omp_get_thread_num())], moved[i]);
     for (std::size_t i = 0; i < list.size(); ++i) {
       if (!ok[i]) continue;
       Vec3& x = mesh.data(VertexId(list[i])).position;
