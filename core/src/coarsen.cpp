@@ -129,7 +129,7 @@ constexpr double kAngleFloor = 15.0 * kPi / 180.0;
 // Sliver rounds per pass (each removes an independent set; they stop early when one removes nothing)
 // and the smallest gain (radians) of the smallest angle that justifies removing a sliver corner.
 constexpr int kSliverRounds = 8;
-// Vertex slots above which the criterion is evaluated in parallel.
+// Vertex (or face) counts above which the per-vertex (per-face) loops of a pass run in parallel.
 constexpr std::int64_t kParallelVertices = 4096;
 constexpr double kSliverGain = 1e-3;
 
@@ -262,13 +262,18 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
   lifts = Lifts();
   std::vector<VertexId> smooth_list;
   std::vector<Vec3> normal_of;  // per smoothed vertex
-  if (iterations > 0)
-    for (VertexId v : list) {
-      Vec3 n;
-      if (feature_vertex(m, v, n)) continue;
-      smooth_list.push_back(v);
-      normal_of.push_back(n);
-    }
+  if (iterations > 0) {
+    std::vector<Vec3> normal(list.size());
+    std::vector<char> feature(list.size());
+    const std::int64_t n_list = static_cast<std::int64_t>(list.size());
+#pragma omp parallel for schedule(static) if (n_list > kParallelVertices)
+    for (std::int64_t i = 0; i < n_list; ++i) feature[i] = feature_vertex(m, list[i], normal[i]);
+    for (std::size_t i = 0; i < list.size(); ++i)
+      if (!feature[i]) {
+        smooth_list.push_back(list[i]);
+        normal_of.push_back(normal[i]);
+      }
+  }
   if (list.empty()) return;
   std::vector<Vec3> old_pos(list.size());
   for (std::size_t i = 0; i < list.size(); ++i) old_pos[i] = position(m, list[i]);
@@ -286,7 +291,9 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
   const double cos_floor = std::cos(kAngleFloor);
   std::vector<Vec3> old_normal(faces.size());
   std::vector<double> floor_cos(faces.size());
-  for (std::size_t i = 0; i < faces.size(); ++i) {
+  const std::int64_t n_faces = static_cast<std::int64_t>(faces.size());
+#pragma omp parallel for schedule(static) if (n_faces > kParallelVertices)
+  for (std::int64_t i = 0; i < n_faces; ++i) {
     old_normal[i] = face_area_vector(m, faces[i]);
     floor_cos[i] = std::max(cos_floor, max_corner_cosine(m, faces[i]));
   }

@@ -250,16 +250,23 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     if (s.owned.empty()) return;
     s.near.clear();
     grid.for_each_overlap(region, s.buckets, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
-    // Sorted by the low x of their boxes, so each face looks only at those that start before it ends.
+    // Sorted by the low x of their boxes, so each face looks only at those that start before it ends
+    // and, none being wider in x than the widest, start late enough to reach it.
     std::sort(s.near.begin(), s.near.end(), [](const auto& a, const auto& b) {
       return a.second.lo.x() < b.second.lo.x() || (a.second.lo.x() == b.second.lo.x() && a.first < b.first);
     });
+    double widest = 0;
+    for (const auto& entry : s.near) widest = std::max(widest, entry.second.hi.x() - entry.second.lo.x());
     for (FaceId f : s.owned) {
       const Index fr = owner_row(f);
       const Triangle& tf = m.vertices(f);
       const std::array<Vec3, 3> pf = corners(m, f);
       const Aabb fb = box_of(pf);
-      for (const auto& [g, g_box] : s.near) {
+      const auto first = std::partition_point(s.near.begin(), s.near.end(), [&](const auto& entry) {
+        return entry.second.lo.x() < fb.lo.x() - widest;
+      });
+      for (auto it = first; it != s.near.end(); ++it) {
+        const auto& [g, g_box] = *it;
         if (g_box.lo.x() > fb.hi.x()) break;
         if (g == f || !g_box.overlaps(fb)) continue;
         const Index gr = owner_row(g);
