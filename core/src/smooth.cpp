@@ -264,27 +264,37 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
   ws.fit(static_cast<std::size_t>(threads));
   const MeshSource src;
   const SurfaceMesh& cm = mesh;
-  std::vector<char> ok(list.size()), changed(list.size(), 0);
-#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+  // The first step's moves come with the classification, from the neighbour tables it builds.
+  std::vector<char> interior(list.size()), ok(list.size()), changed(list.size(), 0);
+  std::vector<Vec3> moved(list.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 256) if (threads > 1)
   for (std::int64_t i = 0; i < n; ++i) {
     MoveScratch& s = ws.scratch[static_cast<std::size_t>(omp_get_thread_num())];
     s.faces.clear();
     src.for_each_face(cm, list[i], [&](Index f) { s.faces.push_back(f); });
     neighbour_table(cm, list[i], s.faces, s.table, s.seen);
-    ok[i] = classify(cm, list[i], s.seen, s.table, s.queue, s.reached) == kInterior;
+    interior[i] = classify(cm, list[i], s.seen, s.table, s.queue, s.reached) == kInterior;
+    ok[i] = interior[i] && options.iterations > 0 &&
+            vertex_move_from_table(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume, s, moved[i]);
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < list.size(); ++i)
-    if (ok[i]) list[kept++] = list[i];
+    if (interior[i]) {
+      list[kept] = list[i];
+      ok[kept] = ok[i];
+      moved[kept] = moved[i];
+      ++kept;
+    }
   list.resize(kept);
   const std::int64_t nm = static_cast<std::int64_t>(kept);
   // Jacobi steps: every move is computed from the same positions, so threads may share the list.
-  std::vector<Vec3> moved(list.size());
   for (int it = 0; it < options.iterations; ++it) {
+    if (it > 0) {
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 256) if (threads > 1)
-    for (std::int64_t i = 0; i < nm; ++i)
-      ok[i] = vertex_move(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume,
-                          ws.scratch[static_cast<std::size_t>(omp_get_thread_num())], moved[i]);
+      for (std::int64_t i = 0; i < nm; ++i)
+        ok[i] = vertex_move(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume,
+                            ws.scratch[static_cast<std::size_t>(omp_get_thread_num())], moved[i]);
+    }
     for (std::size_t i = 0; i < list.size(); ++i) {
       if (!ok[i]) continue;
       Vec3& x = mesh.data(VertexId(list[i])).position;

@@ -343,12 +343,24 @@ inline bool star_folded(const std::vector<Vec3>& face_vectors, const Vec3& area)
 // information). new_position receives the moved position. noise_weight scales the normal part of
 // the bi-Laplacian term U(v) - mean U(s) added to the angle target (0: angle target only).
 // keep_volume takes the volume-changing component out of the damped angle move.
+// vertex_move_from_table expects s.seen and s.table to hold v's faces and neighbour table already
+// (neighbour_table), for callers that have built them anyway.
+template <class Source>
+bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight,
+                            bool keep_volume, MoveScratch& s, Vec3& new_position);
+
 template <class Source>
 bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, bool keep_volume,
                  MoveScratch& s, Vec3& new_position) {
   s.faces.clear();
   src.for_each_face(m, v, [&](Index f) { s.faces.push_back(f); });
   neighbour_table(m, v, s.faces, s.table, s.seen);
+  return vertex_move_from_table(m, src, v, rings, noise_weight, keep_volume, s, new_position);
+}
+
+template <class Source>
+bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight,
+                            bool keep_volume, MoveScratch& s, Vec3& new_position) {
   if (s.table.size() < 3) return false;
   for (const auto& e : s.table)
     if (e.count != 2) return false;
