@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <random>
+#include <set>
 
 #include "gamer/polygon_triangulation.h"
 
@@ -98,6 +99,35 @@ TEST(PolygonTriangulation, RefusedChordsAreNeverUsed) {
     if (tr[0] == 0) {
       EXPECT_EQ((std::array<int, 3>{0, 1, 6}), tr);
     }
+}
+
+TEST(PolygonTriangulation, ChordsAreAskedAboutOnlyWhenTheBestTriangulationUsesThem) {
+  // A stretched hexagon: the best triangulation is the same whether chord 1-4 (not in it) is
+  // refused or not, and the test is asked only of the n - 3 chords of that triangulation.
+  PolygonInput in;
+  for (int i = 0; i < 6; ++i) in.points.emplace_back(3 * std::cos(2 * M_PI * i / 6), std::sin(2 * M_PI * i / 6), 0);
+  const PolygonTriangulation free = triangulate_polygon(in);
+  expect_is_triangulation(free, 6);
+  std::set<std::pair<int, int>> chords;
+  for (const auto& tr : free.triangles)
+    for (auto [a, b] : {std::pair{tr[0], tr[1]}, std::pair{tr[1], tr[2]}, std::pair{tr[0], tr[2]}})
+      if (b - a > 1 && !(a == 0 && b == 5)) chords.insert({a, b});
+  ASSERT_EQ(chords.size(), 3u);
+  std::pair<int, int> unused{-1, -1};
+  for (int i = 0; i < 6 && unused.first < 0; ++i)
+    for (int j = i + 2; j < 6; ++j)
+      if (!(i == 0 && j == 5) && !chords.count({i, j})) {
+        unused = {i, j};
+        break;
+      }
+  int asked = 0;
+  in.chord_allowed = [&](int i, int j) {
+    ++asked;
+    return std::pair{i, j} != unused;
+  };
+  const PolygonTriangulation refused = triangulate_polygon(in);
+  EXPECT_EQ(refused.triangles, free.triangles);
+  EXPECT_EQ(asked, 3);
 }
 
 TEST(PolygonTriangulation, ImpossibleCasesReturnNotOk) {

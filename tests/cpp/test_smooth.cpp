@@ -326,6 +326,39 @@ TEST(Smooth, LocalSmoothingMatchesTheWholeMeshStep) {
   EXPECT_EQ(smooth_vertices(g, {VertexId(0), VertexId(2)}), 0u);
 }
 
+TEST(Smooth, LocalSmoothingOfManyVerticesIsTheWholeMeshStepsOnAnyThreadCount) {
+  // 10,242 listed vertices: enough for smooth_vertices to share them between threads. Its first
+  // step moves from the tables its classification builds, later steps build their own; both must
+  // be the whole-mesh Jacobi steps, and the same bit for bit on one thread and on two.
+  const SurfaceMesh m = surface_from_arrays(noisy_sphere(5, 0.03, 9));
+  std::vector<VertexId> all;
+  m.for_each<0>([&](VertexId v) { all.push_back(v); });
+  SmoothOptions o;
+  o.iterations = 2;
+  o.flip_edges = false;
+  o.guard_intersections = false;
+  SurfaceMesh whole = m;
+  smooth_surface(whole, o);
+  std::size_t moved_whole = 0;
+  for (VertexId v : all) moved_whole += position(whole, v) != position(m, v);
+  EXPECT_GT(moved_whole, all.size() / 2);
+  VertexSmoothOptions vo;
+  vo.iterations = 2;
+  auto local = [&](int threads) {
+    SurfaceMesh copy = m;
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    EXPECT_EQ(smooth_vertices(copy, all, vo), moved_whole);
+    omp_set_num_threads(saved);
+    return copy;
+  };
+  const SurfaceMesh one = local(1), two = local(2);
+  for (VertexId v : all) {
+    EXPECT_EQ(position(one, v), position(two, v));
+    EXPECT_LT((position(one, v) - position(whole, v)).norm(), 1e-12);
+  }
+}
+
 TEST(Smooth, AFoldedStarIsUnfolded) {
   // Vertex 0 of an icosphere pushed sideways past its neighbours: some of its faces turn inwards
   // (a pleat). The damped move cannot undo that; the umbrella move of a folded star does.

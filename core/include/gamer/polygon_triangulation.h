@@ -47,7 +47,9 @@ struct PolygonInput {
   std::vector<Vec3> points;               // corners in traversal order, n >= 3
   std::vector<Vec3> edge_normals;         // empty, or n unit normals: entry i belongs to edge (i, i+1 mod n)
   Vec3 reference_normal = Vec3::Zero();   // zero = no reference
-  std::function<bool(int, int)> chord_allowed;           // may corners i < j (not adjacent) be joined?
+  // May corners i < j (not adjacent) be joined? Asked only of the chords of the best triangulation
+  // (and of every chord when it refuses one of those), so it may be costly.
+  std::function<bool(int, int)> chord_allowed;
   std::function<bool(int, int, int)> triangle_allowed;   // extra per-triangle test (i < j < k)
 };
 
