@@ -247,10 +247,10 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
     if (m.alive(VertexId(v)) && !(mask && !(*mask)[v])) list.push_back(VertexId(v));
   std::sort(list.begin(), list.end());
   list.erase(std::unique(list.begin(), list.end()), list.end());
-  auto row_of = [&](Index v) {
-    auto it = std::lower_bound(list.begin(), list.end(), VertexId(v));
-    return it != list.end() && *it == VertexId(v) ? std::size_t(it - list.begin()) : list.size();
-  };
+  // Row of each listed vertex by handle (list.size() for the others).
+  std::vector<Index> rows(m.capacity<0>(), static_cast<Index>(list.size()));
+  for (std::size_t i = 0; i < list.size(); ++i) rows[list[i].index] = static_cast<Index>(i);
+  auto row_of = [&](Index v) { return std::size_t(rows[v]); };
   std::vector<Vec3> lift(list.size(), Vec3::Zero());
   // Summed in the order they were recorded (stable), so the sums do not depend on the sort.
   std::stable_sort(lifts.moves.begin(), lifts.moves.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
