@@ -100,7 +100,8 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options = {},
 // ---------------------------------------------------------------- local smoothing
 // For other algorithms (coarsening, hole filling): the same vertex move applied to a few vertices,
 // without flips, reading the mesh's own adjacency (no whole-mesh preparation, cost proportional to
-// the neighbourhoods). Each iteration is a Jacobi step over the listed vertices. Vertices that are
+// the neighbourhoods). Each iteration is a Jacobi step over the listed vertices (shared between
+// threads when there are many; the result does not depend on their number). Vertices that are
 // not interior manifold vertices (boundary, non-manifold, isolated) are left in place.
 struct VertexSmoothOptions {
   int iterations = 1;         // Jacobi steps, >= 0
@@ -109,8 +110,8 @@ struct VertexSmoothOptions {
   bool keep_volume = true;    // as in SmoothOptions
 };
 
-// Scratch memory reused across calls (visit stamps sized to the mesh); pass one when calling often.
-// Not thread-safe: one workspace per thread.
+// Scratch memory reused across calls (visit stamps sized to the mesh, one set per thread the call
+// uses); pass one when calling often. One call at a time: concurrent callers each need their own.
 struct SmoothWorkspace {
   SmoothWorkspace();
   ~SmoothWorkspace();
