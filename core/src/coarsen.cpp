@@ -6,8 +6,6 @@
 #include <string>
 #include <utility>
 
-#include <omp.h>
-
 #include "gamer/error.h"
 #include "gamer/geometry.h"
 #include "gamer/polygon_triangulation.h"

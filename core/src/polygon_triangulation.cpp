@@ -114,6 +114,21 @@ PolygonTriangulation triangulate_polygon(const PolygonInput& in, const PolygonTr
       }
     }
   };
+  // The triangles (i, m, j) of the chosen triangulation, each with the chord (i, j) it hangs from.
+  auto chosen = [&] {
+    std::vector<std::array<int, 3>> triangles;
+    std::vector<std::array<int, 2>> stack{{0, n - 1}};
+    while (!stack.empty()) {
+      const auto [i, j] = stack.back();
+      stack.pop_back();
+      if (j - i < 2) continue;
+      const int m = s.apex[at(i, j)];
+      triangles.push_back({i, m, j});
+      stack.push_back({i, m});
+      stack.push_back({m, j});
+    }
+    return triangles;
+  };
   // A chord that is not allowed (in vertex removal: the two corners are joined by an edge outside
   // the hole) is rare and asking costs a lookup per chord, so the programme runs without asking
   // first and again, asking, only when its best triangulation uses a chord that is not allowed.
@@ -122,16 +137,8 @@ PolygonTriangulation triangulate_polygon(const PolygonInput& in, const PolygonTr
   solve(false);
   if (in.chord_allowed && s.apex[at(0, n - 1)] >= 0) {
     bool forbidden = false;
-    std::vector<std::array<int, 2>> pending{{0, n - 1}};
-    while (!pending.empty() && !forbidden) {
-      const auto [i, j] = pending.back();
-      pending.pop_back();
-      if (j - i < 2) continue;
-      forbidden = !(i == 0 && j == n - 1) && !in.chord_allowed(i, j);
-      const int m = s.apex[at(i, j)];
-      pending.push_back({i, m});
-      pending.push_back({m, j});
-    }
+    for (const auto& [i, m, j] : chosen())
+      forbidden = forbidden || (!(i == 0 && j == n - 1) && !in.chord_allowed(i, j));
     if (forbidden) {
       reset();
       solve(true);
@@ -140,19 +147,9 @@ PolygonTriangulation triangulate_polygon(const PolygonInput& in, const PolygonTr
   if (s.apex[at(0, n - 1)] < 0) return out;
 
   out.ok = true;
-  out.triangles.reserve(static_cast<std::size_t>(n - 2));
+  out.triangles = chosen();
   out.min_angle = kInf;
-  std::vector<std::array<int, 2>> stack{{0, n - 1}};
-  while (!stack.empty()) {
-    const auto [i, j] = stack.back();
-    stack.pop_back();
-    if (j - i < 2) continue;
-    const int m = s.apex[at(i, j)];
-    out.triangles.push_back({i, m, j});
-    out.min_angle = std::min(out.min_angle, triangle_min_angle(p[i], p[m], p[j]));
-    stack.push_back({i, m});
-    stack.push_back({m, j});
-  }
+  for (const auto& [i, m, j] : out.triangles) out.min_angle = std::min(out.min_angle, triangle_min_angle(p[i], p[m], p[j]));
   if (dihedral) out.max_dihedral = s.primary[at(0, n - 1)];
   return out;
 }
