@@ -28,24 +28,32 @@ const char* to_string(KeepReason r) {
   return "unknown";
 }
 
+namespace {
+
+// Cosine of the smallest angle of a face (1 when degenerate). The smallest angle is opposite the
+// shortest side (law of sines), so one square root suffices.
+double max_corner_cosine(const SurfaceMesh& m, FaceId f) {
+  const auto p = corners(m, f);
+  const double a2 = (p[1] - p[2]).squaredNorm(), b2 = (p[2] - p[0]).squaredNorm(), c2 = (p[0] - p[1]).squaredNorm();
+  double s, u, w;
+  if (a2 <= b2 && a2 <= c2) s = a2, u = b2, w = c2;
+  else if (b2 <= c2) s = b2, u = a2, w = c2;
+  else s = c2, u = a2, w = b2;
+  const double d = std::sqrt(u * w);
+  return d > 0 && s > 0 ? std::min(1.0, (u + w - s) / (2 * d)) : 1.0;
+}
+
+}  // namespace
+
 double min_face_angle_deg(const SurfaceMesh& mesh) {
-  // The smallest angle of a triangle is opposite its shortest side (law of sines); its cosine
-  // follows from the law of cosines, and the smallest angle of the mesh has the largest cosine,
-  // so one acos at the end suffices (and the maximum does not depend on the order of the faces).
+  // The smallest angle of the mesh has the largest corner cosine, so one acos at the end suffices
+  // (and the maximum does not depend on the order of the faces).
   double best_cos = -1.0;
   const std::int64_t slots = static_cast<std::int64_t>(mesh.capacity<2>());
 #pragma omp parallel for schedule(static) reduction(max : best_cos) if (slots > 16384)
   for (std::int64_t i = 0; i < slots; ++i) {
     const FaceId f(static_cast<Index>(i));
-    if (!mesh.alive(f)) continue;
-    const auto p = corners(mesh, f);
-    const double a = (p[1] - p[2]).squaredNorm(), b = (p[2] - p[0]).squaredNorm(), c = (p[0] - p[1]).squaredNorm();
-    double s, u, w;
-    if (a <= b && a <= c) s = a, u = b, w = c;
-    else if (b <= c) s = b, u = a, w = c;
-    else s = c, u = a, w = b;
-    const double denom = 2.0 * std::sqrt(u * w);
-    best_cos = std::max(best_cos, denom > 0 ? (u + w - s) / denom : 1.0);  // degenerate: angle 0
+    if (mesh.alive(f)) best_cos = std::max(best_cos, max_corner_cosine(mesh, f));
   }
   if (mesh.size<2>() == 0) return 180.0;
   return std::acos(std::clamp(best_cos, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
@@ -130,19 +138,6 @@ constexpr int kSliverRounds = 8;
 // Vertex (or face) counts above which the per-vertex (per-face) loops of a pass run in parallel.
 constexpr std::int64_t kParallelVertices = 4096;
 constexpr double kSliverGain = 1e-3;
-
-// Cosine of the smallest angle of a face (1 when degenerate). The smallest angle is opposite the
-// shortest side (law of sines), so one square root suffices.
-double max_corner_cosine(const SurfaceMesh& m, FaceId f) {
-  const auto p = corners(m, f);
-  const double a2 = (p[1] - p[2]).squaredNorm(), b2 = (p[2] - p[0]).squaredNorm(), c2 = (p[0] - p[1]).squaredNorm();
-  double s, u, w;
-  if (a2 <= b2 && a2 <= c2) s = a2, u = b2, w = c2;
-  else if (b2 <= c2) s = b2, u = a2, w = c2;
-  else s = c2, u = a2, w = b2;
-  const double d = std::sqrt(u * w);
-  return d > 0 && s > 0 ? std::min(1.0, (u + w - s) / (2 * d)) : 1.0;
-}
 
 // The intersection guard (coarsen_guard.h): the pass's face grid, kept up to date with every change.
 struct Guard {

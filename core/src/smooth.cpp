@@ -252,8 +252,8 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
     throw MeshError("smooth_vertices: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
   SmoothWorkspace local_ws;
   SmoothWorkspace::Impl& ws = workspace ? *workspace->impl : *local_ws.impl;
+  ws.fit(static_cast<std::size_t>(omp_get_max_threads()));
   // Distinct live vertices in the given order; then the interior ones among them.
-  ws.fit(1);
   StampStore& dedupe = ws.stamps[0];
   dedupe.next(mesh.capacity<0>(), mesh.capacity<2>());
   std::vector<Index> list;
@@ -261,7 +261,6 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
     if (mesh.alive(v) && dedupe.insert_vertex(v.index)) list.push_back(v.index);
   const std::int64_t n = static_cast<std::int64_t>(list.size());
   const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
-  ws.fit(static_cast<std::size_t>(threads));
   const MeshSource src;
   const SurfaceMesh& cm = mesh;
   // The first step's moves come with the classification, from the neighbour tables it builds.

@@ -343,21 +343,8 @@ inline bool star_folded(const std::vector<Vec3>& face_vectors, const Vec3& area)
 // information). new_position receives the moved position. noise_weight scales the normal part of
 // the bi-Laplacian term U(v) - mean U(s) added to the angle target (0: angle target only).
 // keep_volume takes the volume-changing component out of the damped angle move.
-// vertex_move_from_table expects s.seen and s.table to hold v's faces and neighbour table already
-// (neighbour_table), for callers that have built them anyway.
-template <class Source>
-bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight,
-                            bool keep_volume, MoveScratch& s, Vec3& new_position);
-
-template <class Source>
-bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, bool keep_volume,
-                 MoveScratch& s, Vec3& new_position) {
-  s.faces.clear();
-  src.for_each_face(m, v, [&](Index f) { s.faces.push_back(f); });
-  neighbour_table(m, v, s.faces, s.table, s.seen);
-  return vertex_move_from_table(m, src, v, rings, noise_weight, keep_volume, s, new_position);
-}
-
+// s.seen and s.table must hold v's faces and neighbour table (neighbour_table); vertex_move below
+// builds them first.
 template <class Source>
 bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight,
                             bool keep_volume, MoveScratch& s, Vec3& new_position) {
@@ -411,6 +398,16 @@ bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, in
     moved = x + 0.5 * (moved - x);
   }
   return false;
+}
+
+// vertex_move_from_table with v's faces and neighbour table built first.
+template <class Source>
+bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, bool keep_volume,
+                 MoveScratch& s, Vec3& new_position) {
+  s.faces.clear();
+  src.for_each_face(m, v, [&](Index f) { s.faces.push_back(f); });
+  neighbour_table(m, v, s.faces, s.table, s.seen);
+  return vertex_move_from_table(m, src, v, rings, noise_weight, keep_volume, s, new_position);
 }
 
 }  // namespace gamer::smooth_detail

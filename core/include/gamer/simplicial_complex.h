@@ -28,9 +28,8 @@
 #include <utility>
 #include <vector>
 
-#include "gamer/large_vector.h"
-
 #include "gamer/error.h"
+#include "gamer/large_vector.h"
 #include "gamer/types.h"
 
 namespace gamer {
