@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -31,6 +32,18 @@ Aabb box_of(const std::array<Vec3, 3>& p) {
 }
 
 Aabb face_box(const SurfaceMesh& m, FaceId f) { return box_of(corners(m, f)); }
+
+// The largest float <= x and the smallest float >= x (NaN stays NaN, so it overlaps nothing).
+float float_below(double x) {
+  constexpr double kLargest = std::numeric_limits<float>::max();
+  if (std::isnan(x)) return std::numeric_limits<float>::quiet_NaN();
+  if (x > kLargest) return std::numeric_limits<float>::max();
+  if (x < -kLargest) return -std::numeric_limits<float>::infinity();
+  const float f = static_cast<float>(x);
+  return double(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+
+float float_above(double x) { return -float_below(-x); }
 
 // Corner of t other than w, after w in winding order (k = 1) or before it (k = 2).
 Index corner_after(const Triangle& t, Index w, int k) {
@@ -67,6 +80,43 @@ bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle
   return false;
 }
 
+// The patch of a group's owned faces: every face at one of their corners. True when it is certified
+// embedded (patch_embedded.h). Their corners then have s.at_corner == s.stamp (see in_patch).
+bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
+  ++s.stamp;
+  s.corners.clear();
+  for (FaceId f : s.owned)
+    for (Index w : m.vertices(f))
+      if (s.at_corner[w] != s.stamp) {
+        s.at_corner[w] = s.stamp;
+        s.corners.push_back(w);
+      }
+  // Each face once: from the first of its corners (in its own order) that is a corner of the group,
+  // through its edge to the next corner.
+  s.patch.clear();
+  for (Index w : s.corners)
+    m.for_each_up(VertexId(w), [&](EdgeId e) {
+      const Index x = m.other_vertex(e, VertexId(w)).index;
+      m.for_each_up(e, [&](FaceId g) {
+        const Triangle& t = m.vertices(g);
+        if (corner_after(t, w, 1) != x) return;
+        for (Index u : t) {
+          if (u == w) break;
+          if (s.at_corner[u] == s.stamp) return;  // added from u
+        }
+        s.patch.push_back(t);
+      });
+    });
+  return patch_embedded(m, s.patch, s.patch_scratch);
+}
+
+// Whether face g is in the patch of the last patch_certified call.
+bool in_patch(const SurfaceMesh& m, FaceId g, const CheckScratch& s) {
+  for (Index u : m.vertices(g))
+    if (s.at_corner[u] == s.stamp) return true;
+  return false;
+}
+
 }  // namespace
 
 bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
@@ -99,6 +149,20 @@ bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
     if ((py < 0) != (qy < 0) && px + (qx - px) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
   }
   return winding == 1;
+}
+
+FaceGrid::FloatBox::FloatBox(const Aabb& b) {
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = float_below(b.lo[k]);
+    hi[k] = float_above(b.hi[k]);
+  }
+}
+
+Aabb FaceGrid::FloatBox::widened() const {
+  Aabb b;
+  b.lo = Vec3(lo[0], lo[1], lo[2]);
+  b.hi = Vec3(hi[0], hi[1], hi[2]);
+  return b;
 }
 
 Index FaceGrid::bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -163,15 +227,17 @@ void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
   const Index b = bucket_of(box, level);
   levels_used_ |= std::uint64_t(1) << level;
   if (r.bucket == b) {
-    pool_[r.entry].box = box;
+    pool_[r.entry].box = FloatBox(box);
     return;
   }
   if (r.bucket != kInvalidIndex) unlink(r.bucket, r.entry);
+  const Entry entry{FloatBox(box), f.index, head_[b]};
   if (r.entry == kInvalidIndex) {
     r.entry = static_cast<Index>(pool_.size());
-    pool_.emplace_back();
+    pool_.push_back(entry);
+  } else {
+    pool_[r.entry] = entry;
   }
-  pool_[r.entry] = {box, f.index, head_[b]};
   head_[b] = r.entry;
   r.bucket = b;
 }
@@ -233,6 +299,14 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     return row;
   };
   auto before = [&](Index u) -> const Vec3& { return slot[u] != kInvalidIndex ? old[slot[u]] : position(m, u); };
+  // A pair that intersects now (unless certified by a fan they share) and did not before.
+  auto test_pair = [&](FaceId f, FaceId g, CheckScratch& s) {
+    const Triangle &tf = m.vertices(f), &tg = m.vertices(g);
+    if (shared_fan_embedded(m, tf, tg, s) || !predicates::faces_intersect(corners(m, f), tf, corners(m, g), tg)) return;
+    const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
+    const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
+    if (!predicates::faces_intersect(bf, tf, bg, tg)) s.pairs.emplace_back(f, g);
+  };
   // One group: its faces (those owned by its rows), one grid query around them, the pair tests.
   auto check_group = [&](std::size_t k, CheckScratch& s) {
     const Index first = group_starts[k];
@@ -250,6 +324,16 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     if (s.owned.empty()) return;
     s.near.clear();
     grid.for_each_overlap(region, s.buckets, [&](FaceId g, const Aabb& box) { s.near.emplace_back(g, box); });
+    if (patch_certified(m, s)) {
+      // No two faces of the patch meet, and a face outside it shares no vertex with an owned face.
+      for (const auto& [g, g_box] : s.near) {
+        if (in_patch(m, g, s)) continue;
+        const Index gr = owner_row(g);
+        for (FaceId f : s.owned)
+          if (gr > owner_row(f) && g_box.overlaps(face_box(m, f))) test_pair(f, g, s);  // else tested from g's side
+      }
+      return;
+    }
     // Sorted by the low x of their boxes, so each face looks only at those that start before it ends
     // and, none being wider in x than the widest, start late enough to reach it.
     std::sort(s.near.begin(), s.near.end(), [](const auto& a, const auto& b) {
@@ -259,9 +343,7 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     for (const auto& entry : s.near) widest = std::max(widest, entry.second.hi.x() - entry.second.lo.x());
     for (FaceId f : s.owned) {
       const Index fr = owner_row(f);
-      const Triangle& tf = m.vertices(f);
-      const std::array<Vec3, 3> pf = corners(m, f);
-      const Aabb fb = box_of(pf);
+      const Aabb fb = face_box(m, f);
       const auto first = std::partition_point(s.near.begin(), s.near.end(), [&](const auto& entry) {
         return entry.second.lo.x() < fb.lo.x() - widest;
       });
@@ -271,11 +353,7 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
         if (g == f || !g_box.overlaps(fb)) continue;
         const Index gr = owner_row(g);
         if (gr < fr || (gr == fr && g < f)) continue;  // tested from g's side
-        const Triangle& tg = m.vertices(g);
-        if (shared_fan_embedded(m, tf, tg, s) || !predicates::faces_intersect(pf, tf, corners(m, g), tg)) continue;
-        const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
-        const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
-        if (!predicates::faces_intersect(bf, tf, bg, tg)) s.pairs.emplace_back(f, g);
+        test_pair(f, g, s);
       }
     }
   };
@@ -286,6 +364,7 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     CheckScratch& s = gs.threads[std::size_t(t)];
     s.pairs.clear();
     if (s.fan.size() < m.capacity<0>()) s.fan.resize(m.capacity<0>(), 0);
+    if (s.at_corner.size() < m.capacity<0>()) s.at_corner.resize(m.capacity<0>(), s.stamp);
   }
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 32) if (threads > 1)
   for (std::int64_t k = 0; k < groups; ++k) check_group(static_cast<std::size_t>(k), gs.threads[std::size_t(omp_get_thread_num())]);

@@ -13,7 +13,8 @@
 // (smallest such L) is stored once, in the level-L cell (side cell * 2^L) that holds its box centre,
 // so its box lies within half a cell of that centre. A box query looks, at each level in use, at the
 // cells whose centre could belong to a face overlapping the box. Cells are hashed into buckets, each
-// a linked list of entries that hold their face's box, so a query reads the entries and nothing else.
+// a linked list of entries that hold their face's box (widened to floats), so a query reads the
+// entries and nothing else.
 // A face made or moved is unlinked from its old bucket and linked into its new one in its own entry,
 // so a bucket holds each of its faces exactly once and a query meets each face once.
 #include <algorithm>
@@ -25,6 +26,7 @@
 
 #include "gamer/bvh.h"
 #include "gamer/surface_mesh.h"
+#include "patch_embedded.h"
 
 namespace gamer::coarsen_detail {
 
@@ -36,14 +38,26 @@ class FaceGrid {
   void update(const SurfaceMesh& m, FaceId f);
   // Face f is about to be removed from the mesh: it is no longer found.
   void forget(FaceId f);
-  // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`.
+  // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`
+  // (box_of_g holds g's box, widened to the nearest floats).
   // buckets: scratch. Reads only, so threads may query at once (each with its own scratch).
   template <class Visit>
   void for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const;
 
  private:
+  // A face's box widened to single precision: half the memory (the grid is rebuilt every pass, and
+  // fresh memory costs a page fault per 4 KiB); a query only selects candidates for exact tests.
+  struct FloatBox {
+    std::array<float, 3> lo, hi;
+    explicit FloatBox(const Aabb& b);
+    Aabb widened() const;
+    bool overlaps(const Aabb& b) const {
+      return lo[0] <= b.hi.x() && b.lo.x() <= hi[0] && lo[1] <= b.hi.y() && b.lo.y() <= hi[1] && lo[2] <= b.hi.z() &&
+             b.lo.z() <= hi[2];
+    }
+  };
   struct Entry {
-    Aabb box;
+    FloatBox box;
     Index face, next;
   };
   static constexpr int kLevels = 48;
@@ -91,6 +105,12 @@ struct CheckScratch {
   std::vector<Spoke> spokes;
   std::vector<FaceId> owned;
   std::vector<std::pair<FaceId, FaceId>> pairs;
+  // The patch of a group (every face at a corner of an owned face): vertex handle -> the group's
+  // stamp when a corner of an owned face, those corners, the patch's triangles.
+  std::vector<Index> at_corner, corners;
+  Index stamp = 0;
+  std::vector<Triangle> patch;
+  PatchScratch patch_scratch;
 };
 
 struct GuardScratch {
@@ -110,8 +130,11 @@ bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::
 // face as it is now. Fills s.pairs with the pairs of faces, one of them incident to a moved vertex,
 // that intersect now but did not at the old positions (each pair once, in a deterministic order).
 // Returns whether there is any. group_starts: rows of `moved` where a group of nearby vertices (one
-// hole's rim) starts, the first 0; each group makes one grid query around its faces. The groups are
-// checked in parallel (OpenMP) when there are many; the result does not depend on the thread count.
+// hole's rim) starts, the first 0; each group makes one grid query around its faces. When the patch of
+// a group (every face at a corner of a face it moved) is certified embedded (patch_embedded.h), only
+// the faces found outside it are tested; otherwise every pair, those sharing a vertex certified by
+// fan_embedded where they can be. The groups are checked in parallel (OpenMP) when there are many;
+// the result does not depend on the thread count.
 bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::vector<Index>& moved,
                               const std::vector<Vec3>& old, const std::vector<Index>& group_starts, GuardScratch& s);
 
@@ -119,7 +142,7 @@ template <class Visit>
 void FaceGrid::for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const {
   auto walk = [&](Index b) {
     for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next)
-      if (pool_[e].box.overlaps(box)) visit(FaceId(pool_[e].face), pool_[e].box);
+      if (pool_[e].box.overlaps(box)) visit(FaceId(pool_[e].face), pool_[e].box.widened());
   };
   buckets.clear();
   for (int level = 0; level < kLevels; ++level) {

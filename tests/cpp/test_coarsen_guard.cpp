@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <random>
 #include <set>
@@ -195,10 +196,18 @@ TEST(CoarsenGuardGrid, FindsExactlyTheOverlappingFacesAfterMovesAndRemovals) {
   grid.build(m, mean_edge_length(m));
   std::mt19937 gen(3);
   std::uniform_real_distribution<double> u(-2.5, 2.5), r(0, 1);
+  // The grid holds boxes widened to floats: it finds every face whose box overlaps, and others only
+  // within float rounding (a relative 1e-7 of the coordinates, here below 3) of the box.
   auto check = [&](const char* when) {
     for (int q = 0; q < 200; ++q) {
       const Aabb box = box_around(Vec3(u(gen), u(gen), u(gen)) * (q % 2 ? 0.01 : 1.0), std::pow(10.0, -4 + 5 * r(gen)));
-      ASSERT_EQ(grid_query(grid, box), brute_force_query(m, box)) << when << " query " << q;
+      Aabb rounding = box;
+      rounding.lo -= Vec3::Constant(1e-6);
+      rounding.hi += Vec3::Constant(1e-6);
+      const std::set<Index> found = grid_query(grid, box), exact = brute_force_query(m, box);
+      const std::set<Index> near = brute_force_query(m, rounding);
+      ASSERT_TRUE(std::includes(found.begin(), found.end(), exact.begin(), exact.end())) << when << " query " << q;
+      ASSERT_TRUE(std::includes(near.begin(), near.end(), found.begin(), found.end())) << when << " query " << q;
     }
   };
   check("built");
@@ -263,6 +272,86 @@ TEST(CoarsenGuardFan, CertifiesFansThatTurnOnceAndNothingElse) {
   std::vector<Spoke> flat_spoke = regular_fan(6, 0.0);
   flat_spoke[1].at_q = flat_spoke[1].at_p * 2.0;  // collinear with w: zero area
   EXPECT_FALSE(coarsen_detail::fan_embedded(w, flat_spoke));
+}
+
+// --- the patch certificate (patch_embedded.h) ------------------------------------------------------
+
+// Whether patch_embedded certifies all the faces of a (as one patch).
+bool certified(const SurfaceArrays& a) {
+  const SurfaceMesh m = surface_from_arrays(a);
+  coarsen_detail::PatchScratch scratch;
+  return coarsen_detail::patch_embedded(m, a.faces, scratch);
+}
+
+// An n x n grid of squares, two triangles each, in the plane z = height(x, y); cut: squares left out.
+SurfaceArrays grid_patch(int n, const std::function<double(double, double)>& height,
+                         const std::function<bool(int, int)>& cut = [](int, int) { return false; }) {
+  SurfaceArrays a;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) a.vertices.emplace_back(i, j, height(i, j));
+  auto at = [&](int i, int j) { return Index(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      if (!cut(i, j)) {
+        a.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+        a.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  return a;
+}
+
+TEST(CoarsenGuardPatch, CertifiesDiscsThatProjectOneToOne) {
+  const auto flat = [](double, double) { return 0.0; };
+  EXPECT_TRUE(certified(grid_patch(4, flat)));
+  // Curved (a cap of 70 degrees), and wavy: still one to one onto the mean plane.
+  EXPECT_TRUE(certified(grid_patch(6, [](double x, double y) { return 0.1 * ((x - 3) * (x - 3) + (y - 3) * (y - 3)); })));
+  EXPECT_TRUE(certified(grid_patch(6, [](double x, double y) { return 0.3 * std::sin(x) * std::cos(y); })));
+  // A C shape: the boundary is simple but not star-shaped from its centroid (the pairwise test).
+  EXPECT_TRUE(certified(grid_patch(5, flat, [](int i, int j) { return i >= 1 && j >= 2 && j <= 3; })));
+  // A cap of an icosphere, its faces around one vertex out to two rings.
+  const SurfaceArrays ico = icosphere(2);
+  SurfaceArrays cap = ico;
+  cap.faces.clear();
+  for (const Triangle& t : ico.faces)
+    if ((ico.vertices[t[0]] + ico.vertices[t[1]] + ico.vertices[t[2]]).normalized().z() > 0.8) cap.faces.push_back(t);
+  ASSERT_GT(cap.faces.size(), 10u);
+  EXPECT_TRUE(certified(cap));
+}
+
+TEST(CoarsenGuardPatch, RefusesEverythingThatMayOverlap) {
+  const auto flat = [](double, double) { return 0.0; };
+  // A vertex pushed over its neighbours: two triangles turn over (their projections overlap others).
+  SurfaceArrays fold = grid_patch(4, flat);
+  fold.vertices[2 * 5 + 2] = Vec3(3.5, 2.2, 0.1);
+  EXPECT_FALSE(certified(fold));
+  // A fan going twice round its centre, rising (a disc in space, a double cover in the plane):
+  // every triangle keeps its orientation; only the boundary shows it.
+  SurfaceArrays twice;
+  twice.vertices.push_back(Vec3::Zero());
+  for (int i = 0; i < 12; ++i)
+    twice.vertices.emplace_back(std::cos(60.0 * i * kDegree), std::sin(60.0 * i * kDegree), 0.01 * i);
+  for (Index i = 0; i < 11; ++i) twice.faces.push_back({0, i + 1, i + 2});
+  EXPECT_FALSE(certified(twice));
+  // A strip winding 1.2 times round an axis as it rises (a helicoid): the boundary crosses itself.
+  SurfaceArrays helix;
+  for (int i = 0; i <= 24; ++i) {
+    const double a = 18.0 * i * kDegree;
+    helix.vertices.emplace_back(std::cos(a), std::sin(a), 0.05 * i);
+    helix.vertices.emplace_back(2 * std::cos(a), 2 * std::sin(a), 0.05 * i);
+  }
+  for (Index i = 0; i < 24; ++i) {
+    helix.faces.push_back({2 * i, 2 * i + 1, 2 * i + 3});
+    helix.faces.push_back({2 * i, 2 * i + 3, 2 * i + 2});
+  }
+  EXPECT_FALSE(certified(helix));
+  // Two squares sharing only a corner (pinched), a closed surface, a sliver, nothing.
+  EXPECT_FALSE(certified(grid_patch(2, flat, [](int i, int j) { return i != j; })));
+  EXPECT_FALSE(certified(icosphere(1)));
+  SurfaceArrays sliver = grid_patch(1, flat);
+  sliver.vertices[3] = Vec3(0.5, 1e-14, 0);  // face (0, 1, 3) flat within rounding
+  EXPECT_FALSE(certified(sliver));
+  SurfaceArrays none = grid_patch(1, flat);
+  none.faces.clear();
+  EXPECT_FALSE(certified(none));
 }
 
 TEST(CoarsenGuardMoves, ReportsOnlyPairsTheMoveMade) {

@@ -1,0 +1,172 @@
+// Certificate that a patch of triangles does not intersect itself (see patch_embedded.h).
+#include "patch_embedded.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gamer/geometry.h"
+
+namespace gamer::coarsen_detail {
+
+namespace {
+
+using Point = std::array<double, 2>;
+
+// Margins, relative to the patch's extent L (the largest distance from its first vertex): the
+// projected coordinates are within a few 1e-16 L of the exact projection, so a 2D cross or dot product
+// of edges (at most 4 L^2) is within about 1e-14 L^2 of its exact value, and a coordinate gap within
+// about 1e-15 L.
+constexpr double kAreaMargin = 1e-12;  // times L^2
+constexpr double kGapMargin = 1e-12;   // times L
+
+double cross(const Point& o, const Point& a, const Point& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+// Segments pq and rs (sharing no end) are certified apart: their boxes are apart, or one lies
+// strictly on one side of the other's line.
+bool segments_apart(const Point& p, const Point& q, const Point& r, const Point& s, double area, double gap) {
+  for (int k = 0; k < 2; ++k)
+    if (std::min(p[k], q[k]) > std::max(r[k], s[k]) + gap || std::min(r[k], s[k]) > std::max(p[k], q[k]) + gap)
+      return true;
+  const double r_side = cross(p, q, r), s_side = cross(p, q, s);
+  if ((r_side > area && s_side > area) || (r_side < -area && s_side < -area)) return true;
+  const double p_side = cross(r, s, p), q_side = cross(r, s, q);
+  return (p_side > area && q_side > area) || (p_side < -area && q_side < -area);
+}
+
+// Consecutive boundary segments pq and qr meet only in q: they turn, or go on forwards.
+bool corner_apart(const Point& p, const Point& q, const Point& r, double area) {
+  if (std::abs(cross(p, q, r)) > area) return true;
+  return (q[0] - p[0]) * (r[0] - q[0]) + (q[1] - p[1]) * (r[1] - q[1]) > area;
+}
+
+__attribute__((noinline)) // The boundary loop turns once around the centroid of its corners, every segment seen from it
+// strictly anticlockwise: then each ray from the centroid meets it once, so it is a simple polygon
+// (star-shaped). Most patches around a hole are; the others go through the pairwise test.
+bool star_shaped(const PatchScratch& s, double area) {
+  Point c{0, 0};
+  for (Index r : s.loop) {
+    c[0] += s.uv[r][0];
+    c[1] += s.uv[r][1];
+  }
+  c[0] /= double(s.loop.size());
+  c[1] /= double(s.loop.size());
+  int winding = 0;
+  for (std::size_t i = 0; i < s.loop.size(); ++i) {
+    const Point& p = s.uv[s.loop[i]];
+    const Point& q = s.uv[s.loop[(i + 1) % s.loop.size()]];
+    if (!(cross(c, p, q) > area)) return false;
+    const double py = p[1] - c[1], qy = q[1] - c[1];
+    if ((py < 0) != (qy < 0) && (p[0] - c[0]) + (q[0] - p[0]) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
+  }
+  return winding == 1;
+}
+
+bool rows_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, PatchScratch& s) {
+  // Rows of the names (a small hash table from name to row, open addressing, sized for at most half
+  // full); the projection plane: the mean normal (sum of area vectors).
+  std::size_t slots = 64;
+  while (slots < 6 * patch.size()) slots *= 2;
+  s.table.assign(slots, {kInvalidIndex, 0});
+  const std::size_t mask = slots - 1;
+  auto row_of = [&](Index v) {
+    std::size_t h = (std::size_t(v) * 0x9E3779B1u) & mask;
+    while (s.table[h].first != v && s.table[h].first != kInvalidIndex) h = (h + 1) & mask;
+    if (s.table[h].first == kInvalidIndex) {
+      s.table[h] = {v, static_cast<Index>(s.names.size())};
+      s.names.push_back(v);
+    }
+    return s.table[h].second;
+  };
+  Vec3 normal = Vec3::Zero();
+  s.names.clear();
+  s.rows.clear();
+  for (const Triangle& t : patch) {
+    s.rows.push_back({row_of(t[0]), row_of(t[1]), row_of(t[2])});
+    const Vec3 &a = position(m, t[0]), &b = position(m, t[1]), &c = position(m, t[2]);
+    normal += (b - a).cross(c - a);
+  }
+  const double len = normal.norm();
+  if (!(len > 0)) return false;
+  normal /= len;
+  const Vec3 e1 = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
+  const Vec3 e2 = normal.cross(e1);
+  // Coordinates from the first vertex.
+  const Vec3 origin = position(m, s.names[0]);
+  double extent2 = 0;
+  s.uv.clear();
+  for (Index v : s.names) {
+    const Vec3 d = position(m, v) - origin;
+    extent2 = std::max(extent2, d.squaredNorm());
+    s.uv.push_back({d.dot(e1), d.dot(e2)});
+  }
+  const double area = kAreaMargin * extent2, gap = kGapMargin * std::sqrt(extent2);
+  if (!std::isfinite(area)) return false;
+  // Every triangle keeps its orientation. Its directed edges, grouped by their first row (counting
+  // sort: rows have a handful of edges each).
+  const std::size_t rows = s.names.size();
+  s.first.assign(rows + 1, 0);
+  for (const auto& [a, b, c] : s.rows) {
+    if (!(cross(s.uv[a], s.uv[b], s.uv[c]) > area)) return false;
+    ++s.first[a + 1];
+    ++s.first[b + 1];
+    ++s.first[c + 1];
+  }
+  for (std::size_t r = 0; r < rows; ++r) s.first[r + 1] += s.first[r];
+  s.to.resize(3 * patch.size());
+  s.next.assign(s.first.begin(), s.first.end() - 1);  // fill position per row, for now
+  for (const auto& r : s.rows)
+    for (int k = 0; k < 3; ++k) s.to[s.next[r[k]]++] = r[(k + 1) % 3];
+  auto has_edge = [&](Index from, Index to) {
+    for (Index e = s.first[from]; e < s.first[from + 1]; ++e)
+      if (s.to[e] == to) return true;
+    return false;
+  };
+  // Boundary: the edges without their reverse; every boundary row leaves by exactly one of them.
+  s.next.assign(rows, kInvalidIndex);
+  std::size_t boundary = 0;
+  for (Index from = 0; from < rows; ++from)
+    for (Index e = s.first[from]; e < s.first[from + 1]; ++e) {
+      const Index to = s.to[e];
+      for (Index d = e + 1; d < s.first[from + 1]; ++d)
+        if (s.to[d] == to) return false;  // an edge used twice one way
+      if (has_edge(to, from)) continue;
+      if (s.next[from] != kInvalidIndex) return false;  // two boundary edges leave one vertex: pinched
+      s.next[from] = to;
+      ++boundary;
+    }
+  if (boundary < 3) return false;  // closed (a closed surface cannot project one to one), or degenerate
+  // One loop through all of them.
+  s.loop.clear();
+  Index at = static_cast<Index>(std::find_if(s.next.begin(), s.next.end(), [](Index n) { return n != kInvalidIndex; }) -
+                                s.next.begin());
+  for (std::size_t step = 0; step < boundary; ++step) {
+    s.loop.push_back(at);
+    at = s.next[at];
+    if (at == kInvalidIndex) return false;
+  }
+  if (at != s.loop[0]) return false;
+  for (std::size_t i = 1; i < s.loop.size(); ++i)
+    if (s.loop[i] == s.loop[0]) return false;  // back at the start early: more than one loop
+  const std::size_t n = s.loop.size();
+  auto point = [&](std::size_t i) -> const Point& { return s.uv[s.loop[i % n]]; };
+  if (star_shaped(s, area)) return true;
+  // A simple polygon: consecutive segments meet only in their shared corner, others not at all.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!corner_apart(point(i), point(i + 1), point(i + 2), area)) return false;
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // consecutive across the start
+      if (!segments_apart(point(i), point(i + 1), point(j), point(j + 1), area, gap)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+bool patch_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, PatchScratch& s) {
+  return !patch.empty() && rows_embedded(m, patch, s);
+}
+
+}  // namespace gamer::coarsen_detail

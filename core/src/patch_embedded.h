@@ -1,0 +1,40 @@
+#pragma once
+// Certificate that a patch of triangles does not intersect itself, for coarsening's intersection
+// guard (coarsen_guard.h): one test for a whole neighbourhood instead of one per pair of its faces.
+//
+// The patch is projected onto the plane of its mean normal. When every triangle keeps its orientation
+// there and the patch's boundary (its directed edges whose reverse is not in the patch) is one loop
+// whose projection is a simple polygon, the projection is one to one: the number of projected
+// triangles over a point is the winding number of the projected boundary around it (each triangle
+// counts +1), which is 0 or 1 for a simple polygon; and two triangles whose projections touch without
+// sharing a vertex name would cover a neighbourhood of the contact twice (around an interior edge or
+// vertex the triangles cover a whole disc) or meet on the boundary, which a simple polygon rules out.
+// So two triangles meet only where they share names, in the plane and therefore in space: no two
+// intersect under the adjacency rules of intersections.h. Every test has a margin far above the
+// rounding of the projected coordinates (errors relative to the patch's extent, since coordinates
+// are taken from a vertex of the patch), so a certificate holds for the exact positions; a patch too
+// close to the limits is simply not certified.
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "gamer/surface_mesh.h"
+
+namespace gamer::coarsen_detail {
+
+// Scratch of patch_embedded, reused across calls.
+struct PatchScratch {
+  std::vector<std::pair<Index, Index>> table;  // hash table: (name, row), kInvalidIndex names empty
+  std::vector<Index> names;                // row -> name
+  std::vector<std::array<Index, 3>> rows;  // per triangle, the rows of its corners
+  std::vector<std::array<double, 2>> uv;   // row -> projected position
+  std::vector<Index> first, to;            // directed edges: those from row r are to[first[r] .. first[r + 1])
+  std::vector<Index> next;                 // row -> next row along the boundary (kInvalidIndex)
+  std::vector<Index> loop;                 // boundary rows in order
+};
+
+// True when the patch (triangles by vertex names in winding order, at their positions in m; they need
+// not be faces of m) is certified not to intersect itself (see above). False says nothing.
+bool patch_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, PatchScratch& s);
+
+}  // namespace gamer::coarsen_detail
