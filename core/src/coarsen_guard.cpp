@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include <omp.h>
 
@@ -32,18 +31,6 @@ Aabb box_of(const std::array<Vec3, 3>& p) {
 }
 
 Aabb face_box(const SurfaceMesh& m, FaceId f) { return box_of(corners(m, f)); }
-
-// The largest float <= x and the smallest float >= x (NaN stays NaN, so it overlaps nothing).
-float float_below(double x) {
-  constexpr double kLargest = std::numeric_limits<float>::max();
-  if (std::isnan(x)) return std::numeric_limits<float>::quiet_NaN();
-  if (x > kLargest) return std::numeric_limits<float>::max();
-  if (x < -kLargest) return -std::numeric_limits<float>::infinity();
-  const float f = static_cast<float>(x);
-  return double(f) > x ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
-}
-
-float float_above(double x) { return -float_below(-x); }
 
 // Corner of t other than w, after w in winding order (k = 1) or before it (k = 2).
 Index corner_after(const Triangle& t, Index w, int k) {
@@ -80,15 +67,20 @@ bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle
   return false;
 }
 
-// The patch of a group's owned faces: every face at one of their corners. True when it is certified
-// embedded (patch_embedded.h). Their corners then have s.at_corner == s.stamp (see in_patch).
-bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
-  ++s.stamp;
+// Forgets the corners of the last patch_certified call.
+void clear_corners(CheckScratch& s) {
+  for (Index w : s.corners) s.is_corner[w] = 0;
   s.corners.clear();
+}
+
+// The patch of a group's owned faces: every face at one of their corners. True when it is certified
+// embedded (patch_embedded.h). The corners stay marked (see in_patch) until the next call.
+bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
+  clear_corners(s);
   for (FaceId f : s.owned)
     for (Index w : m.vertices(f))
-      if (s.at_corner[w] != s.stamp) {
-        s.at_corner[w] = s.stamp;
+      if (!s.is_corner[w]) {
+        s.is_corner[w] = 1;
         s.corners.push_back(w);
       }
   // Each face once: from the first of its corners (in its own order) that is a corner of the group,
@@ -102,7 +94,7 @@ bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
         if (corner_after(t, w, 1) != x) return;
         for (Index u : t) {
           if (u == w) break;
-          if (s.at_corner[u] == s.stamp) return;  // added from u
+          if (s.is_corner[u]) return;  // added from u
         }
         s.patch.push_back(t);
       });
@@ -112,9 +104,8 @@ bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
 
 // Whether face g is in the patch of the last patch_certified call.
 bool in_patch(const SurfaceMesh& m, FaceId g, const CheckScratch& s) {
-  for (Index u : m.vertices(g))
-    if (s.at_corner[u] == s.stamp) return true;
-  return false;
+  const Triangle& t = m.vertices(g);
+  return s.is_corner[t[0]] || s.is_corner[t[1]] || s.is_corner[t[2]];
 }
 
 }  // namespace
@@ -149,20 +140,6 @@ bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
     if ((py < 0) != (qy < 0) && px + (qx - px) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
   }
   return winding == 1;
-}
-
-FaceGrid::FloatBox::FloatBox(const Aabb& b) {
-  for (int k = 0; k < 3; ++k) {
-    lo[k] = float_below(b.lo[k]);
-    hi[k] = float_above(b.hi[k]);
-  }
-}
-
-Aabb FaceGrid::FloatBox::widened() const {
-  Aabb b;
-  b.lo = Vec3(lo[0], lo[1], lo[2]);
-  b.hi = Vec3(hi[0], hi[1], hi[2]);
-  return b;
 }
 
 Index FaceGrid::bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -227,11 +204,11 @@ void FaceGrid::update(const SurfaceMesh& m, FaceId f) {
   const Index b = bucket_of(box, level);
   levels_used_ |= std::uint64_t(1) << level;
   if (r.bucket == b) {
-    pool_[r.entry].box = FloatBox(box);
+    pool_[r.entry].box = box;
     return;
   }
   if (r.bucket != kInvalidIndex) unlink(r.bucket, r.entry);
-  const Entry entry{FloatBox(box), f.index, head_[b]};
+  const Entry entry{box, f.index, head_[b]};
   if (r.entry == kInvalidIndex) {
     r.entry = static_cast<Index>(pool_.size());
     pool_.push_back(entry);
@@ -364,7 +341,7 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     CheckScratch& s = gs.threads[std::size_t(t)];
     s.pairs.clear();
     if (s.fan.size() < m.capacity<0>()) s.fan.resize(m.capacity<0>(), 0);
-    if (s.at_corner.size() < m.capacity<0>()) s.at_corner.resize(m.capacity<0>(), s.stamp);
+    if (s.is_corner.size() < m.capacity<0>()) s.is_corner.resize(m.capacity<0>(), 0);
   }
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 32) if (threads > 1)
   for (std::int64_t k = 0; k < groups; ++k) check_group(static_cast<std::size_t>(k), gs.threads[std::size_t(omp_get_thread_num())]);
@@ -374,6 +351,7 @@ bool moves_make_intersections(const SurfaceMesh& m, FaceGrid& grid, const std::v
     gs.pairs.insert(gs.pairs.end(), s.pairs.begin(), s.pairs.end());
     for (Index w : s.fan_known) s.fan[w] = 0;
     s.fan_known.clear();
+    clear_corners(s);
   }
   std::sort(gs.pairs.begin(), gs.pairs.end());
   for (Index u : moved) gs.slot[u] = kInvalidIndex;

@@ -13,8 +13,7 @@
 // (smallest such L) is stored once, in the level-L cell (side cell * 2^L) that holds its box centre,
 // so its box lies within half a cell of that centre. A box query looks, at each level in use, at the
 // cells whose centre could belong to a face overlapping the box. Cells are hashed into buckets, each
-// a linked list of entries that hold their face's box (widened to floats), so a query reads the
-// entries and nothing else.
+// a linked list of entries that hold their face's box, so a query reads the entries and nothing else.
 // A face made or moved is unlinked from its old bucket and linked into its new one in its own entry,
 // so a bucket holds each of its faces exactly once and a query meets each face once.
 #include <algorithm>
@@ -38,26 +37,14 @@ class FaceGrid {
   void update(const SurfaceMesh& m, FaceId f);
   // Face f is about to be removed from the mesh: it is no longer found.
   void forget(FaceId f);
-  // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`
-  // (box_of_g holds g's box, widened to the nearest floats).
+  // Calls visit(FaceId g, const Aabb& box_of_g) once for every live face whose box overlaps `box`.
   // buckets: scratch. Reads only, so threads may query at once (each with its own scratch).
   template <class Visit>
   void for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const;
 
  private:
-  // A face's box widened to single precision: half the memory (the grid is rebuilt every pass, and
-  // fresh memory costs a page fault per 4 KiB); a query only selects candidates for exact tests.
-  struct FloatBox {
-    std::array<float, 3> lo, hi;
-    explicit FloatBox(const Aabb& b);
-    Aabb widened() const;
-    bool overlaps(const Aabb& b) const {
-      return lo[0] <= b.hi.x() && b.lo.x() <= hi[0] && lo[1] <= b.hi.y() && b.lo.y() <= hi[1] && lo[2] <= b.hi.z() &&
-             b.lo.z() <= hi[2];
-    }
-  };
   struct Entry {
-    FloatBox box;
+    Aabb box;
     Index face, next;
   };
   static constexpr int kLevels = 48;
@@ -105,10 +92,10 @@ struct CheckScratch {
   std::vector<Spoke> spokes;
   std::vector<FaceId> owned;
   std::vector<std::pair<FaceId, FaceId>> pairs;
-  // The patch of a group (every face at a corner of an owned face): vertex handle -> the group's
-  // stamp when a corner of an owned face, those corners, the patch's triangles.
-  std::vector<Index> at_corner, corners;
-  Index stamp = 0;
+  // The patch of a group (every face at a corner of an owned face): those corners, and per vertex
+  // handle whether it is one of them (1; reset from `corners`), the patch's triangles.
+  std::vector<Index> corners;
+  std::vector<char> is_corner;
   std::vector<Triangle> patch;
   PatchScratch patch_scratch;
 };
@@ -142,7 +129,7 @@ template <class Visit>
 void FaceGrid::for_each_overlap(const Aabb& box, std::vector<Index>& buckets, Visit&& visit) const {
   auto walk = [&](Index b) {
     for (Index e = head_[b]; e != kInvalidIndex; e = pool_[e].next)
-      if (pool_[e].box.overlaps(box)) visit(FaceId(pool_[e].face), pool_[e].box.widened());
+      if (pool_[e].box.overlaps(box)) visit(FaceId(pool_[e].face), pool_[e].box);
   };
   buckets.clear();
   for (int level = 0; level < kLevels; ++level) {
