@@ -196,18 +196,10 @@ TEST(CoarsenGuardGrid, FindsExactlyTheOverlappingFacesAfterMovesAndRemovals) {
   grid.build(m, mean_edge_length(m));
   std::mt19937 gen(3);
   std::uniform_real_distribution<double> u(-2.5, 2.5), r(0, 1);
-  // The grid holds boxes widened to floats: it finds every face whose box overlaps, and others only
-  // within float rounding (a relative 1e-7 of the coordinates, here below 3) of the box.
   auto check = [&](const char* when) {
     for (int q = 0; q < 200; ++q) {
       const Aabb box = box_around(Vec3(u(gen), u(gen), u(gen)) * (q % 2 ? 0.01 : 1.0), std::pow(10.0, -4 + 5 * r(gen)));
-      Aabb rounding = box;
-      rounding.lo -= Vec3::Constant(1e-6);
-      rounding.hi += Vec3::Constant(1e-6);
-      const std::set<Index> found = grid_query(grid, box), exact = brute_force_query(m, box);
-      const std::set<Index> near = brute_force_query(m, rounding);
-      ASSERT_TRUE(std::includes(found.begin(), found.end(), exact.begin(), exact.end())) << when << " query " << q;
-      ASSERT_TRUE(std::includes(near.begin(), near.end(), found.begin(), found.end())) << when << " query " << q;
+      ASSERT_EQ(grid_query(grid, box), brute_force_query(m, box)) << when << " query " << q;
     }
   };
   check("built");
