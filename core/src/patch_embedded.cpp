@@ -63,27 +63,62 @@ bool star_shaped(const PatchScratch& s, double area) {
   return winding == 1;
 }
 
-bool rows_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, PatchScratch& s) {
-  // Rows of the names (a small hash table from name to row, open addressing, sized for at most half
-  // full); the projection plane: the mean normal (sum of area vectors).
-  std::size_t slots = 64;
-  while (slots < 6 * patch.size()) slots *= 2;
-  s.table.assign(slots, {kInvalidIndex, 0});
-  const std::size_t mask = slots - 1;
-  auto row_of = [&](Index v) {
-    std::size_t h = (std::size_t(v) * 0x9E3779B1u) & mask;
-    while (s.table[h].first != v && s.table[h].first != kInvalidIndex) h = (h + 1) & mask;
-    if (s.table[h].first == kInvalidIndex) {
-      s.table[h] = {v, static_cast<Index>(s.names.size())};
-      s.names.push_back(v);
-    }
-    return s.table[h].second;
+// The boundary of the patch, the directed edges whose reverse is not in it, as s.next (row -> the
+// next row along the boundary, kInvalidIndex off it). Returns how many there are, 0 when an edge is
+// used twice the same way or two boundary edges leave one row (a pinch). The edges are kept as bits
+// of a 256 x 256 table (rows fit in a byte), set for the call and cleared after it.
+std::size_t boundary_edges(PatchScratch& s) {
+  s.edge_bits.resize(256 * 256 / 64, 0);
+  auto bit = [&](Index from, Index to) -> std::pair<std::uint64_t&, std::uint64_t> {
+    const Index key = from << 8 | to;
+    return {s.edge_bits[key >> 6], std::uint64_t(1) << (key & 63)};
   };
+  auto each_edge = [&](auto&& visit) {
+    for (const auto& r : s.rows)
+      for (int k = 0; k < 3; ++k)
+        if (!visit(r[k], r[(k + 1) % 3])) return false;
+    return true;
+  };
+  const bool once = each_edge([&](Index from, Index to) {
+    auto [word, mask] = bit(from, to);
+    if (word & mask) return false;  // an edge used twice the same way
+    word |= mask;
+    return true;
+  });
+  s.next.assign(s.names.size(), kInvalidIndex);
+  std::size_t boundary = 0;
+  const bool manifold = once && each_edge([&](Index from, Index to) {
+    auto [word, mask] = bit(to, from);
+    if (word & mask) return true;
+    if (s.next[from] != kInvalidIndex) return false;  // two boundary edges leave one row: pinched
+    s.next[from] = to;
+    ++boundary;
+    return true;
+  });
+  each_edge([&](Index from, Index to) {
+    auto [word, mask] = bit(from, to);
+    word &= ~mask;
+    return true;
+  });
+  return manifold ? boundary : 0;
+}
+
+bool rows_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, PatchScratch& s) {
+  // Rows of the names; the projection plane: the mean normal (sum of area vectors).
+  if (s.row.size() < m.capacity<0>()) s.row.resize(m.capacity<0>(), PatchScratch::kNoRow);
   Vec3 normal = Vec3::Zero();
-  s.names.clear();
   s.rows.clear();
   for (const Triangle& t : patch) {
-    s.rows.push_back({row_of(t[0]), row_of(t[1]), row_of(t[2])});
+    std::array<Index, 3> r;
+    for (int k = 0; k < 3; ++k) {
+      if (s.row[t[k]] == PatchScratch::kNoRow) {
+        if (s.names.size() == PatchScratch::kNoRow) return false;  // more vertices than rows: not certified
+        s.row[t[k]] = static_cast<std::uint8_t>(s.names.size());
+        s.names.push_back(t[k]);
+      }
+      r[k] = s.row[t[k]];
+    }
+    s.rows.push_back(r);
     const Vec3 &a = position(m, t[0]), &b = position(m, t[1]), &c = position(m, t[2]);
     normal += (b - a).cross(c - a);
   }
@@ -103,39 +138,10 @@ bool rows_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, Pat
   }
   const double area = kAreaMargin * extent2, gap = kGapMargin * std::sqrt(extent2);
   if (!std::isfinite(area)) return false;
-  // Every triangle keeps its orientation. Its directed edges, grouped by their first row (counting
-  // sort: rows have a handful of edges each).
-  const std::size_t rows = s.names.size();
-  s.first.assign(rows + 1, 0);
-  for (const auto& [a, b, c] : s.rows) {
+  // Every triangle keeps its orientation.
+  for (const auto& [a, b, c] : s.rows)
     if (!(cross(s.uv[a], s.uv[b], s.uv[c]) > area)) return false;
-    ++s.first[a + 1];
-    ++s.first[b + 1];
-    ++s.first[c + 1];
-  }
-  for (std::size_t r = 0; r < rows; ++r) s.first[r + 1] += s.first[r];
-  s.to.resize(3 * patch.size());
-  s.next.assign(s.first.begin(), s.first.end() - 1);  // fill position per row, for now
-  for (const auto& r : s.rows)
-    for (int k = 0; k < 3; ++k) s.to[s.next[r[k]]++] = r[(k + 1) % 3];
-  auto has_edge = [&](Index from, Index to) {
-    for (Index e = s.first[from]; e < s.first[from + 1]; ++e)
-      if (s.to[e] == to) return true;
-    return false;
-  };
-  // Boundary: the edges without their reverse; every boundary row leaves by exactly one of them.
-  s.next.assign(rows, kInvalidIndex);
-  std::size_t boundary = 0;
-  for (Index from = 0; from < rows; ++from)
-    for (Index e = s.first[from]; e < s.first[from + 1]; ++e) {
-      const Index to = s.to[e];
-      for (Index d = e + 1; d < s.first[from + 1]; ++d)
-        if (s.to[d] == to) return false;  // an edge used twice one way
-      if (has_edge(to, from)) continue;
-      if (s.next[from] != kInvalidIndex) return false;  // two boundary edges leave one vertex: pinched
-      s.next[from] = to;
-      ++boundary;
-    }
+  const std::size_t boundary = boundary_edges(s);
   if (boundary < 3) return false;  // closed (a closed surface cannot project one to one), or degenerate
   // One loop through all of them.
   s.loop.clear();
@@ -166,7 +172,10 @@ bool rows_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, Pat
 }  // namespace
 
 bool patch_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, PatchScratch& s) {
-  return !patch.empty() && rows_embedded(m, patch, s);
+  s.names.clear();
+  const bool embedded = !patch.empty() && rows_embedded(m, patch, s);
+  for (Index v : s.names) s.row[v] = PatchScratch::kNoRow;
+  return embedded;
 }
 
 }  // namespace gamer::coarsen_detail

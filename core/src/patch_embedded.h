@@ -15,7 +15,7 @@
 // are taken from a vertex of the patch), so a certificate holds for the exact positions; a patch too
 // close to the limits is simply not certified.
 #include <array>
-#include <utility>
+#include <cstdint>
 #include <vector>
 
 #include "gamer/surface_mesh.h"
@@ -24,11 +24,12 @@ namespace gamer::coarsen_detail {
 
 // Scratch of patch_embedded, reused across calls.
 struct PatchScratch {
-  std::vector<std::pair<Index, Index>> table;  // hash table: (name, row), kInvalidIndex names empty
+  static constexpr std::uint8_t kNoRow = 255;  // a patch has at most 255 vertices
+  std::vector<std::uint8_t> row;           // vertex handle -> row (kNoRow), reset after each call
   std::vector<Index> names;                // row -> name
   std::vector<std::array<Index, 3>> rows;  // per triangle, the rows of its corners
   std::vector<std::array<double, 2>> uv;   // row -> projected position
-  std::vector<Index> first, to;            // directed edges: those from row r are to[first[r] .. first[r + 1])
+  std::vector<std::uint64_t> edge_bits;    // directed edges between rows, a bit each (all 0 between calls)
   std::vector<Index> next;                 // row -> next row along the boundary (kInvalidIndex)
   std::vector<Index> loop;                 // boundary rows in order
 };
