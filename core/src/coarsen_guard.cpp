@@ -67,6 +67,27 @@ bool shared_fan_embedded(const SurfaceMesh& m, const Triangle& a, const Triangle
   return false;
 }
 
+// Appends every face at one of the vertices `corners` once (from the first of its corners, in its own
+// order, that is one of them, through its edge to the next corner), except faces at `skip`.
+// is_corner(u): whether u is one of `corners`.
+template <class IsCorner>
+void faces_at(const SurfaceMesh& m, const std::vector<Index>& corners, IsCorner&& is_corner, Index skip,
+              std::vector<Triangle>& out) {
+  for (Index w : corners)
+    m.for_each_up(VertexId(w), [&](EdgeId e) {
+      const Index x = m.other_vertex(e, VertexId(w)).index;
+      m.for_each_up(e, [&](FaceId g) {
+        const Triangle& t = m.vertices(g);
+        if (corner_after(t, w, 1) != x || has_vertex(t, skip)) return;
+        for (Index u : t) {
+          if (u == w) break;
+          if (is_corner(u)) return;  // added from u
+        }
+        out.push_back(t);
+      });
+    });
+}
+
 // Forgets the corners of the last patch_certified call.
 void clear_corners(CheckScratch& s) {
   for (Index w : s.corners) s.is_corner[w] = 0;
@@ -83,22 +104,8 @@ bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
         s.is_corner[w] = 1;
         s.corners.push_back(w);
       }
-  // Each face once: from the first of its corners (in its own order) that is a corner of the group,
-  // through its edge to the next corner.
   s.patch.clear();
-  for (Index w : s.corners)
-    m.for_each_up(VertexId(w), [&](EdgeId e) {
-      const Index x = m.other_vertex(e, VertexId(w)).index;
-      m.for_each_up(e, [&](FaceId g) {
-        const Triangle& t = m.vertices(g);
-        if (corner_after(t, w, 1) != x) return;
-        for (Index u : t) {
-          if (u == w) break;
-          if (s.is_corner[u]) return;  // added from u
-        }
-        s.patch.push_back(t);
-      });
-    });
+  faces_at(m, s.corners, [&](Index u) { return s.is_corner[u] != 0; }, kInvalidIndex, s.patch);
   return patch_embedded(m, s.patch, s.patch_scratch);
 }
 
@@ -106,6 +113,18 @@ bool patch_certified(const SurfaceMesh& m, CheckScratch& s) {
 bool in_patch(const SurfaceMesh& m, FaceId g, const CheckScratch& s) {
   const Triangle& t = m.vertices(g);
   return s.is_corner[t[0]] || s.is_corner[t[1]] || s.is_corner[t[2]];
+}
+
+bool on_link(const std::vector<Index>& link, Index u) { return std::find(link.begin(), link.end(), u) != link.end(); }
+
+// The patch of a hole after its fill: its new faces (rows of link) and every other face at a link
+// vertex, those of the removed vertex v excepted. True when it is certified embedded.
+bool hole_patch_certified(const SurfaceMesh& m, Index v, const std::vector<Index>& link,
+                          const std::vector<std::array<int, 3>>& triangles, CheckScratch& s) {
+  s.patch.clear();
+  for (const auto& t : triangles) s.patch.push_back({link[t[0]], link[t[1]], link[t[2]]});
+  faces_at(m, link, [&](Index u) { return on_link(link, u); }, v, s.patch);
+  return patch_embedded(m, s.patch, s.patch_scratch);
 }
 
 }  // namespace
@@ -229,6 +248,20 @@ bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::
   grid.for_each_overlap(hole, s.buckets, [&](FaceId g, const Aabb& box) {
     if (!has_vertex(m.vertices(g), v)) s.near.emplace_back(g, box);  // not the star the hole replaces
   });
+  if (hole_patch_certified(m, v, link, triangles, s)) {
+    // No two faces of the filled patch meet, and a face outside it has no link vertex.
+    for (const auto& [g, g_box] : s.near) {
+      const Triangle& tg = m.vertices(g);
+      if (on_link(link, tg[0]) || on_link(link, tg[1]) || on_link(link, tg[2])) continue;
+      for (const auto& t : triangles) {
+        const std::array<Vec3, 3> p{points[t[0]], points[t[1]], points[t[2]]};
+        if (g_box.overlaps(box_of(p)) &&
+            predicates::faces_intersect(p, {link[t[0]], link[t[1]], link[t[2]]}, corners(m, g), tg))
+          return true;
+      }
+    }
+    return false;
+  }
   // Fan of link vertex i after the fill (its faces without v, and the new faces at it), certified
   // lazily: 0 unknown, 1 embedded, 2 not.
   std::array<char, 64> fan_state{};

@@ -108,7 +108,10 @@ struct GuardScratch {
 
 // True when a new face of a re-triangulated hole meets a face outside the star of v (the removed
 // vertex) under the adjacency rules of intersections.h. link: the hole's vertex names, points their
-// positions, triangles rows of link. The grid must hold every face as it is now.
+// positions (as m has them), triangles rows of link. The grid must hold every face as it is now.
+// When the patch of the filled hole (the new faces and every other face at a link vertex) is
+// certified embedded (patch_embedded.h), only the faces found outside it are tested; otherwise each
+// pair, those sharing a link vertex certified by the fan around it where they can be.
 bool hole_meets_faces(const SurfaceMesh& m, FaceGrid& grid, Index v, const std::vector<Index>& link,
                       const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& triangles,
                       GuardScratch& s);

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <functional>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -344,6 +345,35 @@ TEST(CoarsenGuardPatch, RefusesEverythingThatMayOverlap) {
   SurfaceArrays none = grid_patch(1, flat);
   none.faces.clear();
   EXPECT_FALSE(certified(none));
+}
+
+TEST(CoarsenGuardHole, FindsTheFaceAHoleWouldCrossOutsideItsPatch) {
+  // A square sheet with a cone in its middle (apex (2, 2, 1)), and under the apex a small triangle
+  // of its own, crossing the sheet's plane. Removing the apex fills its hole in that plane, through
+  // the triangle, which shares no vertex with the hole: only the exact test outside the (certified)
+  // patch of the filled hole can see it. Lowered below the plane, the triangle is crossed by nothing.
+  for (const double lift : {0.0, -0.6}) {
+    SurfaceArrays a = grid_patch(4, [](double x, double y) { return x == 2 && y == 2 ? 1.0 : 0.0; });
+    const Index apex = 2 * 5 + 2, t0 = static_cast<Index>(a.vertices.size());
+    a.vertices.insert(a.vertices.end(), {Vec3(1.9, 1.95, -0.2 + lift), Vec3(2.1, 1.95, -0.2 + lift), Vec3(2.0, 2.1, 0.3 + lift)});
+    a.faces.push_back({t0, t0 + 1, t0 + 2});
+    const SurfaceMesh m = surface_from_arrays(a);
+    // The link of the apex in the order of its faces (apex, link[i], link[i + 1]), filled as a fan.
+    std::map<Index, Index> next;
+    for (const Triangle& t : a.faces)
+      for (int k = 0; k < 3; ++k)
+        if (t[k] == apex) next[t[(k + 1) % 3]] = t[(k + 2) % 3];
+    std::vector<Index> link{next.begin()->first};
+    while (link.size() < next.size()) link.push_back(next[link.back()]);
+    std::vector<Vec3> points;
+    for (Index u : link) points.push_back(position(m, u));
+    std::vector<std::array<int, 3>> triangles;
+    for (int i = 1; i + 1 < int(link.size()); ++i) triangles.push_back({0, i, i + 1});
+    FaceGrid grid;
+    grid.build(m, 1.0);
+    GuardScratch s;
+    EXPECT_EQ(coarsen_detail::hole_meets_faces(m, grid, apex, link, points, triangles, s), lift == 0.0) << lift;
+  }
 }
 
 TEST(CoarsenGuardMoves, ReportsOnlyPairsTheMoveMade) {
