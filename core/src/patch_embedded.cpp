@@ -41,7 +41,7 @@ bool corner_apart(const Point& p, const Point& q, const Point& r, double area) {
   return (q[0] - p[0]) * (r[0] - q[0]) + (q[1] - p[1]) * (r[1] - q[1]) > area;
 }
 
-__attribute__((noinline)) // The boundary loop turns once around the centroid of its corners, every segment seen from it
+// The boundary loop turns once around the centroid of its corners, every segment seen from it
 // strictly anticlockwise: then each ray from the centroid meets it once, so it is a simple polygon
 // (star-shaped). Most patches around a hole are; the others go through the pairwise test.
 bool star_shaped(const PatchScratch& s, double area) {

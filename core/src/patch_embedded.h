@@ -13,7 +13,7 @@
 // intersect under the adjacency rules of intersections.h. Every test has a margin far above the
 // rounding of the projected coordinates (errors relative to the patch's extent, since coordinates
 // are taken from a vertex of the patch), so a certificate holds for the exact positions; a patch too
-// close to the limits is simply not certified.
+// close to the limits, or of more than 255 vertices (rows are bytes), is simply not certified.
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -345,6 +345,10 @@ TEST(CoarsenGuardPatch, RefusesEverythingThatMayOverlap) {
   SurfaceArrays none = grid_patch(1, flat);
   none.faces.clear();
   EXPECT_FALSE(certified(none));
+  // Rows fit in a byte: 225 vertices are certified, 256 are too many (not certified, checked pair
+  // by pair by the guard).
+  EXPECT_TRUE(certified(grid_patch(14, flat)));
+  EXPECT_FALSE(certified(grid_patch(15, flat)));
 }
 
 TEST(CoarsenGuardHole, FindsTheFaceAHoleWouldCrossOutsideItsPatch) {
