@@ -146,8 +146,7 @@ bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
   const double len = normal.norm();
   if (!(len > 0)) return false;
   normal /= len;
-  const Vec3 e1 = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
-  const Vec3 e2 = normal.cross(e1);
+  const auto [e1, e2] = plane_axes(normal);
   // Winding number of the projected chain about w: signed crossings of the ray x > 0, y = 0 (the
   // half-open rule on y counts a point on the ray once for the two spokes that share it).
   int winding = 0;
@@ -156,7 +155,7 @@ bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
     const double px = dp.dot(e1), py = dp.dot(e2), qx = dq.dot(e1), qy = dq.dot(e2);
     const double cross = px * qy - py * qx;
     if (!(cross > 0 && cross * cross > 1e-18 * (px * px + py * py) * (qx * qx + qy * qy))) return false;
-    if ((py < 0) != (qy < 0) && px + (qx - px) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
+    winding += ray_crossing(px, py, qx, qy);
   }
   return winding == 1;
 }

@@ -57,8 +57,7 @@ bool star_shaped(const PatchScratch& s, double area) {
     const Point& p = s.uv[s.loop[i]];
     const Point& q = s.uv[s.loop[(i + 1) % s.loop.size()]];
     if (!(cross(c, p, q) > area)) return false;
-    const double py = p[1] - c[1], qy = q[1] - c[1];
-    if ((py < 0) != (qy < 0) && (p[0] - c[0]) + (q[0] - p[0]) * (-py / (qy - py)) > 0) winding += qy >= 0 ? 1 : -1;
+    winding += ray_crossing(p[0] - c[0], p[1] - c[1], q[0] - c[0], q[1] - c[1]);
   }
   return winding == 1;
 }
@@ -125,8 +124,7 @@ bool rows_embedded(const SurfaceMesh& m, const std::vector<Triangle>& patch, Pat
   const double len = normal.norm();
   if (!(len > 0)) return false;
   normal /= len;
-  const Vec3 e1 = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
-  const Vec3 e2 = normal.cross(e1);
+  const auto [e1, e2] = plane_axes(normal);
   // Coordinates from the first vertex.
   const Vec3 origin = position(m, s.names[0]);
   double extent2 = 0;

@@ -15,6 +15,7 @@
 // are taken from a vertex of the patch), so a certificate holds for the exact positions; a patch too
 // close to the limits, or of more than 255 vertices (rows are bytes), is simply not certified.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,21 @@ struct PatchScratch {
   std::vector<Index> next;                 // row -> next row along the boundary (kInvalidIndex)
   std::vector<Index> loop;                 // boundary rows in order
 };
+
+// Two unit vectors that, with the unit vector `normal`, make an orthonormal right-handed frame: the
+// axes of a projection onto the plane normal to it.
+inline std::array<Vec3, 2> plane_axes(const Vec3& normal) {
+  const Vec3 e1 = (std::abs(normal.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY()).cross(normal).normalized();
+  return {e1, normal.cross(e1)};
+}
+
+// Signed crossing of the segment p -> q (coordinates relative to a centre) with the ray x > 0, y = 0:
+// +1 upwards, -1 downwards, 0 none; half-open in y, so a point on the ray counts once for the two
+// segments that share it. Summed over a closed polygon: its winding number about the centre.
+inline int ray_crossing(double px, double py, double qx, double qy) {
+  if ((py < 0) == (qy < 0) || !(px + (qx - px) * (-py / (qy - py)) > 0)) return 0;
+  return qy >= 0 ? 1 : -1;
+}
 
 // True when the patch (triangles by vertex names in winding order, at their positions in m; they need
 // not be faces of m) is certified not to intersect itself (see above). False says nothing.
