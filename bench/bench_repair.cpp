@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   std::printf("| mesh | pleat angle | pairs | pleat faces | faces removed / added | volume change | Euler char. | "
               "time [s] | pipeline: min angle (deg) | faces < 15 deg | pairs |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const char* name : {"d001_dendrite.obj", "bouton_1_scholl.obj"})
+  for (const char* name : {"d001_dendrite.obj", "bouton_1_scholl.obj", "cru_ttubule/single-TT.off"})
     for (double pleat_angle : {0.0, 120.0}) {
       SurfaceMesh m = surface_from_arrays(read_surface(dir + "/cell_meshes/" + name));
       RepairIntersectionsOptions o;

@@ -261,20 +261,24 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
     if (mesh.alive(v) && dedupe.insert_vertex(v.index)) list.push_back(v.index);
   const std::int64_t n = static_cast<std::int64_t>(list.size());
   const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
-  const MeshSource src;
   const SurfaceMesh& cm = mesh;
   // The first step's moves come with the classification, from the neighbour tables it builds.
   std::vector<char> interior(list.size()), ok(list.size()), changed(list.size(), 0);
   std::vector<Vec3> moved(list.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 256) if (threads > 1)
-  for (std::int64_t i = 0; i < n; ++i) {
-    MoveScratch& s = ws.scratch[static_cast<std::size_t>(omp_get_thread_num())];
-    s.faces.clear();
-    src.for_each_face(cm, list[i], [&](Index f) { s.faces.push_back(f); });
-    neighbour_table(cm, list[i], s.faces, s.table, s.seen);
-    interior[i] = classify(cm, list[i], s.seen, s.table, s.queue, s.reached) == kInterior;
-    ok[i] = interior[i] && options.iterations > 0 &&
-            vertex_move_from_table(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume, s, moved[i]);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    MemoMeshSource::Memo memo;
+    const MemoMeshSource src{{}, &memo};
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t i = 0; i < n; ++i) {
+      MoveScratch& s = ws.scratch[static_cast<std::size_t>(omp_get_thread_num())];
+      s.faces.clear();
+      src.for_each_face(cm, list[i], [&](Index f) { s.faces.push_back(f); });
+      neighbour_table(cm, list[i], s.faces, s.table, s.seen);
+      interior[i] = classify(cm, list[i], s.seen, s.table, s.queue, s.reached) == kInterior;
+      ok[i] = interior[i] && options.iterations > 0 &&
+              vertex_move_from_table(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume, s, moved[i]);
+    }
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < list.size(); ++i)
@@ -289,10 +293,15 @@ std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vert
   // Jacobi steps: every move is computed from the same positions, so threads may share the list.
   for (int it = 0; it < options.iterations; ++it) {
     if (it > 0) {
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 256) if (threads > 1)
-      for (std::int64_t i = 0; i < nm; ++i)
-        ok[i] = vertex_move(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume,
-                            ws.scratch[static_cast<std::size_t>(omp_get_thread_num())], moved[i]);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+      {
+        MemoMeshSource::Memo memo;  // the positions changed: a fresh memo
+        const MemoMeshSource src{{}, &memo};
+#pragma omp for schedule(dynamic, 256)
+        for (std::int64_t i = 0; i < nm; ++i)
+          ok[i] = vertex_move(cm, src, list[i], options.rings, options.noise_weight, options.keep_volume,
+                              ws.scratch[static_cast<std::size_t>(omp_get_thread_num())], moved[i]);
+      }
     }
     for (std::size_t i = 0; i < list.size(); ++i) {
       if (!ok[i]) continue;

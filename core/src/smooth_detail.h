@@ -3,6 +3,7 @@
 // adjacency rebuilt once per iteration, vertex classification, visit stamps, the LST-damped vertex
 // move. Not part of the public API.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -198,6 +199,37 @@ struct MeshSource {
   Vec3 umbrella(const SurfaceMesh& m, Index v) const {
     // Faces come twice through the edge lists; the mean is the same.
     return umbrella_vector(m, v, [&](auto&& f) { for_each_face(m, v, f); });
+  }
+};
+
+// MeshSource with a memo of the face normals and umbrella vectors it computes: neighbouring moves of
+// a step read many of the same ones (positions do not change during a step, so a value once computed
+// stays right, and the moves are the same to the bit). The memo is direct-mapped by handle, one per
+// thread and step, on that thread's stack: no heap memory, so it cannot change glibc's trimming of
+// the caller's heap (a per-handle array did, and every later call paid page faults for it).
+struct MemoMeshSource : MeshSource {
+  struct Memo {
+    // 1024 slots each (64 KiB a thread) find nearly every value that 2048 or 4096 would.
+    static constexpr Index kSlots = 1024;  // a power of two
+    struct Slot {
+      Index key = kInvalidIndex;
+      Vec3 value;
+    };
+    std::array<Slot, kSlots> normals, umbrellas;
+    // The value of handle `key` in `slots`, computed and stored when its slot holds another.
+    template <class Compute>
+    static const Vec3& recall(std::array<Slot, kSlots>& slots, Index key, Compute&& compute) {
+      Slot& s = slots[key & (kSlots - 1)];
+      if (s.key != key) s = {key, compute()};
+      return s.value;
+    }
+  };
+  Memo* memo;
+  Vec3 normal(const SurfaceMesh& m, Index f) const {
+    return Memo::recall(memo->normals, f, [&] { return MeshSource::normal(m, f); });
+  }
+  Vec3 umbrella(const SurfaceMesh& m, Index v) const {
+    return Memo::recall(memo->umbrellas, v, [&] { return MeshSource::umbrella(m, v); });
   }
 };
 

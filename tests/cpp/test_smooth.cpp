@@ -327,9 +327,11 @@ TEST(Smooth, LocalSmoothingMatchesTheWholeMeshStep) {
 }
 
 TEST(Smooth, LocalSmoothingOfManyVerticesIsTheWholeMeshStepsOnAnyThreadCount) {
-  // 10,242 listed vertices: enough for smooth_vertices to share them between threads. Its first
-  // step moves from the tables its classification builds, later steps build their own; both must
-  // be the whole-mesh Jacobi steps, and the same bit for bit on one thread and on two.
+  // 10,242 listed vertices: enough for smooth_vertices to share them between threads, and many more
+  // than the slots of its memo of normals and umbrella vectors (so slots are taken over, and a step
+  // that read the last step's values would be off). Its first step moves from the tables its
+  // classification builds, later steps build their own; both must be the whole-mesh Jacobi steps,
+  // and the same bit for bit on one thread and on two.
   const SurfaceMesh m = surface_from_arrays(noisy_sphere(5, 0.03, 9));
   std::vector<VertexId> all;
   m.for_each<0>([&](VertexId v) { all.push_back(v); });
