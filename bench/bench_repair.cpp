@@ -1,7 +1,8 @@
-// repair_self_intersections on the tangled cell meshes of shared/data (and on single-TT, which has pleats but no
-// intersection), then the GAMer-style pipeline of issue 3 (smooth 10; coarsen_dense x3; smooth 10; normal_smooth), printed as the
-// Markdown table of docs/conditioning.md ("Repairing self-intersections"). Each mesh is run with
-// pleat cutting off (pleat_angle 0, intersections only) and with the default (120 degrees).
+// repair_self_intersections on the tangled cell meshes of shared/data (and on single-TT, which has
+// pleats but no intersection), then the GAMer-style pipeline of issue 3 (smooth 10; coarsen_dense x3;
+// smooth 10; normal_smooth), printed as the Markdown table of docs/conditioning.md ("Repairing
+// self-intersections"). Each mesh is run with pleat cutting off (pleat_angle 0, intersections only)
+// and with the default (120 degrees).
 //
 // Usage: bench_repair [data dir]   (default: $GAMER_DATA_DIR, the shared/data directory)
 #include <chrono>
