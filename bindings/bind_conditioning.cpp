@@ -61,6 +61,7 @@ py::dict smooth_stats_dict(const SmoothStats& s) {
   d["flips_per_iteration"] = s.flips_per_iteration;
   d["moves_put_back"] = s.moves_put_back;
   d["flips_refused"] = s.flips_refused;
+  d["cap_flips"] = s.cap_flips;
   return d;
 }
 
@@ -74,7 +75,11 @@ py::dict flip_stats_dict(const EdgeFlipStats& s) {
   return d;
 }
 
-py::dict normal_stats_dict(const NormalSmoothStats& s) { return smoothing_stats_dict(s); }
+py::dict normal_stats_dict(const NormalSmoothStats& s) {
+  py::dict d = smoothing_stats_dict(s);
+  d["moves_put_back"] = s.moves_put_back;
+  return d;
+}
 
 py::dict refine_stats_dict(const RefineStats& s) {
   py::dict d;
@@ -129,6 +134,8 @@ void bind_smoothing(py::module_& m) {
       .def_readwrite("flip_edges", &SmoothOptions::flip_edges, "Run the edge-flip pass in every iteration.")
       .def_readwrite("guard_intersections", &SmoothOptions::guard_intersections,
                      "Put back moves and flips that would create a self-intersection.")
+      .def_readwrite("cap_flips", &SmoothOptions::cap_flips,
+                     "Remove caps at creases: flip their long edge with the apex moved onto it (not with preserve_ridges).")
       .def_readwrite("preserve_ridges", &SmoothOptions::preserve_ridges,
                      "Keep sharp edges: no flips across them, their vertices fixed.")
       .def_readwrite("ridge_angle", &SmoothOptions::ridge_angle,
@@ -140,7 +147,9 @@ void bind_smoothing(py::module_& m) {
       .def_readwrite("anisotropy", &NormalSmoothOptions::anisotropy, "k in exp(k n_i . n_j), >= 0.")
       .def_readwrite("iterations", &NormalSmoothOptions::iterations, "Passes, >= 0.")
       .def_readwrite("guard", &NormalSmoothOptions::guard,
-                     "A move may not shrink the smallest angle around its vertex nor grow its faces' area by over 1 percent (else halved or dropped).");
+                     "A move may not shrink the smallest angle around its vertex nor grow its faces' area by over 1 percent (else halved or dropped).")
+      .def_readwrite("guard_intersections", &NormalSmoothOptions::guard_intersections,
+                     "Put back moves that would create a self-intersection.");
 
   m.def("_check_smooth_options", [](const SmoothOptions& o) { check_options(o); });
   m.def("_check_flip_options", [](const EdgeFlipOptions& o) { check_options(o); });

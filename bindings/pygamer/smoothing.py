@@ -85,9 +85,12 @@ ridge_angle is in degrees. keep_volume takes the volume-changing part out of the
 gives GAMer's move, which shrinks curved parts); noise_weight weighs the normal-noise term (0 gives
 GAMer's target). Boundary, non-manifold and unselected vertices do not move; with
 preserve_ridges neither do vertices on edges sharper than ridge_angle, and those edges are never
-flipped. Returns a dict: iterations, free_vertices, fixed_vertices, ridge_vertices, vertices_moved,
-flips, flips_per_iteration, moves_put_back and flips_refused (by the intersection guard),
-max_displacement, min/max_angle_before/after (degrees).
+flipped. cap_flips removes caps at creases (a face with an angle above 120 degrees whose long edge
+cannot be flipped without changing the shape): the edge is flipped and the cap's apex moves onto
+it (not with preserve_ridges). Returns a dict: iterations, free_vertices, fixed_vertices,
+ridge_vertices, vertices_moved, flips, flips_per_iteration, cap_flips (of the flips), moves_put_back
+and flips_refused (by the intersection guard), max_displacement, min/max_angle_before/after
+(degrees).
 Raises ValueError for invalid options (naming the option and the value, e.g. a keep_volume that
 is not True or False) or mask, TypeError for unknown options."""
 
@@ -115,8 +118,9 @@ normal_smooth.__doc__ = f"""Anisotropic normal smoothing (GAMer's normalSmooth):
 weights exp(k n_i . n_j), vertices rotated towards them, area-weighted.
 
 Options (C++ defaults): {_defaults(NormalSmoothOptions)}. Boundary, non-manifold and unselected
-vertices do not move. Returns a dict: iterations, free_vertices, vertices_moved, max_displacement,
-min/max_angle_before/after (degrees). progress(fraction, message) returning False cancels: the mesh
+vertices do not move; guard_intersections shortens or puts back moves that would make two faces
+intersect (as smooth_surface does). Returns a dict: iterations, free_vertices, vertices_moved,
+moves_put_back (by the intersection guard), max_displacement, min/max_angle_before/after (degrees). progress(fraction, message) returning False cancels: the mesh
 is restored and pygamer.Cancelled is raised. Raises ValueError for invalid options or mask,
 TypeError for unknown options or a mesh that is not a SurfaceMesh."""
 

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "cap_flip.h"
 #include "edge_flip_detail.h"
 #include "gamer/error.h"
 
@@ -52,6 +53,8 @@ struct Candidate {
   double score;
   Index edge;
   Index quad[4];
+  Index apex = kInvalidIndex;  // a cap flip (cap_flip.h): the vertex that moves, to target
+  Vec3 target = Vec3::Zero();
 };
 
 }  // namespace
@@ -160,7 +163,8 @@ std::vector<Index> valences(const SurfaceMesh& m) {
 }
 
 EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vector<bool>* mask,
-                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence, const FlipHooks* hooks) {
+                        const std::vector<std::uint8_t>& cls, std::vector<Index>& valence, const FlipHooks* hooks,
+                        bool cap_flips) {
   EdgeFlipStats stats;
   const double cos_ridge = std::cos(o.ridge_angle / kDeg);
   const std::int64_t ne = static_cast<std::int64_t>(m.capacity<1>());
@@ -168,6 +172,47 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
   std::vector<std::vector<Candidate>> found(static_cast<std::size_t>(threads));
   std::size_t considered = 0, ridge = 0;
   const SurfaceMesh& cm = m;
+  // The plain flip of the quad: pushed onto out when it is a candidate; otherwise whether a cap flip
+  // is worth trying (the quad has an obtuse corner at p or n, and the flip gains nothing or changes
+  // the shape: most edges of a good mesh have neither).
+  enum class Plain { taken, rejected, try_cap };
+  auto plain_flip = [&](const Quad& q, const Vec3& A, const Vec3& B, const Vec3& P, const Vec3& N, const Vec3& n1,
+                        const Vec3& n2, double l1, double l2, int va, int vb, int vp, int vn, EdgeId e,
+                        std::vector<Candidate>& out) {
+    const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
+    const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
+    auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
+    const int excess_change =
+        2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
+    // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
+    // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines (and
+    // told by the cosines' keys, without square roots).
+    const Plain refused = ab2 > ap2 + bp2 || ab2 > an2 + bn2 ? Plain::try_cap : Plain::rejected;
+    if (excess_change >= 0 && std::max(max_corner_cos_key(pn2, ap2, an2), max_corner_cos_key(bp2, pn2, bn2)) >=
+                                  std::max(max_corner_cos_key(bp2, ap2, ab2), max_corner_cos_key(an2, bn2, ab2)))
+      return refused;
+    const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
+    const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
+    // Never fold: each new face must face the way of the old pair.
+    const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
+    const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);
+    if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) return refused;
+    const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
+    const double k1 = m1.norm(), k2 = m2.norm();
+    if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) return refused;  // degenerate new face
+    if (k1 + k2 > (l1 + l2) * (1.0 + o.max_area_growth)) return refused;
+    const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
+    // A flip that rescues a poor quad (its smallest angle below keep_min_angle, raised by the flip)
+    // is scored by the angle gain alone: valence balance must not keep slivers. Its reverse would
+    // lower the angle below keep_min_angle again and is refused below, so flips cannot cycle.
+    const bool rescue = min_before < o.keep_min_angle && min_after > min_before;
+    const double score = (min_after - min_before) - (rescue ? 0.0 : o.valence_weight * excess_change);
+    if (!(score > 1e-6)) return refused;
+    if (min_after < min_before && min_after < o.keep_min_angle) return refused;
+    if (cm.find<1>({q.p, q.n}).valid()) return refused;  // would duplicate an edge
+    out.push_back({score, e.index, {q.a, q.b, q.p, q.n}});
+    return Plain::taken;
+  };
 #pragma omp parallel reduction(+ : considered, ridge) if (ne > kParallelMin)
   {
     std::vector<Candidate>& out = found[static_cast<std::size_t>(omp_get_thread_num())];
@@ -197,39 +242,18 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
         ++ridge;
         continue;
       }
-      const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
-      const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
-      auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
-      const int excess_change =
-          2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
-      // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
-      // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines (and
-      // told by the cosines' keys, without square roots).
-      if (excess_change >= 0 && std::max(max_corner_cos_key(pn2, ap2, an2), max_corner_cos_key(bp2, pn2, bn2)) >=
-                                    std::max(max_corner_cos_key(bp2, ap2, ab2), max_corner_cos_key(an2, bn2, ab2)))
-        continue;
-      const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
-      const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
-      // Never fold: each new face must face the way of the old pair.
-      const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
-      const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);
-      if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) continue;
-      const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
-      const double k1 = m1.norm(), k2 = m2.norm();
-      if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) continue;  // degenerate new face
-      if (k1 + k2 > (l1 + l2) * (1.0 + o.max_area_growth)) continue;
-      const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
-      // A flip that rescues a poor quad (its smallest angle below keep_min_angle, raised by the flip)
-      // is scored by the angle gain alone: valence balance must not keep slivers. Its reverse would
-      // lower the angle below keep_min_angle again and is refused below, so flips cannot cycle.
-      const bool rescue = min_before < o.keep_min_angle && min_after > min_before;
-      const double score = (min_after - min_before) - (rescue ? 0.0 : o.valence_weight * excess_change);
-      if (!(score > 1e-6)) continue;
-      if (min_after < min_before && min_after < o.keep_min_angle) continue;
-      if (cm.find<1>({q.p, q.n}).valid()) continue;  // would duplicate an edge
-      out.push_back({score, e.index, {q.a, q.b, q.p, q.n}});
+      if (plain_flip(q, A, B, P, N, n1, n2, l1, l2, va, vb, vp, vn, e, out) != Plain::try_cap) continue;
+      CapFlip cap;
+      if (cap_flips && !o.preserve_ridges && cap_flip(cm, q.a, q.b, q.p, q.n, cap) && cls[cap.apex] == kInterior &&
+          !cm.find<1>({q.p, q.n}).valid()) {
+        Candidate c{cap.gain, e.index, {q.a, q.b, q.p, q.n}};
+        c.apex = cap.apex;
+        c.target = cap.target;
+        out.push_back(c);
+      }
     }
   }
+
   stats.edges_considered = considered;
   stats.rejected_ridge = ridge;
   std::vector<Candidate> all;
@@ -238,17 +262,22 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
   std::sort(all.begin(), all.end(), [](const Candidate& x, const Candidate& y) {
     return x.score != y.score ? x.score > y.score : x.edge < y.edge;
   });
-  // Independent subset: quads that share no vertex.
+  // Independent subset: quads that share no vertex (a cap flip also changes every face at its apex,
+  // so it takes the apex's neighbours too).
   std::vector<char> locked(m.capacity<0>(), 0);
+  std::vector<Index> takes;
   for (const Candidate& c : all) {
+    takes.assign(c.quad, c.quad + 4);
+    if (c.apex != kInvalidIndex)
+      m.for_each_up(VertexId(c.apex), [&](EdgeId e) { takes.push_back(m.other_vertex(e, VertexId(c.apex)).index); });
     bool free = true;
-    for (Index v : c.quad) free = free && !locked[v];
+    for (Index v : takes) free = free && !locked[v];
     if (!free) continue;
-    if (hooks && hooks->allowed && !hooks->allowed(c.quad[0], c.quad[1], c.quad[2], c.quad[3])) {
+    if (hooks && hooks->allowed && !hooks->allowed(c.quad[0], c.quad[1], c.quad[2], c.quad[3], c.apex, c.target)) {
       ++stats.rejected_intersection;
       continue;
     }
-    for (Index v : c.quad) locked[v] = 1;
+    for (Index v : takes) locked[v] = 1;
     const EdgeId e(c.edge);
     Quad q;
     quad_of(m, e, q);
@@ -256,7 +285,13 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
     m.remove(e);
     const FaceId f1 = m.insert<2>({q.a, q.n, q.p}, SurfaceFace{marker});
     const FaceId f2 = m.insert<2>({q.n, q.b, q.p}, SurfaceFace{marker});
-    if (hooks && hooks->flipped) hooks->flipped(q.c1, q.c2, f1, f2);
+    Vec3 from = Vec3::Zero();
+    if (c.apex != kInvalidIndex) {
+      from = position(m, c.apex);
+      m.data(VertexId(c.apex)).position = c.target;
+      ++stats.cap_flips;
+    }
+    if (hooks && hooks->flipped) hooks->flipped(q.c1, q.c2, f1, f2, c.apex, from);
     --valence[q.a];
     --valence[q.b];
     ++valence[q.p];

@@ -50,6 +50,7 @@ MoveGuard::MoveGuard(const SurfaceMesh& m) {
   index_faces(m);
   clearance_.assign(m.capacity<0>(), 0.0);
   drift_.assign(m.capacity<0>(), 0.0);
+  thin_.assign(m.capacity<0>(), 0);
 }
 
 void MoveGuard::index_faces(const SurfaceMesh& m) {
@@ -75,7 +76,7 @@ void MoveGuard::refit(const SurfaceMesh& m) {
 }
 
 template <class Position>
-double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach) const {
+double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach, bool& thin) const {
   const Vec3& x = pos(v);
   double longest2 = 0;
   m.for_each_up(VertexId(v), [&](EdgeId e) {
@@ -86,27 +87,44 @@ double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, doubl
   };
   // The faces across the outer edges of v's star are usually the nearest ones: starting the search
   // from them lets the tree skip most others by their box distance alone.
-  double best2 = std::min(longest2, reach * reach);
+  double best2 = std::min(longest2, reach * reach), seeded2 = std::numeric_limits<double>::infinity();
   m.for_each_up(VertexId(v), [&](EdgeId e) {
     m.for_each_up(e, [&](FaceId f) {
       const Triangle& t = m.vertices(f);
       const int iv = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
       if (m.other_vertex(e, VertexId(v)).index != t[(iv + 1) % 3]) return;  // each star face once
       m.for_each_up(m.down(f, iv), [&](FaceId g) {
-        if (g != f && !has_vertex(m.vertices(g), v)) best2 = std::min(best2, distance2(m.vertices(g)));
+        if (g != f && !has_vertex(m.vertices(g), v)) seeded2 = std::min(seeded2, distance2(m.vertices(g)));
       });
     });
   });
+  best2 = std::min(best2, seeded2);
   // Nearest face not incident to v (incident faces count as infinitely far), no further than that.
   const auto nearest = bvh_.nearest(x, [&](Index item, double) {
     const Triangle& t = m.vertices(FaceId(faces_[item]));
     return has_vertex(t, v) ? std::numeric_limits<double>::infinity() : distance2(t);
   }, best2);
+  const double found2 = std::min(seeded2, nearest.first != kInvalidIndex ? nearest.second : seeded2);
+  thin = found2 < kThinFraction * kThinFraction * longest2;
   return std::sqrt(std::min(best2, nearest.second));
 }
 
-bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const {
+bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n, Index apex,
+                             const Vec3& target) const {
   const Triangle old_faces[2] = {{a, b, p}, {b, a, n}}, new_faces[2] = {{a, n, p}, {n, b, p}};
+  if (apex != kInvalidIndex) {
+    // A cap flip: the new faces and the apex's others with the apex moved; the old pair is skipped.
+    auto moved = [&](Index v) -> const Vec3& { return v == apex ? target : position(m, v); };
+    for (const Triangle& t : new_faces)
+      if (meets_any(m, t, moved, a, b)) return false;
+    LargeVector<Index> star;
+    incident_faces(m, apex, star);
+    for (Index f : star) {
+      const Triangle& t = m.vertices(FaceId(f));
+      if (!(has_vertex(t, a) && has_vertex(t, b)) && meets_any(m, t, moved, a, b)) return false;
+    }
+    return true;
+  }
   bool allowed = true;
   for (const Triangle& t : new_faces) {
     const std::array<Vec3, 3> pt{position(m, t[0]), position(m, t[1]), position(m, t[2])};
@@ -128,7 +146,8 @@ bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, In
   return meets_any(m, old_faces[0], now, a, b) || meets_any(m, old_faces[1], now, a, b);
 }
 
-void MoveGuard::flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2) {
+void MoveGuard::flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId new1, FaceId new2, Index apex,
+                        const Vec3& from) {
   const Index i1 = item_of_[old1.index], i2 = item_of_[old2.index];
   item_of_[old1.index] = item_of_[old2.index] = kInvalidIndex;
   const std::size_t need = std::max(new1.index, new2.index) + std::size_t(1);
@@ -141,6 +160,14 @@ void MoveGuard::flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2) {
   quad.expand(bvh_.box(i2));
   bvh_.grow(i1, quad);
   bvh_.grow(i2, quad);
+  if (apex == kInvalidIndex) return;
+  // The apex moved onto the old edge, inside the quad's box; its other faces grow to where they are.
+  m.for_each_up(VertexId(apex), [&](EdgeId e) {
+    m.for_each_up(e, [&](FaceId f) {
+      if (f != new1 && f != new2) bvh_.grow(item_of_[f.index], face_box(m, f.index));
+    });
+  });
+  drift_[apex] += (position(m, apex) - from).norm();
 }
 
 void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const {
@@ -152,6 +179,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   if (clearance_.size() < nv) {  // vertices added since the guard was made: measured when they move
     clearance_.resize(nv, 0.0);
     drift_.resize(nv, 0.0);
+    thin_.resize(nv, 0);
   }
   // Per-handle scratch kept between steps (sized once, reset below only where it was set).
   LargeVector<Index>& slot = slot_;  // vertex handle -> row of `moved`
@@ -175,7 +203,9 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
 #pragma omp parallel for schedule(dynamic, 32) if (nr > kParallelQueryMin)
   for (std::int64_t k = 0; k < nr; ++k) {
     const Index i = remeasure[k], v = moved[i];
-    clearance_[v] = clearance(m, v, before, kMeasureReach * step[i] / kCheckFraction);
+    bool thin;
+    clearance_[v] = clearance(m, v, before, kMeasureReach * step[i] / kCheckFraction, thin);
+    thin_[v] = thin;
     drift_[v] = 0;
   }
   refit(m);
@@ -186,7 +216,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
     drift_[v] += step[i];
-    if (drift_[v] > kCheckFraction * clearance_[v]) {
+    if (drift_[v] > kCheckFraction * clearance_[v] || thin_[v]) {
       tested.push_back(v);
       incident_faces(m, v, check);
     }
@@ -287,7 +317,9 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   for (std::int64_t k = 0; k < nt; ++k) {
     const Index v = tested[k], i = slot[v];
     if (shortened[i] > kHalvings) continue;
-    clearance_[v] = clearance(m, v, now, kMeasureReach * step[i] / kCheckFraction);
+    bool thin;
+    clearance_[v] = clearance(m, v, now, kMeasureReach * step[i] / kCheckFraction, thin);
+    thin_[v] = thin;
     drift_[v] = 0;
   }
   for (Index v : moved) slot[v] = kInvalidIndex;

@@ -20,11 +20,13 @@
 // already intersected something before the step (a tangled input) are left alone: the guard keeps
 // clean parts clean, it does not freeze tangles. Edge flips are checked before they are made: a flip
 // whose new faces meet another face is refused unless its quad was tangled already.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "gamer/bvh.h"
+#include "gamer/geometry.h"
 #include "gamer/surface_mesh.h"
 
 namespace gamer::smooth_detail {
@@ -40,17 +42,25 @@ class MoveGuard {
   // A move that makes a new pair is halved this many times before it is put back: most such moves
   // are a fold of a thin fan, which a shorter move avoids while keeping some of the smoothing.
   static constexpr int kHalvings = 2;
+  // A vertex with a face not incident to it nearer than this fraction of its longest edge sits in a
+  // thin place (a fold, a pleat, a sliver fan), where two faces can be much closer than any vertex is
+  // to a face: its faces are tested exactly whenever it moves, whatever its drift.
+  static constexpr double kThinFraction = 0.25;
 
   // Indexes the live faces of m; no clearance is known yet.
   explicit MoveGuard(const SurfaceMesh& m);
   // Edge flips (smooth_surface's flip pass): true when the faces (a, n, p) and (n, b, p) that would
   // replace the faces (a, b, p), (b, a, n) of edge (a, b) meet no other face, or the old ones met
-  // one already. Call after settle (the index then
-  // holds the current positions).
-  bool flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n) const;
+  // one already. For a cap flip (apex p or n moving to target, cap_flip.h) the new faces and the
+  // apex's other faces are taken with the apex at target, and none may meet another face. Call
+  // after settle (the index then holds the current positions).
+  bool flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n, Index apex = kInvalidIndex,
+                    const Vec3& target = Vec3::Zero()) const;
   // A flip was made: the new faces take the removed faces' places in the index, each with the box
-  // of the whole quad, so later queries of the same flip pass see them.
-  void flipped(FaceId old1, FaceId old2, FaceId new1, FaceId new2);
+  // of the whole quad, so later queries of the same flip pass see them. For a cap flip the apex's
+  // faces grow to their new boxes and its drift grows by its move (from `from`).
+  void flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId new1, FaceId new2, Index apex = kInvalidIndex,
+               const Vec3& from = Vec3::Zero());
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
   // step (same order); m holds the new positions. Shortens or puts back moves as described above
   // and returns how many vertices had their move shortened or put back.
@@ -64,16 +74,18 @@ class MoveGuard {
   template <class Position>
   bool meets_any(const SurfaceMesh& m, const Triangle& t, Position&& pos, Index skip_a, Index skip_b) const;
   // Distance from v to the nearest face not incident to v, all at pos(), searched out to `reach`
-  // (returned when nothing is nearer) and never beyond v's longest edge. The index must hold the
-  // boxes of the positions pos() gives.
+  // (returned when nothing is nearer) and never beyond v's longest edge; thin: whether a face was
+  // found nearer than kThinFraction times that edge. The index must hold the boxes of the positions
+  // pos() gives.
   template <class Position>
-  double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach) const;
+  double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach, bool& thin) const;
   void incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const;
 
   Bvh bvh_;                     // over the live faces, item boxes at the last refit (or grown since)
   LargeVector<Index> faces_;    // BVH item -> face handle
   LargeVector<Index> item_of_;  // face handle -> BVH item
   LargeVector<double> clearance_, drift_;  // per vertex handle
+  LargeVector<char> thin_;                 // per vertex handle: clearance's `thin` when last measured
   // settle's scratch, all entries back at their reset value between calls: vertex handle -> row
   // of `moved` (kInvalidIndex), face handle -> in the current check list (0), vertex handle ->
   // tangle state (0, unknown).
@@ -86,5 +98,33 @@ class MoveGuard {
   LargeVector<Vec3> full_;
   LargeVector<Index> remeasure_, tested_, check_;
 };
+
+// One Jacobi step of a smoother: movable[i] goes to moved[i] where ok[i] (and it differs); with a
+// guard, moves that make faces intersect are then shortened or put back (settle). Every vertex that
+// ended up elsewhere gets ever[v] = 1 and counts for max_displacement. step_vertices and step_old
+// are scratch. Returns the number of moves the guard shortened or put back.
+template <class Movable, class Moved, class Ok, class Ever>
+std::size_t guarded_step(SurfaceMesh& mesh, const Movable& movable, const Moved& moved, const Ok& ok, MoveGuard* guard,
+                         LargeVector<Index>& step_vertices, LargeVector<Vec3>& step_old, double& max_displacement,
+                         Ever& ever) {
+  step_vertices.clear();
+  step_old.clear();
+  for (std::size_t i = 0; i < movable.size(); ++i) {
+    if (!ok[i]) continue;
+    Vec3& x = mesh.data(VertexId(movable[i])).position;
+    if (moved[i] == x) continue;
+    step_vertices.push_back(movable[i]);
+    step_old.push_back(x);
+    x = moved[i];
+  }
+  const std::size_t put_back = guard ? guard->settle(mesh, step_vertices, step_old) : 0;
+  for (std::size_t i = 0; i < step_vertices.size(); ++i) {
+    const double d = (position(mesh, step_vertices[i]) - step_old[i]).norm();
+    if (d == 0) continue;
+    max_displacement = std::max(max_displacement, d);
+    ever[step_vertices[i]] = 1;
+  }
+  return put_back;
+}
 
 }  // namespace gamer::smooth_detail

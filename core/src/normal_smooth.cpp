@@ -13,6 +13,7 @@
 #include "gamer/error.h"
 #include "gamer/geometry.h"
 #include "gamer/smooth.h"
+#include "move_guard.h"
 #include "smooth_detail.h"
 
 namespace gamer {
@@ -114,6 +115,10 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     LargeVector<Vec3> moved(movable.size());
     std::vector<char> ok(movable.size()), ever(nv, 0);
     const SurfaceMesh& cm = mesh;
+    std::optional<MoveGuard> guard;
+    if (options.guard_intersections) guard.emplace(mesh);
+    LargeVector<Index> step_vertices;
+    LargeVector<Vec3> step_old;
     for (int it = 0; it < options.iterations; ++it) {
 #pragma omp parallel for schedule(static) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
@@ -206,14 +211,8 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
           }
         }
       }
-      for (std::int64_t i = 0; i < nm; ++i) {
-        if (!ok[i]) continue;
-        Vec3& x = mesh.data(VertexId(movable[i])).position;
-        if (moved[i] == x) continue;
-        stats.max_displacement = std::max(stats.max_displacement, (moved[i] - x).norm());
-        x = moved[i];
-        ever[movable[i]] = 1;
-      }
+      stats.moves_put_back += guarded_step(mesh, movable, moved, ok, guard ? &*guard : nullptr, step_vertices, step_old,
+                                           stats.max_displacement, ever);
       stats.iterations = it + 1;
       if (progress && !progress(double(it + 1) / options.iterations,
                                 "normal_smooth: pass " + std::to_string(it + 1) + " of " +

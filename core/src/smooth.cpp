@@ -173,8 +173,12 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     flip_detail::FlipHooks hooks;
     if (options.guard_intersections) {
       guard.emplace(mesh);
-      hooks.allowed = [&](Index a, Index b, Index p, Index n) { return guard->flip_allowed(mesh, a, b, p, n); };
-      hooks.flipped = [&](FaceId o1, FaceId o2, FaceId n1, FaceId n2) { guard->flipped(o1, o2, n1, n2); };
+      hooks.allowed = [&](Index a, Index b, Index p, Index n, Index apex, const Vec3& target) {
+        return guard->flip_allowed(mesh, a, b, p, n, apex, target);
+      };
+      hooks.flipped = [&](FaceId o1, FaceId o2, FaceId n1, FaceId n2, Index apex, const Vec3& from) {
+        guard->flipped(mesh, o1, o2, n1, n2, apex, from);
+      };
     }
 
     for (int it = 0; it < options.iterations; ++it) {
@@ -201,28 +205,15 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         for (std::int64_t i = 0; i < nm; ++i) ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight,
                                                                   options.keep_volume, s, moved[i]);
       }
-      step_vertices.clear();
-      step_old.clear();
-      for (std::int64_t i = 0; i < nm; ++i) {
-        if (!ok[i]) continue;
-        Vec3& x = mesh.data(VertexId(movable[i])).position;
-        if (moved[i] == x) continue;
-        step_vertices.push_back(movable[i]);
-        step_old.push_back(x);
-        x = moved[i];
-      }
-      if (guard) stats.moves_put_back += guard->settle(mesh, step_vertices, step_old);
-      for (std::size_t i = 0; i < step_vertices.size(); ++i) {
-        const double d = (position(mesh, step_vertices[i]) - step_old[i]).norm();
-        if (d == 0) continue;
-        stats.max_displacement = std::max(stats.max_displacement, d);
-        ever_moved[step_vertices[i]] = 1;
-      }
+      stats.moves_put_back += guarded_step(mesh, movable, moved, ok, guard ? &*guard : nullptr, step_vertices, step_old,
+                                           stats.max_displacement, ever_moved);
       std::size_t flips = 0;
       if (options.flip_edges) {
-        const EdgeFlipStats fs = flip_detail::flip_pass(mesh, flip, mask, cls, valence, guard ? &hooks : nullptr);
+        const EdgeFlipStats fs =
+            flip_detail::flip_pass(mesh, flip, mask, cls, valence, guard ? &hooks : nullptr, options.cap_flips);
         flips = fs.flipped;
         stats.flips_refused += fs.rejected_intersection;
+        stats.cap_flips += fs.cap_flips;
       }
       stats.flips_per_iteration.push_back(flips);
       stats.flips += flips;

@@ -9,10 +9,10 @@
 // stay below 15 degrees. The test asserts that every face below 15 degrees touches a pleat, that
 // there are few of them (d001 18 of 31,850 faces, bouton 23 of 19,852), that such meshes have
 // pleats in the input, and that the others (spines, the T-tubule network) end with no angle below
-// 15 degrees. single-TT (230 faces at pleats in the input) ended above 15 degrees too until the
-// smoothing guard changed (shortened moves) and coarsening made its volume moves at the end of each
-// pass: each alone keeps it above 15 (17.2 and 21.6 degrees), together 3 faces at a pleat end at
-// 12.8 degrees, so it is held to the pleat rule like d001 and bouton.
+// 15 degrees. So does single-TT (230 faces at pleats in the input): its last three faces below 15
+// degrees (12.8) were two caps at one crease, which smoothing's cap flips now remove (20.7 degrees).
+// A mesh that does not intersect itself at the start does not at the end either (the intersection
+// guards of smoothing, coarsening and normal smoothing).
 // GAMER_PIPELINE_LOG=1 prints the statistics (bench_pipeline prints the table of the docs).
 #include <gtest/gtest.h>
 
@@ -23,6 +23,7 @@
 
 #include "gamer/coarsen.h"
 #include "gamer/geometry.h"
+#include "gamer/intersections.h"
 #include "gamer/io.h"
 #include "cell_pipeline.h"
 #include "mesh_checks.h"
@@ -57,6 +58,8 @@ TEST_P(Pipeline, SmoothCoarsenSmoothNormalSmoothKeepsVolumeAndRaisesAnglesTo15) 
     EXPECT_GT(small_angle_faces(m, 180.0).at_pleat, 0u) << "no pleat in the input";
   }
 
+  const bool clean = self_intersections(m).empty();
+
   const CoarsenStats cs = testing::run_cell_pipeline(m);
   EXPECT_GE(cs.min_angle_after_deg + 1e-9, std::min(15.0, cs.min_angle_before_deg));
 
@@ -71,6 +74,9 @@ TEST_P(Pipeline, SmoothCoarsenSmoothNormalSmoothKeepsVolumeAndRaisesAnglesTo15) 
     EXPECT_GE(angle1, 15.0);
   }
   EXPECT_LT(m.size<0>(), v0);
+  if (clean) {
+    EXPECT_TRUE(self_intersections(m).empty());
+  }
   if (std::getenv("GAMER_PIPELINE_LOG"))
     std::printf("PIPELINE %s: V %zu -> %zu (coarsen removed %zu, %zu of them at slivers), min angle %.2f -> %.2f "
                 "deg, %zu faces below 15 deg (all at pleats), volume %+.3f %%\n",
@@ -84,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(CellMeshes, Pipeline,
                                            Case{"cell_meshes/spines/mushroom_spine.stl", true},
                                            Case{"cell_meshes/spines/mushroom_spine_apparatus.stl", true},
                                            Case{"cell_meshes/cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj", true},
-                                           Case{"cell_meshes/cru_ttubule/single-TT.off", false}));
+                                           Case{"cell_meshes/cru_ttubule/single-TT.off", true}));
 
 }  // namespace
 }  // namespace gamer

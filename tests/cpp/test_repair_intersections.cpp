@@ -255,6 +255,22 @@ TEST_P(RepairReal, NoIntersectionLeftAndThePipelineThenKeepsEveryAngleAbove15) {
   EXPECT_NEAR(signed_volume(m) / vol1, 1.0, 0.01);
   EXPECT_NEAR(signed_volume(m) / vol0, 1.0, 0.01);
   expect_closed_manifold_oriented(m);
+  EXPECT_TRUE(self_intersections(m).empty());
+}
+
+TEST(RepairD001, CuttingOnlyTheIntersectionsThePipelineMakesNoNewOne) {
+  // With pleat_angle 0 the pleats of d001 stay: thin folds, where the pipeline's smoothing once moved
+  // a vertex by a fifth of its clearance into two faces nearer than that (the guard now tests the
+  // faces of vertices in such thin places whenever they move), and where normal smoothing, unguarded
+  // then, made 5 intersecting pairs.
+  SurfaceMesh m = surface_from_arrays(read_surface(data_path("cell_meshes/d001_dendrite.obj")));
+  RepairIntersectionsOptions o;
+  o.pleat_angle = 0;
+  repair_self_intersections(m, o);
+  ASSERT_TRUE(self_intersections(m).empty());
+  testing::run_cell_pipeline(m);
+  EXPECT_TRUE(self_intersections(m).empty());
+  expect_closed_manifold_oriented(m);
 }
 
 INSTANTIATE_TEST_SUITE_P(CellMeshes, RepairReal,

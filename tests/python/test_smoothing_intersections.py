@@ -69,3 +69,34 @@ def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
     assert len(pygamer.self_intersections(guarded)) == 0
     assert "would_intersect" in stats["kept_reasons"].tolist()
     assert stats["vertices_after"] < 0.9 * stats["vertices_before"]
+
+
+def test_cap_flips_lift_the_last_caps_of_single_tt_and_can_be_turned_off():
+    # The pipeline's smoothing sharpens one crease of single-TT with caps on it (angles of 150
+    # degrees and more opposite a long edge, 12.8 degrees at its ends); cap flips remove them.
+    assert pygamer.SmoothOptions().cap_flips is True
+    results = {}
+    for cap_flips in (True, False):
+        mesh = pygamer.read(SINGLE_TT)
+        first = pygamer.smooth_surface(mesh, iterations=10, cap_flips=cap_flips)
+        pygamer.coarsen_dense(mesh, iterations=3)
+        second = pygamer.smooth_surface(mesh, iterations=10, cap_flips=cap_flips)
+        mesh.validate()
+        assert len(pygamer.self_intersections(mesh)) == 0
+        results[cap_flips] = (first["cap_flips"] + second["cap_flips"], second["min_angle_after"])
+    assert results[True][0] >= 1 and results[True][1] > 15
+    assert results[False][0] == 0 and results[False][1] < 15
+    # preserve_ridges never flips a sharp edge, so it makes no cap flip either.
+    ridges = pygamer.smooth_surface(pygamer.read(SINGLE_TT), iterations=10, preserve_ridges=True)
+    assert ridges["cap_flips"] == 0
+    with pytest.raises(TypeError):
+        pygamer.smooth_surface(pygamer.read(SINGLE_TT), cap_flips="yes")
+
+
+def test_normal_smooth_guard_is_an_option_on_by_default_with_its_statistics():
+    assert pygamer.NormalSmoothOptions().guard_intersections is True
+    assert "guard_intersections=True" in pygamer.normal_smooth.__doc__
+    stats = pygamer.normal_smooth(pygamer.read(SINGLE_TT))
+    assert stats["moves_put_back"] >= 0 and stats["vertices_moved"] > 0
+    with pytest.raises(TypeError):
+        pygamer.normal_smooth(pygamer.read(SINGLE_TT), guard_intersections="yes")

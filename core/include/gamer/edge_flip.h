@@ -49,6 +49,7 @@ struct EdgeFlipStats {
   std::size_t flipped = 0;           // flips performed (an independent subset of the candidates)
   std::size_t rejected_ridge = 0;    // edges skipped because of preserve_ridges
   std::size_t rejected_intersection = 0;  // flips refused by smooth_surface's intersection guard
+  std::size_t cap_flips = 0;         // of the flips, cap flips (smooth_surface's cap_flips; see smooth.h)
 };
 
 // Throws MeshError naming the first invalid field (what flip_edges checks first).

@@ -17,6 +17,8 @@
 // more than 1 % larger, or turn one of them by more than 30 degrees, is halved (twice) or dropped,
 // so slivers are not made worse, sliver normals (which can point anywhere) cannot throw a vertex
 // off the surface, and a star cannot fold onto itself (one pass turns faces by a few degrees).
+// With guard_intersections, the moves of a pass that make two faces intersect that did not are
+// shortened to a half, a quarter, then put back, as in smooth_surface (move_guard.h).
 // Fixed vertices: boundary, non-manifold, isolated and unselected ones.
 #include <cstddef>
 #include <vector>
@@ -33,12 +35,14 @@ struct NormalSmoothOptions {
                             // faces' area by over 1 % or turn one by over 30 degrees (else half,
                             // a quarter, or no move);
                             // false = as the original
+  bool guard_intersections = true;  // no new self-intersections: smooth_surface's guard (smooth.h) after each pass
 };
 
 struct NormalSmoothStats {
   int iterations = 0;
   std::size_t free_vertices = 0;
   std::size_t vertices_moved = 0;
+  std::size_t moves_put_back = 0;  // moves shortened or undone by the intersection guard, over all passes
   double max_displacement = 0;
   double min_angle_before = 0, max_angle_before = 0;  // degrees, over every face
   double min_angle_after = 0, max_angle_after = 0;

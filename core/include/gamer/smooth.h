@@ -45,7 +45,13 @@
 // mask, and with preserve_ridges every vertex on a sharp edge of the input (dihedral angle above
 // ridge_angle), so ridges and corners stay where they are.
 // Each iteration then runs one pass of independent quality flips (edge_flip.h) with the same
-// ridge settings and mask.
+// ridge settings and mask. With cap_flips (not with preserve_ridges) the pass also removes caps at
+// creases: a face (a, b, c) with an angle above 120 degrees at c whose edge (a, b) cannot be flipped
+// without changing the shape (the surface folds at it) gets (a, b) flipped to (c, d) and c moved to
+// the foot of its altitude on (a, b), when the foot lies in the middle 80 % of the edge, no face at
+// c folds, and the smallest angle of the faces this changes rises. The new faces are the halves of
+// the face (b, a, d), so the crease keeps its place (the same as splitting (a, b) at the foot and
+// collapsing c into the new vertex). Such flips take c's neighbours out of the rest of the pass.
 // Results do not depend on the number of OpenMP threads (Jacobi moves; flips chosen in a fixed
 // order). The update is computed over a flat per-iteration copy of the adjacency.
 #include <cstddef>
@@ -65,6 +71,7 @@ struct SmoothOptions {
   bool keep_volume = true;       // take the volume-changing part out of the angle move (see above); false = GAMer's
   bool flip_edges = true;        // run the edge-flip pass in every iteration
   bool guard_intersections = true;  // no new self-intersections: moves that make faces intersect are shortened or put back (see below)
+  bool cap_flips = true;         // caps at creases: flip their long edge with the apex moved onto it (see below)
   bool preserve_ridges = false;  // keep sharp edges: no flips across them, their vertices fixed
   double ridge_angle = 60.0;     // degrees between face normals above which an edge is sharp, (0, 180)
   EdgeFlipOptions flip;          // remaining flip settings; its ridge fields are taken from above
@@ -79,6 +86,7 @@ struct SmoothStats {
   std::size_t flips = 0;            // edge flips over all iterations
   std::size_t moves_put_back = 0;   // vertex moves shortened or undone by the intersection guard, over all iterations
   std::size_t flips_refused = 0;    // flips the intersection guard refused (their new faces met another face)
+  std::size_t cap_flips = 0;        // of the flips, cap flips (their apex moved onto the flipped edge)
   std::vector<std::size_t> flips_per_iteration;
   double max_displacement = 0;      // largest single-step move of a vertex
   double min_angle_before = 0, max_angle_before = 0;  // degrees, over every face
