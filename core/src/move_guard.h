@@ -9,7 +9,8 @@
 //
 // How it stays cheap: every vertex has a clearance, a lower bound on its distance to the nearest face
 // that is not incident to it, and a drift, how far it moved since the clearance was measured. Only
-// the faces of vertices whose drift exceeds kCheckFraction of their clearance are tested exactly (BVH
+// the faces of vertices whose drift exceeds kCheckFraction of their clearance (or that moved at all in
+// a thin place, see kThinFraction) are tested exactly (BVH
 // query with the predicates of intersections.h); a pair that intersects now but not at the positions
 // before the step shortens the moves of the moved corners of both faces to half (at most kHalvings
 // times, then puts them back), and the faces of those vertices are tested again, until no new pair

@@ -36,7 +36,8 @@
 //   only against its neighbours' old positions, so on meshes with long thin triangles two moving
 //   neighbours can fold a fan over, and a move across the surface can cross a nearby sheet. After
 //   each step the faces of every vertex that moved further than a quarter of its clearance (distance
-//   to the nearest face not incident to it) since it was last checked are tested exactly, and the
+//   to the nearest face not incident to it) since it was last checked, or that moved at all while a
+//   face not incident to it is nearer than a quarter of its longest edge, are tested exactly, and the
 //   moves of the moved corners of every face pair that intersects now but not before the step are
 //   shortened to half, a quarter, then put back, until none is left (move_guard.h); a flip whose new
 //   faces would meet another face is refused.
