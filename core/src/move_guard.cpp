@@ -104,7 +104,8 @@ double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, doubl
     const Triangle& t = m.vertices(FaceId(faces_[item]));
     return has_vertex(t, v) ? std::numeric_limits<double>::infinity() : distance2(t);
   }, best2);
-  const double found2 = std::min(seeded2, nearest.first != kInvalidIndex ? nearest.second : seeded2);
+  // A face actually found (a seed, or the tree's answer), not the bound the search started from.
+  const double found2 = nearest.first != kInvalidIndex ? std::min(seeded2, nearest.second) : seeded2;
   thin = found2 < kThinFraction * kThinFraction * longest2;
   return std::sqrt(std::min(best2, nearest.second));
 }
@@ -118,7 +119,9 @@ bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, In
     for (const Triangle& t : new_faces)
       if (meets_any(m, t, moved, a, b)) return false;
     LargeVector<Index> star;
-    incident_faces(m, apex, star);
+    incident_faces(m, apex, star);  // each face twice, through both of its edges at the apex
+    std::sort(star.begin(), star.end());
+    star.erase(std::unique(star.begin(), star.end()), star.end());
     for (Index f : star) {
       const Triangle& t = m.vertices(FaceId(f));
       if (!(has_vertex(t, a) && has_vertex(t, b)) && meets_any(m, t, moved, a, b)) return false;
