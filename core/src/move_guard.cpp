@@ -85,29 +85,16 @@ double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, doubl
   const auto distance2 = [&](const Triangle& t) {
     return (closest_point_on_triangle(x, pos(t[0]), pos(t[1]), pos(t[2])) - x).squaredNorm();
   };
-  // The faces across the outer edges of v's star are usually the nearest ones: starting the search
-  // from them lets the tree skip most others by their box distance alone.
-  double best2 = std::min(longest2, reach * reach), seeded2 = std::numeric_limits<double>::infinity();
-  m.for_each_up(VertexId(v), [&](EdgeId e) {
-    m.for_each_up(e, [&](FaceId f) {
-      const Triangle& t = m.vertices(f);
-      const int iv = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-      if (m.other_vertex(e, VertexId(v)).index != t[(iv + 1) % 3]) return;  // each star face once
-      m.for_each_up(m.down(f, iv), [&](FaceId g) {
-        if (g != f && !has_vertex(m.vertices(g), v)) seeded2 = std::min(seeded2, distance2(m.vertices(g)));
-      });
-    });
-  });
-  best2 = std::min(best2, seeded2);
+  // Searched out to the thin-place distance at least, so that `thin` is exact.
+  const double thin2 = kThinFraction * kThinFraction * longest2;
+  const double best2 = std::min(longest2, std::max(reach * reach, thin2));
   // Nearest face not incident to v (incident faces count as infinitely far), no further than that.
   const auto nearest = bvh_.nearest(x, [&](Index item, double) {
     const Triangle& t = m.vertices(FaceId(faces_[item]));
     return has_vertex(t, v) ? std::numeric_limits<double>::infinity() : distance2(t);
   }, best2);
-  // A face actually found (a seed, or the tree's answer), not the bound the search started from.
-  const double found2 = nearest.first != kInvalidIndex ? std::min(seeded2, nearest.second) : seeded2;
-  thin = found2 < kThinFraction * kThinFraction * longest2;
-  return std::sqrt(std::min(best2, nearest.second));
+  thin = nearest.first != kInvalidIndex && nearest.second < thin2;
+  return std::sqrt(nearest.second);  // best2 when nothing is nearer
 }
 
 bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n, Index apex,

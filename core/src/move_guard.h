@@ -7,20 +7,21 @@
 // triangles a vertex slides further than the width of a sliver next to it), and a move across
 // the surface can cross a nearby sheet.
 //
-// How it stays cheap: every vertex has a clearance, a lower bound on its distance to the nearest face
-// that is not incident to it, and a drift, how far it moved since the clearance was measured. Only
-// the faces of vertices whose drift exceeds kCheckFraction of their clearance (or that moved at all in
-// a thin place, see kThinFraction) are tested exactly (BVH
-// query with the predicates of intersections.h); a pair that intersects now but not at the positions
-// before the step shortens the moves of the moved corners of both faces to half (at most kHalvings
-// times, then puts them back), and the faces of those vertices are tested again, until no new pair
-// is left. Clearances are measured lazily: when a move would use up a
-// vertex's clearance it is measured again at the positions before the step, but only out to
-// kMeasureReach times what the move needs (and never beyond the vertex's longest edge, which is the
-// clearance when nothing is nearer), so the search stays in the vertex's own neighbourhood. Faces that
-// already intersected something before the step (a tangled input) are left alone: the guard keeps
-// clean parts clean, it does not freeze tangles. Edge flips are checked before they are made: a flip
-// whose new faces meet another face is refused unless its quad was tangled already.
+// How it stays cheap: every vertex has a clearance, a lower bound on its distance to the nearest
+// face that is not incident to it, and a drift, how far it moved since the clearance was
+// measured. Only the faces of vertices whose drift exceeds kCheckFraction of their clearance (or
+// that moved at all in a thin place, see kThinFraction) are tested exactly (BVH query with the
+// predicates of intersections.h); a pair that intersects now but not at the positions before the
+// step shortens the moves of the moved corners of both faces to half (at most kHalvings times,
+// then puts them back), and the faces of those vertices are tested again, until no new pair is
+// left. Clearances are measured lazily: when a move would use up a vertex's clearance it is
+// measured again at the positions before the step, but only out to kMeasureReach times what the
+// move needs (at least to the thin-place distance, never beyond the vertex's longest edge, which
+// is the clearance when nothing is nearer), so the search stays in the vertex's own
+// neighbourhood. Faces that already intersected something before the step (a tangled input) are
+// left alone: the guard keeps clean parts clean, it does not freeze tangles. Edge flips are
+// checked before they are made: a flip whose new faces meet another face is refused unless its
+// quad was tangled already.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -74,10 +75,11 @@ class MoveGuard {
   // containing both skip_a and skip_b are not looked at.
   template <class Position>
   bool meets_any(const SurfaceMesh& m, const Triangle& t, Position&& pos, Index skip_a, Index skip_b) const;
-  // Distance from v to the nearest face not incident to v, all at pos(), searched out to `reach`
-  // (returned when nothing is nearer) and never beyond v's longest edge; thin: whether a face was
-  // found nearer than kThinFraction times that edge. The index must hold the boxes of the positions
-  // pos() gives.
+  // Distance from v to the nearest face not incident to v, all at pos(), searched out to `reach` or
+  // to the thin-place distance (kThinFraction times v's longest edge) if that is further, but never
+  // beyond the longest edge; the distance searched to is returned when nothing is nearer. thin:
+  // whether a face lies nearer than the thin-place distance. The index must hold the boxes of the
+  // positions pos() gives.
   template <class Position>
   double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach, bool& thin) const;
   void incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const;
