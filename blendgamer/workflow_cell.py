@@ -4,7 +4,8 @@
         SURFACE [--output DIR] [--tubule-component K] [--steps N ...]
 
 The mesh part is what a user clicks: the surface imported as an object, GAMer > Check Topology,
-Fill Holes, Smooth (with Fix Orientation First), Coarse Dense, Smooth, Normal Smooth, two boundaries
+Fill Holes, Quality Check (self-intersections) and, when it finds any, Repair Self-Intersections,
+Smooth (with Fix Orientation First), Coarse Dense, Smooth, Normal Smooth, two boundaries
 (t-tubule membrane 30, other organelles 20) assigned to Edit-Mode face selections, Add Enclosing
 Domain (box, marker 10), the domain list (box = cytosol region 1, organelles = hole) and
 Tetrahedralize with XDMF, VTU, DOLFIN XML and Gmsh output into DIR. Then the solve of
@@ -30,6 +31,7 @@ EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "docs" / "examples"
 OPTIONS = (
     ("tubule_component", int, "component with the influx, 0 = largest, none = the smallest"),
     ("max_hole_edges", int, "Fill Holes size limit"),
+    ("repair_iterations", int, "Repair Self-Intersections rounds (when the surface intersects itself)"),
     ("smooth_iterations", int, "iterations of each Smooth"),
     ("coarsen_rate", float, "Coarse Dense rate"),
     ("coarsen_iterations", int, "Coarse Dense passes"),
@@ -78,9 +80,18 @@ def _check_topology(obj):
                                                "inconsistent_edges", "closed", "manifold")}
 
 
+def _intersecting_faces(obj):
+    """Quality Check with the Self-Intersections check; the number of faces it lists."""
+    import bpy
+    _run(bpy.ops.gamer.quality_check, "Quality Check (self-intersections)", check='INTERSECTIONS')
+    return sum(item.count for item in obj.gamer_findings.items if item.check == 'INTERSECTIONS')
+
+
 def _repair_and_condition(obj, o):
-    """Check Topology, Fill Holes, then the conditioning operators; returns the topology reports.
-    A surface still open or non-manifold after Fill Holes stops the job with the counts."""
+    """Check Topology, Fill Holes, Repair Self-Intersections when the Quality Check finds any, then
+    the conditioning operators; returns the topology reports and the intersecting faces found. A
+    surface still open or non-manifold after Fill Holes, or still intersecting itself after the
+    repair, stops the job with the counts."""
     import bpy
     before = _check_topology(obj)
     _run(bpy.ops.gamer.fill_holes, "Fill Holes", max_hole_edges=o["max_hole_edges"])
@@ -90,11 +101,22 @@ def _repair_and_condition(obj, o):
                          f"{after['boundary_edges']} boundary edges, {after['nonmanifold_edges']} "
                          f"non-manifold edges, {after['nonmanifold_vertices']} non-manifold vertices; "
                          "select them with Check Topology in Edit Mode and repair them")
+    # Tetrahedralize refuses a surface that intersects itself (EM segmentations often do).
+    intersecting = {"before": _intersecting_faces(obj)}
+    if intersecting["before"]:
+        _run(bpy.ops.gamer.repair_self_intersections, "Repair Self-Intersections",
+             max_iterations=o["repair_iterations"])
+        intersecting["after_repair"] = _intersecting_faces(obj)
+        if intersecting["after_repair"]:
+            raise ValueError(f"'{obj.name}' still intersects itself after Repair Self-Intersections: "
+                             f"{intersecting['after_repair']} faces (Quality Check lists them); raise "
+                             "--repair-iterations or cut them out in Edit Mode")
     _run(bpy.ops.gamer.smooth_surface, "Smooth", iterations=o["smooth_iterations"], fix_orientation=True)
     _run(bpy.ops.gamer.coarsen_dense, "Coarse Dense", rate=o["coarsen_rate"], iterations=o["coarsen_iterations"])
     _run(bpy.ops.gamer.smooth_surface, "Smooth", iterations=o["smooth_iterations"])
     _run(bpy.ops.gamer.normal_smooth, "Normal Smooth")
-    return {"before": before, "after_fill_holes": after, "conditioned": _check_topology(obj)}
+    return {"before": before, "after_fill_holes": after, "conditioned": _check_topology(obj),
+            "intersecting_faces": intersecting}
 
 
 def _assign_boundary(obj, name, marker, faces):

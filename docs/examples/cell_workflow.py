@@ -48,6 +48,7 @@ MESH_DEFAULTS = {
     "tubule_component": None,     # component with the influx, 0 = largest (None: the smallest)
     "min_component_faces": 20,    # components with fewer faces are dropped in the repair
     "max_hole_edges": 1000,       # larger holes are left open (and stop the workflow)
+    "repair_iterations": 8,       # repair_self_intersections rounds, when the surface intersects itself
     "smooth_iterations": 5,       # iterations of each of the two smoothing steps
     "coarsen_rate": 1.6,          # coarsen_dense rate
     "coarsen_iterations": 2,      # coarsen_dense passes
@@ -99,14 +100,19 @@ def _subset(mesh, keep_faces):
                                            mesh.markers[keep_faces])
 
 
-def repair(mesh, min_component_faces, max_hole_edges):
+def repair(mesh, min_component_faces, max_hole_edges, repair_iterations=MESH_DEFAULTS["repair_iterations"]):
     """Makes the surface fit for tetrahedralization with what pygamer has; returns (mesh, record).
 
     1. components with fewer than min_component_faces faces are dropped (specks, loose triangles);
     2. non-manifold edges or vertices cannot be repaired here: WorkflowError naming them;
     3. pygamer.orient_outward: consistent winding, closed components turned outward;
     4. pygamer.fill_holes for boundary loops up to max_hole_edges edges (then oriented again);
-    5. a surface still not closed: WorkflowError naming the open loops.
+    5. a surface still not closed: WorkflowError naming the open loops;
+    6. a surface that intersects itself (tetrahedralize refuses it; EM segmentations often do):
+       pygamer.repair_self_intersections (repair_iterations rounds), which also cuts the surface's pleats
+       (folds of more than 120 degrees, where conditioning cannot raise the angles); intersections
+       still left: WorkflowError naming the faces. A surface that does not intersect itself is left
+       as it is, pleats and all.
     (A closed manifold surface that still cannot be oriented is left to tetrahedralize's own check.)
     record says what each step did; a step that changed nothing says "nothing to do".
     """
@@ -146,8 +152,25 @@ def repair(mesh, min_component_faces, max_hole_edges):
             f"the surface is not closed: {len(topo['boundary_edges'])} boundary edges in "
             f"{len(open_loops)} open loops left after hole filling (max_hole_edges {max_hole_edges}): "
             f"{loops}; close them in a mesh editor or raise max_hole_edges")
+    record["intersections"] = repair_intersections(mesh, repair_iterations)
     record.update(vertices=mesh.n_vertices, faces=mesh.n_faces, components=int(topo["components"]))
     return mesh, record
+
+
+def repair_intersections(mesh, repair_iterations):
+    """Step 6 of repair (closed, oriented mesh, changed in place); returns what it did."""
+    pairs = len(pygamer.self_intersections(mesh))
+    if not pairs:
+        return "nothing to do"
+    r = pygamer.repair_self_intersections(mesh, max_iterations=repair_iterations)
+    if r["pairs_after"]:
+        raise WorkflowError(
+            f"the surface still intersects itself after repair_self_intersections ({r['iterations']} "
+            f"iterations): {r['pairs_after']} pairs of faces, faces {_rows(r['faces_left'])}; raise "
+            "repair_iterations or cut them out in a mesh editor")
+    return (f"cut out {pairs} intersecting pairs ({r['faces_removed']} faces removed, {r['faces_added']} "
+            f"added, {r['iterations']} iterations; pleat faces {r['pleat_faces_before']} -> "
+            f"{r['pleat_faces_after']}; volume {100 * (r['volume_after'] / r['volume_before'] - 1):+.2f} %)")
 
 
 def condition(mesh, smooth_iterations, coarsen_rate, coarsen_iterations):
@@ -194,9 +217,11 @@ def mesh_part(surface_path, out, log=print, **options):
                "input_surface": {"vertices": mesh.n_vertices, "faces": mesh.n_faces}}
     log(f"read {surface_path}: {mesh.n_vertices} vertices, {mesh.n_faces} faces")
 
-    mesh, rec = repair(mesh, min_component_faces=o["min_component_faces"], max_hole_edges=o["max_hole_edges"])
+    mesh, rec = repair(mesh, min_component_faces=o["min_component_faces"], max_hole_edges=o["max_hole_edges"],
+                       repair_iterations=o["repair_iterations"])
     summary["repair"] = rec
-    log("repair: " + "; ".join(f"{k.replace('_', ' ')}: {rec[k]}" for k in ("tiny_components", "orientation", "holes")))
+    steps = ("tiny_components", "orientation", "holes", "intersections")
+    log("repair: " + "; ".join(f"{k.replace('_', ' ')}: {rec[k]}" for k in steps))
 
     angle_before = min_angle(mesh)
     summary["conditioning"] = condition(mesh, o["smooth_iterations"], o["coarsen_rate"], o["coarsen_iterations"])

@@ -8,6 +8,7 @@ Input: the t-tubule alone (component 3 of the CRU, 5,220 faces), coarsened harde
 import json
 import os
 import pathlib
+import re
 import shutil
 import subprocess
 import sys
@@ -228,7 +229,7 @@ def test_batch_and_plain_versions_agree(plain, batch):
 def test_repair_reports_what_it_did_and_nothing_to_do(tubule):
     clean = pygamer.read(tubule)
     _, record = cw.repair(clean.copy(), min_component_faces=20, max_hole_edges=1000)
-    assert {record[k] for k in ("tiny_components", "orientation", "holes")} == {"nothing to do"}
+    assert {record[k] for k in ("tiny_components", "orientation", "holes", "intersections")} == {"nothing to do"}
     # Damage it: inside out, a small hole (one vertex's faces removed), a speck of 4 faces.
     V, F = clean.vertices, clean.faces[:, ::-1]
     F = F[~(F == 0).any(axis=1)]
@@ -244,6 +245,68 @@ def test_repair_reports_what_it_did_and_nothing_to_do(tubule):
     assert t["closed"] and t["consistently_oriented"] and t["components"] == 1
     assert cw.signed_volume(repaired.vertices, repaired.faces) > 0
     assert repaired.n_faces >= len(F) + hole_faces - 2   # the hole is closed again
+
+
+@pytest.fixture(scope="module")
+def tangled(tubule, tmp_path_factory):
+    """The t-tubule with one vertex pushed along its inward normal half again as far as the tube's
+    opposite wall (found as the vertex facing it nearest to that line): its faces then pierce the
+    wall, so the surface intersects itself, as EM segmentations often do. (path, intersecting pairs)"""
+    mesh = pygamer.read(tubule)
+    V, F = mesh.vertices.copy(), mesh.faces
+    face_normals = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    normals = np.zeros_like(V)
+    for k in range(3):
+        np.add.at(normals, F[:, k], face_normals)
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    inward = -normals[0]
+    d = V - V[0]
+    along = d @ inward
+    off_line = np.linalg.norm(d - along[:, None] * inward, axis=1)
+    facing = np.flatnonzero((along > 0) & (normals @ inward > 0))
+    wall = facing[np.argmin(off_line[facing])]
+    V[0] += 1.5 * along[wall] * inward
+    pierced = pygamer.SurfaceMesh.from_arrays(V, F)
+    pairs = pygamer.self_intersections(pierced)
+    assert len(pairs) > 0
+    path = tmp_path_factory.mktemp("tangled") / "tangled.off"
+    pierced.write(path)
+    return path, pairs
+
+
+def test_a_surface_that_intersects_itself_is_repaired_before_conditioning(tangled, batch, tmp_path):
+    path, pairs = tangled
+    summary = cw.mesh_part(path, tmp_path / "plain", log=lambda line: None, **MESH_OPTIONS)
+    assert summary["repair"]["intersections"].startswith(f"cut out {len(pairs)} intersecting pairs (")
+    r = _blender(path, "--output", tmp_path / "batch", *_flags(MESH_OPTIONS), "--steps", "1",
+                 "--snapshot-every", "1")
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    b = json.loads((tmp_path / "batch" / "summary.json").read_text())
+    # Quality Check counts faces: every face of a pair, once.
+    assert b["topology"]["intersecting_faces"] == {"before": len(np.unique(pairs)), "after_repair": 0}
+    for out, s in ((tmp_path / "plain", summary), (tmp_path / "batch", b)):
+        conditioned = pygamer.read(out / "tangled_conditioned.ply")
+        assert len(pygamer.self_intersections(conditioned)) == 0
+        assert conditioned.topology()["closed"]
+        assert s["tets"]["cells"] > 0
+        assert {int(k) for k in s["tets"]["face_markers"]} == {cw.BOX_MARKER, cw.TUBULE_MARKER}
+    # The clean t-tubule goes through untouched: Quality Check finds nothing, no repair runs.
+    assert json.loads((batch / "summary.json").read_text())["topology"]["intersecting_faces"] == {"before": 0}
+
+
+def test_intersections_left_after_the_repair_are_a_clear_error(tmp_path):
+    # One round of repair is not enough for the tangles of d001 (the default's eight are).
+    d001 = DATA / "cell_meshes" / "d001_dendrite.obj"
+    mesh = pygamer.read(d001)
+    with pytest.raises(cw.WorkflowError, match=r"the surface still intersects itself after "
+                       r"repair_self_intersections \(1 iterations\): (\d+) pairs of faces, faces \d+, ") as e:
+        cw.repair(mesh, min_component_faces=20, max_hole_edges=1000, repair_iterations=1)
+    left = int(re.search(r"(\d+) pairs of faces", str(e.value)).group(1))
+    assert left == len(pygamer.self_intersections(mesh)) > 0   # counted again on what the repair left
+    r = _blender(d001, "--output", tmp_path / "batch", "--repair-iterations", "1", timeout=300)
+    assert r.returncode != 0
+    assert "cell-workflow: error: 'd001_dendrite' still intersects itself after Repair Self-Intersections: " in r.stderr
+    assert not (tmp_path / "batch" / "summary.json").exists()
 
 
 def test_open_surface_is_a_clear_error(tubule, tmp_path):
