@@ -34,19 +34,13 @@ bool cap_flip_of(const SurfaceMesh& m, Index a, Index b, Index apex, Index acros
   double before = min_angle_deg(B, A, D), after = std::min(min_angle_deg(A, D, M), min_angle_deg(D, B, M));
   const double scale2 = std::max({ab2, (D - A).squaredNorm(), (D - B).squaredNorm()});
   bool folds = false;
-  m.for_each_up(VertexId(apex), [&](EdgeId e) {
-    const Index x = m.other_vertex(e, VertexId(apex)).index;
-    m.for_each_up(e, [&](FaceId f) {
-      Index u, w;
-      smooth_detail::others(m.vertices(f), apex, u, w);
-      if (u != x) return;  // each face once: through the edge to the corner after the apex
-      const Vec3 &U = position(m, u), &W = position(m, w);
-      before = std::min(before, min_angle_deg(C, U, W));
-      if (u == a && w == b) return;  // the cap: gone
-      const Vec3 old_area = (U - C).cross(W - C), new_area = (U - M).cross(W - M);
-      if (!(new_area.dot(old_area) > 0) || !(new_area.norm() > 1e-12 * scale2)) folds = true;
-      after = std::min(after, min_angle_deg(M, U, W));
-    });
+  for_each_face_at(m, apex, [&](FaceId, Index u, Index w) {
+    const Vec3 &U = position(m, u), &W = position(m, w);
+    before = std::min(before, min_angle_deg(C, U, W));
+    if (u == a && w == b) return;  // the cap: gone
+    const Vec3 old_area = (U - C).cross(W - C), new_area = (U - M).cross(W - M);
+    if (!(new_area.dot(old_area) > 0) || !(new_area.norm() > 1e-12 * scale2)) folds = true;
+    after = std::min(after, min_angle_deg(M, U, W));
   });
   if (folds || !(after > before + 1e-6)) return false;
   out.apex = apex;

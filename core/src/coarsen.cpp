@@ -90,17 +90,10 @@ std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
   });
   if (nonmanifold) return static_cast<std::uint8_t>(KeepReason::nonmanifold);
   if (boundary || degree == 0) return static_cast<std::uint8_t>(KeepReason::boundary);
-  // Each face (v, a, b) once: reached through edge v-a where a follows v in the face.
-  m.for_each_up(v, [&](EdgeId e) {
-    const Index a = m.other_vertex(e, v).index;
-    m.for_each_up(e, [&](FaceId f) {
-      const auto& n = m.vertices(f);
-      const int i = n[0] == v.index ? 0 : (n[1] == v.index ? 1 : 2);
-      if (n[(i + 1) % 3] != a) return;
-      s.from.push_back(a);
-      s.to.push_back(n[(i + 2) % 3]);
-      s.raw.push_back(f);
-    });
+  for_each_face_at(m, v.index, [&](FaceId f, Index a, Index b) {
+    s.from.push_back(a);
+    s.to.push_back(b);
+    s.raw.push_back(f);
   });
   if (s.from.size() != degree) return static_cast<std::uint8_t>(KeepReason::inconsistent_orientation);
   for (std::size_t i = 0; i < degree; ++i)

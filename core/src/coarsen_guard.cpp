@@ -32,22 +32,10 @@ Aabb box_of(const std::array<Vec3, 3>& p) {
 
 Aabb face_box(const SurfaceMesh& m, FaceId f) { return box_of(corners(m, f)); }
 
-// Corner of t other than w, after w in winding order (k = 1) or before it (k = 2).
-Index corner_after(const Triangle& t, Index w, int k) {
-  const int i = t[0] == w ? 0 : (t[1] == w ? 1 : 2);
-  return t[(i + k) % 3];
-}
-
 // The spokes of the faces around w as the mesh has them now, skipping faces that contain `skip`.
 void mesh_spokes(const SurfaceMesh& m, Index w, Index skip, std::vector<Spoke>& out) {
-  m.for_each_up(VertexId(w), [&](EdgeId e) {
-    const Index x = m.other_vertex(e, VertexId(w)).index;
-    m.for_each_up(e, [&](FaceId f) {
-      const Triangle& t = m.vertices(f);
-      if (corner_after(t, w, 1) != x || has_vertex(t, skip)) return;  // each face once: via the edge to p
-      const Index q = corner_after(t, w, 2);
-      out.push_back({x, q, position(m, x), position(m, q)});
-    });
+  for_each_face_at(m, w, [&](FaceId f, Index p, Index q) {
+    if (!has_vertex(m.vertices(f), skip)) out.push_back({p, q, position(m, p), position(m, q)});
   });
 }
 
@@ -74,17 +62,14 @@ template <class IsCorner>
 void faces_at(const SurfaceMesh& m, const std::vector<Index>& corners, IsCorner&& is_corner, Index skip,
               std::vector<Triangle>& out) {
   for (Index w : corners)
-    m.for_each_up(VertexId(w), [&](EdgeId e) {
-      const Index x = m.other_vertex(e, VertexId(w)).index;
-      m.for_each_up(e, [&](FaceId g) {
-        const Triangle& t = m.vertices(g);
-        if (corner_after(t, w, 1) != x || has_vertex(t, skip)) return;
-        for (Index u : t) {
-          if (u == w) break;
-          if (is_corner(u)) return;  // added from u
-        }
-        out.push_back(t);
-      });
+    for_each_face_at(m, w, [&](FaceId g, Index, Index) {
+      const Triangle& t = m.vertices(g);
+      if (has_vertex(t, skip)) return;
+      for (Index u : t) {
+        if (u == w) break;
+        if (is_corner(u)) return;  // added from u
+      }
+      out.push_back(t);
     });
 }
 

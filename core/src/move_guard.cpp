@@ -105,15 +105,12 @@ bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, In
     auto moved = [&](Index v) -> const Vec3& { return v == apex ? target : position(m, v); };
     for (const Triangle& t : new_faces)
       if (meets_any(m, t, moved, a, b)) return false;
-    LargeVector<Index> star;
-    incident_faces(m, apex, star);  // each face twice, through both of its edges at the apex
-    std::sort(star.begin(), star.end());
-    star.erase(std::unique(star.begin(), star.end()), star.end());
-    for (Index f : star) {
-      const Triangle& t = m.vertices(FaceId(f));
-      if (!(has_vertex(t, a) && has_vertex(t, b)) && meets_any(m, t, moved, a, b)) return false;
-    }
-    return true;
+    bool meets = false;
+    for_each_face_at(m, apex, [&](FaceId f, Index, Index) {
+      const Triangle& t = m.vertices(f);
+      meets = meets || (!(has_vertex(t, a) && has_vertex(t, b)) && meets_any(m, t, moved, a, b));
+    });
+    return !meets;
   }
   bool allowed = true;
   for (const Triangle& t : new_faces) {
@@ -161,7 +158,7 @@ void MoveGuard::flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId n
 }
 
 void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const {
-  m.for_each_up(VertexId(v), [&](EdgeId e) { m.for_each_up(e, [&](FaceId f) { out.push_back(f.index); }); });
+  for_each_face_at(m, v, [&](FaceId f, Index, Index) { out.push_back(f.index); });
 }
 
 std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old) {

@@ -82,6 +82,7 @@ class MoveGuard {
   // positions pos() gives.
   template <class Position>
   double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach, bool& thin) const;
+  // Appends the faces at v to out, each once.
   void incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const;
 
   Bvh bvh_;                     // over the live faces, item boxes at the last refit (or grown since)

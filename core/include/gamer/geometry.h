@@ -19,6 +19,21 @@ inline std::array<Vec3, 3> corners(const SurfaceMesh& m, FaceId f) {
   return {position(m, n[0]), position(m, n[1]), position(m, n[2])};
 }
 
+// Calls visit(f, after, before) once for every face f at vertex w, with its other two corners in
+// stored (winding) order: f = (w, after, before) up to rotation. The mesh lists a face under both
+// of its edges at w; it is visited through the edge to `after`, whatever the winding of the others.
+template <class Visit>
+void for_each_face_at(const SurfaceMesh& m, Index w, Visit&& visit) {
+  m.for_each_up(VertexId(w), [&](EdgeId e) {
+    const Index x = m.other_vertex(e, VertexId(w)).index;
+    m.for_each_up(e, [&](FaceId f) {
+      const auto& t = m.vertices(f);
+      const int i = t[0] == w ? 0 : (t[1] == w ? 1 : 2);
+      if (t[(i + 1) % 3] == x) visit(f, x, t[(i + 2) % 3]);
+    });
+  });
+}
+
 // (b - a) x (c - a): twice the area, along the oriented normal.
 inline Vec3 area_vector(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
 inline Vec3 face_area_vector(const SurfaceMesh& m, FaceId f) {
