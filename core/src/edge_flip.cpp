@@ -57,6 +57,58 @@ struct Candidate {
   Vec3 target = Vec3::Zero();
 };
 
+// A quad as the flip pass measures it before deciding.
+struct QuadView {
+  Quad q;
+  Vec3 A, B, P, N;     // the positions of a, b, p, n
+  Vec3 n1, n2;         // area vectors of (a, b, p) and (b, a, n)
+  double l1, l2;       // their lengths
+  int va, vb, vp, vn;  // valences now
+};
+
+enum class Plain { taken, rejected, try_cap };
+
+// The plain flip of (a, b) to (p, n): taken (score set) when it is a candidate; otherwise whether a
+// cap flip is worth trying (the quad has an obtuse corner at p or n, and the flip gains nothing or
+// changes the shape: most edges of a good mesh have neither).
+Plain plain_flip(const SurfaceMesh& m, const QuadView& g, const EdgeFlipOptions& o, const std::vector<std::uint8_t>& cls,
+                 double& score) {
+  const Quad& q = g.q;
+  const Vec3 &A = g.A, &B = g.B, &P = g.P, &N = g.N;
+  const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
+  const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
+  auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
+  const int excess_change =
+      2 * ((g.vp - target(q.p)) + (g.vn - target(q.n)) - (g.va - target(q.a)) - (g.vb - target(q.b))) + 4;
+  // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
+  // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines (and
+  // told by the cosines' keys, without square roots).
+  const Plain refused = ab2 > ap2 + bp2 || ab2 > an2 + bn2 ? Plain::try_cap : Plain::rejected;
+  if (excess_change >= 0 && std::max(max_corner_cos_key(pn2, ap2, an2), max_corner_cos_key(bp2, pn2, bn2)) >=
+                                std::max(max_corner_cos_key(bp2, ap2, ab2), max_corner_cos_key(an2, bn2, ab2)))
+    return refused;
+  const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
+  const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
+  // Never fold: each new face must face the way of the old pair.
+  const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
+  const Vec3 up = (g.l1 > 0 && g.l2 > 0) ? Vec3(g.n1 / g.l1 + g.n2 / g.l2) : Vec3(g.n1 + g.n2);
+  if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) return refused;
+  const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
+  const double k1 = m1.norm(), k2 = m2.norm();
+  if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) return refused;  // degenerate new face
+  if (k1 + k2 > (g.l1 + g.l2) * (1.0 + o.max_area_growth)) return refused;
+  const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
+  // A flip that rescues a poor quad (its smallest angle below keep_min_angle, raised by the flip)
+  // is scored by the angle gain alone: valence balance must not keep slivers. Its reverse would
+  // lower the angle below keep_min_angle again and is refused below, so flips cannot cycle.
+  const bool rescue = min_before < o.keep_min_angle && min_after > min_before;
+  score = (min_after - min_before) - (rescue ? 0.0 : o.valence_weight * excess_change);
+  if (!(score > 1e-6)) return refused;
+  if (min_after < min_before && min_after < o.keep_min_angle) return refused;
+  if (m.find<1>({q.p, q.n}).valid()) return refused;  // would duplicate an edge
+  return Plain::taken;
+}
+
 }  // namespace
 
 namespace flip_detail {
@@ -172,47 +224,6 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
   std::vector<std::vector<Candidate>> found(static_cast<std::size_t>(threads));
   std::size_t considered = 0, ridge = 0;
   const SurfaceMesh& cm = m;
-  // The plain flip of the quad: pushed onto out when it is a candidate; otherwise whether a cap flip
-  // is worth trying (the quad has an obtuse corner at p or n, and the flip gains nothing or changes
-  // the shape: most edges of a good mesh have neither).
-  enum class Plain { taken, rejected, try_cap };
-  auto plain_flip = [&](const Quad& q, const Vec3& A, const Vec3& B, const Vec3& P, const Vec3& N, const Vec3& n1,
-                        const Vec3& n2, double l1, double l2, int va, int vb, int vp, int vn, EdgeId e,
-                        std::vector<Candidate>& out) {
-    const double ab2 = (A - B).squaredNorm(), ap2 = (A - P).squaredNorm(), bp2 = (B - P).squaredNorm();
-    const double an2 = (A - N).squaredNorm(), bn2 = (B - N).squaredNorm(), pn2 = (P - N).squaredNorm();
-    auto target = [&](Index v) { return cls[v] == kBoundary ? 4 : 6; };
-    const int excess_change =
-        2 * ((vp - target(q.p)) + (vn - target(q.n)) - (va - target(q.a)) - (vb - target(q.b))) + 4;
-    // Most edges of a good mesh gain nothing: no larger smallest angle and no better valence give
-    // a score <= 0 below, so they are dropped before the fold and area tests and arc cosines (and
-    // told by the cosines' keys, without square roots).
-    const Plain refused = ab2 > ap2 + bp2 || ab2 > an2 + bn2 ? Plain::try_cap : Plain::rejected;
-    if (excess_change >= 0 && std::max(max_corner_cos_key(pn2, ap2, an2), max_corner_cos_key(bp2, pn2, bn2)) >=
-                                  std::max(max_corner_cos_key(bp2, ap2, ab2), max_corner_cos_key(an2, bn2, ab2)))
-      return refused;
-    const double cos_before = std::max(max_corner_cos(bp2, ap2, ab2), max_corner_cos(an2, bn2, ab2));
-    const double cos_after = std::max(max_corner_cos(pn2, ap2, an2), max_corner_cos(bp2, pn2, bn2));
-    // Never fold: each new face must face the way of the old pair.
-    const Vec3 m1 = (N - A).cross(P - A), m2 = (B - N).cross(P - N);
-    const Vec3 up = (l1 > 0 && l2 > 0) ? Vec3(n1 / l1 + n2 / l2) : Vec3(n1 + n2);
-    if (!(m1.dot(up) > 0) || !(m2.dot(up) > 0)) return refused;
-    const double scale2 = std::max({ab2, ap2, bp2, an2, bn2, pn2});
-    const double k1 = m1.norm(), k2 = m2.norm();
-    if (!(k1 > 1e-12 * scale2) || !(k2 > 1e-12 * scale2)) return refused;  // degenerate new face
-    if (k1 + k2 > (l1 + l2) * (1.0 + o.max_area_growth)) return refused;
-    const double min_before = std::acos(cos_before) * kDeg, min_after = std::acos(cos_after) * kDeg;
-    // A flip that rescues a poor quad (its smallest angle below keep_min_angle, raised by the flip)
-    // is scored by the angle gain alone: valence balance must not keep slivers. Its reverse would
-    // lower the angle below keep_min_angle again and is refused below, so flips cannot cycle.
-    const bool rescue = min_before < o.keep_min_angle && min_after > min_before;
-    const double score = (min_after - min_before) - (rescue ? 0.0 : o.valence_weight * excess_change);
-    if (!(score > 1e-6)) return refused;
-    if (min_after < min_before && min_after < o.keep_min_angle) return refused;
-    if (cm.find<1>({q.p, q.n}).valid()) return refused;  // would duplicate an edge
-    out.push_back({score, e.index, {q.a, q.b, q.p, q.n}});
-    return Plain::taken;
-  };
 #pragma omp parallel reduction(+ : considered, ridge) if (ne > kParallelMin)
   {
     std::vector<Candidate>& out = found[static_cast<std::size_t>(omp_get_thread_num())];
@@ -230,19 +241,24 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
         if (mask && !(*mask)[v]) ok = false;
       }
       if (!ok) continue;
+      QuadView g;
+      g.q = q;
       // Valence after the flip: a and b lose the edge, p and n gain one.
-      const int va = int(valence[q.a]), vb = int(valence[q.b]), vp = int(valence[q.p]), vn = int(valence[q.n]);
+      g.va = int(valence[q.a]), g.vb = int(valence[q.b]), g.vp = int(valence[q.p]), g.vn = int(valence[q.n]);
       auto min_valence = [&](Index v) { return cls[v] == kBoundary ? 2 : 4; };
-      if (va - 1 < min_valence(q.a) || vb - 1 < min_valence(q.b)) continue;
+      if (g.va - 1 < min_valence(q.a) || g.vb - 1 < min_valence(q.b)) continue;
       ++considered;
-      const Vec3 &A = position(cm, q.a), &B = position(cm, q.b), &P = position(cm, q.p), &N = position(cm, q.n);
-      const Vec3 n1 = (B - A).cross(P - A), n2 = (A - B).cross(N - B);
-      const double l1 = n1.norm(), l2 = n2.norm();
-      if (o.preserve_ridges && l1 > 0 && l2 > 0 && n1.dot(n2) < cos_ridge * l1 * l2) {
+      g.A = position(cm, q.a), g.B = position(cm, q.b), g.P = position(cm, q.p), g.N = position(cm, q.n);
+      g.n1 = (g.B - g.A).cross(g.P - g.A), g.n2 = (g.A - g.B).cross(g.N - g.B);
+      g.l1 = g.n1.norm(), g.l2 = g.n2.norm();
+      if (o.preserve_ridges && g.l1 > 0 && g.l2 > 0 && g.n1.dot(g.n2) < cos_ridge * g.l1 * g.l2) {
         ++ridge;
         continue;
       }
-      if (plain_flip(q, A, B, P, N, n1, n2, l1, l2, va, vb, vp, vn, e, out) != Plain::try_cap) continue;
+      double score;
+      const Plain plain = plain_flip(cm, g, o, cls, score);
+      if (plain == Plain::taken) out.push_back({score, e.index, {q.a, q.b, q.p, q.n}});
+      if (plain != Plain::try_cap) continue;
       CapFlip cap;
       if (cap_flips && !o.preserve_ridges && cap_flip(cm, q.a, q.b, q.p, q.n, cap) && cls[cap.apex] == kInterior &&
           !cm.find<1>({q.p, q.n}).valid()) {
