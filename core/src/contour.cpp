@@ -88,6 +88,39 @@ const Tables& tables() {
   return t;
 }
 
+// Calls visit(X, Y, c) for every cube of the layer between padded slices s0 and s1 whose corner
+// labels c (bit 0 of the corner: +X, bit 1: +Y, bit 2: in s1) are not all equal.
+template <class L, class Visit>
+void for_each_mixed_cube(const L* s0, const L* s1, int NX, int NY, Visit&& visit) {
+  for (int Y = 0; Y + 1 < NY; ++Y)
+    for (int X = 0; X + 1 < NX; ++X) {
+      L c[8];
+      for (int k = 0; k < 8; ++k) {
+        const std::size_t p = std::size_t(Y + ((k >> 1) & 1)) * NX + X + (k & 1);
+        c[k] = (k & 4) ? s1[p] : s0[p];
+      }
+      bool uniform = true;
+      for (int k = 1; k < 8; ++k) uniform &= c[k] == c[0];
+      if (!uniform) visit(X, Y, c);
+    }
+}
+
+// How the corner labels lv of a tetrahedron meet: one label (no surface), two (hi and lo set, and
+// m has bit v for each corner labelled hi: the table case) or more (a junction).
+enum class TetLabels { one, two, junction };
+template <class L>
+TetLabels tet_labels(const L lv[4], L& hi, L& lo, int& m) {
+  hi = std::max(std::max(lv[0], lv[1]), std::max(lv[2], lv[3]));
+  lo = std::min(std::min(lv[0], lv[1]), std::min(lv[2], lv[3]));
+  if (hi == lo) return TetLabels::one;
+  m = 0;
+  for (int v = 0; v < 4; ++v) {
+    if (lv[v] != hi && lv[v] != lo) return TetLabels::junction;
+    m |= (lv[v] == hi) << v;
+  }
+  return TetLabels::two;
+}
+
 // A tetrahedron with three or four labels, handled serially after the parallel sweep.
 template <class L>
 struct JunctionTet {
@@ -109,31 +142,15 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
   // Triangles of a cube layer with two-label tetrahedra only (junction tetrahedra are added later).
   auto layer_face_count = [&](const L* s0, const L* s1) {
     std::size_t nf = 0;
-    for (int Y = 0; Y + 1 < NY; ++Y)
-      for (int X = 0; X + 1 < NX; ++X) {
-        L c[8];
-        for (int k = 0; k < 8; ++k) {
-          const std::size_t p = std::size_t(Y + ((k >> 1) & 1)) * NX + X + (k & 1);
-          c[k] = (k & 4) ? s1[p] : s0[p];
-        }
-        bool uniform = true;
-        for (int k = 1; k < 8; ++k) uniform &= c[k] == c[0];
-        if (uniform) continue;
-        for (int t = 0; t < 6; ++t) {
-          const int* tv = T.tet[t];
-          const L lv[4] = {c[tv[0]], c[tv[1]], c[tv[2]], c[tv[3]]};
-          const L hi = std::max(std::max(lv[0], lv[1]), std::max(lv[2], lv[3]));
-          const L lo = std::min(std::min(lv[0], lv[1]), std::min(lv[2], lv[3]));
-          if (hi == lo) continue;
-          int m = 0;
-          bool two = true;
-          for (int v = 0; v < 4; ++v) {
-            two &= (lv[v] == hi || lv[v] == lo);
-            m |= (lv[v] == hi) << v;
-          }
-          if (two) nf += T.ntri[t][m];
-        }
+    for_each_mixed_cube(s0, s1, NX, NY, [&](int, int, const L* c) {
+      for (int t = 0; t < 6; ++t) {
+        const int* tv = T.tet[t];
+        const L lv[4] = {c[tv[0]], c[tv[1]], c[tv[2]], c[tv[3]]};
+        L hi, lo;
+        int m;
+        if (tet_labels(lv, hi, lo, m) == TetLabels::two) nf += T.ntri[t][m];
       }
+    });
     return nf;
   };
 
@@ -235,59 +252,46 @@ void sweep(int NX, int NY, int NZ, const Fill& fill, const EdgePos& edge_pos, co
 
       std::size_t next_face = face_base[Z];
       auto& junction = layer_junctions[Z];
-      for (int Y = 0; Y + 1 < NY; ++Y)
-        for (int X = 0; X + 1 < NX; ++X) {
-          L c[8];
-          for (int k = 0; k < 8; ++k) {
-            const std::size_t p = std::size_t(Y + ((k >> 1) & 1)) * NX + X + (k & 1);
-            c[k] = (k & 4) ? s1[p] : s0[p];
+      for_each_mixed_cube(s0.data(), s1.data(), NX, NY, [&](int X, int Y, const L* c) {
+        auto edge_id = [&](int lo, int hi) -> Index {
+          const int d = lo ^ hi;
+          const std::size_t p = std::size_t(Y + ((lo >> 1) & 1)) * NX + X + (lo & 1);
+          if (lo & 4) return in1[p * 3 + (d - 1)];
+          if (d <= 3) return in0[p * 3 + (d - 1)];
+          return out0[p * 4 + (d - 4)];
+        };
+        for (int t = 0; t < 6; ++t) {
+          const int* tv = T.tet[t];
+          const L lv[4] = {c[tv[0]], c[tv[1]], c[tv[2]], c[tv[3]]};
+          L hi, lo;
+          int m;
+          const TetLabels kind = tet_labels(lv, hi, lo, m);
+          if (kind == TetLabels::one) continue;
+          if (kind == TetLabels::junction) {
+            JunctionTet<L> j;
+            j.x = X;
+            j.y = Y;
+            j.z = Z;
+            j.t = t;
+            for (int e = 0; e < 6; ++e) {
+              const int a = kTetEdges[e][0], b = kTetEdges[e][1];
+              j.edge[e] = lv[a] != lv[b] ? edge_id(tv[a], tv[b]) : kInvalidIndex;
+            }
+            for (int v = 0; v < 4; ++v) j.label[v] = lv[v];
+            junction.push_back(j);
+            continue;
           }
-          bool uniform = true;
-          for (int k = 1; k < 8; ++k) uniform &= c[k] == c[0];
-          if (uniform) continue;
-          auto edge_id = [&](int lo, int hi) -> Index {
-            const int d = lo ^ hi;
-            const std::size_t p = std::size_t(Y + ((lo >> 1) & 1)) * NX + X + (lo & 1);
-            if (lo & 4) return in1[p * 3 + (d - 1)];
-            if (d <= 3) return in0[p * 3 + (d - 1)];
-            return out0[p * 4 + (d - 4)];
-          };
-          for (int t = 0; t < 6; ++t) {
-            const int* tv = T.tet[t];
-            const L l0 = c[tv[0]], l1 = c[tv[1]], l2 = c[tv[2]], l3 = c[tv[3]];
-            if (l0 == l1 && l1 == l2 && l2 == l3) continue;
-            L hi = std::max(std::max(l0, l1), std::max(l2, l3));
-            L lo = std::min(std::min(l0, l1), std::min(l2, l3));
-            const L lv[4] = {l0, l1, l2, l3};
-            bool two = true;
-            for (int v = 0; v < 4; ++v) two &= (lv[v] == hi || lv[v] == lo);
-            if (!two) {
-              JunctionTet<L> j;
-              j.x = X;
-              j.y = Y;
-              j.z = Z;
-              j.t = t;
-              for (int e = 0; e < 6; ++e) {
-                const int a = kTetEdges[e][0], b = kTetEdges[e][1];
-                j.edge[e] = lv[a] != lv[b] ? edge_id(tv[a], tv[b]) : kInvalidIndex;
-              }
-              for (int v = 0; v < 4; ++v) j.label[v] = lv[v];
-              junction.push_back(j);
-              continue;
+          for (int i = 0; i < T.ntri[t][m]; ++i) {
+            Triangle f;
+            for (int k = 0; k < 3; ++k) {
+              const auto& e = kTetEdges[T.tri[t][m][i][k]];
+              f[k] = edge_id(tv[e[0]], tv[e[1]]);
             }
-            int m = 0;
-            for (int v = 0; v < 4; ++v) m |= (lv[v] == hi) << v;
-            for (int i = 0; i < T.ntri[t][m]; ++i) {
-              Triangle f;
-              for (int k = 0; k < 3; ++k) {
-                const auto& e = kTetEdges[T.tri[t][m][i][k]];
-                f[k] = edge_id(tv[e[0]], tv[e[1]]);
-              }
-              if (face_labels) (*face_labels)[next_face] = {int(hi), int(lo)};
-              out.faces[next_face++] = f;
-            }
+            if (face_labels) (*face_labels)[next_face] = {int(hi), int(lo)};
+            out.faces[next_face++] = f;
           }
         }
+      });
     }
   }
 
