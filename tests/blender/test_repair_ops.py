@@ -18,15 +18,17 @@ from test_panel_labels import Recorder
 pygamer = _pygamer.load()
 
 
-def pierced_sphere(remove_face=None):
+def pierced_sphere(remove_face=None, flip_face=None):
     """Icosphere (level 3) whose top vertex is pushed through the bottom; markers 1 above z = 0,
-    2 below."""
+    2 below. remove_face: a face left out (a hole); flip_face: a face wound the other way."""
     V, F = icosphere(3)
     tip = int(np.argmax(V[:, 2]))
     V[tip] = (0, 0, -1.3)
     M = np.where(V[F].mean(axis=1)[:, 2] > 0, 1, 2)
     if remove_face is not None:
         F, M = np.delete(F, remove_face, axis=0), np.delete(M, remove_face)
+    if flip_face is not None:
+        F[flip_face] = F[flip_face][::-1]
     obj = add_object("pierced", V, F)
     mesh_io.write_mesh(obj, mesh_io.read_mesh(obj).vertices, F, M)
     return obj
@@ -89,6 +91,17 @@ def test_failure_reports_the_error_and_leaves_the_mesh_untouched():
     before = snapshot(obj)
     with pytest.raises(RuntimeError, match=r"Repair Self-Intersections: repair_self_intersections: the input is not "
                                            r"closed: 3 boundary edges .*; fill its holes first"):
+        bpy.ops.gamer.repair_self_intersections()
+    assert snapshot(obj) == before
+
+
+def test_inconsistent_winding_is_refused_with_the_blender_way_to_fix_it():
+    obj = pierced_sphere(flip_face=200)
+    before = snapshot(obj)
+    with pytest.raises(RuntimeError, match=r"Repair Self-Intersections: repair_self_intersections: the input is not "
+                                           r"consistently oriented: 3 edges .*; make the normals consistent first "
+                                           r"\(Edit Mode: Mesh > Normals > Recalculate Outside, or Smooth with Fix "
+                                           r"Orientation First\)"):
         bpy.ops.gamer.repair_self_intersections()
     assert snapshot(obj) == before
 
