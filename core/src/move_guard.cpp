@@ -149,10 +149,8 @@ void MoveGuard::flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId n
   bvh_.grow(i2, quad);
   if (apex == kInvalidIndex) return;
   // The apex moved onto the old edge, inside the quad's box; its other faces grow to where they are.
-  m.for_each_up(VertexId(apex), [&](EdgeId e) {
-    m.for_each_up(e, [&](FaceId f) {
-      if (f != new1 && f != new2) bvh_.grow(item_of_[f.index], face_box(m, f.index));
-    });
+  for_each_face_at(m, apex, [&](FaceId f, Index, Index) {
+    if (f != new1 && f != new2) bvh_.grow(item_of_[f.index], face_box(m, f.index));
   });
   drift_[apex] += (position(m, apex) - from).norm();
 }
