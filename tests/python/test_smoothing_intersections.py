@@ -6,6 +6,7 @@ at 0.5 A TetGen alone takes minutes)."""
 import os
 import pathlib
 
+import numpy as np
 import pytest
 
 import pygamer
@@ -96,7 +97,11 @@ def test_cap_flips_lift_the_last_caps_of_single_tt_and_can_be_turned_off():
 def test_normal_smooth_guard_is_an_option_on_by_default_with_its_statistics():
     assert pygamer.NormalSmoothOptions().guard_intersections is True
     assert "guard_intersections=True" in pygamer.normal_smooth.__doc__
-    stats = pygamer.normal_smooth(pygamer.read(SINGLE_TT))
-    assert stats["moves_put_back"] >= 0 and stats["vertices_moved"] > 0
+    # On single-TT no move of a pass would make faces intersect: the guard must then change nothing.
+    guarded, unguarded = pygamer.read(SINGLE_TT), pygamer.read(SINGLE_TT)
+    stats = pygamer.normal_smooth(guarded)
+    plain = pygamer.normal_smooth(unguarded, guard_intersections=False)
+    assert stats["moves_put_back"] == 0 and plain["moves_put_back"] == 0 and stats["vertices_moved"] > 0
+    assert np.array_equal(guarded.vertices, unguarded.vertices)
     with pytest.raises(TypeError):
         pygamer.normal_smooth(pygamer.read(SINGLE_TT), guard_intersections="yes")
