@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import compat
+
 MARKER_ATTRIBUTE = "gamer_marker"
 
 
@@ -262,6 +264,7 @@ def write_mesh(obj, vertices, faces, markers=None, *, world=False):
     _set_index(me.polygons, "loop_start", np.arange(0, 3 * n_f, 3, dtype=np.int32))
     _set_index(me.polygons, "loop_total", np.full(n_f, 3, dtype=np.int32))
     me.update(calc_edges=True)
+    compat.repair_edge_selection(me)
     if mk is not None:
         _marker_attribute(me).data.foreach_set("value", mk)
     return 'REBUILT'

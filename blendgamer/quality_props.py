@@ -5,6 +5,8 @@ from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, IntPrope
                        StringProperty)
 from bpy.types import PropertyGroup
 
+from .compat import blend_relative_path_options
+
 CHECK_ITEMS = (
     ('ALL', "All Checks", "Run every check below"),
     ('ANGLES', "Angles", "Faces with an angle below the minimum or above the maximum"),
@@ -66,7 +68,8 @@ class GAMerQualitySettings(PropertyGroup):
                                         default=1e-4, min=0.0, max=1.0, precision=6)
     report_path: StringProperty(name="Report", description="Path stem of the report files "
                                 "(.json, .txt, _angles.png, ...); '//' is the .blend's folder",
-                                default="//gamer_report", subtype='FILE_PATH')
+                                default="//gamer_report", subtype='FILE_PATH',
+                                options=blend_relative_path_options())
     curvature_method: EnumProperty(name="Method", description="Curvature estimator", items=METHOD_ITEMS,
                                    default='mdsb')
     curvature_quantity: EnumProperty(name="Quantity", description="What to store and show",
@@ -84,7 +87,8 @@ class GAMerQualitySettings(PropertyGroup):
     fixed_min: FloatProperty(name="Min", description="Lower end of the fixed colour range", default=-1.0)
     fixed_max: FloatProperty(name="Max", description="Upper end of the fixed colour range", default=1.0)
     histogram_path: StringProperty(name="Histogram File", description="If set, the histogram PNG is also "
-                                   "saved here", default="", subtype='FILE_PATH')
+                                   "saved here", default="", subtype='FILE_PATH',
+                                   options=blend_relative_path_options())
 
 
 _classes = (GAMerFinding, GAMerFindings, GAMerQualitySettings)

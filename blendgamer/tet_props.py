@@ -9,6 +9,8 @@ import bpy
 from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
 from bpy.types import PropertyGroup
 
+from .compat import blend_relative_path_options
+
 # (property name, file format label, description); the order of the checkboxes in the panel.
 FORMATS = (
     ("write_dolfin", "DOLFIN XML",
@@ -82,6 +84,7 @@ class GAMerTetSettings(PropertyGroup):
     write_mcell: _fmt(*FORMATS[6])
     output_dir: StringProperty(
         name="Output Folder", subtype='DIR_PATH', default="//",
+        options=blend_relative_path_options(),
         description="Folder the mesh files are written to (// = the folder of the .blend file)")
     file_name: StringProperty(
         name="File Name", default="gamer_tetmesh",

@@ -13,21 +13,73 @@ gtest_discover_tests(gamer_tests TEST_PREFIX "cpp." DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "GAMER_DATA_DIR=${GAMER_DATA_DIR}")
 
 if(GAMER_BUILD_PYTHON)
+  # The virtual environments .ci/setup makes from .ci/requirements.txt (bpy-X.Y: Blender as a module).
+  set(GAMER_VENV_DIR "${CMAKE_BINARY_DIR}/venv" CACHE PATH "The virtual environments of .ci/requirements.txt")
+  set(GAMER_RECORDS_DIR "${CMAKE_BINARY_DIR}/test-records")
   set(GAMER_TEST_ENV
-    "PYTHONPATH=${GAMER_PYTHON_DIR}"
+    "PYTHONPATH=${GAMER_PYTHON_DIR}:${CMAKE_CURRENT_SOURCE_DIR}"
     "GAMER_DATA_DIR=${GAMER_DATA_DIR}"
     "GAMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    "GAMER_BUILD_DIR=${CMAKE_BINARY_DIR}")
-  add_test(NAME python
-    COMMAND "${GAMER_PYTHON}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python")
-  set_tests_properties(python PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV}" TIMEOUT 1800)
+    "GAMER_BUILD_DIR=${CMAKE_BINARY_DIR}"
+    "GAMER_RECORDS_DIR=${GAMER_RECORDS_DIR}")
+  # Each suite writes a record (tests/run_record.py) that the checks at the end read.
+  set(GAMER_PYTEST -m pytest -q -p no:cacheprovider -p run_record)
 
+  add_test(NAME python COMMAND "${GAMER_PYTHON}" ${GAMER_PYTEST} "${CMAKE_CURRENT_SOURCE_DIR}/python")
+  set_tests_properties(python PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV};GAMER_SUITE=python"
+                       TIMEOUT 1800 FIXTURES_REQUIRED test_records)
+
+  # The Blender suite in every Blender there is: Debian's executable, and the bpy module of each
+  # bpy-X.Y virtual environment. With the module, the batch jobs of tests/python (marked
+  # `blender`) run again, in that Blender (tests/python/blender_under_test.py).
+  set(blenders)
   if(BLENDER_EXECUTABLE)
-    add_test(NAME blender
-      COMMAND "${BLENDER_EXECUTABLE}" -b --factory-startup --python-exit-code 1
-              -P "${CMAKE_CURRENT_SOURCE_DIR}/blender/run_tests.py" -- "${CMAKE_CURRENT_SOURCE_DIR}/blender")
-    set_tests_properties(blender PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV}" TIMEOUT 1800)
+    list(APPEND blenders "debian=${BLENDER_EXECUTABLE}")
   else()
-    message(WARNING "blender not found: the Blender test suite is not registered")
+    message(WARNING "blender not found: the Debian Blender suite is not registered")
   endif()
+  file(GLOB bpy_venvs LIST_DIRECTORIES true "${GAMER_VENV_DIR}/bpy-*")
+  foreach(venv IN LISTS bpy_venvs)
+    get_filename_component(tag "${venv}" NAME)
+    list(APPEND blenders "${tag}=${venv}/bin/python")
+  endforeach()
+  if(NOT bpy_venvs)
+    message(WARNING "no bpy virtual environment in ${GAMER_VENV_DIR} (run .ci/setup): "
+                    "the Blender suite runs in Debian's Blender only")
+  endif()
+  set(run_tests "${CMAKE_CURRENT_SOURCE_DIR}/blender/run_tests.py")
+  foreach(entry IN LISTS blenders)
+    string(REPLACE "=" ";" entry "${entry}")
+    list(GET entry 0 tag)
+    list(GET entry 1 exe)
+    if(tag STREQUAL "debian")
+      set(command "${exe}" -b --factory-startup --python-exit-code 1 -P "${run_tests}" --)
+    else()
+      set(command "${exe}" "${run_tests}")
+      add_test(NAME batch.${tag} COMMAND "${GAMER_PYTHON}" ${GAMER_PYTEST} -m blender
+                                         "${CMAKE_CURRENT_SOURCE_DIR}/python")
+      set_tests_properties(batch.${tag} PROPERTIES
+        ENVIRONMENT "${GAMER_TEST_ENV};GAMER_SUITE=batch.${tag};GAMER_BLENDER=${exe}"
+        TIMEOUT 1800 FIXTURES_REQUIRED test_records)
+    endif()
+    add_test(NAME blender.${tag} COMMAND ${command} -p run_record "${CMAKE_CURRENT_SOURCE_DIR}/blender")
+    set_tests_properties(blender.${tag} PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV};GAMER_SUITE=blender.${tag}"
+                         TIMEOUT 1800 FIXTURES_REQUIRED test_records)
+  endforeach()
+
+  # Before the suites: forget the records of an earlier run. After them (FIXTURES_CLEANUP runs
+  # once every suite is done): every module they imported comes from a package .ci/ installs.
+  add_test(NAME records.reset COMMAND "${CMAKE_COMMAND}" -E rm -rf "${GAMER_RECORDS_DIR}")
+  set_tests_properties(records.reset PROPERTIES FIXTURES_SETUP test_records)
+  add_test(NAME records.imports COMMAND "${GAMER_PYTHON}" "${PROJECT_SOURCE_DIR}/.ci/check_imports.py"
+                                        --venvs "${GAMER_VENV_DIR}" --records "${GAMER_RECORDS_DIR}")
+  set_tests_properties(records.imports PROPERTIES FIXTURES_CLEANUP test_records)
+  # ... and the table of tested Blenders in docs/blender-addon.md says what this run found
+  # (`cmake --build build --target tested-blenders` rewrites it from the last run's records).
+  set(tested_blenders "${GAMER_PYTHON}" "${PROJECT_SOURCE_DIR}/docs/tools/tested_blenders.py"
+                      "${GAMER_RECORDS_DIR}" "${PROJECT_SOURCE_DIR}/docs/blender-addon.md")
+  add_test(NAME records.tested_blenders COMMAND ${tested_blenders})
+  set_tests_properties(records.tested_blenders PROPERTIES FIXTURES_CLEANUP test_records)
+  add_custom_target(tested-blenders COMMAND ${tested_blenders} --write
+                    COMMENT "docs/blender-addon.md: the tested-Blenders table from ${GAMER_RECORDS_DIR}")
 endif()

@@ -2,6 +2,8 @@
 import bpy
 import numpy as np
 
+from blendgamer import compat
+
 # Unit cube, triangles wound counter-clockwise seen from outside (checked in test_mesh_io by the
 # signed volume, an independent argument: +1 for the unit cube).
 CUBE_V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0],
@@ -50,6 +52,7 @@ def add_object(name, V, F, location=(0, 0, 0)):
     me = bpy.data.meshes.new(name)
     me.from_pydata([tuple(v) for v in np.asarray(V, dtype=float)], [],
                    [tuple(int(i) for i in f) for f in F])
+    compat.repair_edge_selection(me)
     obj = bpy.data.objects.new(name, me)
     obj.location = location
     bpy.context.scene.collection.objects.link(obj)

@@ -105,10 +105,20 @@ def test_a_new_face_made_from_edges_is_unmarked(cube):
     assert hist(cube) == {0: 7, 7: 2, 9: 2}
 
 
-def test_voxel_remesh_drops_the_attribute(cube):
-    # Documented: the voxel remesher builds a new surface without face attributes.
+def test_voxel_remesh_drops_the_markers_before_blender_4_1_and_carries_them_since(cube):
+    # Documented: up to 4.0 the voxel remesher builds a new surface without face attributes; from
+    # 4.1 on (Mesh.use_remesh_preserve_attributes, on by default) each new face takes the marker
+    # of the old surface where it lies, so every marker value is still there, on about as much
+    # area as before (5, 7 and 9 on one side of the cube each, 0 on the other three).
+    cube.data.remesh_voxel_size = 0.25
     bpy.ops.object.voxel_remesh()
-    assert mesh_io.MARKER_ATTRIBUTE not in cube.data.attributes
+    if not getattr(cube.data, "use_remesh_preserve_attributes", False):
+        assert mesh_io.MARKER_ATTRIBUTE not in cube.data.attributes
+        return
+    shares = {m: n / len(cube.data.polygons) for m, n in hist(cube).items()}
+    assert set(shares) == {0, 5, 7, 9}
+    for marker, cube_faces in {0: 3, 5: 1, 7: 1, 9: 1}.items():
+        assert shares[marker] == pytest.approx(cube_faces / 6, abs=0.05)
 
 
 @pytest.mark.parametrize("ext", ["ply", "obj"])

@@ -235,6 +235,8 @@ def test_empty_mesh_is_an_error_and_untouched():
     assert "has no faces" in obj.gamer.topology.error
 
 
+@pytest.mark.skipif(bpy.app.version >= (5, 0, 0), reason="Blender 5.0 hangs (its BMesh normal "
+                    "calculation loops) entering Edit Mode on a face that repeats a vertex")
 def test_pygamer_error_leaves_the_mesh_untouched_in_edit_mode():
     # A face that repeats a vertex (Blender allows it before validate()); pygamer refuses it.
     V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], dtype=float)

@@ -234,14 +234,23 @@ def save_legacy(tmp_path, name="legacy.blend", edit=None):
     return str(tmp_path / name)
 
 
+def legacy_write(id_block, key, value):
+    """Stores what BlendGAMer 2 left in id_block['gamer'][key]: ID properties, where every
+    Blender finds an old file's data. (Through `id_block.gamer[key]` it would land, from Blender
+    5.0 on, in the separate storage of the add-on's own registered properties instead.)"""
+    if id_block.get("gamer") is None:
+        id_block["gamer"] = {}
+    id_block["gamer"][key] = value
+
+
 def legacy_cube(ids, boundaries, version="(2, 0, 5)", colors=None):
     obj = add_object("cell", CUBE_V, CUBE_F)
     attr = obj.data.attributes.new("marker", 'INT', 'FACE')
     attr.data.foreach_set("value", np.asarray(ids, dtype=np.int32))
     scene = bpy.context.scene
-    scene.gamer["gamer_version"] = version
-    scene.gamer["boundary_id_counter"] = max([b.get("boundary_id", 0) for b in boundaries] + [0])
-    obj.gamer["markers"] = {"boundary_list": boundaries, "active_bnd_index": 0}
+    legacy_write(scene, "gamer_version", version)
+    legacy_write(scene, "boundary_id_counter", max([b.get("boundary_id", 0) for b in boundaries] + [0]))
+    legacy_write(obj, "markers", {"boundary_list": boundaries, "active_bnd_index": 0})
     for bid, rgba in (colors or {}).items():
         mat = bpy.data.materials.new(f"{bid}_mat")
         mat["gamer"] = {"boundary_id": bid}
@@ -278,12 +287,12 @@ def test_pre_2_0_7_domain_by_name_hole_region_point_and_missing_object(tmp_path)
     seed = bpy.data.objects.new("seed", None)
     bpy.context.scene.collection.objects.link(seed)
     scene = bpy.context.scene
-    scene.gamer["gamer_version"] = "(2, 0, 6)"
-    scene.gamer["tet_group"] = {"domain_list": [
+    legacy_write(scene, "gamer_version", "(2, 0, 6)")
+    legacy_write(scene, "tet_group", {"domain_list": [
         {"name": "1", "domain_id": 1, "object_name": "outer", "marker": 3, "region_point": seed},
         {"name": "2", "domain_id": 2, "object_name": "inner", "is_hole": 1},
         {"name": "3", "domain_id": 3, "object_name": "gone"}],
-        "min_dihedral": 15.0}
+        "min_dihedral": 15.0})
     path = save_legacy(tmp_path)
     bpy.ops.wm.open_mainfile(filepath=path)
     outer, inner = bpy.data.objects["outer"].gamer.domain, bpy.data.objects["inner"].gamer.domain

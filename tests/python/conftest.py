@@ -4,6 +4,11 @@ import pathlib
 import numpy as np
 import pytest
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "blender: runs a script in the Blender under test "
+                            "(blender_under_test.py); ctest runs these in every Blender")
+
+
 DATA = pathlib.Path(os.environ.get("GAMER_DATA_DIR", pathlib.Path(__file__).resolve().parents[2] / ".." / "shared" / "data"))
 
 

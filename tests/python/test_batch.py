@@ -2,20 +2,13 @@
 import json
 import os
 import pathlib
-import shutil
-import subprocess
 
 import pytest
 
+from blender_under_test import run_batch
+
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
-BLENDER = shutil.which("blender")
-pytestmark = pytest.mark.skipif(BLENDER is None, reason="blender is not installed")
-
-
-def run_batch(*args):
-    return subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1",
-                           "-P", str(SOURCE / "blendgamer" / "batch.py"), "--", *args],
-                          capture_output=True, text=True, timeout=300, env=os.environ.copy())
+pytestmark = pytest.mark.blender
 
 
 def test_check_topology_job_writes_the_report_and_the_blend(tmp_path):

@@ -11,21 +11,22 @@ import sys
 
 import numpy as np
 import pytest
+import zstandard
+
+import blender_under_test
+from blender_under_test import run_batch
 
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 PDB = SOURCE / "docs" / "examples" / "data" / "2jho.pdb"
-BLENDER = shutil.which("blender")
-pytestmark = pytest.mark.skipif(BLENDER is None, reason="blender is not installed")
+pytestmark = pytest.mark.blender
 OPTIONS = {"spacing": 2.0, "margin": 0.2, "box_edge_length": 3.0}   # CI size: ~100k tetrahedra
 PROTEIN, BOX, SOLVENT = 23, 50, 1          # the markers docs/workflow-protein.md documents
+ZSTD_MAGIC = b"\x28\xb5\x2f\xfd"            # a Zstandard frame (RFC 8878)
 
 
-def run_batch(*args, before=()):
-    """Runs the job; `before`: scripts Blender runs first (-P), e.g. to inject a failure."""
-    scripts = [a for path in (*before, SOURCE / "blendgamer" / "batch.py") for a in ("-P", str(path))]
-    return subprocess.run([BLENDER, "-b", "--factory-startup", "--python-exit-code", "1", *scripts,
-                           "--", "protein-workflow", *map(str, args)], capture_output=True, text=True,
-                          timeout=600, env=os.environ.copy())
+def run_protein(*args, before=()):
+    """Runs the job; `before`: scripts Blender runs first, e.g. to inject a failure."""
+    return run_batch("protein-workflow", *args, before=before)
 
 
 def option_args():
@@ -35,7 +36,7 @@ def option_args():
 @pytest.fixture(scope="module")
 def batch(tmp_path_factory):
     out = tmp_path_factory.mktemp("batch") / "protein-output"
-    r = run_batch(PDB, *option_args(), "--output", out)
+    r = run_protein(PDB, *option_args(), "--output", out)
     assert r.returncode == 0, r.stderr + r.stdout[-4000:]
     return out, json.loads((out / "summary.json").read_text()), r.stdout
 
@@ -78,6 +79,27 @@ def face_key_markers(V, F, markers):
     return {tuple(sorted(map(tuple, V[f]))): int(m) for f, m in zip(F, markers)}
 
 
+DEBIAN_BLENDER = shutil.which("blender")
+
+
+@pytest.mark.skipif(not blender_under_test.IS_MODULE or DEBIAN_BLENDER is None,
+                    reason="compares the bpy module's run with Debian's Blender 3.4: needs both")
+def test_the_job_in_the_bpy_module_gives_what_debians_blender_3_4_gives(batch, tmp_path):
+    # Same pygamer, same add-on, two Blenders: every count of the summary must agree, and the
+    # geometry too (the add-on moves float32 coordinates through Blender the same way in both).
+    out = tmp_path / "protein-output"
+    r = blender_under_test.run_batch("protein-workflow", PDB, *option_args(), "--output", out,
+                                     blender=DEBIAN_BLENDER)
+    assert r.returncode == 0, r.stderr
+    reference, summary = json.loads((out / "summary.json").read_text()), batch[1]
+    for part in ("surface_raw", "surface", "box", "tets"):
+        for key, value in reference[part].items():
+            if isinstance(value, float):
+                assert summary[part][key] == pytest.approx(value, rel=1e-9), (part, key)
+            else:
+                assert summary[part][key] == value, (part, key)
+
+
 def test_every_file_is_written_and_the_last_line_names_the_folder(batch):
     out, summary, stdout = batch
     ours = [line for line in stdout.splitlines() if line.startswith("GAMer batch")]
@@ -88,6 +110,8 @@ def test_every_file_is_written_and_the_last_line_names_the_folder(batch):
     assert expected <= set(summary["files"]) == {p.name for p in out.iterdir()}
     assert not list(out.parent.glob(".*partial")), "the staging folder is left behind"
     blend = (out / "2jho.blend").read_bytes()
+    if blend[:4] == ZSTD_MAGIC:          # Blender 5.0 and later compress .blend files by default
+        blend = zstandard.ZstdDecompressor().decompressobj().decompress(blend)
     assert blend[:7] == b"BLENDER"
     assert b"workflow-partial" not in blend, "the saved scene names the staging folder"
     assert summary["markers"] == {"protein": PROTEIN, "box": BOX, "solvent": SOLVENT}
@@ -247,7 +271,7 @@ def test_a_bad_pdb_fails_clearly_and_leaves_no_result(tmp_path, case):
     out = tmp_path / "out"
     out.mkdir()
     (out / "earlier.txt").write_text("kept")
-    r = run_batch(pdb, "--output", out)
+    r = run_protein(pdb, "--output", out)
     assert r.returncode != 0
     assert "GAMer batch protein-workflow: error: " in r.stderr
     assert (f"{pdb}:1:" if case == "malformed" else f"{pdb}:0:") in r.stderr
@@ -266,7 +290,7 @@ def test_a_failure_after_files_were_written_leaves_no_result(tmp_path):
                       "    raise OSError('no space left on device (injected)')\n"
                       "t.plot_quality = fail\n")
     out = tmp_path / "out"
-    r = run_batch(PDB, "--spacing", 3.0, "--margin", 0.1, "--box-edge-length", 5.0, "--output", out,
+    r = run_protein(PDB, "--spacing", 3.0, "--margin", 0.1, "--box-edge-length", 5.0, "--output", out,
                   before=[inject])
     assert r.returncode != 0
     assert "[6/9] tetrahedralize and export" in r.stdout and "Info: Tetrahedralize: " in r.stdout
@@ -276,7 +300,7 @@ def test_a_failure_after_files_were_written_leaves_no_result(tmp_path):
 
 
 def test_an_option_outside_its_operator_range_is_refused_not_clamped(tmp_path):
-    r = run_batch(PDB, "--spacing", "0.01", "--output", tmp_path / "out")
+    r = run_protein(PDB, "--spacing", "0.01", "--output", tmp_path / "out")
     assert r.returncode != 0
     assert ("GAMer batch protein-workflow: error: --spacing 0.01 is outside 0.05 to 10 "
             "(the range of import_scene.gamer_molecule.spacing)") in r.stderr

@@ -15,11 +15,16 @@ import subprocess
 
 import pytest
 
+import blender_under_test
+
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 SCRIPT = SOURCE / "tests" / "blender" / "live_window.py"
-TOOLS = {name: shutil.which(name) for name in ("blender", "xvfb-run", "xdotool")}
-pytestmark = pytest.mark.skipif(not all(TOOLS.values()),
-                                reason=f"needs {', '.join(n for n, p in TOOLS.items() if not p)}")
+TOOLS = {"blender": blender_under_test.BLENDER,
+         **{name: shutil.which(name) for name in ("xvfb-run", "xdotool")}}
+pytestmark = [pytest.mark.blender,
+              pytest.mark.skipif(blender_under_test.IS_MODULE, reason=blender_under_test.NO_WINDOW),
+              pytest.mark.skipif(not all(TOOLS.values()),
+                                 reason=f"needs {', '.join(n for n, p in TOOLS.items() if not p)}")]
 
 
 def live(scenario, tmp_path):

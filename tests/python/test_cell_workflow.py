@@ -9,12 +9,13 @@ import json
 import os
 import pathlib
 import re
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+
+import blender_under_test
 
 import pygamer
 
@@ -51,17 +52,12 @@ def plain(tubule, tmp_path_factory):
 
 
 def _blender(*args, timeout=900):
-    blender = shutil.which("blender")
-    if blender is None:
-        pytest.skip("blender is not installed")
     env = dict(os.environ)
     build = os.environ.get("GAMER_BUILD_DIR")
     if build:
         env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(pathlib.Path(build) / "python"),
                                                           env.get("PYTHONPATH")]))
-    cmd = [blender, "-b", "--factory-startup", "--python-exit-code", "1", "-P",
-           str(SOURCE / "blendgamer" / "batch.py"), "--", "cell-workflow", *map(str, args)]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+    return blender_under_test.run_batch("cell-workflow", *args, timeout=timeout, env=env)
 
 
 def _flags(options):
@@ -77,7 +73,7 @@ def batch(tubule, tmp_path_factory):
     return out
 
 
-@pytest.fixture(scope="module", params=["plain", "batch"])
+@pytest.fixture(scope="module", params=["plain", pytest.param("batch", marks=pytest.mark.blender)])
 def run(request):
     """(output folder, summary) of either version: every check below runs on both."""
     out = request.getfixturevalue(request.param)
@@ -214,6 +210,7 @@ def test_pngs_are_real_images(run):
         assert img[..., :3].std() > 0.05   # not a blank canvas
 
 
+@pytest.mark.blender
 def test_batch_and_plain_versions_agree(plain, batch):
     a = json.loads((plain / "summary.json").read_text())
     b = json.loads((batch / "summary.json").read_text())
@@ -274,6 +271,7 @@ def tangled(tubule, tmp_path_factory):
     return path, pairs
 
 
+@pytest.mark.blender
 def test_a_surface_that_intersects_itself_is_repaired_before_conditioning(tangled, batch, tmp_path):
     path, pairs = tangled
     summary = cw.mesh_part(path, tmp_path / "plain", log=lambda line: None, **MESH_OPTIONS)
@@ -294,6 +292,7 @@ def test_a_surface_that_intersects_itself_is_repaired_before_conditioning(tangle
     assert json.loads((batch / "summary.json").read_text())["topology"]["intersecting_faces"] == {"before": 0}
 
 
+@pytest.mark.blender
 def test_intersections_left_after_the_repair_are_a_clear_error(tmp_path):
     # One round of repair is not enough for the tangles of d001 (the default's eight are).
     d001 = DATA / "cell_meshes" / "d001_dendrite.obj"
@@ -309,6 +308,7 @@ def test_intersections_left_after_the_repair_are_a_clear_error(tmp_path):
     assert not (tmp_path / "batch" / "summary.json").exists()
 
 
+@pytest.mark.blender
 def test_open_surface_is_a_clear_error(tubule, tmp_path):
     mesh = pygamer.read(tubule)
     V, F = mesh.vertices, mesh.faces
@@ -359,6 +359,7 @@ def test_balance_failure_stops_the_workflow(plain, tmp_path, monkeypatch):
         cw.simulate(plain / "ttubule_cytosol.xdmf", tmp_path, log=lambda line: None, steps=2)
 
 
+@pytest.mark.blender
 def test_batch_without_the_examples_folder_is_a_clear_error(tubule, tmp_path):
     r = _blender(tubule, "--output", tmp_path / "out", "--examples", tmp_path / "nowhere", timeout=300)
     assert r.returncode != 0
