@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-# The release version lives here; git describe refines it (see cmake/GamerVersion.cmake).
-project(gamer VERSION 0.1.0 LANGUAGES CXX)
+# The release version lives in cmake/GamerVersion.cmake (GAMER_RELEASE_VERSION); git describe refines it.
+include(cmake/GamerVersion.cmake)
+project(gamer VERSION ${GAMER_RELEASE_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,7 +18,6 @@ option(GAMER_BUILD_BENCHMARKS "Build the benchmark programs" ON)
 # Blender on Debian 12 runs the system interpreter; build for exactly that one, not a pyenv shim.
 set(GAMER_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter the module is built for")
 
-include(cmake/GamerVersion.cmake)
 gamer_detect_version(GAMER_VERSION_STRING)
 message(STATUS "GAMer version ${GAMER_VERSION_STRING}")
 
