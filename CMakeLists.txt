@@ -34,10 +34,17 @@ find_program(BLENDER_EXECUTABLE blender)  # the Blender test suite and the demo 
 
 add_subdirectory(core)
 if(GAMER_BUILD_PYTHON)
-  set(Python_EXECUTABLE "${GAMER_PYTHON}")
+  # A wheel build (scikit-build-core sets SKBUILD) is for the interpreter that runs the backend,
+  # which passes it as Python_EXECUTABLE; every other build is for GAMER_PYTHON.
+  if(NOT SKBUILD)
+    set(Python_EXECUTABLE "${GAMER_PYTHON}")
+  endif()
   find_package(Python 3.11 EXACT REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   add_subdirectory(bindings)
+  if(NOT SKBUILD)
+    include(cmake/GamerWheel.cmake)   # the `wheel` target: build/wheel/pygamer-*-manylinux_*.whl
+  endif()
 endif()
 if(GAMER_BUILD_TESTS)
   enable_testing()
@@ -46,7 +53,7 @@ endif()
 if(GAMER_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
-if(GAMER_BUILD_PYTHON)
+if(GAMER_BUILD_PYTHON AND NOT SKBUILD)
   add_subdirectory(docs)   # the `docs` target: the pygamer API reference (Sphinx)
 endif()
 
@@ -54,7 +61,7 @@ endif()
 # the add-on's operators, on the bundled 2JHO structure (blendgamer/workflow_protein.py,
 # docs/workflow-protein.md). A 1 A grid keeps the surface faithful; 3 A box triangles keep the far
 # field, and so the run (about a minute on 2 cores), small.
-if(GAMER_BUILD_PYTHON AND BLENDER_EXECUTABLE)
+if(GAMER_BUILD_PYTHON AND BLENDER_EXECUTABLE AND NOT SKBUILD)
   add_custom_target(demo
     COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${GAMER_PYTHON_DIR}"
             "${BLENDER_EXECUTABLE}" -b --factory-startup --python-exit-code 1

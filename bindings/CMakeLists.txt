@@ -20,3 +20,10 @@ add_custom_target(pygamer_python ALL
   DEPENDS ${GAMER_PY_SOURCES}
   COMMENT "Copying pygamer Python sources")
 add_dependencies(pygamer_core pygamer_python)
+
+# The wheel (scikit-build-core sets SKBUILD): the package is installed into the wheel's platlib as
+# pygamer/ (the .py files and _core). Other builds install nothing; they use GAMER_PYTHON_DIR.
+if(SKBUILD)
+  install(FILES ${GAMER_PY_SOURCES} DESTINATION pygamer)
+  install(TARGETS pygamer_core LIBRARY DESTINATION pygamer)
+endif()
