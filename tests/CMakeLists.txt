@@ -30,4 +30,26 @@ if(GAMER_BUILD_PYTHON)
   else()
     message(WARNING "blender not found: the Blender test suite is not registered")
   endif()
+
+  # The pygamer wheel (cmake/GamerWheel.cmake). wheel.build makes it once, as the fixture
+  # pygamer_wheel; every test that uses build/wheel/pygamer-*.whl declares
+  # FIXTURES_REQUIRED pygamer_wheel. It compiles the core again, so it takes both cores.
+  set(GAMER_WHEEL_TEST_ENV
+    "GAMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "GAMER_WHEEL_DIR=${GAMER_WHEEL_DIR}"
+    "GAMER_WHEEL_PLAT=${GAMER_WHEEL_PLAT}")
+  add_test(NAME wheel.build COMMAND "${CMAKE_COMMAND}" --build "${CMAKE_BINARY_DIR}" --target wheel)
+  set_tests_properties(wheel.build PROPERTIES FIXTURES_SETUP pygamer_wheel PROCESSORS 2 TIMEOUT 3600)
+  # auditwheel's verdict on the repaired wheel (and that the check fails where it must).
+  add_test(NAME wheel.policy
+    COMMAND "${GAMER_TOOLS_PYTHON}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/wheel/test_wheel_policy.py")
+  set_tests_properties(wheel.policy PROPERTIES FIXTURES_REQUIRED pygamer_wheel
+    ENVIRONMENT "${GAMER_WHEEL_TEST_ENV}" TIMEOUT 600)
+  # tests/python against the wheel installed in a fresh venv that sees neither the build tree nor
+  # the -dev packages' libraries.
+  add_test(NAME wheel.venv
+    COMMAND "${GAMER_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/wheel/run_suite_in_venv.py"
+            --wheel-dir "${GAMER_WHEEL_DIR}" --plat "${GAMER_WHEEL_PLAT}")
+  set_tests_properties(wheel.venv PROPERTIES FIXTURES_REQUIRED pygamer_wheel
+    ENVIRONMENT "GAMER_DATA_DIR=${GAMER_DATA_DIR};GAMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 1800)
 endif()
