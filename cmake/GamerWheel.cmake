@@ -14,9 +14,18 @@ set(GAMER_WHEEL_PLAT "manylinux_2_34_x86_64" CACHE STRING
     "auditwheel platform the repaired pygamer wheel is made for")
 set(GAMER_WHEEL_DIR "${CMAKE_BINARY_DIR}/wheel" CACHE INTERNAL "Where the repaired pygamer wheel is written")
 
+if(EXISTS "${GAMER_TOOLS_PYTHON}")
+  set(GAMER_WHEEL_COMMAND "${GAMER_TOOLS_PYTHON}" "${PROJECT_SOURCE_DIR}/tools/build_wheel.py"
+      --source "${PROJECT_SOURCE_DIR}" --output "${GAMER_WHEEL_DIR}"
+      --plat "${GAMER_WHEEL_PLAT}" --python "${GAMER_PYTHON}")
+else()
+  # Configured before .ci/setup made the venv: the target says what to do instead of a bare
+  # "No such file or directory".
+  set(GAMER_WHEEL_COMMAND "${CMAKE_COMMAND}" -E echo
+      "error: ${GAMER_TOOLS_PYTHON} does not exist: run .ci/setup, then configure again"
+      COMMAND "${CMAKE_COMMAND}" -E false)
+endif()
 add_custom_target(wheel
-  COMMAND "${GAMER_TOOLS_PYTHON}" "${PROJECT_SOURCE_DIR}/tools/build_wheel.py"
-          --source "${PROJECT_SOURCE_DIR}" --output "${GAMER_WHEEL_DIR}"
-          --plat "${GAMER_WHEEL_PLAT}" --python "${GAMER_PYTHON}"
+  COMMAND ${GAMER_WHEEL_COMMAND}
   USES_TERMINAL
   COMMENT "pygamer wheel -> ${GAMER_WHEEL_DIR}/pygamer-*-${GAMER_WHEEL_PLAT}.whl")
