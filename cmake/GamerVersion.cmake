@@ -6,7 +6,8 @@ set(GAMER_RELEASE_VERSION 0.1.0)
 #   tag v1.2.3 exactly          -> 1.2.3
 #   5 commits after v1.2.3      -> 1.2.3+5.g1a2b3c4
 #   no tag, inside git          -> <release version>+g1a2b3c4
-#   not a git checkout          -> <release version>
+#   an sdist (PKG-INFO, no git) -> the Version it records (what git gave when it was made)
+#   neither                     -> <release version>
 # Every form is a valid PEP 440 version (the part after + is a local version label).
 # Works in a project and in script mode (cmake -P), so the source folder is this file's parent.
 function(gamer_detect_version out_var)
@@ -29,6 +30,11 @@ function(gamer_detect_version out_var)
       elseif(described MATCHES "^[0-9a-f]+$")
         set(version "${GAMER_RELEASE_VERSION}+g${described}")
       endif()
+    endif()
+  elseif(EXISTS "${source_dir}/PKG-INFO")
+    file(STRINGS "${source_dir}/PKG-INFO" recorded REGEX "^Version: [0-9]" LIMIT_COUNT 1)
+    if(recorded)
+      string(REGEX REPLACE "^Version: *" "" version "${recorded}")
     endif()
   endif()
   set(${out_var} "${version}" PARENT_SCOPE)
