@@ -37,14 +37,22 @@ def check_installed(venv):
     if not where.startswith(venv + os.sep):
         sys.exit(f"installed_suite.py: pygamer was imported from {where}, not from the venv {venv}")
     libs_dir = os.path.join(os.path.dirname(os.path.dirname(where)), "pygamer.libs")
+    loaded = loaded_libraries()
+    # Every library auditwheel grafted is in use, from the wheel: the module's whole chain
+    # (HDF5 -> libcurl -> OpenSSL ...) resolves inside it.
+    grafted = sorted(os.listdir(libs_dir)) if os.path.isdir(libs_dir) else []
+    unused = [lib for lib in grafted if os.path.join(libs_dir, lib) not in loaded]
+    if not grafted or unused:
+        sys.exit(f"installed_suite.py: libraries of {libs_dir} not loaded by import pygamer: {unused or 'none there'}")
     for stem in BUNDLED:
-        paths = sorted(p for p in loaded_libraries() if os.path.basename(p).startswith(stem))
+        paths = sorted(p for p in loaded if os.path.basename(p).startswith(stem))
         if not paths:
             sys.exit(f"installed_suite.py: no {stem} is loaded after import pygamer")
         outside = [p for p in paths if os.path.dirname(os.path.realpath(p)) != libs_dir]
         if outside:
             sys.exit(f"installed_suite.py: {stem} is loaded from {outside}, not from {libs_dir}")
         print(f"{stem}: {', '.join(paths)}")
+    print(f"all {len(grafted)} libraries of pygamer.libs loaded from {libs_dir}")
     print(f"pygamer {pygamer.__version__} from {where}", flush=True)
 
 
