@@ -9,8 +9,8 @@ Either way the verdict is auditwheel's own (`auditwheel show --json`, run by thi
 which must have auditwheel: the tools venv of .ci/setup). A FILE passes when
   * no library outside the policy is needed (auditwheel's external_libs is empty): everything
     that is not part of the base system travels inside and is found there (RUNPATH $ORIGIN...);
-  * its symbol versions (glibc, libstdc++, ...) allow the platform PLAT or a newer one is not
-    needed, i.e. auditwheel's overall tag is PLAT or an older, more compatible one.
+  * its symbol versions (glibc, libstdc++, ...) are no newer than PLAT allows: auditwheel's tag
+    for it is PLAT or an older, more compatible one.
 Prints one line per FILE and exits 1 when any fails. As a module: check(path, plat) returns the
 list of problems (empty when the file passes).
 """

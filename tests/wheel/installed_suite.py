@@ -7,6 +7,7 @@ the suite uses exactly that module. Child processes (the examples, Blender batch
 venv's site-packages as PYTHONPATH, so they too use the installed package.
 """
 import argparse
+import importlib.metadata
 import os
 import sys
 import sysconfig
@@ -53,6 +54,11 @@ def check_installed(venv):
             sys.exit(f"installed_suite.py: {stem} is loaded from {outside}, not from {libs_dir}")
         print(f"{stem}: {', '.join(paths)}")
     print(f"all {len(grafted)} libraries of pygamer.libs loaded from {libs_dir}")
+    # One version fact: the wheel's metadata and the compiled-in version agree.
+    installed = importlib.metadata.version("pygamer")
+    if installed != pygamer.__version__:
+        sys.exit(f"installed_suite.py: the wheel says version {installed}, "
+                 f"pygamer.__version__ is {pygamer.__version__}")
     print(f"pygamer {pygamer.__version__} from {where}", flush=True)
 
 
