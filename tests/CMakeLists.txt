@@ -52,4 +52,11 @@ if(GAMER_BUILD_PYTHON)
             --wheel-dir "${GAMER_WHEEL_DIR}" --plat "${GAMER_WHEEL_PLAT}")
   set_tests_properties(wheel.venv PROPERTIES FIXTURES_REQUIRED pygamer_wheel
     ENVIRONMENT "GAMER_DATA_DIR=${GAMER_DATA_DIR};GAMER_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 1800)
+  # The installed wheel smooths, tetrahedralizes and writes HDF5 where Debian's libtet, HDF5 and
+  # libgomp cannot be loaded (a private mount namespace hides them; skipped where none is allowed).
+  add_test(NAME wheel.no_system_libs
+    COMMAND "${GAMER_PYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/wheel/run_without_system_libs.py"
+            --wheel-dir "${GAMER_WHEEL_DIR}" --plat "${GAMER_WHEEL_PLAT}")
+  set_tests_properties(wheel.no_system_libs PROPERTIES FIXTURES_REQUIRED pygamer_wheel
+    SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
