@@ -4,9 +4,16 @@ The release zip (package_addon.py) bundles the compiled module as blendgamer/pyg
 development checkout has no bundled copy and uses a `pygamer` found on sys.path instead
 (for example PYTHONPATH=build/python, as ctest sets it). The import is lazy, so the add-on
 still registers (and the Info panel can say what is wrong) when the module is missing.
+
+A bundled module built for another Python minor version is not imported at all: the error then
+names both Pythons and the download that fits (python_abi.mismatch_message), instead of the
+ImportError a foreign extension module gives (or worse, a crash of a mismatched ABI).
 """
 import importlib
 import os
+import sys
+
+from . import python_abi
 
 
 class PygamerUnavailable(ImportError):
@@ -31,6 +38,9 @@ def load():
     if _error is not None:
         raise PygamerUnavailable(_error)
     if os.path.isdir(_BUNDLED_DIR):
+        _error = _bundled_mismatch()
+        if _error is not None:
+            raise PygamerUnavailable(_error)
         try:
             _module = importlib.import_module(".pygamer", __package__)
             return _module
@@ -47,6 +57,16 @@ def load():
                   "module; install a release zip made by package_addon.py, or put a pygamer "
                   "build on PYTHONPATH before starting Blender")
         raise PygamerUnavailable(_error) from exc
+
+
+def _bundled_mismatch():
+    """The mismatch message when the bundled _core*.so is built for another Python, else None."""
+    tags = {python_abi.module_python(name) for name in os.listdir(_BUNDLED_DIR)
+            if name.startswith("_core.")} - {None}
+    if len(tags) != 1:
+        return None     # no tagged module: the import below reports what is missing
+    import bpy
+    return python_abi.mismatch_message(bpy.app.version, sys.version_info, tags.pop())
 
 
 def version():

@@ -119,7 +119,9 @@ class GAMER_PT_info(GAMerPanelMixin, Panel):
         version = _pygamer.version()
         if version is None:
             col.label(text="pygamer: not available", icon='ERROR')
-            col.label(text="(see the Check Topology error)")
+            # Why, in full (for a module built for another Python: both versions and the
+            # download that fits); every operator fails with the same text.
+            wrapped_labels(layout, context, _pygamer.error(), alert=True)
         else:
             col.label(text=f"pygamer {version}")
         layout.label(text="Please cite GAMer:")

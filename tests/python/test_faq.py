@@ -3,7 +3,8 @@ cannot drift from the code.
 
 Each quoted message in the FAQ is a ```text block after a `<!-- faq-message: ID -->` comment.
 pygamer messages are provoked for real (the last line of the traceback: `module.Class: message`);
-the add-on's loader (blendgamer/_pygamer.py) needs no Blender and is run in a subprocess; messages
+the add-on's loader (blendgamer/_pygamer.py) is run in a subprocess (Debian's Blender for the
+wrong-Python case, whose message names Blender's version); messages
 that only Blender can show are matched against the string literals and f-strings of the add-on
 source that produces them (see addon_patterns)."""
 import ast
@@ -136,23 +137,32 @@ PYGAMER = {
 
 
 def loader_error(tmp_path, bundle):
-    """blendgamer/_pygamer.py's error() in a fresh interpreter that cannot import pygamer from
-    PYTHONPATH; with bundle, the add-on folder holds a pygamer whose _core was built for Python 3.10."""
+    """blendgamer/_pygamer.py's error() in a fresh process that cannot import pygamer from
+    PYTHONPATH; with bundle, the add-on folder holds a pygamer whose _core was built for Python 3.10,
+    and the process is Debian's Blender (the message names its version and Python)."""
     addon = tmp_path / "blendgamer"
     addon.mkdir()
     (addon / "__init__.py").write_text("")
-    shutil.copy(ADDON / "_pygamer.py", addon)
+    for name in ("_pygamer.py", "python_abi.py"):
+        shutil.copy(ADDON / name, addon)
+    code = "import blendgamer._pygamer as p; print('ERROR', p.error())"
+    command = [sys.executable, "-c", code]
     if bundle:
+        blender = shutil.which("blender")
+        if blender is None:
+            pytest.skip("blender is not installed")
+        command = [blender, "-b", "--factory-startup", "--python-exit-code", "1", "--python-expr",
+                   f"import sys; sys.path.insert(0, {str(tmp_path)!r}); {code}"]
         built = pathlib.Path(pygamer.__file__).parent
         shutil.copytree(built, addon / "pygamer", ignore=shutil.ignore_patterns("__pycache__"))
         (core,) = (addon / "pygamer").glob("_core.cpython-*.so")
         core.rename(core.with_name(re.sub(r"cpython-3\d+", "cpython-310", core.name)))
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     env["PYTHONPATH"] = str(tmp_path)
-    run = subprocess.run([sys.executable, "-c", "import blendgamer._pygamer as p; print(p.error())"],
-                         env=env, cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    run = subprocess.run(command, env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
-    return run.stdout.strip().replace(str(addon), INSTALLED_ADDON)
+    line = next(ln for ln in run.stdout.splitlines() if ln.startswith("ERROR "))
+    return line[len("ERROR "):].replace(str(addon), INSTALLED_ADDON)
 
 
 LOADER = {
