@@ -26,8 +26,9 @@ Jobs:
 Jobs with more than a few steps live in their own module of the add-on (JOB_MODULES below), each
 with HELP, add_arguments(parser) and run(args) (called with the add-on enabled).
 
-The add-on is taken from the folder this file is in (an installed add-on or a source checkout);
-pygamer from the add-on's bundled copy or from sys.path (PYTHONPATH=build/python in a checkout).
+The add-on is taken from the folder this file is in (an installed add-on, an installed extension,
+or a source checkout); pygamer from the add-on's bundled copy, or from sys.path (the extension's
+installed wheel, or PYTHONPATH=build/python in a checkout).
 Exit status is non-zero on any failure, with the reason on stderr. The last line names the output
 folder.
 """
@@ -46,8 +47,14 @@ JOB_MODULES = {
 
 
 def _package_name():
-    """The add-on package this file belongs to, importable (its parent folder on sys.path)."""
+    """The add-on package this file belongs to. Already imported under any name (an installed
+    extension is bl_ext.REPO.blendgamer): that name, so the jobs drive the enabled add-on instead of
+    registering a second copy; otherwise the folder's name, importable (its parent on sys.path)."""
     here = pathlib.Path(__file__).resolve().parent
+    for name, module in list(sys.modules.items()):
+        init = getattr(module, "__file__", None)
+        if init and pathlib.Path(init).resolve() == here / "__init__.py":
+            return name
     if str(here.parent) not in sys.path:
         sys.path.insert(0, str(here.parent))
     return here.name

@@ -22,6 +22,15 @@ if(GAMER_BUILD_PYTHON)
     COMMAND "${GAMER_PYTHON}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/python")
   set_tests_properties(python PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV}" TIMEOUT 1800)
 
+  # The downloads package_addon.py makes from the repaired wheel (the pygamer_wheel fixture
+  # writes build/wheel/): their checks, self-containment, Blender's extension validator, and the
+  # extension installed into bpy 4.5 from build/venv (.ci/setup).
+  add_test(NAME packaging
+    COMMAND "${GAMER_PYTHON}" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/packaging")
+  set_tests_properties(packaging PROPERTIES
+    ENVIRONMENT "${GAMER_TEST_ENV};GAMER_VENV_DIR=${CMAKE_BINARY_DIR}/venv"
+    FIXTURES_REQUIRED pygamer_wheel TIMEOUT 1800)
+
   if(BLENDER_EXECUTABLE)
     add_test(NAME blender
       COMMAND "${BLENDER_EXECUTABLE}" -b --factory-startup --python-exit-code 1
