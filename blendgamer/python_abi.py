@@ -55,7 +55,7 @@ def _range_text(python):
     try:
         first, end = blender_range(python)
     except ValueError:
-        return "no Blender release"
+        return "which no Blender release runs"
     return f"Blender {dotted(first[:2])} and later" if end is None else \
         f"Blender {dotted(first[:2])} to {_last_before(end)}"
 
