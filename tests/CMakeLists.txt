@@ -25,6 +25,15 @@ if(GAMER_BUILD_PYTHON)
   # Each suite writes a record (tests/run_record.py) that the checks at the end read.
   set(GAMER_PYTEST -m pytest -q -p no:cacheprovider -p run_record)
 
+  # The downloads package_addon.py makes from the repaired wheel (the pygamer_wheel fixture
+  # writes build/wheel/): their checks, self-containment, Blender's extension validator, and the
+  # extension installed into bpy 4.5 from build/venv (.ci/setup).
+  add_test(NAME packaging
+    COMMAND "${GAMER_PYTHON}" ${GAMER_PYTEST} "${CMAKE_CURRENT_SOURCE_DIR}/packaging")
+  set_tests_properties(packaging PROPERTIES
+    ENVIRONMENT "${GAMER_TEST_ENV};GAMER_VENV_DIR=${GAMER_VENV_DIR};GAMER_SUITE=packaging"
+    FIXTURES_REQUIRED "pygamer_wheel;test_records" TIMEOUT 1800)
+
   add_test(NAME python COMMAND "${GAMER_PYTHON}" ${GAMER_PYTEST} "${CMAKE_CURRENT_SOURCE_DIR}/python")
   set_tests_properties(python PROPERTIES ENVIRONMENT "${GAMER_TEST_ENV};GAMER_SUITE=python"
                        TIMEOUT 1800 FIXTURES_REQUIRED test_records)
