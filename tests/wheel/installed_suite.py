@@ -19,7 +19,6 @@ BUNDLED = ("libtet", "libhdf5", "libgomp")   # what would otherwise come from De
 # Tests that cannot run against an installed wheel, and why (skipped with this reason): a file
 # name, or a test id within its file.
 NOT_FOR_INSTALLED = {
-    "test_package_addon.py": "needs the build tree: it packs GAMER_BUILD_DIR/python/pygamer into the add-on zip",
     "test_faq.py::test_quoted_message_is_what_the_code_prints[addon-pygamer-missing]":
         "provokes the add-on's message for a Python without pygamer, and this venv has pygamer installed",
 }
