@@ -4,7 +4,7 @@
     check_imports.py [--root DIR] [--packages FILE] [--requirements FILE] [--venvs DIR]
 
 Every `import X` / `from X import ...` in the Python files of the add-on, the bindings, the tests,
-the benchmarks and the examples is resolved to what provides X:
+the benchmarks, the tools and the examples is resolved to what provides X:
   * the standard library, or a file of this repository (a sibling test helper, pygamer, blendgamer):
     nothing to install;
   * a Debian package (`dpkg -S` on the module's file, found with /usr/bin/python3): that package
@@ -31,7 +31,7 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SCANNED = ("blendgamer", "bindings", "tests", "bench", "docs", "package_addon.py")
+SCANNED = ("blendgamer", "bindings", "tests", "bench", "docs", "tools", "package_addon.py")
 SYSTEM_PYTHON = "/usr/bin/python3"
 BLENDER = "blender"
 
