@@ -33,7 +33,7 @@ def outcome_text(counts, skips=None):
 
 
 def rows(records):
-    """{Blender version: table row} for every Blender whose add-on suite has a record."""
+    """{Blender version: table row} for every Blender whose add-on suite and jobs have records."""
     by_suite = {}
     for path in glob.glob(os.path.join(records, "*.json")):
         with open(path) as f:
@@ -46,8 +46,8 @@ def rows(records):
         tag = suite.split(".", 1)[1]
         jobs = by_suite.get("python" if tag == "debian" else f"batch.{tag}")
         if jobs is None:
-            job_text = "not run"
-        elif tag == "debian":
+            continue             # a partial run (ctest -R): this Blender's row is not complete
+        if tag == "debian":
             job_text = outcome_text(jobs["blender_marked"], jobs["blender_marked_skipped"])
         else:
             job_text = outcome_text(jobs["outcomes"], jobs["skipped"])
@@ -77,7 +77,8 @@ def main(argv=None):
                   if row.startswith("| ") and not row.startswith("| Blender |")}
     measured = rows(args.records)
     if not measured:
-        sys.exit(f"tested_blenders: no records of an add-on suite in {args.records}")
+        print(f"tested_blenders: no Blender ran both its suites in {args.records}; nothing to compare")
+        return 0
     if args.write:
         table = sorted({**documented, **measured}.values(), key=version_key)
         with open(args.doc, "w") as f:

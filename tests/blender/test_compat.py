@@ -53,7 +53,7 @@ def test_a_bpy_module_process_ends_with_its_exit_status_and_its_output_after_an_
     """)
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert r.returncode == 3, r.stderr[-2000:]
-    assert r.stdout.startswith("written before the end")
+    assert r.stdout.splitlines()[-1] == "written before the end"   # Blender may log lines first
 
 
 def test_edge_selection_can_be_written_on_a_mesh_whose_edges_blender_calculated():
