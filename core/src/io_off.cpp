@@ -150,7 +150,9 @@ void write_off(std::ostream& out, const SurfaceArrays& mesh, const std::string& 
   check_writable(mesh, name);
   std::string buf;
   buf.reserve(64 + mesh.vertices.size() * 60 + mesh.faces.size() * 24);
-  buf += "OFF\n# written by GAMer; face markers are not stored in OFF\n";
+  // No comment line: Debian's tetgen (1.5) aborts on a '#' line in an OFF file, and OFF has no
+  // place for markers anyway (docs/file-formats.md says so instead).
+  buf += "OFF\n";
   append_uint(buf, mesh.vertices.size());
   buf += ' ';
   append_uint(buf, mesh.faces.size());

@@ -484,6 +484,15 @@ TEST(WriteSurface, WindingIsPreservedAndObjOffAgree) {
   EXPECT_EQ(nz, -1.0f);  // face (0,2,1) lies in z = 0 and faces down
 }
 
+// Readers that know no comments (Debian's tetgen aborts on '#') need the header right after OFF;
+// tests/python/test_foreign_readers.py runs tetgen itself on what we write.
+TEST(WriteSurface, OffHasNoCommentLine) {
+  write_surface(temp_path("plain.off"), tetra());
+  const std::string f = slurp(temp_path("plain.off"));
+  EXPECT_EQ(f.substr(0, 10), "OFF\n4 4 0\n") << f;
+  EXPECT_EQ(f.find('#'), std::string::npos) << f;
+}
+
 TEST(WriteSurface, MarkersKeptByPlyAndObj) {
   SurfaceArrays m = tetra();
   for (const char* leaf : {"mk.ply", "mk.obj"}) {
