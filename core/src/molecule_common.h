@@ -83,8 +83,9 @@ class AtomFilter {
     return int(it - order_.begin()) + 1 == o_.model;
   }
   bool keep(const Atom& a, char altloc) {
-    if (a.hetatm && !o_.hetatm) return false;
-    if (is_water(a.resname) && !o_.water) return false;
+    if (!a.hetatm) ++atom_records_;
+    if (a.hetatm && !o_.hetatm) return skipped(skipped_hetatm_, a);
+    if (is_water(a.resname) && !o_.water) return skipped(skipped_water_, a);
     if (!o_.hydrogens && (a.element == "H" || a.element == "D")) return false;
     if (!o_.chains.empty()) {
       bool found = false;
@@ -100,9 +101,40 @@ class AtomFilter {
     return true;
   }
 
+  // Call when the file is read. A file that has atoms, all of them in HETATM records or waters
+  // that the options leave out, would give an empty molecule and only a vague "no atoms" later:
+  // say which option reads them instead.
+  void check_something_kept(const Molecule& mol, const std::string& path) const {
+    if (!mol.atoms.empty()) return;
+    if (skipped_hetatm_.count && atom_records_ == 0)
+      throw FileError(path, skipped_hetatm_.first_line,
+                      "no ATOM records, only " + count(skipped_hetatm_, "HETATM record") +
+                          " (ligands, ions, waters), which are read only with the hetatm "
+                          "option on (pygamer: hetatm=True; Blender: Import Molecule > HETATM Records)");
+    if (skipped_water_.count)
+      throw FileError(path, skipped_water_.first_line,
+                      "every atom left is in a water (" + count(skipped_water_, "atom") +
+                          " of HOH, WAT, ...), and waters are read only with the water option on "
+                          "(pygamer: water=True; Blender: Import Molecule > Waters)");
+  }
+
  private:
+  struct Skipped {
+    std::size_t count = 0;
+    std::size_t first_line = 0;
+  };
+  static std::string count(const Skipped& s, const std::string& what) {
+    return std::to_string(s.count) + " " + what + (s.count == 1 ? "" : "s");
+  }
+  static bool skipped(Skipped& s, const Atom& a) {
+    if (s.count++ == 0) s.first_line = a.line;
+    return false;
+  }
+
   using Key = std::tuple<std::string, int, std::string>;
   MoleculeReadOptions o_;
+  std::size_t atom_records_ = 0;  // ATOM records of the model read (HETATM ones are counted apart)
+  Skipped skipped_hetatm_, skipped_water_;
   int model_index_ = 0;
   std::vector<int> order_;
   std::map<Key, char> first_alt_;

@@ -158,6 +158,7 @@ Molecule read_mmcif(const std::string& path, const MoleculeReadOptions& options)
     break;
   }
   if (!found) throw FileError(path, 0, "no atom_site loop (loop_ with _atom_site.* tags)");
+  filter.check_something_kept(mol, path);
   return mol;
 }
 

@@ -70,6 +70,7 @@ Molecule read_pdb(const std::string& path, const MoleculeReadOptions& options) {
     if (filter.keep(a, altloc)) mol.atoms.push_back(std::move(a));
   }
   if (!any_record) throw FileError(path, lineno, "no ATOM or HETATM records");
+  filter.check_something_kept(mol, path);
   return mol;
 }
 

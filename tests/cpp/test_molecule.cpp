@@ -194,6 +194,39 @@ TEST(MoleculeRead, MmcifMatchesPdb) {
   }
 }
 
+// A ligand-only file (HETATM records) and a file of waters are valid, but read with the default
+// options they would give no atom: the error names the option that reads them, in all three formats.
+TEST(MoleculeRead, OnlyHetatmOrWaterNamesTheOptionThatReadsThem) {
+  const std::string zn = "HETATM    1 ZN    ZN A 201      10.000  11.000  12.000  1.00  0.00          ZN\n";
+  const std::string hoh = "HETATM    2  O   HOH A 301       1.000   2.000   3.000  1.00  0.00           O\n";
+  const std::string p = temp_file("ligand.pdb", "HEADER    ligand\n" + zn + hoh);
+  EXPECT_EQ(error_of([&] { read_pdb(p); }),
+            p + ":2: no ATOM records, only 2 HETATM records (ligands, ions, waters), which are read only with "
+                "the hetatm option on (pygamer: hetatm=True; Blender: Import Molecule > HETATM Records)");
+  MoleculeReadOptions het;
+  het.hetatm = true;
+  EXPECT_EQ(read_pdb(p, het).atoms.size(), 1u);  // the zinc; the water needs water = true
+  const std::string w = temp_file("water.pdb", hoh);
+  EXPECT_EQ(error_of([&] { read_pdb(w, het); }),
+            w + ":1: every atom left is in a water (1 atom of HOH, WAT, ...), and waters are read only with the "
+                "water option on (pygamer: water=True; Blender: Import Molecule > Waters)");
+  het.water = true;
+  EXPECT_EQ(read_pdb(w, het).atoms.size(), 1u);
+  const std::string q = temp_file("ligand.pqr", "HETATM 1 ZN ZN 201 10.0 11.0 12.0 2.0 1.39\n");
+  EXPECT_NE(error_of([&] { read_pqr(q); }).find(q + ":1: no ATOM records, only 1 HETATM record (ligands"), std::string::npos);
+  const std::string c = temp_file("ligand.cif",
+                                  "data_x\nloop_\n_atom_site.group_PDB\n_atom_site.type_symbol\n_atom_site.label_atom_id\n"
+                                  "_atom_site.label_comp_id\n_atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n"
+                                  "HETATM ZN ZN ZN 10.0 11.0 12.0\n");
+  EXPECT_NE(error_of([&] { read_mmcif(c); }).find(c + ":10: no ATOM records, only 1 HETATM record (ligands"), std::string::npos);
+  // ATOM records that other options leave out (another chain) keep giving an empty molecule.
+  MoleculeReadOptions chain_z;
+  chain_z.chains = {"Z"};
+  const std::string a = temp_file("atom_and_ligand.pdb",
+                                  "ATOM      1  N   GLY A   1       1.000   2.000   3.000  1.00  0.00           N\n" + zn);
+  EXPECT_TRUE(read_pdb(a, chain_z).atoms.empty());
+}
+
 TEST(MoleculeRead, MalformedLinesNameFileAndLine) {
   auto p = temp_file("bad.pdb",
                      "HEADER    test\n"
