@@ -418,10 +418,10 @@ class GAMER_OT_import_volume(_GamerImport, Operator):
     def read_file(self, context, pygamer, name):
         stem = os.path.splitext(name)[0]
         if self.mode == 'LABELS':
+            # An image without labels (or with one labelled voxel) is refused by pygamer itself,
+            # with what to check.
             meshes, stats = pygamer.label_surfaces(self.filepath, self.label_list(),
                                                    **self.read_options())
-            if not meshes:
-                raise ValueError(f"{self.filepath}: no non-zero labels to mesh")
             parts = [(f"{stem}_label{k}", m) for k, m in sorted(meshes.items())]
         else:
             with _Progress(context) as progress:

@@ -1,7 +1,11 @@
 // Surfaces of volumes: grey level at an isovalue, binary masks, label images; Gaussian pre-smoothing.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "gamer/error.h"
 #include "gamer/volume.h"
@@ -53,6 +57,43 @@ void check(const ScalarGrid& g) {
   if (g.values.size() != g.size())
     throw MeshError("volume_surface: grid has " + std::to_string(g.values.size()) + " values, expected " +
                     std::to_string(g.size()));
+}
+
+std::string dims_text(const std::array<int, 3>& d) {
+  return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
+}
+
+std::string join_labels(const std::vector<int>& labels) {
+  std::string s;
+  for (int l : labels) s += (s.empty() ? "" : ", ") + std::to_string(l);
+  return s;
+}
+
+// A label image with no labelled voxel, or with one, is readable but gives nothing worth meshing
+// (an empty result, or a 24-triangle blob of half a voxel): say so, and what to check, instead of
+// returning it. `present` are the non-zero labels of the image before the `requested` filter.
+void check_labelled_voxels(const LabelGrid& l, const std::vector<int>& requested, const std::set<int>& present) {
+  std::size_t inside = 0, first = 0;
+  for (std::size_t i = 0; i < l.values.size(); ++i)
+    if (l.values[i] != 0 && inside++ == 0) first = i;
+  const std::string where = "the " + dims_text(l.dims) + " volume";
+  if (inside == 0 && !requested.empty())
+    throw MeshError("volume_label_surfaces: none of the labels " + join_labels(requested) + " occurs in " + where +
+                    (present.empty() ? std::string(" (it has no label at all)")
+                                     : " (its labels: " + join_labels({present.begin(), present.end()}) + ")") +
+                    "; ask for labels that occur, or for none to mesh them all");
+  if (inside == 0)
+    throw MeshError("volume_label_surfaces: no voxel of " + where +
+                    " carries a label (every value rounds to 0): nothing to mesh; check that this is the "
+                    "label image, or mesh a grey-level image with mode \"isovalue\" or \"threshold\"");
+  if (inside == 1) {
+    const std::size_t nx = std::size_t(l.dims[0]), ny = std::size_t(l.dims[1]);
+    throw MeshError("volume_label_surfaces: only one voxel of " + where + " carries a label (label " +
+                    std::to_string(l.values[first]) + " at voxel (" + std::to_string(first % nx) + ", " +
+                    std::to_string(first / nx % ny) + ", " + std::to_string(first / (nx * ny)) +
+                    ")): its surface would be a 24-triangle blob of half a voxel, too coarse to mesh; check "
+                    "the volume's dimensions (raw files: dims) and labels, or resample it finer");
+  }
 }
 }  // namespace
 
@@ -156,13 +197,16 @@ LabelSurface volume_label_surfaces(const ScalarGrid& input, const VolumeSurfaceO
   l.origin = input.origin;
   l.values.resize(input.size());
   std::size_t inside = 0;
+  std::set<int> present;
   for (std::size_t i = 0; i < input.size(); ++i) {
     const float v = input.values[i];
     std::int32_t lab = std::isfinite(v) ? std::int32_t(std::lround(v)) : 0;
+    if (lab != 0) present.insert(lab);
     if (!o.labels.empty() && std::find(o.labels.begin(), o.labels.end(), lab) == o.labels.end()) lab = 0;
     l.values[i] = lab;
     inside += lab != 0;
   }
+  check_labelled_voxels(l, o.labels, present);
   if (o.progress && !o.progress(0.2, "contouring")) throw Cancelled();
   LabelContourStats ls;
   LabelSurface out = contour_labels(l, &ls);

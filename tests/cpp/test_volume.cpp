@@ -174,6 +174,33 @@ TEST(VolumeSurface, LabelsThroughVolumeApi) {
   EXPECT_THROW(volume_label_surfaces(g, o), MeshError);
 }
 
+TEST(VolumeSurface, EmptyOrOneVoxelLabelImagesSayWhatToCheck) {
+  ScalarGrid g;
+  g.dims = {4, 3, 2};
+  g.values.assign(g.size(), 0.2f);  // rounds to 0: no label
+  const auto message = [&](const VolumeSurfaceOptions& o) {
+    try {
+      volume_label_surfaces(g, o);
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  VolumeSurfaceOptions o;
+  EXPECT_EQ(message(o), "volume_label_surfaces: no voxel of the 4 x 3 x 2 volume carries a label (every value "
+                        "rounds to 0): nothing to mesh; check that this is the label image, or mesh a grey-level "
+                        "image with mode \"isovalue\" or \"threshold\"");
+  g.values[g.index(3, 1, 1)] = 7.0f;
+  EXPECT_EQ(message(o), "volume_label_surfaces: only one voxel of the 4 x 3 x 2 volume carries a label (label 7 at "
+                        "voxel (3, 1, 1)): its surface would be a 24-triangle blob of half a voxel, too coarse to "
+                        "mesh; check the volume's dimensions (raw files: dims) and labels, or resample it finer");
+  g.values[g.index(0, 0, 0)] = 2.0f;
+  EXPECT_EQ(volume_label_surfaces(g, o).labels, (std::vector<int>{2, 7}));  // two voxels: meshed
+  o.labels = {5, 6};
+  EXPECT_EQ(message(o), "volume_label_surfaces: none of the labels 5, 6 occurs in the 4 x 3 x 2 volume (its labels: "
+                        "2, 7); ask for labels that occur, or for none to mesh them all");
+}
+
 TEST(VolumeRead, NpyCAndFortranOrderAndRaw) {
   // a[k, j, i] = 100 k + 10 j + i, shape (2, 3, 4) -> nx 4, ny 3, nz 2.
   std::string c, f;
