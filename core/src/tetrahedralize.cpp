@@ -29,6 +29,7 @@
 #include "gamer/intersections.h"
 #include "gamer/region_point.h"
 #include "gamer/tetrahedralize.h"
+#include "tet_domain_volume.h"
 
 namespace gamer {
 
@@ -137,6 +138,7 @@ Plc build_plc(const std::vector<Domain>& domains) {
       throw MeshError("domain " + std::to_string(d) + ": " + std::to_string(s.markers.size()) +
                       " face markers for " + std::to_string(s.faces.size()) + " faces");
     if (s.faces.empty()) throw MeshError("domain " + std::to_string(d) + " has no faces");
+    detail::check_encloses_volume(s, "domain " + std::to_string(d));
     remap.resize(s.vertices.size());
     for (std::size_t v = 0; v < s.vertices.size(); ++v) {
       const Vec3& p = s.vertices[v];

@@ -338,6 +338,34 @@ TEST(TetrahedralizeErrors, SelfIntersectingNamesFaces) {
   EXPECT_NE(msg.find("domain 0 is self-intersecting: faces "), std::string::npos) << msg;
 }
 
+TEST(TetrahedralizeErrors, ClosedSurfaceOfZeroVolumeSaysSo) {
+  // A box squashed flat (a Blender object scaled to 0 along z): closed by its indices, no volume.
+  SurfaceArrays flat = box_surface({0, 0, 0}, {2, 1, 1});
+  for (auto& v : flat.vertices) v.z() = 0;
+  EXPECT_EQ(error_of({make_domain(flat, 1)}),
+            "domain 0 encloses no volume: its surface is closed but flat or collapsed (bounding box 2 x 1 x 0), "
+            "so there is nothing to fill with tetrahedra; check its vertices (in Blender, an object scaled to 0 "
+            "along an axis: see its Scale)");
+  // Tilted, the flat box is no longer axis-aligned; as the second of two components it is named.
+  SurfaceArrays two = box_surface({5, 5, 5}, {6, 6, 6});
+  const Index offset = Index(two.vertices.size());
+  for (const auto& v : flat.vertices) two.vertices.push_back(Vec3(v.x(), v.y() + v.x(), v.y()) * 0.3);
+  for (auto f : flat.faces) {
+    for (auto& i : f) i += offset;
+    two.faces.push_back(f);
+  }
+  two.markers.assign(two.faces.size(), 1);
+  const std::string msg = error_of({make_domain(two, 1)});
+  EXPECT_NE(msg.find("domain 0 (its component 1) encloses no volume"), std::string::npos) << msg;
+  // Two cubes of opposite winding cancel in the total signed volume, yet each encloses one.
+  SurfaceArrays pair = box_surface({0, 0, 0}, {1, 1, 1}), inverted = box_surface({3, 0, 0}, {4, 1, 1});
+  const Index n = Index(pair.vertices.size());
+  for (const auto& v : inverted.vertices) pair.vertices.push_back(v);
+  for (auto f : inverted.faces) pair.faces.push_back({f[0] + n, f[2] + n, f[1] + n});
+  pair.markers.assign(pair.faces.size(), 1);
+  EXPECT_EQ(error_of({make_domain(pair, 1)}).find("encloses no volume"), std::string::npos);
+}
+
 TEST(TetrahedralizeErrors, CrossingDomains) {
   const std::string msg = error_of({make_domain(box_surface({0, 0, 0}, {2, 2, 2}), 1),
                                     make_domain(sphere_surface({2, 1, 1}, 0.5, 1), 2)});
