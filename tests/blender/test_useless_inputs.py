@@ -1,0 +1,58 @@
+"""Valid but useless inputs through the add-on's operators (issue 20, section 4): the report says
+what to do, the scene and the mesh stay exactly as they were. The same cases in plain pygamer:
+tests/python/test_useless_inputs.py."""
+import bpy
+import numpy as np
+import pytest
+
+from blendgamer import mesh_io, tet_ops
+from import_checks import scene_snapshot
+from meshes import CUBE_F, CUBE_V, snapshot
+
+LIGAND = ("HETATM    1 ZN    ZN A 201      10.000  11.000  12.000  1.00  0.00          ZN\n"
+          "HETATM    2 ZN    ZN A 202      13.000  11.000  12.000  1.00  0.00          ZN\n")
+
+
+def test_import_molecule_of_hetatm_records_only_names_the_option(tmp_path):
+    path = tmp_path / "zinc.pdb"
+    path.write_text("HEADER    two ions\n" + LIGAND)
+    before = scene_snapshot()
+    with pytest.raises(RuntimeError, match=r"Import molecule: .*zinc\.pdb:2: no ATOM records, only 2 "
+                       r"HETATM records .*Blender: Import Molecule > HETATM Records\)"):
+        bpy.ops.import_scene.gamer_molecule(filepath=str(path))
+    assert scene_snapshot() == before
+    # The option the message names is the dialog's.
+    assert bpy.ops.import_scene.gamer_molecule(filepath=str(path), hetatm=True) == {'FINISHED'}
+    assert len(bpy.context.active_object.data.polygons) > 0
+
+
+@pytest.mark.parametrize("voxels,message", [
+    (0, r"no voxel of the 5 x 4 x 3 volume carries a label"),
+    (1, r"only one voxel of the 5 x 4 x 3 volume carries a label \(label 3 at voxel \(2, 1, 0\)\)")])
+def test_import_volume_without_labels_or_with_one_labelled_voxel(tmp_path, voxels, message):
+    labels = np.zeros((3, 4, 5), dtype=np.int16)
+    if voxels:
+        labels[0, 1, 2] = 3
+    path = tmp_path / "labels.npy"
+    np.save(path, labels)
+    before = scene_snapshot()
+    with pytest.raises(RuntimeError, match="Import volume: volume_label_surfaces: " + message):
+        bpy.ops.import_scene.gamer_volume(filepath=str(path), mode='LABELS')
+    assert scene_snapshot() == before
+
+
+def test_tetrahedralize_a_domain_scaled_flat_says_it_encloses_no_volume(tmp_path):
+    cube = mesh_io.new_object("Cube", CUBE_V, CUBE_F)
+    cube.scale = (2, 1, 0)                                 # world space: a flat, closed surface
+    cube.gamer.domain.is_domain = True
+    bpy.context.view_layer.update()
+    tet = bpy.context.scene.gamer.tet
+    tet.output_dir, tet.file_name = str(tmp_path), "flat"
+    before, objects = snapshot(cube), scene_snapshot()
+    with pytest.raises(RuntimeError, match=r"domain 0 \('Cube'\) encloses no volume: its surface is "
+                       r"closed but flat or collapsed \(bounding box 2 x 1 x 0\).*see its Scale"):
+        bpy.ops.gamer.tetrahedralize()
+    assert snapshot(cube) == before and scene_snapshot() == objects
+    assert tet.status_error and "encloses no volume" in tet.status
+    assert tet_ops.RESULT_COLLECTION not in bpy.data.collections
+    assert not list(tmp_path.iterdir())                    # no file written

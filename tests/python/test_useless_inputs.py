@@ -1,0 +1,59 @@
+"""Inputs that are valid but give nothing worth meshing get an error that says what to do (issue 20,
+section 4): a PDB of HETATM records only, a label image without labels or with one labelled voxel,
+and a closed surface that encloses no volume. The same cases through the add-on's operators:
+tests/blender/test_useless_inputs.py."""
+import numpy as np
+import pytest
+
+import pygamer
+
+LIGAND = ("HETATM    1 ZN    ZN A 201      10.000  11.000  12.000  1.00  0.00          ZN\n"
+          "HETATM    2 ZN    ZN A 202      13.000  11.000  12.000  1.00  0.00          ZN\n")
+
+
+def test_hetatm_only_pdb_names_the_hetatm_option(tmp_path):
+    path = tmp_path / "zinc.pdb"
+    path.write_text("HEADER    two ions\n" + LIGAND)
+    with pytest.raises(pygamer.FileError, match=r"zinc\.pdb:2: no ATOM records, only 2 HETATM records "
+                       r"\(ligands, ions, waters\), which are read only with the hetatm option on "
+                       r"\(pygamer: hetatm=True; Blender: Import Molecule > HETATM Records\)"):
+        pygamer.molecular_surface(path)
+    # What the message says works: the two ions' surface.
+    mesh, stats = pygamer.molecular_surface(path, hetatm=True, spacing=0.5)
+    assert stats["atoms"] == 2 and mesh.n_faces > 0 and mesh.topology()["closed"]
+
+
+def test_label_image_without_labels_says_what_to_check():
+    with pytest.raises(pygamer.MeshError, match=r"no voxel of the 5 x 4 x 3 volume carries a label "
+                       r"\(every value rounds to 0\): nothing to mesh"):
+        pygamer.label_surfaces(np.zeros((3, 4, 5), dtype=np.float32))
+    labels = np.zeros((3, 4, 5), dtype=np.int32)
+    labels[1, 1:3, 1:4] = 2
+    with pytest.raises(pygamer.MeshError, match=r"none of the labels 9 occurs in the 5 x 4 x 3 volume "
+                       r"\(its labels: 2\); ask for labels that occur"):
+        pygamer.label_surfaces(labels, labels=[9])
+    meshes, _ = pygamer.label_surfaces(labels)
+    assert list(meshes) == [2]
+
+
+def test_label_image_with_one_labelled_voxel_says_what_to_check():
+    one = np.zeros((3, 4, 5), dtype=np.int32)
+    one[2, 1, 4] = 6                                       # [z, y, x]: voxel (4, 1, 2)
+    with pytest.raises(pygamer.MeshError, match=r"only one voxel of the 5 x 4 x 3 volume carries a label "
+                       r"\(label 6 at voxel \(4, 1, 2\)\): its surface would be a 24-triangle blob"):
+        pygamer.label_surfaces(one)
+    with pytest.raises(pygamer.MeshError, match=r"only one voxel of the 1 x 1 x 1 volume"):
+        pygamer.label_surfaces(np.ones((1, 1, 1), dtype=np.int32))
+
+
+def test_closed_surface_of_zero_volume_is_named_before_tetgen(tetrahedron):
+    V, F = tetrahedron
+    flat = V.copy()
+    flat[3] = (0.25, 0.25, 0)                # the apex pushed into the base: until now "self-intersecting"
+    mesh = pygamer.SurfaceMesh.from_arrays(flat, F)
+    with pytest.raises(pygamer.MeshError, match=r"domain 0 encloses no volume: its surface is closed "
+                       r"but flat or collapsed \(bounding box 1 x 1 x 0\)"):
+        pygamer.tetrahedralize([mesh])
+    # An open surface of zero volume keeps its own, more useful, message.
+    with pytest.raises(pygamer.MeshError, match=r"domain 0 is not closed"):
+        pygamer.tetrahedralize([pygamer.SurfaceMesh.from_arrays(flat, F[:3])])
