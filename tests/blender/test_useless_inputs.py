@@ -1,6 +1,9 @@
 """Valid but useless inputs through the add-on's operators (issue 20, section 4): the report says
 what to do, the scene and the mesh stay exactly as they were. The same cases in plain pygamer:
 tests/python/test_useless_inputs.py."""
+import os
+import sys
+
 import bpy
 import numpy as np
 import pytest
@@ -9,13 +12,14 @@ from blendgamer import mesh_io, tet_ops
 from import_checks import scene_snapshot
 from meshes import CUBE_F, CUBE_V, snapshot
 
-LIGAND = ("HETATM    1 ZN    ZN A 201      10.000  11.000  12.000  1.00  0.00          ZN\n"
-          "HETATM    2 ZN    ZN A 202      13.000  11.000  12.000  1.00  0.00          ZN\n")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                                "python"))
+from useless_inputs import IONS_PDB, one_labelled_voxel  # noqa: E402
 
 
 def test_import_molecule_of_hetatm_records_only_names_the_option(tmp_path):
     path = tmp_path / "zinc.pdb"
-    path.write_text("HEADER    two ions\n" + LIGAND)
+    path.write_text(IONS_PDB)
     before = scene_snapshot()
     with pytest.raises(RuntimeError, match=r"Import molecule: .*zinc\.pdb:2: no ATOM records, only 2 "
                        r"HETATM records .*Blender: Import Molecule > HETATM Records\)"):
@@ -30,11 +34,9 @@ def test_import_molecule_of_hetatm_records_only_names_the_option(tmp_path):
     (0, r"no voxel of the 5 x 4 x 3 volume carries a label"),
     (1, r"only one voxel of the 5 x 4 x 3 volume carries a label \(label 3 at voxel \(2, 1, 0\)\)")])
 def test_import_volume_without_labels_or_with_one_labelled_voxel(tmp_path, voxels, message):
-    labels = np.zeros((3, 4, 5), dtype=np.int16)
-    if voxels:
-        labels[0, 1, 2] = 3
+    labels = one_labelled_voxel((3, 4, 5), at=(0, 1, 2), label=3) * voxels
     path = tmp_path / "labels.npy"
-    np.save(path, labels)
+    np.save(path, labels.astype(np.int16))
     before = scene_snapshot()
     with pytest.raises(RuntimeError, match="Import volume: volume_label_surfaces: " + message):
         bpy.ops.import_scene.gamer_volume(filepath=str(path), mode='LABELS')

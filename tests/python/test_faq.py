@@ -20,6 +20,7 @@ import pytest
 
 import pygamer
 from pygamer import _core
+from useless_inputs import IONS_PDB, flat_tetrahedron, one_labelled_voxel
 
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 FAQ = SOURCE / "docs" / "faq.md"
@@ -53,27 +54,12 @@ F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])   # the outward unit 
 PDB_Z_OUT_OF_COLUMNS = "ATOM      1  N   ALA A   1      11.104   6.134  abc.def  1.00  0.00           N\n"
 
 
-# Two zinc ions, no protein: valid PDB, but HETATM records are not read by default.
-PDB_IONS_ONLY = ("HEADER    two ions\n"
-                 "HETATM    1 ZN    ZN A 201      10.000  11.000  12.000  1.00  0.00          ZN\n"
-                 "HETATM    2 ZN    ZN A 202      13.000  11.000  12.000  1.00  0.00          ZN\n")
-
-
 def tet():
     return pygamer.SurfaceMesh.from_arrays(V, F)
 
 
-def one_labelled_voxel():
-    labels = np.zeros((2, 3, 4), dtype=np.int32)
-    labels[1, 2, 3] = 5
-    return labels
-
-
 def flat_tet():
-    """The tetrahedron with its apex pushed into its base: closed, no volume."""
-    W = V.copy()
-    W[3] = (0.25, 0.25, 0)
-    return pygamer.SurfaceMesh.from_arrays(W, F)
+    return pygamer.SurfaceMesh.from_arrays(*flat_tetrahedron())
 
 
 def off(path, coords, faces):
@@ -129,7 +115,7 @@ PYGAMER = {
     "read-pdb-bad-column": lambda d: printed(lambda: pygamer.read_molecule(
         (d / "bad.pdb").write_text(PDB_Z_OUT_OF_COLUMNS) and "bad.pdb")),
     "read-pdb-hetatm-only": lambda d: printed(lambda: pygamer.molecular_surface(
-        (d / "ions.pdb").write_text(PDB_IONS_ONLY) and "ions.pdb")),
+        (d / "ions.pdb").write_text(IONS_PDB) and "ions.pdb")),
     "labels-none": lambda d: printed(lambda: pygamer.label_surfaces(np.zeros((2, 3, 4)))),
     "labels-one-voxel": lambda d: printed(lambda: pygamer.label_surfaces(one_labelled_voxel())),
     "tet-no-volume": lambda d: printed(lambda: pygamer.tetrahedralize(flat_tet())),

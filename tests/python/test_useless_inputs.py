@@ -6,14 +6,12 @@ import numpy as np
 import pytest
 
 import pygamer
-
-LIGAND = ("HETATM    1 ZN    ZN A 201      10.000  11.000  12.000  1.00  0.00          ZN\n"
-          "HETATM    2 ZN    ZN A 202      13.000  11.000  12.000  1.00  0.00          ZN\n")
+from useless_inputs import IONS_PDB, flat_tetrahedron, one_labelled_voxel
 
 
 def test_hetatm_only_pdb_names_the_hetatm_option(tmp_path):
     path = tmp_path / "zinc.pdb"
-    path.write_text("HEADER    two ions\n" + LIGAND)
+    path.write_text(IONS_PDB)
     with pytest.raises(pygamer.FileError, match=r"zinc\.pdb:2: no ATOM records, only 2 HETATM records "
                        r"\(ligands, ions, waters\), which are read only with the hetatm option on "
                        r"\(pygamer: hetatm=True; Blender: Import Molecule > HETATM Records\)"):
@@ -37,23 +35,18 @@ def test_label_image_without_labels_says_what_to_check():
 
 
 def test_label_image_with_one_labelled_voxel_says_what_to_check():
-    one = np.zeros((3, 4, 5), dtype=np.int32)
-    one[2, 1, 4] = 6                                       # [z, y, x]: voxel (4, 1, 2)
     with pytest.raises(pygamer.MeshError, match=r"only one voxel of the 5 x 4 x 3 volume carries a label "
                        r"\(label 6 at voxel \(4, 1, 2\)\): its surface would be a 24-triangle blob"):
-        pygamer.label_surfaces(one)
+        pygamer.label_surfaces(one_labelled_voxel((3, 4, 5), at=(2, 1, 4), label=6))
     with pytest.raises(pygamer.MeshError, match=r"only one voxel of the 1 x 1 x 1 volume"):
         pygamer.label_surfaces(np.ones((1, 1, 1), dtype=np.int32))
 
 
-def test_closed_surface_of_zero_volume_is_named_before_tetgen(tetrahedron):
-    V, F = tetrahedron
-    flat = V.copy()
-    flat[3] = (0.25, 0.25, 0)                # the apex pushed into the base: until now "self-intersecting"
-    mesh = pygamer.SurfaceMesh.from_arrays(flat, F)
+def test_closed_surface_of_zero_volume_is_named_before_tetgen():
+    V, F = flat_tetrahedron()                    # until now "self-intersecting: faces 0 and 1; ..."
     with pytest.raises(pygamer.MeshError, match=r"domain 0 encloses no volume: its surface is closed "
                        r"but flat or collapsed \(bounding box 1 x 1 x 0\)"):
-        pygamer.tetrahedralize([mesh])
+        pygamer.tetrahedralize([pygamer.SurfaceMesh.from_arrays(V, F)])
     # An open surface of zero volume keeps its own, more useful, message.
     with pytest.raises(pygamer.MeshError, match=r"domain 0 is not closed"):
-        pygamer.tetrahedralize([pygamer.SurfaceMesh.from_arrays(flat, F[:3])])
+        pygamer.tetrahedralize([pygamer.SurfaceMesh.from_arrays(V, F[:3])])
