@@ -41,7 +41,9 @@ def read_molecule(path, *, hetatm=None, water=None, all_altlocs=None, model=None
     elements); radius_overrides ([("HEM:FE", 1.5), ("S", 1.9)]).
     Returns a dict: xyz (n,3) float64 A, radius, charge, occupancy, resseq, serial, line, hetatm
     arrays; element, name, resname, chain lists; format, path, has_radii, default_radius_atoms.
-    Raises FileError "path:line: what" for a malformed record.
+    Raises FileError "path:line: what" for a malformed record, and for a file whose atoms hetatm
+    or water leave out entirely (HETATM records only, waters only), naming the option that reads
+    them.
     """
     if isinstance(chains, str):
         chains = [c for c in chains.replace(",", " ").split()] if ("," in chains or " " in chains) \
@@ -216,7 +218,8 @@ def label_surfaces(volume, labels=None, *, spacing=None, origin=None, **read_opt
     Returns (dict label -> SurfaceMesh, stats); stats as _core.volume_label_surfaces plus
     "labels", "interfaces" (the shared surface as (V, F, face_labels (m,2) with first > second)).
     Raises FileError for an unreadable file, ValueError for an array that is not 3D or a spacing
-    that is not positive, TypeError for reader options given with an array.
+    that is not positive, TypeError for reader options given with an array, MeshError for an image
+    with no labelled voxel (or none of `labels`) or with only one.
     """
     data, spacing, origin, _ = _volume(volume, spacing, origin, read_options)
     V, F, face_labels, found, stats = _core.volume_label_surfaces(
