@@ -132,6 +132,13 @@ SurfaceArrays enclosing_domain(const std::vector<SurfaceArrays>& surfaces, const
   if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw MeshError("enclosing_domain: margin must be >= 0");
   double edge = o.edge_length;
   if (edge == 0 && edge_weight) edge = edge_sum / double(edge_weight);
+  // Surfaces collapsed to one point (zero volume and zero size, e.g. an object scaled to 0): no size
+  // to derive an edge length or a relative margin from; say so rather than "give an edge length".
+  if (edge == 0 && edge_weight && lo == hi)
+    throw MeshError("enclosing_domain: the surfaces have no size (all their vertices are at (" + std::to_string(lo.x()) +
+                    ", " + std::to_string(lo.y()) + ", " + std::to_string(lo.z()) +
+                    ")), so there is nothing to enclose; check their vertices (in Blender, an object scaled to 0: "
+                    "see its Scale), or give edge_length > 0 and an absolute margin (relative=False) to box the point");
   if (!(edge > 0) || !std::isfinite(edge))
     throw MeshError("enclosing_domain: edge_length must be positive (or surfaces with faces to derive it from)");
   const Vec3 size = hi - lo;

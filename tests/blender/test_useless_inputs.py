@@ -58,3 +58,16 @@ def test_tetrahedralize_a_domain_scaled_flat_says_it_encloses_no_volume(tmp_path
     assert tet.status_error and "encloses no volume" in tet.status
     assert tet_ops.RESULT_COLLECTION not in bpy.data.collections
     assert not list(tmp_path.iterdir())                    # no file written
+
+
+def test_enclosing_domain_of_an_object_scaled_to_zero_says_so():
+    cube = mesh_io.new_object("Cube", CUBE_V, CUBE_F)
+    cube.scale = (0, 0, 0)
+    bpy.context.view_layer.update()
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj == cube)
+    before, objects = snapshot(cube), scene_snapshot()
+    with pytest.raises(RuntimeError, match=r"Add Enclosing Domain: enclosing_domain: the surfaces have "
+                       r"no size .*see its Scale"):
+        bpy.ops.gamer.add_enclosing_domain()
+    assert snapshot(cube) == before and scene_snapshot() == objects

@@ -79,4 +79,21 @@ TEST(EnclosingDomain, Errors) {
   EXPECT_TRUE(is_closed_oriented_manifold(enclosing_domain({pts}, o)));
   o.margin = -1;
   EXPECT_THROW(enclosing_domain({pts}, o), MeshError);
+  // A surface collapsed to one point has faces but no size: the message says so.
+  SurfaceArrays point;
+  point.vertices.assign(4, Vec3(1, 2, 3));
+  point.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  try {
+    enclosing_domain({point});
+    ADD_FAILURE() << "no error";
+  } catch (const MeshError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "enclosing_domain: the surfaces have no size (all their vertices are at (1.000000, 2.000000, "
+              "3.000000)), so there is nothing to enclose; check their vertices (in Blender, an object scaled to "
+              "0: see its Scale), or give edge_length > 0 and an absolute margin (relative=False) to box the point");
+  }
+  o = EnclosingDomainOptions{};
+  o.edge_length = 0.5;
+  o.relative = false;
+  EXPECT_TRUE(is_closed_oriented_manifold(enclosing_domain({point}, o)));  // what the message offers
 }

@@ -119,6 +119,8 @@ PYGAMER = {
     "labels-none": lambda d: printed(lambda: pygamer.label_surfaces(np.zeros((2, 3, 4)))),
     "labels-one-voxel": lambda d: printed(lambda: pygamer.label_surfaces(one_labelled_voxel())),
     "tet-no-volume": lambda d: printed(lambda: pygamer.tetrahedralize(flat_tet())),
+    "enclosing-no-size": lambda d: printed(lambda: pygamer.enclosing_box(
+        [pygamer.SurfaceMesh.from_arrays(0 * V, F)])),
     "arrays-index-out-of-range": lambda d: printed(lambda: pygamer.SurfaceMesh.from_arrays(V, F + 1)),
     "unknown-option": lambda d: printed(lambda: pygamer.smooth_surface(tet(), iteration=3)),
     "tet-not-closed": lambda d: printed(lambda: pygamer.tetrahedralize(pygamer.SurfaceMesh.from_arrays(V, F[:3]))),

@@ -50,3 +50,15 @@ def test_closed_surface_of_zero_volume_is_named_before_tetgen():
     # An open surface of zero volume keeps its own, more useful, message.
     with pytest.raises(pygamer.MeshError, match=r"domain 0 is not closed"):
         pygamer.tetrahedralize([pygamer.SurfaceMesh.from_arrays(V, F[:3])])
+
+
+def test_enclosing_a_surface_collapsed_to_a_point_says_so():
+    V, F = flat_tetrahedron()
+    point = pygamer.SurfaceMesh.from_arrays(np.zeros_like(V), F)
+    with pytest.raises(pygamer.MeshError, match=r"enclosing_domain: the surfaces have no size \(all "
+                       r"their vertices are at \(0\.000000, 0\.000000, 0\.000000\)\), so there is "
+                       r"nothing to enclose"):
+        pygamer.enclosing_box([point])
+    # What the message offers instead: a box of the given edge length and absolute margin.
+    box = pygamer.enclosing_box([point], 0.5, relative=False, edge_length=0.5)
+    assert box.topology()["closed"]
