@@ -69,31 +69,41 @@ std::string join_labels(const std::vector<int>& labels) {
   return s;
 }
 
+// The non-zero labels of `input` (values rounded), for an error message only.
+std::vector<int> labels_present(const ScalarGrid& input) {
+  std::set<int> present;
+  for (float v : input.values)
+    if (std::isfinite(v) && std::lround(v) != 0) present.insert(int(std::lround(v)));
+  return {present.begin(), present.end()};
+}
+
 // A label image with no labelled voxel, or with one, is readable but gives nothing worth meshing
 // (an empty result, or a 24-triangle blob of half a voxel): say so, and what to check, instead of
-// returning it. `present` are the non-zero labels of the image before the `requested` filter.
-void check_labelled_voxels(const LabelGrid& l, const std::vector<int>& requested, const std::set<int>& present) {
-  std::size_t inside = 0, first = 0;
-  for (std::size_t i = 0; i < l.values.size(); ++i)
-    if (l.values[i] != 0 && inside++ == 0) first = i;
+// returning it. `l` holds the labels kept (the `requested` ones), `inside` of its voxels non-zero;
+// the grid is scanned again only to word an error.
+void check_labelled_voxels(const ScalarGrid& input, const LabelGrid& l, const std::vector<int>& requested,
+                           std::size_t inside) {
+  if (inside > 1) return;
   const std::string where = "the " + dims_text(l.dims) + " volume";
-  if (inside == 0 && !requested.empty())
+  if (inside == 0 && !requested.empty()) {
+    const std::vector<int> present = labels_present(input);
     throw MeshError("volume_label_surfaces: none of the labels " + join_labels(requested) + " occurs in " + where +
                     (present.empty() ? std::string(" (it has no label at all)")
-                                     : " (its labels: " + join_labels({present.begin(), present.end()}) + ")") +
+                                     : " (its labels: " + join_labels(present) + ")") +
                     "; ask for labels that occur, or for none to mesh them all");
+  }
   if (inside == 0)
     throw MeshError("volume_label_surfaces: no voxel of " + where +
                     " carries a label (every value rounds to 0): nothing to mesh; check that this is the "
                     "label image, or mesh a grey-level image with mode \"isovalue\" or \"threshold\"");
-  if (inside == 1) {
-    const std::size_t nx = std::size_t(l.dims[0]), ny = std::size_t(l.dims[1]);
-    throw MeshError("volume_label_surfaces: only one voxel of " + where + " carries a label (label " +
-                    std::to_string(l.values[first]) + " at voxel (" + std::to_string(first % nx) + ", " +
-                    std::to_string(first / nx % ny) + ", " + std::to_string(first / (nx * ny)) +
-                    ")): its surface would be a 24-triangle blob of half a voxel, too coarse to mesh; check "
-                    "the volume's dimensions (raw files: dims) and labels, or resample it finer");
-  }
+  const std::size_t first = std::size_t(std::find_if(l.values.begin(), l.values.end(), [](int v) { return v != 0; }) -
+                                        l.values.begin());
+  const std::size_t nx = std::size_t(l.dims[0]), ny = std::size_t(l.dims[1]);
+  throw MeshError("volume_label_surfaces: only one voxel of " + where + " carries a label (label " +
+                  std::to_string(l.values[first]) + " at voxel (" + std::to_string(first % nx) + ", " +
+                  std::to_string(first / nx % ny) + ", " + std::to_string(first / (nx * ny)) +
+                  ")): its surface would be a 24-triangle blob of half a voxel, too coarse to mesh; check "
+                  "the volume's dimensions (raw files: dims) and labels, or resample it finer");
 }
 }  // namespace
 
@@ -197,16 +207,14 @@ LabelSurface volume_label_surfaces(const ScalarGrid& input, const VolumeSurfaceO
   l.origin = input.origin;
   l.values.resize(input.size());
   std::size_t inside = 0;
-  std::set<int> present;
   for (std::size_t i = 0; i < input.size(); ++i) {
     const float v = input.values[i];
     std::int32_t lab = std::isfinite(v) ? std::int32_t(std::lround(v)) : 0;
-    if (lab != 0) present.insert(lab);
     if (!o.labels.empty() && std::find(o.labels.begin(), o.labels.end(), lab) == o.labels.end()) lab = 0;
     l.values[i] = lab;
     inside += lab != 0;
   }
-  check_labelled_voxels(l, o.labels, present);
+  check_labelled_voxels(input, l, o.labels, inside);
   if (o.progress && !o.progress(0.2, "contouring")) throw Cancelled();
   LabelContourStats ls;
   LabelSurface out = contour_labels(l, &ls);
