@@ -1,7 +1,11 @@
 // Surfaces of volumes: grey level at an isovalue, binary masks, label images; Gaussian pre-smoothing.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "gamer/error.h"
 #include "gamer/volume.h"
@@ -53,6 +57,53 @@ void check(const ScalarGrid& g) {
   if (g.values.size() != g.size())
     throw MeshError("volume_surface: grid has " + std::to_string(g.values.size()) + " values, expected " +
                     std::to_string(g.size()));
+}
+
+std::string dims_text(const std::array<int, 3>& d) {
+  return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]);
+}
+
+std::string join_labels(const std::vector<int>& labels) {
+  std::string s;
+  for (int l : labels) s += (s.empty() ? "" : ", ") + std::to_string(l);
+  return s;
+}
+
+// The non-zero labels of `input` (values rounded), for an error message only.
+std::vector<int> labels_present(const ScalarGrid& input) {
+  std::set<int> present;
+  for (float v : input.values)
+    if (std::isfinite(v) && std::lround(v) != 0) present.insert(int(std::lround(v)));
+  return {present.begin(), present.end()};
+}
+
+// A label image with no labelled voxel, or with one, is readable but gives nothing worth meshing
+// (an empty result, or a 24-triangle blob of half a voxel): say so, and what to check, instead of
+// returning it. `l` holds the labels kept (the `requested` ones), `inside` of its voxels non-zero;
+// the grid is scanned again only to word an error.
+void check_labelled_voxels(const ScalarGrid& input, const LabelGrid& l, const std::vector<int>& requested,
+                           std::size_t inside) {
+  if (inside > 1) return;
+  const std::string where = "the " + dims_text(l.dims) + " volume";
+  if (inside == 0 && !requested.empty()) {
+    const std::vector<int> present = labels_present(input);
+    throw MeshError("volume_label_surfaces: none of the labels " + join_labels(requested) + " occurs in " + where +
+                    (present.empty() ? std::string(" (it has no label at all)")
+                                     : " (its labels: " + join_labels(present) + ")") +
+                    "; ask for labels that occur, or for none to mesh them all");
+  }
+  if (inside == 0)
+    throw MeshError("volume_label_surfaces: no voxel of " + where +
+                    " carries a label (every value rounds to 0): nothing to mesh; check that this is the "
+                    "label image, or mesh a grey-level image with mode \"isovalue\" or \"threshold\"");
+  const std::size_t first = std::size_t(std::find_if(l.values.begin(), l.values.end(), [](int v) { return v != 0; }) -
+                                        l.values.begin());
+  const std::size_t nx = std::size_t(l.dims[0]), ny = std::size_t(l.dims[1]);
+  throw MeshError("volume_label_surfaces: only one voxel of " + where + " carries a label (label " +
+                  std::to_string(l.values[first]) + " at voxel (" + std::to_string(first % nx) + ", " +
+                  std::to_string(first / nx % ny) + ", " + std::to_string(first / (nx * ny)) +
+                  ")): its surface would be a 24-triangle blob of half a voxel, too coarse to mesh; check "
+                  "the volume's dimensions (raw files: dims) and labels, or resample it finer");
 }
 }  // namespace
 
@@ -163,6 +214,7 @@ LabelSurface volume_label_surfaces(const ScalarGrid& input, const VolumeSurfaceO
     l.values[i] = lab;
     inside += lab != 0;
   }
+  check_labelled_voxels(input, l, o.labels, inside);
   if (o.progress && !o.progress(0.2, "contouring")) throw Cancelled();
   LabelContourStats ls;
   LabelSurface out = contour_labels(l, &ls);

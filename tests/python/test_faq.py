@@ -20,6 +20,7 @@ import pytest
 
 import pygamer
 from pygamer import _core
+from useless_inputs import IONS_PDB, flat_tetrahedron, one_labelled_voxel
 
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 FAQ = SOURCE / "docs" / "faq.md"
@@ -55,6 +56,10 @@ PDB_Z_OUT_OF_COLUMNS = "ATOM      1  N   ALA A   1      11.104   6.134  abc.def 
 
 def tet():
     return pygamer.SurfaceMesh.from_arrays(V, F)
+
+
+def flat_tet():
+    return pygamer.SurfaceMesh.from_arrays(*flat_tetrahedron())
 
 
 def off(path, coords, faces):
@@ -109,6 +114,13 @@ PYGAMER = {
         (d / "mesh.xyz").write_text("0 0 0\n") and "mesh.xyz")),
     "read-pdb-bad-column": lambda d: printed(lambda: pygamer.read_molecule(
         (d / "bad.pdb").write_text(PDB_Z_OUT_OF_COLUMNS) and "bad.pdb")),
+    "read-pdb-hetatm-only": lambda d: printed(lambda: pygamer.molecular_surface(
+        (d / "ions.pdb").write_text(IONS_PDB) and "ions.pdb")),
+    "labels-none": lambda d: printed(lambda: pygamer.label_surfaces(np.zeros((2, 3, 4)))),
+    "labels-one-voxel": lambda d: printed(lambda: pygamer.label_surfaces(one_labelled_voxel())),
+    "tet-no-volume": lambda d: printed(lambda: pygamer.tetrahedralize(flat_tet())),
+    "enclosing-no-size": lambda d: printed(lambda: pygamer.enclosing_box(
+        [pygamer.SurfaceMesh.from_arrays(0 * V, F)])),
     "arrays-index-out-of-range": lambda d: printed(lambda: pygamer.SurfaceMesh.from_arrays(V, F + 1)),
     "unknown-option": lambda d: printed(lambda: pygamer.smooth_surface(tet(), iteration=3)),
     "tet-not-closed": lambda d: printed(lambda: pygamer.tetrahedralize(pygamer.SurfaceMesh.from_arrays(V, F[:3]))),
