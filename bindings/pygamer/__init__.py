@@ -4,7 +4,7 @@ Arrays: V (n, 3) float64 positions, F (m, 3) int faces (rows of V, counter-clock
 outside), markers (m,) int32 (0 = unmarked). Errors: ValueError for malformed arguments,
 MeshError for meshes an operation cannot handle, FileError (a MeshError and an OSError) for files.
 """
-from ._core import __version__, Cancelled, FileError, MeshError  # noqa: F401
+from ._core import Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
 from .coarsen import KEEP_REASONS, coarsen, coarsen_dense, coarsen_flat, fill_holes  # noqa: F401
 from .smoothing import (  # noqa: F401
@@ -18,3 +18,9 @@ from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvatu
                      plot_report, plot_valence, report, self_intersections, surface_distance,
                      topology_summary, write_report)
 from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402
+# GAMer 2's module-level API (pygamer.gamer2, docs/gamer2-migration.md), so its scripts run unchanged;
+# __version__ is our version string, also callable as GAMer 2's was.
+from . import gamer2  # noqa: F401,E402
+from .gamer2 import (__version__, getVersion, makeTetMesh, readOBJ, readOFF, readPDB_gauss,  # noqa: F401,E402
+                     readPDB_molsurf, readPQR_gauss, readPQR_molsurf, surfacemesh, tetmesh, writeComsol,
+                     writeDolfin, writeOBJ, writeOFF, writeVTK)
