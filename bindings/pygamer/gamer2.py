@@ -97,15 +97,20 @@ def _molecule(filename, method, **options):
     return _wrap(mesh)
 
 
+# The grid spacing (A) at which our SES has about as many vertices as GAMer 2's molsurf (2JHO: 39k
+# against 43k), so coarsening loops written for GAMer 2's meshes end at a similar size.
+MOLSURF_SPACING = 0.9
+
+
 def readPDB_molsurf(filename):
-    """Solvent-excluded surface of a PDB file's ATOM records (probe 1.4 A, 0.5 A grid), outward, with the
+    """Solvent-excluded surface of a PDB file's ATOM records (probe 1.4 A, 0.9 A grid), outward, with the
     internal cavities kept as inward surfaces (GAMer 2 kept them: splitSurfaces separates them)."""
-    return _molecule(filename, "ses", keep_cavities=True)
+    return _molecule(filename, "ses", spacing=MOLSURF_SPACING, keep_cavities=True)
 
 
 def readPQR_molsurf(filename):
     """As readPDB_molsurf, for a PQR file (its radii)."""
-    return _molecule(filename, "ses", keep_cavities=True)
+    return _molecule(filename, "ses", spacing=MOLSURF_SPACING, keep_cavities=True)
 
 
 def readPDB_gauss(filename, blobbyness=-0.2, isovalue=2.5):
