@@ -21,6 +21,6 @@ from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  #
 # GAMer 2's module-level API (pygamer.gamer2, docs/gamer2-migration.md), so its scripts run unchanged;
 # __version__ is our version string, also callable as GAMer 2's was.
 from . import gamer2  # noqa: F401,E402
-from .gamer2 import (__version__, getVersion, makeTetMesh, readOBJ, readOFF, readPDB_gauss,  # noqa: F401,E402
+from .gamer2 import (__version__, getVersion, makeTetMesh, readDolfin, readOBJ, readOFF, readPDB_gauss,  # noqa: F401,E402
                      readPDB_molsurf, readPQR_gauss, readPQR_molsurf, surfacemesh, tetmesh, writeComsol,
                      writeDolfin, writeOBJ, writeOFF, writeVTK)

@@ -23,13 +23,13 @@ import types
 
 import numpy as np
 
-from . import _core, _legacy_vtk, _tetgen_switches, mesh as _mesh, molecules, smoothing
+from . import _core, _dolfin_xml, _legacy_vtk, _tetgen_switches, mesh as _mesh, molecules, smoothing
 from .tetrahedralize import domain_dict, tet_mesh_from_result  # by name: pygamer.tetrahedralize is the function
 from ._gamer2_simplices import Edge, EdgeID, Face, FaceID, Vertex, VertexID  # noqa: F401
 from ._gamer2_surface import Global, SelectionWarning, SurfaceMesh  # noqa: F401
 from ._gamer2_tet import TetMesh
 
-__all__ = ["readOFF", "readOBJ", "readPDB_molsurf", "readPDB_gauss", "readPQR_molsurf", "readPQR_gauss",
+__all__ = ["readOFF", "readOBJ", "readPDB_molsurf", "readPDB_gauss", "readPQR_molsurf", "readPQR_gauss", "readDolfin",
            "writeOFF", "writeOBJ", "writeVTK", "writeDolfin", "writeComsol", "makeTetMesh", "getVersion",
            "surfacemesh", "tetmesh"]
 
@@ -122,6 +122,12 @@ def readPDB_gauss(filename, blobbyness=-0.2, isovalue=2.5):
 def readPQR_gauss(filename, blobbyness=-0.2, isovalue=2.5):
     """As readPDB_gauss, for a PQR file (its radii)."""
     return _molecule(filename, "gaussian", blobbyness=blobbyness, isovalue=isovalue)
+
+
+def readDolfin(filename):
+    """Read a legacy DOLFIN XML tetrahedral mesh with the markers of its <domains> (GAMer 2's writeDolfin
+    output included: its -1 markers are unmarked). Raises pygamer.FileError for a file it cannot read."""
+    return TetMesh(_dolfin_xml.read_tets(filename))
 
 
 def _ours(mesh, where):

@@ -259,3 +259,57 @@ def test_tet_mesh_counts_surface_and_writers(tmp_path):
     assert f"{cube.nVertices + surface.nVertices} # number of mesh vertices" in text
     assert f"{2 * cube.nFaces} # number of elements" in text
     assert "tet" in (tmp_path / "t.mphtxt").read_text()
+
+
+GAMER2_DOLFIN = """<?xml version="1.0" encoding="UTF-8"?>
+<dolfin xmlns:dolfin="http://www.fenicsproject.org">
+  <mesh celltype="tetrahedron" dim="3">
+    <vertices size="5">
+      <vertex index="0" x="0" y="0" z="0"/>
+      <vertex index="1" x="1" y="0" z="0"/>
+      <vertex index="2" x="0" y="1" z="0"/>
+      <vertex index="3" x="0" y="0" z="1"/>
+      <vertex index="4" x="1" y="1" z="1"/>
+    </vertices>
+    <cells size="2">
+      <tetrahedron index="0" v0="0" v1="2" v2="1" v3="3"/>
+      <tetrahedron index="1" v0="1" v1="2" v2="3" v3="4"/>
+    </cells>
+    <domains>
+      <mesh_value_collection name="m" type="uint" dim="2" size="2">
+        <value cell_index="0"  local_entity="3"  value="7" />
+        <value cell_index="1"  local_entity="0"  value="-1" />
+      </mesh_value_collection>
+      <mesh_value_collection name="m" type="uint" dim="3" size="2">
+        <value cell_index="0"  local_entity="0"  value="5" />
+        <value cell_index="1"  local_entity="0"  value="-1" />
+      </mesh_value_collection>
+    </domains>
+  </mesh>
+</dolfin>
+"""
+
+
+def test_read_dolfin_reads_our_writer_and_gamer2s_layout(tmp_path):
+    cube = pygamer.surfacemesh.cube(3)
+    for f in cube.faceIDs:
+        f.data().marker = 4
+    cube.getRoot().marker = 3
+    tets = pygamer.makeTetMesh([cube], "q1.3AY")
+    pygamer.writeDolfin(str(tmp_path / "t.xml"), tets)
+    back = pygamer.readDolfin(str(tmp_path / "t.xml")).mesh
+    ours = tets.mesh
+    assert np.array_equal(back.vertices, ours.vertices)
+    assert np.array_equal(np.sort(back.cells, axis=1), np.sort(ours.cells, axis=1))
+    assert np.array_equal(back.cell_markers, ours.cell_markers) and set(back.cell_markers.tolist()) == {3}
+    assert sorted(map(tuple, np.sort(back.faces, axis=1).tolist())) == sorted(map(tuple, np.sort(ours.faces, axis=1).tolist()))
+    assert np.array_equal(back.vertex_markers, ours.vertex_markers)
+    (tmp_path / "g2.xml").write_text(GAMER2_DOLFIN)
+    g2 = pygamer.readDolfin(str(tmp_path / "g2.xml"))
+    assert (g2.nVertices, g2.nCells) == (5, 2)
+    assert g2.mesh.cell_markers.tolist() == [5, 0]                      # -1: unmarked
+    assert [sorted(f) for f in g2.mesh.faces.tolist()] == [[0, 1, 2]]      # opposite corner 3 of cell 0
+    assert g2.mesh.face_markers.tolist() == [7]
+    (tmp_path / "bad.xml").write_text(GAMER2_DOLFIN[:300])
+    with pytest.raises(pygamer.FileError, match="bad.xml: line"):
+        pygamer.readDolfin(str(tmp_path / "bad.xml"))
