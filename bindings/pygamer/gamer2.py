@@ -114,8 +114,8 @@ def readPQR_molsurf(filename):
 
 
 def readPDB_gauss(filename, blobbyness=-0.2, isovalue=2.5):
-    """Gaussian (blobby) surface of a PDB file: density sum exp(blobbyness (|x-c|^2 - r^2)) contoured at
-    isovalue, outward; cavities filled."""
+    """Gaussian (blobby) surface of a PDB file: the density, summed over atoms (centre c, radius r) of
+    exp(blobbyness (d^2 - r^2)) at distance d from c, contoured at isovalue; outward, cavities filled."""
     return _molecule(filename, "gaussian", blobbyness=blobbyness, isovalue=isovalue)
 
 

@@ -16,7 +16,7 @@ from sphinx.pycode import ModuleAnalyzer  # noqa: E402
 
 project = "pygamer"
 author = "GAMer developers"
-release = pygamer.__version__
+release = str(pygamer.__version__)  # a str subclass (callable, as GAMer 2's was); Sphinx wants str
 version = ".".join(release.split("+")[0].split(".")[:2])
 
 extensions = ["sphinx.ext.autodoc"]
