@@ -9,11 +9,22 @@ and edges (changed by those and by edge flips); a handle from an older generatio
 silently naming another simplex.
 """
 from itertools import repeat
+from operator import attrgetter, methodcaller
 
 
 def _stale(kind):
     return RuntimeError(f"this {kind} handle is out of date: the mesh was renumbered since (coarsening, fillHoles "
                         "or smoothing's edge flips); get handles again from the mesh")
+
+
+def flag(array_of, doc):
+    """A bool property stored as one byte (0/1) of the bytearray array_of(mesh), at the data's row."""
+    def get(self):
+        return bool(array_of(self._s)[self._i])
+
+    def put(self, value):
+        array_of(self._s)[self._i] = 1 if value else 0
+    return property(get, put, doc=doc)
 
 
 class _ID:
@@ -39,6 +50,10 @@ class _ID:
     def _bad(self):
         return _stale(self._kind) if self._i >= 0 else KeyError(f"no such {self._kind} in the mesh")
 
+    def data(self):
+        """The simplex's data (a view: assigning its fields changes the mesh)."""
+        return self._data(self._s, self._row())
+
     def __eq__(self, other):
         return type(other) is type(self) and (other._s, other._i, other._g) == (self._s, self._i, self._g)
 
@@ -56,13 +71,7 @@ class Vertex:
     def __init__(self, s, i):
         self._s, self._i = s, i
 
-    @property
-    def selected(self):
-        return bool(self._s._vsel[self._i])
-
-    @selected.setter
-    def selected(self, value):
-        self._s._vsel[self._i] = 1 if value else 0
+    selected = flag(attrgetter("_vsel"), "Selected: GAMer 2's conditioning moves or removes selected vertices only.")
 
     @property
     def marker(self):
@@ -110,13 +119,7 @@ class Face:
         # GAMer 2's -1 (and 0) mean unmarked, which is our 0.
         self._s._markers_for_write()[self._i] = 0 if value == -1 else value
 
-    @property
-    def selected(self):
-        return bool(self._s._fsel[self._i])
-
-    @selected.setter
-    def selected(self, value):
-        self._s._fsel[self._i] = 1 if value else 0
+    selected = flag(attrgetter("_fsel"), "Selected (kept for scripts; operations follow the vertex selection).")
 
     @property
     def orientation(self):
@@ -136,13 +139,7 @@ class Edge:
     def __init__(self, s, i):
         self._s, self._i = s, i
 
-    @property
-    def selected(self):
-        return bool(self._s._edge_selection()[self._i])
-
-    @selected.setter
-    def selected(self, value):
-        self._s._edge_selection()[self._i] = 1 if value else 0
+    selected = flag(methodcaller("_edge_selection"), "Selected (kept for scripts; used by no operation).")
 
 
 class VertexID(_ID):
@@ -171,9 +168,7 @@ class FaceID(_ID):
     """Handle of a face: data() -> Face, indices() -> its three vertex keys, ascending."""
     __slots__ = ()
     _kind = "face"
-
-    def data(self):
-        return Face(self._s, self._row())
+    _data = Face
 
     def indices(self):
         return sorted(self._s._face_lists()[self._row()])
@@ -183,9 +178,7 @@ class EdgeID(_ID):
     """Handle of an edge: data() -> Edge, indices() -> its two vertex keys, ascending."""
     __slots__ = ()
     _kind = "edge"
-
-    def data(self):
-        return Edge(self._s, self._row())
+    _data = Edge
 
     def indices(self):
         return self._s._edges()[self._row()].tolist()

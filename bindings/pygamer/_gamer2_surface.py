@@ -31,6 +31,22 @@ def ours_to_gamer2(markers):
     return np.where(m == 0, np.int32(-1), m)
 
 
+def count(name, doc):
+    """A read-only property: the count `name` of the layer mesh's own mesh (.mesh)."""
+    return property(lambda self: getattr(self.mesh, name), doc=doc)
+
+
+def _constraint(attr, convert, doc):
+    """A Global property kept on the layer mesh (GAMer 2 had two fields where we have max_volume)."""
+    def get(self):
+        return getattr(self._s, attr)
+
+    def put(self, value):
+        setattr(self._s, attr, convert(value))
+        self._s._apply_volume_constraint()
+    return property(get, put, doc=doc)
+
+
 def _bytes_of(mask):
     return bytearray(np.ascontiguousarray(mask, dtype=bool).tobytes())
 
@@ -62,23 +78,8 @@ class Global:
     def ishole(self, value):
         self._s._m.is_hole = bool(value)
 
-    @property
-    def volumeConstraint(self):
-        return self._s._volume_constraint
-
-    @volumeConstraint.setter
-    def volumeConstraint(self, value):
-        self._s._volume_constraint = float(value)
-        self._s._apply_volume_constraint()
-
-    @property
-    def useVolumeConstraint(self):
-        return self._s._use_volume_constraint
-
-    @useVolumeConstraint.setter
-    def useVolumeConstraint(self, value):
-        self._s._use_volume_constraint = bool(value)
-        self._s._apply_volume_constraint()
+    volumeConstraint = _constraint("_volume_constraint", float, "Largest tetrahedron volume, when used.")
+    useVolumeConstraint = _constraint("_use_volume_constraint", bool, "Whether volumeConstraint applies.")
 
     @property
     def regionPoint(self):
@@ -253,20 +254,9 @@ class SurfaceMesh:
         return self._sync()
 
     # ---- counts and handles -----------------------------------------------------------------------
-    @property
-    def nVertices(self):
-        """Number of vertices."""
-        return self._m.n_vertices
-
-    @property
-    def nEdges(self):
-        """Number of edges."""
-        return self._m.n_edges
-
-    @property
-    def nFaces(self):
-        """Number of faces."""
-        return self._m.n_faces
+    nVertices = count("n_vertices", "Number of vertices.")
+    nEdges = count("n_edges", "Number of edges.")
+    nFaces = count("n_faces", "Number of faces.")
 
     @property
     def vertexIDs(self):

@@ -2,7 +2,7 @@
 import numpy as np
 
 from . import _core
-from ._gamer2_surface import SurfaceMesh
+from ._gamer2_surface import SurfaceMesh, count
 
 # The faces of a positively oriented tetrahedron (v0, v1, v2, v3), each wound outward; face i is
 # the one opposite corner i.
@@ -28,25 +28,10 @@ class TetMesh:
         """Our pygamer.TetMesh under this one."""
         return self._t
 
-    @property
-    def nVertices(self):
-        """Number of vertices."""
-        return self._t.n_vertices
-
-    @property
-    def nEdges(self):
-        """Number of edges."""
-        return self._t.n_edges
-
-    @property
-    def nFaces(self):
-        """Number of triangles."""
-        return self._t.n_faces
-
-    @property
-    def nCells(self):
-        """Number of tetrahedra."""
-        return self._t.n_cells
+    nVertices = count("n_vertices", "Number of vertices.")
+    nEdges = count("n_edges", "Number of edges.")
+    nFaces = count("n_faces", "Number of triangles.")
+    nCells = count("n_cells", "Number of tetrahedra.")
 
     def extractSurface(self):
         """The boundary triangles (those of one tetrahedron) as a SurfaceMesh wound outward, with their

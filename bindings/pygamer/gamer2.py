@@ -130,16 +130,17 @@ def readDolfin(filename):
     return TetMesh(_dolfin_xml.read_tets(filename))
 
 
-def _ours(mesh, where):
-    if isinstance(mesh, SurfaceMesh):
+def _unwrap(mesh, where, layer=SurfaceMesh, core=_core.SurfaceMesh):
+    """Our mesh under a layer mesh, or our mesh itself (the layer's calls take both)."""
+    if isinstance(mesh, layer):
         return mesh.mesh
-    if isinstance(mesh, _core.SurfaceMesh):
+    if isinstance(mesh, core):
         return mesh
-    raise TypeError(f"{where} needs a SurfaceMesh, got {type(mesh).__name__}")
+    raise TypeError(f"{where} needs a {layer.__name__}, got {type(mesh).__name__}")
 
 
 def _write_surface(filename, mesh, suffix, where):
-    m = _ours(mesh, where)
+    m = _unwrap(mesh, where)
     path = os.fspath(filename)
     with _named(path, suffix, beside=True) as name:
         m.write(name)
@@ -159,11 +160,7 @@ def writeOBJ(filename, mesh):
 
 
 def _tets(tetmesh, where):
-    if isinstance(tetmesh, TetMesh):
-        return tetmesh.mesh
-    if isinstance(tetmesh, _core.TetMesh):
-        return tetmesh
-    raise TypeError(f"{where} needs a TetMesh, got {type(tetmesh).__name__}")
+    return _unwrap(tetmesh, where, TetMesh, _core.TetMesh)
 
 
 def _tet_arrays(t):
@@ -191,7 +188,7 @@ def writeComsol(filename, meshes):
     if isinstance(meshes, (TetMesh, _core.TetMesh)):
         _core.write_comsol_mphtxt(path, *_tet_arrays(_tets(meshes, "writeComsol")))
         return
-    surfaces = [_ours(m, "writeComsol") for m in ([meshes] if isinstance(meshes, (SurfaceMesh, _core.SurfaceMesh))
+    surfaces = [_unwrap(m, "writeComsol") for m in ([meshes] if isinstance(meshes, (SurfaceMesh, _core.SurfaceMesh))
                                                    else meshes)]
     offsets = np.cumsum([0] + [s.n_vertices for s in surfaces])
     V = np.concatenate([s.vertices for s in surfaces])
@@ -212,7 +209,7 @@ def makeTetMesh(meshes, tetgen_params):
     options, letters = _tetgen_switches.parse(tetgen_params)
     if isinstance(meshes, (SurfaceMesh, _core.SurfaceMesh)):
         meshes = [meshes]
-    domains = [domain_dict(_ours(m, "makeTetMesh")) for m in meshes]
+    domains = [domain_dict(_unwrap(m, "makeTetMesh")) for m in meshes]
     for d in domains:
         if "a" not in letters:
             d["max_volume"] = None  # TetGen applies region volume bounds only with a
