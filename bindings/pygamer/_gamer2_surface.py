@@ -349,7 +349,8 @@ class SurfaceMesh:
 
     def splitSurfaces(self):
         """The connected components as new SurfaceMeshes, largest (most faces) first, each turned outward,
-        with the vertex selection and markers, face markers and selection, and domain settings."""
+        with the vertex selection and markers, face markers and selection, and the domain settings but
+        the region point."""
         m = self._sync()
         count, label = m.components()
         F, mk = self._faces(), self._markers()
@@ -363,8 +364,8 @@ class SurfaceMesh:
             part = _core.SurfaceMesh._from_arrays(np.ascontiguousarray(self._positions()[used]),
                                                   local.reshape(-1, 3).astype(np.int64),
                                                   np.ascontiguousarray(mk[faces]))[0]
-            part.domain_marker, part.is_hole, part.region_point = m.domain_marker, m.is_hole, m.region_point
-            part.max_volume = m.max_volume
+            # The domain settings but the region point, which lies inside one piece at most.
+            part.domain_marker, part.is_hole, part.max_volume = m.domain_marker, m.is_hole, m.max_volume
             _core.orient_outward(part)
             piece = SurfaceMesh._of(part)
             piece._volume_constraint, piece._use_volume_constraint = self._volume_constraint, self._use_volume_constraint
