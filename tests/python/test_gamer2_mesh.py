@@ -76,8 +76,9 @@ def test_conditioning_moves_and_removes_selected_vertices_only():
     kept = {tuple(p) for p in V1.tolist()}
     assert all(tuple(p) in kept for p in V0[V0[:, 2] <= 0].tolist())   # unselected: still there, bit for bit
     assert sphere.nVertices < len(V0)
+    unmoved = {tuple(p) for p in V0.tolist()}
     assert all(v.data().selected == (v.data().position[2] > 0) for v in sphere.vertexIDs
-               if tuple(v.data().position.tolist()) in {tuple(p) for p in V0.tolist()})
+               if tuple(v.data().position.tolist()) in unmoved)
 
 
 def test_handles_read_and_write_the_mesh():
