@@ -47,17 +47,14 @@ def _marker_changed(self, context):
     read_only = metadata.read_only_reason()
     problem = problem or read_only
     if problem is not None:
-        if not read_only:          # a newer add-on's file: only put the old value back
-            obj.gamer.boundary_message = problem
-        print(f"GAMer: {problem}")
+        if not read_only:          # a newer add-on's file: only put the old value back (the
+            obj.gamer.boundary_message = problem   # panel's read-only banner says why)
         self.marker = old          # re-enters with new == applied_marker: no-op
         return
     from . import boundary_ops
-    n = boundary_ops.relabel_faces(obj, old, new)
+    boundary_ops.relabel_faces(obj, old, new)
     self.applied_marker = new
     obj.gamer.boundary_message = ""          # the panel shows refused edits only
-    print(f"GAMer: {obj.name}: boundary '{self.name}' marker {old} -> {new} "
-          f"({n} face{'' if n == 1 else 's'} relabelled)")
     boundary_ops.update_marker_colors(obj)
 
 

@@ -146,6 +146,7 @@ class _MeshOperator(BackgroundOperator):
             raise job.error
         mesh, (stats, select) = job.result
         V, F, M = mesh.vertices, mesh.faces, mesh.markers
+        self._vertices_after = len(V)
         obj = context.scene.objects[self._object_name]
         edit = obj.mode == 'EDIT'
         if edit:

@@ -61,7 +61,7 @@ class GAMER_OT_smooth_surface(_RedoPanel, _MeshOperator, Operator):
         return call
 
     def summary(self, obj, s):
-        text = (f"Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_before} vertices "
+        text = (f"Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_after} vertices "
                 f"({s['vertices_moved']} moved, {s['flips']} edge flips), min angle "
                 f"{s['min_angle_before']:.1f} -> {s['min_angle_after']:.1f} deg")
         if s["ridge_vertices"]:
@@ -97,7 +97,7 @@ class GAMER_OT_normal_smooth(_MeshOperator, Operator):
             pygamer.normal_smooth(mesh, mask=mask, progress=progress, **kw), None)
 
     def summary(self, obj, s):
-        return (f"Normal Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_before} "
+        return (f"Normal Smooth '{obj.name}': {self._vertices_before} -> {self._vertices_after} "
                 f"vertices ({s['vertices_moved']} moved), min angle {s['min_angle_before']:.1f} -> "
                 f"{s['min_angle_after']:.1f} deg")
 

@@ -142,7 +142,7 @@ def write_files(pygamer, stem, settings, mesh, domains):
     if settings.write_mcell:
         for name, arrays, _, boundaries in domains:
             regions = {marker: _identifier(bname) for marker, bname in boundaries}
-            files += pygamer._core.write_mcell_mdl(
+            files += pygamer.write_mcell_mdl(
                 f"{stem}_{_identifier(name)}.mdl", arrays.vertices, arrays.faces,
                 arrays.markers, object_name=_identifier(name), face_names=regions)
     return files
@@ -242,7 +242,8 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
                 return self._fail(context, name_domains(str(job.error), names))
             return self._fail(context, f"{type(job.error).__name__}: {job.error}")
         mesh, stats = job.result
-        quality = pygamer._core.tet_quality(mesh.vertices, mesh.cells)
+        quality = pygamer.tet_report.quality_report({"vertices": mesh.vertices, "cells": mesh.cells},
+                                                    per_cell=False)
         files = []
         if stem is not None:
             try:

@@ -18,6 +18,8 @@ from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvatu
                      plot_report, plot_valence, report, self_intersections, surface_distance,
                      topology_summary, write_report)
 from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402
+from . import tet_report  # noqa: F401,E402  (quality_report, plot_quality)
+from ._core import write_mcell_mdl  # noqa: F401,E402  (a surface format, apart from write_tet's)
 # GAMer 2's module-level API (pygamer.gamer2, docs/gamer2-migration.md), so its scripts run unchanged;
 # __version__ is our version string, also callable as GAMer 2's was.
 from . import gamer2  # noqa: F401,E402
