@@ -146,16 +146,6 @@ def loop_polygons(me):
     return out
 
 
-def _color_attribute(me):
-    attr = me.color_attributes.get(COLOR_ATTRIBUTE)
-    if attr is not None and (attr.domain != 'CORNER' or attr.data_type != 'BYTE_COLOR'):
-        me.color_attributes.remove(attr)
-        attr = None
-    if attr is None:
-        attr = me.color_attributes.new(COLOR_ATTRIBUTE, 'BYTE_COLOR', 'CORNER')
-    return attr
-
-
 def update_marker_colors(obj, changed=None, markers=None):
     """Rewrites the gamer_marker_color attribute (CORNER, BYTE_COLOR) from the boundary colours.
 
@@ -182,7 +172,7 @@ def update_marker_colors(obj, changed=None, markers=None):
     if not len(me.polygons):
         return
     colors = face_colors(obj, read_face_markers(obj) if markers is None else markers)
-    attr = _color_attribute(me)
+    attr = mesh_io.color_attribute(me, COLOR_ATTRIBUTE, 'BYTE_COLOR', 'CORNER')
     attr.data.foreach_set("color", np.ascontiguousarray(colors[loop_polygons(me)]).ravel())
     me.update()
 

@@ -20,7 +20,7 @@ from bpy.types import Operator
 import numpy as np
 
 from . import _pygamer, mesh_io, metadata
-from .import_ops import typed
+from .typed_values import typed
 
 SHAPES = (
     ('BOX', "Box", "Axis-aligned box"),

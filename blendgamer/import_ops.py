@@ -20,13 +20,13 @@ a boundary in the object's boundary list, so it shows in the Boundary Marking pa
 import os
 
 import bpy
-import numpy as np
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, \
     IntProperty, StringProperty
 from bpy.types import Operator
 from bpy_extras.io_utils import ImportHelper
 
 from . import _pygamer, boundary_ops, mesh_io, metadata
+from .typed_values import typed, typed3
 
 MOLECULE_METHODS = (
     ('SES', "Solvent Excluded (SES)",
@@ -44,17 +44,6 @@ VOLUME_MODES = (
     ('LABELS', "Labels", "One closed surface per integer label (one object each); touching "
      "labels share their interface triangles"),
 )
-
-
-def typed(value):
-    """The decimal the user typed into a float property. Blender stores FloatProperty values as
-    float32 (1.2 -> 1.2000000477); the shortest decimal with the same float32 is the typed one,
-    so a grid spacing of 1.2 reaches pygamer as exactly 1.2."""
-    return float(str(np.float32(value)))
-
-
-def typed3(values):
-    return tuple(typed(v) for v in values)
 
 
 class _Progress:

@@ -270,6 +270,18 @@ def write_mesh(obj, vertices, faces, markers=None, *, world=False):
     return 'REBUILT'
 
 
+def color_attribute(mesh, name, data_type, domain):
+    """The colour attribute `name` of a mesh datablock, made when missing; one of another type or
+    domain (left by another tool or an older add-on) is replaced, so writing colours cannot fail."""
+    attr = mesh.color_attributes.get(name)
+    if attr is not None and (attr.domain != domain or attr.data_type != data_type):
+        mesh.color_attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = mesh.color_attributes.new(name, data_type, domain)
+    return attr
+
+
 def edge_vertices(obj):
     """Blender edges as vertex pairs, (k,2) int32."""
     me = _mesh_of(obj)

@@ -218,16 +218,6 @@ class GAMER_OT_mesh_report(Operator):
         return {'FINISHED'}
 
 
-def _color_attribute(me, name):
-    attr = me.color_attributes.get(name)
-    if attr is not None and (attr.domain != 'POINT' or attr.data_type != 'FLOAT_COLOR'):
-        me.color_attributes.remove(attr)
-        attr = None
-    if attr is None:
-        attr = me.color_attributes.new(name, 'FLOAT_COLOR', 'POINT')
-    return attr
-
-
 class GAMER_OT_curvature(Operator):
     """Compute curvature of the active mesh, store it as a float POINT attribute, show it as a
     colour attribute and its histogram as an image"""
@@ -280,7 +270,7 @@ class GAMER_OT_curvature(Operator):
             if attr is None:
                 attr = me.attributes.new(name, 'FLOAT', 'POINT')
             attr.data.foreach_set("value", values.astype(np.float32))
-            col = _color_attribute(me, "gamer_curvature_color")
+            col = mesh_io.color_attribute(me, "gamer_curvature_color", 'FLOAT_COLOR', 'POINT')
             col.data.foreach_set("color", rgba.ravel())
             if hasattr(me.color_attributes, "active_color"):
                 me.color_attributes.active_color = col

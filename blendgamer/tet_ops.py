@@ -23,6 +23,7 @@ from . import _pygamer, mesh_io, metadata
 from .background_job import BackgroundOperator, Job
 from .domain_props import domain_settings, scene_domains
 from .tet_props import FORMAT_KEYS
+from .typed_values import typed
 
 RESULT_COLLECTION = "GAMer tetrahedralization"
 
@@ -71,29 +72,23 @@ def build_surfaces(pygamer, domains):
         mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
         mesh.domain_marker = s["marker"]
         mesh.is_hole = s["is_hole"]
-        mesh.max_volume = _f32(s["max_volume"])
+        mesh.max_volume = typed(s["max_volume"])
         mesh.region_point = s["region_point"]
         surfaces.append(mesh)
     return surfaces
-
-
-def _f32(value):
-    """The number a user typed into a (32-bit) FloatProperty: its shortest decimal, so 1.3 reaches
-    TetGen as 1.3 and not as 1.2999999523."""
-    return None if value is None else float(str(np.float32(value)))
 
 
 def tet_options(settings):
     """The pygamer.tetrahedralize keywords of Scene.gamer.tet."""
     return {
         "quality": bool(settings.quality),
-        "max_radius_edge_ratio": _f32(settings.max_radius_edge_ratio),
-        "min_dihedral_angle": _f32(settings.min_dihedral_angle),
+        "max_radius_edge_ratio": typed(settings.max_radius_edge_ratio),
+        "min_dihedral_angle": typed(settings.min_dihedral_angle),
         "optimization_level": int(settings.optimization_level),
         "keep_input_surface": bool(settings.keep_input_surface),
-        "max_volume": _f32(settings.max_volume) if settings.use_max_volume else None,
+        "max_volume": typed(settings.max_volume) if settings.use_max_volume else None,
         "second_order": bool(settings.second_order),
-        "time_limit": _f32(settings.time_limit),
+        "time_limit": typed(settings.time_limit),
     }
 
 

@@ -6,7 +6,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, import_ops
+from blendgamer import _pygamer, import_ops, typed_values
 from import_checks import check_closed_oriented, scene_snapshot
 
 
@@ -76,9 +76,10 @@ def test_float_properties_reach_pygamer_as_typed():
     (a spacing of 1.2 must be 1.2, not 1.2000000477)."""
     for value in (1.2, 0.6, 1.4, -0.2, 0.05, 90.0, 1e-4):
         stored = float(np.float32(value))
-        assert import_ops.typed(stored) == value
+        assert typed_values.typed(stored) == value
+    assert typed_values.typed(None) is None            # an optional bound left unset
     op = import_ops.GAMER_OT_import_volume
-    assert import_ops.typed3([np.float32(0.1)] * 3) == (0.1, 0.1, 0.1)
+    assert typed_values.typed3([np.float32(0.1)] * 3) == (0.1, 0.1, 0.1)
     assert op.bl_idname == "import_scene.gamer_volume"
 
 

@@ -216,3 +216,16 @@ def test_writing_back_a_triangulated_ngon_mesh_keeps_the_ngons_when_markers_agre
     assert mesh_io.write_mesh(obj, a.vertices, a.faces, split) == 'REBUILT'
     assert len(obj.data.polygons) == 2 * n * n
     assert np.array_equal(mesh_io.read_mesh(obj).markers, split)
+
+
+def test_color_attribute_is_made_kept_or_replaced_by_its_type_and_domain():
+    obj = add_object("cube", CUBE_V, CUBE_F)
+    me = obj.data
+    made = mesh_io.color_attribute(me, "paint", 'BYTE_COLOR', 'CORNER')
+    assert (made.domain, made.data_type, len(made.data)) == ('CORNER', 'BYTE_COLOR', 36)
+    made.data[0].color = (0.0, 1.0, 0.0, 1.0)
+    kept = mesh_io.color_attribute(me, "paint", 'BYTE_COLOR', 'CORNER')
+    assert tuple(kept.data[0].color) == pytest.approx((0.0, 1.0, 0.0, 1.0))     # the same layer
+    replaced = mesh_io.color_attribute(me, "paint", 'FLOAT_COLOR', 'POINT')
+    assert (replaced.domain, replaced.data_type, len(replaced.data)) == ('POINT', 'FLOAT_COLOR', 8)
+    assert [a.name for a in me.color_attributes].count("paint") == 1
