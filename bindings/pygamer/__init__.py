@@ -20,9 +20,11 @@ from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvatu
 from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402
 from . import tet_report  # noqa: F401,E402  (quality_report, plot_quality)
 from ._core import write_mcell_mdl  # noqa: F401,E402  (a surface format, apart from write_tet's)
+from .vertex_curvature import (boundary_vertex_curvature, write_dolfin_vertex_function,  # noqa: F401,E402
+                               write_vtu_point_data)
 # GAMer 2's module-level API (pygamer.gamer2, docs/gamer2-migration.md), so its scripts run unchanged;
 # __version__ is our version string, also callable as GAMer 2's was.
 from . import gamer2  # noqa: F401,E402
 from .gamer2 import (__version__, getVersion, makeTetMesh, readDolfin, readOBJ, readOFF, readPDB_gauss,  # noqa: F401,E402
                      readPDB_molsurf, readPQR_gauss, readPQR_molsurf, surfacemesh, tetmesh, writeComsol,
-                     writeDolfin, writeOBJ, writeOFF, writeVTK)
+                     writeDolfin, writeOBJ, writeOFF, writeVTK, curvatureMDSBtoDolfin)

@@ -24,13 +24,15 @@ import types
 import numpy as np
 
 from . import _core, _dolfin_xml, _legacy_vtk, _tetgen_switches, mesh as _mesh, molecules, smoothing
+from . import vertex_curvature
 from .tetrahedralize import domain_dict, tet_mesh_from_result  # by name: pygamer.tetrahedralize is the function
 from ._gamer2_simplices import Edge, EdgeID, Face, FaceID, Vertex, VertexID  # noqa: F401
 from ._gamer2_surface import Global, SelectionWarning, SurfaceMesh  # noqa: F401
 from ._gamer2_tet import TetMesh
 
 __all__ = ["readOFF", "readOBJ", "readPDB_molsurf", "readPDB_gauss", "readPQR_molsurf", "readPQR_gauss", "readDolfin",
-           "writeOFF", "writeOBJ", "writeVTK", "writeDolfin", "writeComsol", "makeTetMesh", "getVersion",
+           "writeOFF", "writeOBJ", "writeVTK", "writeDolfin", "writeComsol", "curvatureMDSBtoDolfin", "makeTetMesh",
+           "getVersion",
            "surfacemesh", "tetmesh"]
 
 
@@ -179,6 +181,18 @@ def writeVTK(filename, tetmesh):
     """Write legacy ASCII VTK of the tetrahedra with their cell markers (cell_scalars), as GAMer 2 did."""
     t = _tets(tetmesh, "writeVTK")
     _legacy_vtk.write_tets(filename, t.vertices, t.cells, t.cell_markers)
+
+
+def curvatureMDSBtoDolfin(filename, mesh, tetmesh):
+    """Write <filename>kh.xml, as GAMer 2 did: a DOLFIN MeshFunction (a mesh_value_collection name="kh",
+    type double, dim 0) of the MDSB mean curvature of mesh's vertices on the tet vertices at the same
+    coordinates, 0 elsewhere; read it with MeshFunction("double", dolfin_mesh, path). mesh: the
+    SurfaceMesh (or a list of them) that tetmesh was made from. GAMer 2's sign, as curvatureViaMDSB: kh is
+    negative on a convex surface (pygamer.boundary_vertex_curvature's is positive)."""
+    t = _tets(tetmesh, "curvatureMDSBtoDolfin")
+    meshes = mesh if isinstance(mesh, (list, tuple)) else [mesh]
+    kh = vertex_curvature.boundary_vertex_curvature(t, [_unwrap(m, "curvatureMDSBtoDolfin") for m in meshes])
+    vertex_curvature.write_dolfin_vertex_function(os.fspath(filename) + "kh.xml", t, 0.0 - kh, name="kh")  # 0 - : no -0.0
 
 
 def writeComsol(filename, meshes):
