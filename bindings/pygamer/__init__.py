@@ -27,4 +27,5 @@ from .vertex_curvature import (boundary_vertex_curvature, write_dolfin_vertex_fu
 from . import gamer2  # noqa: F401,E402
 from .gamer2 import (__version__, getVersion, makeTetMesh, readDolfin, readOBJ, readOFF, readPDB_gauss,  # noqa: F401,E402
                      readPDB_molsurf, readPQR_gauss, readPQR_molsurf, surfacemesh, tetmesh, writeComsol,
-                     writeDolfin, writeOBJ, writeOFF, writeVTK, curvatureMDSBtoDolfin)
+                     writeDolfin, writeOBJ, writeOFF, writeVTK)
+from .gamer2 import curvatureMDSBtoDolfin  # noqa: F401,E402

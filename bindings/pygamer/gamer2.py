@@ -192,7 +192,8 @@ def curvatureMDSBtoDolfin(filename, mesh, tetmesh):
     t = _tets(tetmesh, "curvatureMDSBtoDolfin")
     meshes = mesh if isinstance(mesh, (list, tuple)) else [mesh]
     kh = vertex_curvature.boundary_vertex_curvature(t, [_unwrap(m, "curvatureMDSBtoDolfin") for m in meshes])
-    vertex_curvature.write_dolfin_vertex_function(os.fspath(filename) + "kh.xml", t, 0.0 - kh, name="kh")  # 0 - : no -0.0
+    # GAMer 2's sign; 0.0 - kh rather than -kh, so interior vertices are written 0.0, not -0.0.
+    vertex_curvature.write_dolfin_vertex_function(os.fspath(filename) + "kh.xml", t, 0.0 - kh, name="kh")
 
 
 def writeComsol(filename, meshes):
