@@ -21,7 +21,6 @@ lists: a package installed by hand and not listed fails it.
 import argparse
 import ast
 import glob
-import importlib.util
 import json
 import os
 import re

@@ -14,10 +14,16 @@ import subprocess
 
 import pytest
 
+
+def is_module(blender):
+    """True when `blender` is a Python with the bpy module rather than a Blender executable."""
+    return os.path.basename(blender).startswith("python")
+
+
 BLENDER = os.environ.get("GAMER_BLENDER") or shutil.which("blender")
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 BATCH = SOURCE / "blendgamer" / "batch.py"
-IS_MODULE = BLENDER is not None and os.path.basename(BLENDER).startswith("python")
+IS_MODULE = BLENDER is not None and is_module(BLENDER)
 NO_WINDOW = "the bpy module has no window: live-window tests run in a Blender executable only"
 
 # The bpy module starts without running any script: give it what `blender -b --factory-startup
@@ -50,11 +56,6 @@ def require():
     """Skips the calling test when no Blender is available."""
     if BLENDER is None:
         pytest.skip("no Blender: blender is not installed and GAMER_BLENDER is not set")
-
-
-def is_module(blender):
-    """True when `blender` is a Python with the bpy module rather than a Blender executable."""
-    return os.path.basename(blender).startswith("python")
 
 
 def command(*scripts, args=(), blender=None):
