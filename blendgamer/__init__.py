@@ -1,8 +1,10 @@
 """BlendGAMer: GAMer's mesh conditioning, analysis and tetrahedralization in Blender.
 
 This file holds the add-on metadata and registration only. The layers (DESIGN.md section 2):
-properties.py (data), *_ops.py (operators: read arrays, call pygamer, write back, report),
-panels.py (layout), mesh_io.py (Blender mesh <-> numpy arrays), _pygamer.py (finds the module).
+*_props.py and properties.py (data), *_ops.py (operators: read arrays, call pygamer, write back,
+report), panels.py and *_panel.py (layout), mesh_io.py (Blender mesh <-> numpy arrays), markers.py
+(face markers and boundary colours), _pygamer.py (finds the module). Imports go one way, at the top
+of each module (tests/python/test_addon_layering.py).
 """
 
 bl_info = {
@@ -18,16 +20,16 @@ bl_info = {
     "support": "COMMUNITY",
 }
 
-from . import (boundary_ops, boundary_panel, boundary_props, coarsen_ops, domain_ops, domain_props,  # noqa: E402
-               domain_tools_ops, import_ops, metadata, migrate_blendgamer2, panels, properties,
-               quality_ops, quality_panels, quality_props, repair_ops, smooth_ops, tet_ops, tet_props,
-               topology_ops)
+from . import (boundary_ops, boundary_panel, boundary_props, coarsen_ops, domain_ops,  # noqa: E402
+               domain_panel, domain_props, domain_tools_ops, import_ops, metadata, migrate_blendgamer2,
+               panels, properties, quality_ops, quality_panels, quality_props, repair_ops, smooth_ops,
+               tet_ops, tet_props, topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last; the Mesh
 # Quality sub-panels after panels (their parent).
 _modules = (boundary_props, domain_props, tet_props, migrate_blendgamer2, properties, quality_props,
             topology_ops, boundary_ops, domain_ops, coarsen_ops, repair_ops, smooth_ops, domain_tools_ops, import_ops,
-            quality_ops, tet_ops, metadata, boundary_panel, panels, quality_panels)
+            quality_ops, tet_ops, metadata, boundary_panel, domain_panel, panels, quality_panels)
 
 
 def register():

@@ -13,7 +13,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
-from .conditioning_base import _MeshOperator, _RedoPanel, panel_column
+from .conditioning_base import _MeshOperator, _RedoPanel
 from .text import plural
 
 MAX_LISTED = 20  # verbose reports list at most this many vertex rows per reason
@@ -178,14 +178,6 @@ class GAMER_OT_fill_holes(_MeshOperator, Operator):
 
 
 _classes = (GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes)
-
-
-def draw(layout, context):
-    """The coarsening and hole-filling rows of the Surface Mesh Conditioning panel."""
-    col = panel_column(layout, context, "Coarsening")
-    col.operator("gamer.coarsen_dense", icon='MOD_DECIM')
-    col.operator("gamer.coarsen_flat", icon='MOD_DECIM')
-    layout.operator("gamer.fill_holes", icon='MOD_TRIANGULATE')
 
 
 # Registers in order, unregisters in reverse.

@@ -36,15 +36,6 @@ def select_vertices(context, obj, vmask):
     mesh_io.write_selection(obj, vmask, emask, fmask)
 
 
-def panel_column(layout, context, title):
-    """A column of the Surface Mesh Conditioning panel headed "<title> (whole mesh)", or
-    "(selected vertices)" in Edit Mode: what the operators drawn into it work on."""
-    col = layout.column(align=True)
-    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
-    col.label(text=f"{title} ({where})")
-    return col
-
-
 def min_angle_deg(V, F):
     """Smallest corner angle (degrees) of the triangles F over the vertices V, for reports."""
     if len(F) == 0:

@@ -5,11 +5,11 @@ Object.gamer.domain.is_domain; the settings themselves are edited on the object
 import bpy
 from bpy.types import Operator
 
+from . import metadata
 from .domain_props import scene_domains
 
 
 def _poll(cls, context):
-    from . import metadata
     reason = metadata.read_only_reason()
     if reason:
         cls.poll_message_set(reason)
@@ -46,7 +46,6 @@ class GAMER_OT_domain_add_selected(Operator):
         return True
 
     def execute(self, context):
-        from . import metadata
         used = {o.gamer.domain.region_marker for o in scene_domains(context.scene)}
         added, skipped = [], []
         for obj in sorted(context.selected_objects, key=lambda o: o.name):

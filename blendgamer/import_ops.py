@@ -25,7 +25,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProp
 from bpy.types import Operator
 from bpy_extras.io_utils import ImportHelper
 
-from . import _pygamer, boundary_ops, mesh_io, metadata
+from . import _pygamer, markers, mesh_io, metadata
 from .typed_values import typed, typed3
 
 MOLECULE_METHODS = (
@@ -169,9 +169,9 @@ def add_marker_boundaries(obj, names=None):
         b.applied_marker = value          # first, so the marker update sees no change
         b.marker = value
         b.name = names.get(value) or f"Marker {value}"
-        b.color = boundary_ops.PALETTE[(len(bnds) - 1) % len(boundary_ops.PALETTE)]
+        b.color = markers.PALETTE[(len(bnds) - 1) % len(markers.PALETTE)]
     if values:
-        boundary_ops.update_marker_colors(obj)
+        markers.update_marker_colors(obj)
         metadata.stamp(obj)
     return values
 

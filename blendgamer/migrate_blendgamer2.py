@@ -24,10 +24,13 @@ Running the migration again gives the same result (boundaries are matched by mar
 """
 import re
 
+import bmesh
 import bpy
 import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
 from bpy.types import PropertyGroup
+
+from . import markers
 
 LEGACY_KEY = "gamer"
 LEGACY_MARKER_ATTRIBUTE = "marker"
@@ -191,7 +194,6 @@ def _read_face_int(obj, name):
     """A FACE INT attribute as (len(polygons),) int32 (bmesh in Edit Mode), or None if absent."""
     me = obj.data
     if obj.data.is_editmode:
-        import bmesh
         bm = bmesh.from_edit_mesh(me)
         layer = bm.faces.layers.int.get(name)
         if layer is None:
@@ -205,31 +207,15 @@ def _read_face_int(obj, name):
     return buf
 
 
-def _write_markers(obj, values):
-    from . import boundary_ops, mesh_io
-    me = obj.data
-    if obj.data.is_editmode:
-        import bmesh
-        bm = bmesh.from_edit_mesh(me)
-        layer = bm.faces.layers.int.get(mesh_io.MARKER_ATTRIBUTE)
-        if layer is None:
-            layer = bm.faces.layers.int.new(mesh_io.MARKER_ATTRIBUTE)
-        for f, v in zip(bm.faces, values.tolist()):
-            f[layer] = v
-        bmesh.update_edit_mesh(me, loop_triangles=False, destructive=False)
-    else:
-        boundary_ops.write_face_markers(obj, values)
-
-
 # ---- migration ---------------------------------------------------------------------------------
 
 def migrate_object(obj, log, colors=None):
     """Boundaries and face markers of one object; returns the number of boundaries migrated."""
-    markers = _legacy_boundaries(obj)
-    if markers is None or obj.type != 'MESH':
+    legacy = _legacy_boundaries(obj)
+    if legacy is None or obj.type != 'MESH':
         return 0
     colors = _material_colors() if colors is None else colors
-    entries = list(markers.get("boundary_list", ()))
+    entries = list(legacy.get("boundary_list", ()))
     g = obj.gamer
     id_to_value, value_pos = {}, {}
     used = {b.applied_marker for b in g.boundaries}
@@ -258,8 +244,7 @@ def migrate_object(obj, log, colors=None):
         if color is None:
             log.append(f"{obj.name}: no material for boundary id {bid} ('{name}'); grey colour")
             color = DEFAULT_COLOR
-        from .boundary_props import boundary_by_marker
-        b = boundary_by_marker(obj, value)
+        b = markers.boundary_by_marker(obj, value)
         if b is None:
             b = g.boundaries.add()
             b.applied_marker = value
@@ -267,7 +252,7 @@ def migrate_object(obj, log, colors=None):
         b.name = name
         b.color = color
         used.add(value)
-    active = int(markers.get("active_bnd_index", 0))
+    active = int(legacy.get("active_bnd_index", 0))
     if 0 <= active < len(entries):
         bid = int(entries[active].get("boundary_id", -1))
         for i, b in enumerate(g.boundaries):
@@ -287,13 +272,12 @@ def migrate_object(obj, log, colors=None):
         if orphan.any():
             log.append(f"{obj.name}: {int(orphan.sum())} faces carry boundary ids "
                        f"{sorted(set(ids[orphan].tolist()))} that no boundary has; left unmarked")
-        _write_markers(obj, values)
+        markers.write_face_markers(obj, values)
         n_marked = int(np.count_nonzero(values))
     else:
         n_marked = 0
         log.append(f"{obj.name}: no '{LEGACY_MARKER_ATTRIBUTE}' face attribute; faces unmarked")
-    from . import boundary_ops
-    boundary_ops.update_marker_colors(obj)
+    markers.update_marker_colors(obj)
     log.append(f"{obj.name}: {len(value_pos)} boundaries migrated "
                f"({', '.join(f'{b.name}={b.applied_marker}' for b in g.boundaries)}); "
                f"{n_marked} of {n_faces} faces marked")

@@ -1,7 +1,9 @@
 """Text in the sidebar panels: Blender labels neither wrap nor shrink, they are cut ("Regi...")
 when wider than the sidebar, so long texts are broken into lines and long property names get a
-label row of their own (layout only)."""
+label row of their own; and the read-only banner of a newer add-on's file (layout only)."""
 import textwrap
+
+from . import metadata
 
 CHAR_PIXELS = 7.2          # average width of a character of the UI font at scale 1
 
@@ -30,3 +32,13 @@ def labelled_prop(layout, data, prop, text):
     col.label(text=text)
     col.prop(data, prop, text="")
     return col
+
+
+def read_only_box(layout):
+    """The banner of a file of a newer add-on; returns whether the data is editable."""
+    reason = metadata.read_only_reason()
+    if reason:
+        box = layout.box()
+        box.label(text="Newer GAMer data: read-only", icon='ERROR')
+        box.label(text="Update the add-on to edit it")
+    return reason is None

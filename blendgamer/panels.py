@@ -2,7 +2,7 @@
 import bpy
 from bpy.types import Panel
 
-from . import _pygamer, boundary_panel, coarsen_ops, info, smooth_ops, tet_panel
+from . import _pygamer, boundary_panel, conditioning_panel, domain_panel, info, tet_panel
 from .panel_text import wrapped_labels
 
 
@@ -25,9 +25,7 @@ class GAMER_PT_surface_conditioning(GAMerPanelMixin, Panel):
     bl_order = 0
 
     def draw(self, context):
-        smooth_ops.draw(self.layout, context)
-        coarsen_ops.draw(self.layout, context)
-        self.layout.operator("gamer.repair_self_intersections", icon='MOD_MESHDEFORM')
+        conditioning_panel.draw_conditioning(self.layout, context)
 
 
 class GAMER_PT_mesh_quality(GAMerPanelMixin, Panel):
@@ -102,7 +100,7 @@ class GAMER_PT_tetrahedralization(GAMerPanelMixin, Panel):
     bl_order = 3
 
     def draw(self, context):
-        boundary_panel.draw_domains(self.layout, context)
+        domain_panel.draw_domains(self.layout, context)
         self.layout.operator("gamer.add_enclosing_domain", icon='CUBE')
         tet_panel.draw_tet_settings(self.layout, context)
 

@@ -6,52 +6,14 @@ attributes on the mesh), report. Failures report an error and leave the mesh as 
 import os
 import tempfile
 
-import bmesh
 import bpy
 import numpy as np
 from bpy.props import EnumProperty, IntProperty
 from bpy.types import Operator
 
 from . import _pygamer, colormap, mesh_io
+from .findings import select_finding
 from .quality_props import CHECK_ITEMS, SIGNED
-
-_DOMAIN_MODE = {'VERT': (True, False, False), 'EDGE': (False, True, False), 'FACE': (False, False, True)}
-
-
-def _indices(finding):
-    return np.array([int(x) for x in finding.indices.split()], dtype=np.int64)
-
-
-def select_finding(context, obj, finding):
-    """Selects exactly the finding's elements (and nothing else). In Edit Mode through bmesh; in
-    Object Mode through the mesh flags, which Edit Mode shows when entered."""
-    idx = _indices(finding)
-    context.tool_settings.mesh_select_mode = _DOMAIN_MODE[finding.domain]
-    me = obj.data
-    if obj.mode == 'EDIT':
-        bm = bmesh.from_edit_mesh(me)
-        bm.select_mode = {finding.domain}
-        for seq in (bm.verts, bm.edges, bm.faces):
-            for elem in seq:
-                elem.select = False
-        seq = {'VERT': bm.verts, 'EDGE': bm.edges, 'FACE': bm.faces}[finding.domain]
-        seq.ensure_lookup_table()
-        for i in idx:
-            if not seq[int(i)].hide:
-                seq[int(i)].select_set(True)
-        bm.select_flush_mode()
-        bmesh.update_edit_mesh(me)
-        return
-    masks = {d: np.zeros(n, dtype=bool) for d, n in
-             (('VERT', len(me.vertices)), ('EDGE', len(me.edges)), ('FACE', len(me.polygons)))}
-    masks[finding.domain][idx] = True
-    if finding.domain == 'EDGE':
-        masks['VERT'][mesh_io.edge_vertices(obj)[idx].ravel()] = True
-    elif finding.domain == 'FACE':
-        for p in idx:
-            masks['VERT'][list(me.polygons[int(p)].vertices)] = True
-    mesh_io.write_selection(obj, masks['VERT'], masks['EDGE'], masks['FACE'])
-
 
 def _load(op):
     try:

@@ -6,6 +6,7 @@ from bpy.props import (CollectionProperty, EnumProperty, FloatProperty, IntPrope
 from bpy.types import PropertyGroup
 
 from .compat import blend_relative_path_options
+from .findings import select_active_finding
 
 CHECK_ITEMS = (
     ('ALL', "All Checks", "Run every check below"),
@@ -41,18 +42,10 @@ class GAMerFinding(PropertyGroup):
                             "space separated", default="")
 
 
-def _select_active(self, context):
-    # Clicking a row selects its elements (in Edit Mode; see quality_ops.select_finding).
-    from . import quality_ops
-    obj = context.active_object
-    if obj is not None and obj.type == 'MESH' and 0 <= self.active_index < len(self.items):
-        quality_ops.select_finding(context, obj, self.items[self.active_index])
-
-
 class GAMerFindings(PropertyGroup):
     items: CollectionProperty(type=GAMerFinding)
     active_index: IntProperty(name="Active Finding", description="Click a finding to select its "
-                              "elements in Edit Mode", default=0, min=0, update=_select_active)
+                              "elements in Edit Mode", default=0, min=0, update=select_active_finding)
     summary: StringProperty(name="Summary", description="One line about the last checks", default="")
 
 

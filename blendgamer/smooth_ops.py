@@ -11,7 +11,7 @@ import numpy as np
 from bpy.props import BoolProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 
-from .conditioning_base import _MeshOperator, _RedoPanel, panel_column, min_angle_deg
+from .conditioning_base import _MeshOperator, _RedoPanel, min_angle_deg
 from .text import plural
 
 
@@ -145,14 +145,6 @@ class GAMER_OT_refine(_MeshOperator, Operator):
 
 
 _classes = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)
-
-
-def draw(layout, context):
-    """The smoothing and refinement rows of the Surface Mesh Conditioning panel."""
-    col = panel_column(layout, context, "Smoothing")
-    col.operator("gamer.smooth_surface", icon='MOD_SMOOTH')
-    col.operator("gamer.normal_smooth", icon='NORMALS_FACE')
-    col.operator("gamer.refine", icon='MOD_SUBSURF')
 
 
 # Registers in order, unregisters in reverse.

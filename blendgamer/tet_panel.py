@@ -1,11 +1,11 @@
 """Layout of the Tetrahedralization panel below the domain list (no computation here):
 TetGen settings, formats, output, the Tetrahedralize button and the status of the last run."""
+from . import metadata
 from .panel_text import wrapped_labels
 from .tet_props import FORMATS
 
 
 def draw_tet_settings(layout, context):
-    from . import metadata
     settings = context.scene.gamer.tet
     editable = not metadata.read_only_reason()
 

@@ -23,7 +23,7 @@ import sys
 
 import numpy as np
 
-from . import batch, mesh_io
+from . import batch, mesh_io, tet_ops
 
 HELP = "organelle surface to a marked cytosol mesh and the reaction-diffusion solve"
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "docs" / "examples"
@@ -172,7 +172,6 @@ def _tetrahedralize(scene, box, organelles, cw, o, out, stem):
     tet.output_dir = str(out)
     tet.file_name = f"{stem}_cytosol"
     _run(bpy.ops.gamer.tetrahedralize, "Tetrahedralize")
-    from . import tet_ops
     return tet_ops.last_result
 
 

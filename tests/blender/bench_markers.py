@@ -15,7 +15,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
 import blendgamer  # noqa: E402
-from blendgamer import boundary_ops  # noqa: E402
+from blendgamer import markers  # noqa: E402
 
 args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 n = int(args[0]) if args else 708
@@ -53,7 +53,7 @@ sel = np.zeros(len(F), dtype=bool)
 sel[: len(F) // 2] = True
 bpy.context.tool_settings.mesh_select_mode = (False, False, True)
 timed("apply_face_selection (Object Mode)",
-      lambda: boundary_ops.apply_face_selection(obj, sel, 'SET'))
+      lambda: markers.apply_face_selection(obj, sel, 'SET'))
 timed("enter Edit Mode (Blender)", lambda: bpy.ops.object.mode_set(mode='EDIT'))
 timed("Assign (Edit Mode, bmesh)", lambda: bpy.ops.gamer.boundary_assign())
 timed("Select boundary faces", lambda: bpy.ops.gamer.boundary_select())

@@ -16,7 +16,7 @@ import screenshot_common as shot  # noqa: E402
 
 OUT = shot.arguments()[0]
 shot.start_addon()
-from blendgamer import boundary_ops  # noqa: E402
+from blendgamer import markers  # noqa: E402
 
 
 def setup():
@@ -37,9 +37,9 @@ def setup():
             b = obj.gamer.boundaries[-1]
             b.name, b.color = name, colour
             b.marker = {"membrane_top": 30, "membrane_side": 40, "synapse": 50}[name]
-            mk = boundary_ops.read_face_markers(obj)
+            mk = markers.read_face_markers(obj)
             mk[mask] = b.marker
-            boundary_ops.write_face_markers(obj, mk)
+            markers.write_face_markers(obj, mk)
         obj.gamer.active_boundary_index = 0
         obj.gamer.boundaries[2].marker = 30          # refused: shows the message in the panel
         bpy.ops.gamer.show_marker_colors()

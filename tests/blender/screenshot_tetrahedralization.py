@@ -22,7 +22,7 @@ import screenshot_common as shot  # noqa: E402
 
 OUT = shot.arguments()[0]
 shot.start_addon()
-from blendgamer import boundary_ops  # noqa: E402
+from blendgamer import markers  # noqa: E402
 
 
 def mark(obj, name, marker, colour, mask=None):
@@ -31,9 +31,9 @@ def mark(obj, name, marker, colour, mask=None):
         bpy.ops.gamer.boundary_add()
     b = obj.gamer.boundaries[-1]
     b.name, b.color, b.marker = name, colour, marker
-    mk = boundary_ops.read_face_markers(obj)
+    mk = markers.read_face_markers(obj)
     mk[:] = marker if mask is None else np.where(mask, marker, mk)
-    boundary_ops.write_face_markers(obj, mk)
+    markers.write_face_markers(obj, mk)
 
 
 def setup():

@@ -4,14 +4,14 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import boundary_ops, mesh_io
-from blendgamer.boundary_props import UNMARKED_COLOR
+from blendgamer import markers, mesh_io
+from blendgamer.markers import UNLISTED_COLOR, UNMARKED_COLOR
 from meshes import CUBE_F, CUBE_V, add_object, grid
 
 MARKER = mesh_io.MARKER_ATTRIBUTE
 
 
-def markers(obj):
+def face_markers(obj):
     was_edit = obj.mode == 'EDIT'
     if was_edit:
         bpy.ops.object.mode_set(mode='OBJECT')
@@ -37,7 +37,7 @@ def edit_with_faces_selected(obj, mask):
     if obj.mode == 'EDIT':
         bpy.ops.object.mode_set(mode='OBJECT')
     bpy.context.tool_settings.mesh_select_mode = (False, False, True)
-    boundary_ops.apply_face_selection(obj, np.asarray(mask, dtype=bool), 'SET')
+    markers.apply_face_selection(obj, np.asarray(mask, dtype=bool), 'SET')
     bpy.ops.object.mode_set(mode='EDIT')
 
 
@@ -103,7 +103,7 @@ def test_assign_marks_exactly_the_selected_faces():
     edit_with_faces_selected(obj, sel)
     assert bpy.ops.gamer.boundary_assign() == {'FINISHED'}
     assert obj.mode == 'EDIT'
-    mk = markers(obj)
+    mk = face_markers(obj)
     assert np.array_equal(mk, np.where(sel, 30, 0))
     attr = obj.data.attributes[MARKER]
     assert (attr.domain, attr.data_type) == ('FACE', 'INT')
@@ -125,7 +125,7 @@ def test_assign_takes_faces_from_another_boundary_and_unassign_only_touches_the_
     expect = np.zeros(len(F), dtype=np.int32)
     expect[:5] = 1
     expect[5:15] = 2
-    assert np.array_equal(markers(obj), expect)
+    assert np.array_equal(face_markers(obj), expect)
     # Unassign with faces 0..7 selected and 'a' active: only a's faces 0..4 lose their marker.
     set_active(obj, a)
     sel = np.zeros(len(F), dtype=bool)
@@ -133,7 +133,7 @@ def test_assign_takes_faces_from_another_boundary_and_unassign_only_touches_the_
     edit_with_faces_selected(obj, sel)
     assert bpy.ops.gamer.boundary_unassign() == {'FINISHED'}
     expect[:5] = 0
-    assert np.array_equal(markers(obj), expect)
+    assert np.array_equal(face_markers(obj), expect)
 
 
 def test_select_and_deselect_the_faces_of_a_boundary():
@@ -190,9 +190,9 @@ def test_changing_the_marker_relabels_the_faces_in_both_modes():
     b.marker = 40                                    # Edit Mode: through bmesh
     assert obj.gamer.boundary_message == ""          # accepted: the old complaint is cleared
     bpy.ops.object.mode_set(mode='OBJECT')
-    assert np.array_equal(markers(obj), np.where(mask, 40, 0))
+    assert np.array_equal(face_markers(obj), np.where(mask, 40, 0))
     b.marker = 41                                    # Object Mode: through the attribute
-    assert np.array_equal(markers(obj), np.where(mask, 41, 0))
+    assert np.array_equal(face_markers(obj), np.where(mask, 41, 0))
     assert other.marker == 2 and b.applied_marker == 41
 
 
@@ -210,15 +210,15 @@ def test_remove_unmarks_its_faces_and_remove_all_unmarks_every_listed_boundary()
     assert bpy.ops.gamer.boundary_remove() == {'FINISHED'}
     expect = np.zeros(len(F), dtype=np.int32)
     expect[8:20] = 2
-    assert np.array_equal(markers(obj), expect)
+    assert np.array_equal(face_markers(obj), expect)
     assert [x.name for x in obj.gamer.boundaries] == ["b"]
     assert bpy.ops.gamer.boundary_remove_all() == {'FINISHED'}
-    assert not markers(obj).any() and len(obj.gamer.boundaries) == 0
+    assert not face_markers(obj).any() and len(obj.gamer.boundaries) == 0
     assert not bpy.ops.gamer.boundary_remove_all.poll()
 
 
 def corner_colors(obj):
-    attr = obj.data.color_attributes[boundary_ops.COLOR_ATTRIBUTE]
+    attr = obj.data.color_attributes[markers.COLOR_ATTRIBUTE]
     assert (attr.domain, attr.data_type) == ('CORNER', 'BYTE_COLOR')
     c = np.empty(len(obj.data.loops) * 4, dtype=np.float32)
     attr.data.foreach_get("color", c)
@@ -236,7 +236,7 @@ def test_colour_attribute_follows_boundaries_and_leaves_materials_alone():
     bpy.ops.gamer.boundary_assign()
     bpy.ops.object.mode_set(mode='OBJECT')
     cols = corner_colors(obj)
-    lp = boundary_ops.loop_polygons(obj.data)
+    lp = markers.loop_polygons(obj.data)
     assert np.allclose(cols[mask[lp]], (0, 0, 1, 1), atol=0.01)
     assert np.allclose(cols[~mask[lp]], UNMARKED_COLOR, atol=0.01)
     b.color = (1.0, 0.0, 0.0, 1.0)                  # update callback rewrites the attribute
@@ -252,7 +252,7 @@ def test_show_marker_colours_sets_attribute_shading_on_3d_views():
     add_boundary(obj)
     screen = bpy.data.screens[0]
     assert bpy.ops.gamer.show_marker_colors() == {'FINISHED'}
-    assert obj.data.color_attributes.active_color.name == boundary_ops.COLOR_ATTRIBUTE
+    assert obj.data.color_attributes.active_color.name == markers.COLOR_ATTRIBUTE
     spaces = [s for scr in ([bpy.context.screen] if bpy.context.screen else bpy.data.screens)
               for a in scr.areas if a.type == 'VIEW_3D' for s in a.spaces if s.type == 'VIEW_3D']
     assert spaces and all(s.shading.type == 'SOLID' and s.shading.color_type == 'VERTEX'
@@ -262,11 +262,10 @@ def test_show_marker_colours_sets_attribute_shading_on_3d_views():
 
 def test_unlisted_marker_values_get_the_unlisted_colour():
     obj = add_object("cube", CUBE_V, CUBE_F)
-    boundary_ops.write_face_markers(obj, np.array([7] * 6 + [0] * 6, dtype=np.int32))
-    boundary_ops.update_marker_colors(obj)
+    markers.write_face_markers(obj, np.array([7] * 6 + [0] * 6, dtype=np.int32))
+    markers.update_marker_colors(obj)
     cols = corner_colors(obj)
-    lp = boundary_ops.loop_polygons(obj.data)
-    from blendgamer.boundary_props import UNLISTED_COLOR
+    lp = markers.loop_polygons(obj.data)
     assert np.allclose(cols[lp < 6], UNLISTED_COLOR, atol=0.01)
 
 
@@ -281,7 +280,7 @@ def test_assign_needs_edit_mode_a_boundary_and_a_selection():
     add_boundary(obj)
     edit_with_faces_selected(obj, np.zeros(len(F), dtype=bool))
     assert bpy.ops.gamer.boundary_assign() == {'CANCELLED'}
-    assert not markers(obj).any()
+    assert not face_markers(obj).any()
 
 
 def test_operators_refuse_non_mesh_objects():
@@ -298,7 +297,7 @@ def test_operators_refuse_non_mesh_objects():
 def test_write_face_markers_checks_the_shape():
     obj, V, F = make_grid()
     with pytest.raises(mesh_io.MeshIOError, match="must have shape"):
-        boundary_ops.write_face_markers(obj, np.zeros(3, dtype=np.int32))
+        markers.write_face_markers(obj, np.zeros(3, dtype=np.int32))
 
 
 def test_every_property_of_the_boundary_domain_and_import_groups_is_described_and_bounded():

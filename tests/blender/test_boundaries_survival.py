@@ -5,7 +5,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, boundary_ops, mesh_io
+from blendgamer import _pygamer, markers, mesh_io
 from meshes import CUBE_F, CUBE_V, add_object
 
 pygamer = _pygamer.load()
@@ -20,7 +20,7 @@ def hist(obj):
 @pytest.fixture
 def cube():
     obj = add_object("cube", CUBE_V, CUBE_F)
-    boundary_ops.write_face_markers(obj, CUBE_MARKERS)
+    markers.write_face_markers(obj, CUBE_MARKERS)
     return obj
 
 
@@ -28,7 +28,7 @@ def edit(obj, selected_faces, action):
     bpy.context.tool_settings.mesh_select_mode = (False, False, True)
     mask = np.zeros(len(obj.data.polygons), dtype=bool)
     mask[list(selected_faces)] = True
-    boundary_ops.apply_face_selection(obj, mask, 'SET')
+    markers.apply_face_selection(obj, mask, 'SET')
     bpy.ops.object.mode_set(mode='EDIT')
     action()
     bpy.ops.object.mode_set(mode='OBJECT')

@@ -4,7 +4,7 @@ import types
 import bpy
 import pytest
 
-from blendgamer import boundary_panel, panels
+from blendgamer import domain_panel, panels
 from blendgamer.domain_props import DEFAULT_VOLUME_CONSTRAINT, domain_settings, scene_domains
 from meshes import CUBE_F, CUBE_V, add_object
 
@@ -95,7 +95,7 @@ def test_domain_list_filter_shows_only_domains_of_the_scene():
     elsewhere = bpy.data.objects.new("elsewhere", bpy.data.meshes.new("x"))
     elsewhere.gamer.domain.is_domain = True                  # not linked to the scene
     stub = types.SimpleNamespace(bitflag_filter_item=1 << 30)
-    flags, order = boundary_panel.GAMER_UL_domains.filter_items(
+    flags, order = domain_panel.GAMER_UL_domains.filter_items(
         stub, bpy.context, bpy.data, "objects")
     shown = [o.name for o, f in zip(bpy.data.objects, flags) if f]
     assert shown == ["a"] and order == []

@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, boundary_ops
+from blendgamer import _pygamer, markers
 from import_checks import check_closed_oriented, np_markers, scene_snapshot
 
 
@@ -81,7 +81,7 @@ def test_obj_groups_become_named_boundaries(tmp_path):
     assert np_markers(obj).tolist() == [0, 1, 1, 2]
     assert _boundaries(obj) == [("membrane", 1), ("cap", 2)]
     # They are ordinary boundaries: their colours are on the faces, the panel can select them.
-    colors = obj.data.color_attributes[boundary_ops.COLOR_ATTRIBUTE]
+    colors = obj.data.color_attributes[markers.COLOR_ATTRIBUTE]
     assert tuple(colors.data[obj.data.polygons[3].loop_start].color) == pytest.approx(
         obj.gamer.boundaries[1].color, abs=0.01)
     # Without groups as markers the same file is unmarked.

@@ -7,7 +7,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import boundary_ops, metadata, migrate_blendgamer2, mesh_io, properties
+from blendgamer import markers, metadata, migrate_blendgamer2, mesh_io, properties
 from meshes import CUBE_F, CUBE_V, add_object
 
 FIXTURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures")
@@ -108,7 +108,7 @@ def test_save_stamps_new_data_with_the_current_schema(tmp_path):
 def _newer_file(tmp_path):
     obj = add_object("cube", CUBE_V, CUBE_F)
     bpy.ops.gamer.boundary_add()
-    boundary_ops.write_face_markers(obj, np.array([1] * 6 + [0] * 6, dtype=np.int32))
+    markers.write_face_markers(obj, np.array([1] * 6 + [0] * 6, dtype=np.int32))
     obj.gamer.schema_version = metadata.SCHEMA_VERSION + 1
     bpy.context.scene.gamer.schema_version = metadata.SCHEMA_VERSION + 1
     bpy.context.scene.gamer["future_setting"] = 42          # data this add-on does not know
@@ -182,7 +182,7 @@ def test_colour_edit_in_a_newer_file_writes_nothing(tmp_path):
     obj = bpy.data.objects["cube"]
 
     def colours():
-        attr = obj.data.color_attributes[boundary_ops.COLOR_ATTRIBUTE]
+        attr = obj.data.color_attributes[markers.COLOR_ATTRIBUTE]
         c = np.empty(len(obj.data.loops) * 4, dtype=np.float32)
         attr.data.foreach_get("color", c)
         return c

@@ -7,7 +7,7 @@ import types
 
 import bpy
 
-from blendgamer import boundary_panel, panel_text, panels, quality_panels
+from blendgamer import domain_panel, panel_text, panels, quality_panels
 from meshes import CUBE_F, CUBE_V, add_object
 
 NUMBER_NAME_MAX = 18          # + a value of about 4 characters
@@ -87,7 +87,7 @@ def test_domain_rows_give_the_name_the_whole_row():
     for obj, expected in ((box, [("Enclosing Box", 'MESH_DATA'), ("2", 'NONE')]),
                           (hole, [("2jho", 'SELECT_SUBTRACT')])):
         log = []
-        boundary_panel.GAMER_UL_domains.draw_item(None, bpy.context, Recorder(log), None, obj,
+        domain_panel.GAMER_UL_domains.draw_item(None, bpy.context, Recorder(log), None, obj,
                                                    0, None, "", 0)
         drawn = [(k.get("text"), k.get("icon", 'NONE')) for name, a, k in log if name == "label"]
         assert drawn == expected
