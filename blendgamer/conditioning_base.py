@@ -110,10 +110,7 @@ class _MeshOperator(BackgroundOperator):
         except _pygamer.PygamerUnavailable as exc:
             return self._fail(str(exc))
         try:
-            arrays = mesh_io.read_mesh(obj)
-            if len(arrays.faces) == 0:
-                raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
+            arrays, mesh = mesh_io.read_surface(obj, pygamer)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
             return self._fail(str(exc))
         mask = arrays.vertex_selection.copy() if obj.mode == 'EDIT' else None
@@ -139,16 +136,10 @@ class _MeshOperator(BackgroundOperator):
         V, F, M = mesh.vertices, mesh.faces, mesh.markers
         self._vertices_after = len(V)
         obj = context.scene.objects[self._object_name]
-        edit = obj.mode == 'EDIT'
-        if edit:
-            bpy.ops.object.mode_set(mode='OBJECT')
-        try:
+        with mesh_io.object_mode(obj) as edit:
             mesh_io.write_mesh(obj, V, F, M)
             if edit and select is not None:
                 select_vertices(context, obj, select)
-        finally:
-            if edit:
-                bpy.ops.object.mode_set(mode='EDIT')
         metadata.stamp(obj)
         if self.verbose:  # the details first, so the status bar ends on the summary
             for line in self.details(stats):

@@ -124,12 +124,8 @@ class GAMER_OT_add_enclosing_domain(Operator):
         except _pygamer.PygamerUnavailable as exc:
             return self._fail(str(exc))
         try:
-            surfaces = []
-            for obj in objects:
-                arrays = mesh_io.read_mesh(obj, world=True)
-                if not len(arrays.faces):
-                    raise mesh_io.MeshIOError(f"object '{obj.name}' has no faces")
-                surfaces.append((arrays.vertices, arrays.faces))
+            surfaces = [(a.vertices, a.faces) for a in
+                        (mesh_io.read_triangles(obj, world=True) for obj in objects)]
             if self.auto_marker:
                 marker = max([v for v in used_markers(objects) if v > 0], default=0) + 1
             else:

@@ -11,12 +11,17 @@ markers (m,) int32, masks (n,) / (m,) bool.
   a MeshIOError when triangulate=False.
 * Face markers are the INT attribute MARKER_ATTRIBUTE on the FACE domain (0 = unmarked); every
   triangle of a triangulated polygon takes its polygon's marker.
+* read_surface() is what an operator reads (a pygamer SurfaceMesh and the arrays it came from),
+  and writes go inside `with object_mode(obj):` (foreach_set data does not reach an edit mesh).
 * write_mesh() into the same datablock keeps the user's other attributes (UVs, colours, creases,
   custom layers) when the topology is unchanged: only positions (and markers) are written.
   Otherwise the geometry is rebuilt, which drops the other attributes.
 """
+import contextlib
 from dataclasses import dataclass
 
+import bmesh
+import bpy
 import numpy as np
 
 from . import compat
@@ -124,7 +129,6 @@ def read_markers(me):
     if me.is_editmode:
         # In Edit Mode the attribute arrays read as empty (even after update_from_editmode):
         # the values live in the edit mesh.
-        import bmesh
         bm = bmesh.from_edit_mesh(me)
         layer = bm.faces.layers.int.get(MARKER_ATTRIBUTE)
         if layer is None:
@@ -177,6 +181,37 @@ def read_mesh(obj, *, world=False, triangulate=True):
         n_triangulated=n_big,
         world=bool(world),
     )
+
+
+def read_triangles(obj, *, world=False, triangulate=True):
+    """read_mesh, with a MeshIOError naming the object when it has no faces (every GAMer tool
+    needs triangles)."""
+    arrays = read_mesh(obj, world=world, triangulate=triangulate)
+    if len(arrays.faces) == 0:
+        raise MeshIOError(f"object '{obj.name}' has no faces ({len(arrays.vertices)} vertices); "
+                          "the GAMer tools work on triangles")
+    return arrays
+
+
+def read_surface(obj, pygamer, *, world=False, triangulate=True):
+    """The object's triangles as (MeshArrays, pygamer.SurfaceMesh with the face markers)."""
+    arrays = read_triangles(obj, world=world, triangulate=triangulate)
+    return arrays, pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
+
+
+@contextlib.contextmanager
+def object_mode(obj):
+    """Object Mode for the block, and back to Edit Mode after it if obj (the active object) was in
+    it: writes through foreach_set reach the mesh datablock, not an edit mesh. Yields whether obj
+    was in Edit Mode."""
+    edit = obj.mode == 'EDIT'
+    if edit:
+        bpy.ops.object.mode_set(mode='OBJECT')
+    try:
+        yield edit
+    finally:
+        if edit:
+            bpy.ops.object.mode_set(mode='EDIT')
 
 
 def _check_arrays(obj, vertices, faces, markers):
@@ -282,6 +317,31 @@ def color_attribute(mesh, name, data_type, domain):
     return attr
 
 
+def write_point_values(obj, name, values):
+    """values (n,) as the FLOAT attribute `name` on the POINT domain, made (or replaced, when one of
+    another type or domain has the name) as needed. Object Mode."""
+    me = _mesh_of(obj)
+    attr = me.attributes.get(name)
+    if attr is not None and (attr.domain != 'POINT' or attr.data_type != 'FLOAT'):
+        me.attributes.remove(attr)
+        attr = None
+    if attr is None:
+        attr = me.attributes.new(name, 'FLOAT', 'POINT')
+    attr.data.foreach_set("value", np.ascontiguousarray(values, dtype=np.float32))
+    me.update()
+
+
+def show_point_colors(obj, name, rgba):
+    """rgba (n,4) as the FLOAT_COLOR POINT attribute `name`, made the active colour attribute (what
+    Solid shading with Attribute colour shows). Object Mode."""
+    me = _mesh_of(obj)
+    col = color_attribute(me, name, 'FLOAT_COLOR', 'POINT')
+    col.data.foreach_set("color", np.ascontiguousarray(rgba, dtype=np.float32).ravel())
+    if hasattr(me.color_attributes, "active_color"):
+        me.color_attributes.active_color = col
+    me.update()
+
+
 def edge_vertices(obj):
     """Blender edges as vertex pairs, (k,2) int32."""
     me = _mesh_of(obj)
@@ -337,7 +397,6 @@ def write_selection(obj, vertex_mask=None, edge_mask=None, face_mask=None):
 def new_object(name, vertices, faces, markers=None, *, collection=None):
     """Creates a mesh object from arrays (local coordinates = the given ones), links it into
     collection (default: the scene's master collection) and returns it."""
-    import bpy
     me = bpy.data.meshes.new(name)
     obj = bpy.data.objects.new(name, me)
     (collection or bpy.context.scene.collection).objects.link(obj)

@@ -11,7 +11,7 @@ import numpy as np
 from bpy.props import EnumProperty, IntProperty
 from bpy.types import Operator
 
-from . import _pygamer, colormap, mesh_io
+from . import _pygamer, colormap, histogram_image, mesh_io
 from .findings import select_finding
 from .quality_props import CHECK_ITEMS, SIGNED
 
@@ -21,14 +21,6 @@ def _load(op):
     except _pygamer.PygamerUnavailable as exc:
         op.report({'ERROR'}, str(exc))
         return None
-
-
-def _mesh(op, obj, pygamer):
-    arrays = mesh_io.read_mesh(obj, triangulate=True)
-    if len(arrays.faces) == 0:
-        raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-    mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
-    return arrays, mesh
 
 
 def _add(findings, check, label, domain, indices):
@@ -107,7 +99,7 @@ class GAMER_OT_quality_check(Operator):
         if pygamer is None:
             return {'CANCELLED'}
         try:
-            arrays, mesh = _mesh(self, obj, pygamer)
+            arrays, mesh = mesh_io.read_surface(obj, pygamer)
             summary = run_checks(obj, arrays, mesh, pygamer, context.scene.gamer_quality, self.check)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
             self.report({'ERROR'}, f"Quality check: {exc}")
@@ -164,7 +156,7 @@ class GAMER_OT_mesh_report(Operator):
         if settings.report_path.startswith("//") and not bpy.data.filepath:
             stem = os.path.join(tempfile.gettempdir(), os.path.basename(settings.report_path[2:]) or "gamer_report")
         try:
-            _, mesh = _mesh(self, obj, pygamer)
+            _, mesh = mesh_io.read_surface(obj, pygamer)
             r = pygamer.report(mesh, quality={"min_angle_deg": settings.min_angle,
                                               "max_angle_deg": settings.max_angle,
                                               "wagon_wheel_valence": settings.wagon_wheel_valence,
@@ -198,66 +190,35 @@ class GAMER_OT_curvature(Operator):
         pygamer = _load(self)
         if pygamer is None:
             return {'CANCELLED'}
-        was_edit = obj.mode == 'EDIT'
+        signed = s.curvature_quantity in SIGNED
+        label = f"{s.curvature_quantity} curvature ({s.curvature_method})"
         try:
-            arrays = mesh_io.read_mesh(obj, world=True, triangulate=True)
-            if len(arrays.faces) == 0:
-                raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces)
+            _arrays, mesh = mesh_io.read_surface(obj, pygamer, world=True)
             c = pygamer.curvature(mesh, method=s.curvature_method, smoothing_passes=s.smoothing_passes)
             values = np.asarray(c[s.curvature_quantity], dtype=np.float64)
-            signed = s.curvature_quantity in SIGNED
             lo, hi = colormap.value_range(values, s.range_mode, s.percentile_low, s.percentile_high,
                                           (s.fixed_min, s.fixed_max), signed)
-            rgba = colormap.colors(values, lo, hi, signed)
-            png = os.path.join(tempfile.gettempdir(), f"gamer_histogram_{os.getpid()}.png")
-            pygamer.plot_values_histogram(values, png, label=f"{s.curvature_quantity} curvature ({s.curvature_method})",
-                                          signed=signed)
-            if s.histogram_path:
-                pygamer.plot_values_histogram(values, bpy.path.abspath(s.histogram_path),
-                                              label=f"{s.curvature_quantity} curvature ({s.curvature_method})",
-                                              signed=signed)
+            png = histogram_image.plot(pygamer, values, label, signed, s.histogram_path)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError, OSError) as exc:
             self.report({'ERROR'}, f"Curvature: {exc}")
             return {'CANCELLED'}
-        if was_edit:
-            bpy.ops.object.mode_set(mode='OBJECT')
-        try:
-            me = obj.data
-            name = f"gamer_{s.curvature_method}_{s.curvature_quantity}"
-            attr = me.attributes.get(name)
-            if attr is not None and (attr.domain != 'POINT' or attr.data_type != 'FLOAT'):
-                me.attributes.remove(attr)
-                attr = None
-            if attr is None:
-                attr = me.attributes.new(name, 'FLOAT', 'POINT')
-            attr.data.foreach_set("value", values.astype(np.float32))
-            col = mesh_io.color_attribute(me, "gamer_curvature_color", 'FLOAT_COLOR', 'POINT')
-            col.data.foreach_set("color", rgba.ravel())
-            if hasattr(me.color_attributes, "active_color"):
-                me.color_attributes.active_color = col
-            me.update()
-        finally:
-            if was_edit:
-                bpy.ops.object.mode_set(mode='EDIT')
-        img = bpy.data.images.get("GAMer Curvature Histogram")
-        if img is not None:
-            bpy.data.images.remove(img)
-        img = bpy.data.images.load(png, check_existing=False)
-        img.name = "GAMer Curvature Histogram"
-        img.pack()
-        os.remove(png)
-        for window in context.window_manager.windows:
-            for area in window.screen.areas:
-                if area.type == 'IMAGE_EDITOR':
-                    area.spaces.active.image = img
-                elif area.type == 'VIEW_3D':
-                    shading = area.spaces.active.shading
-                    if shading.type == 'SOLID':
-                        shading.color_type = 'VERTEX'
+        name = f"gamer_{s.curvature_method}_{s.curvature_quantity}"
+        with mesh_io.object_mode(obj):
+            mesh_io.write_point_values(obj, name, values)
+            mesh_io.show_point_colors(obj, "gamer_curvature_color",
+                                      colormap.colors(values, lo, hi, signed))
+        img = histogram_image.show(context, png, "GAMer Curvature Histogram")
+        _solid_views_show_attribute_colors(context)
         self.report({'INFO'}, f"{name}: {values.min():.4g} .. {values.max():.4g}, colours over "
                               f"[{lo:.4g}, {hi:.4g}]; histogram image '{img.name}'")
         return {'FINISHED'}
+
+
+def _solid_views_show_attribute_colors(context):
+    for window in context.window_manager.windows:
+        for area in window.screen.areas:
+            if area.type == 'VIEW_3D' and area.spaces.active.shading.type == 'SOLID':
+                area.spaces.active.shading.color_type = 'VERTEX'   # "Attribute"
 
 
 _classes = (GAMER_OT_quality_check, GAMER_OT_select_finding, GAMER_OT_mesh_report, GAMER_OT_curvature)

@@ -127,11 +127,7 @@ class GAMER_OT_check_topology(Operator):
         except _pygamer.PygamerUnavailable as exc:
             return self._fail(obj, str(exc))
         try:
-            arrays = mesh_io.read_mesh(obj, triangulate=self.ngon_handling == 'TRIANGULATE')
-            if len(arrays.faces) == 0:
-                raise mesh_io.MeshIOError(
-                    f"mesh '{obj.data.name}' has no faces ({len(arrays.vertices)} vertices); "
-                    "Check Topology needs triangles")
+            arrays = mesh_io.read_triangles(obj, triangulate=self.ngon_handling == 'TRIANGULATE')
             mesh, build = pygamer.SurfaceMesh.from_arrays(
                 arrays.vertices, arrays.faces, arrays.markers, return_report=True)
             topo = mesh.topology()
@@ -147,12 +143,9 @@ class GAMER_OT_check_topology(Operator):
             # flushes the selection according to the mode.
             only_vertices = not emask.any()
             context.tool_settings.mesh_select_mode = (only_vertices, not only_vertices, False)
-            bpy.ops.object.mode_set(mode='OBJECT')
-            try:
+            with mesh_io.object_mode(obj):
                 mesh_io.write_selection(obj, vmask, emask,
                                         np.zeros(len(obj.data.polygons), dtype=bool))
-            finally:
-                bpy.ops.object.mode_set(mode='EDIT')
 
         _store(obj.gamer.topology, obj.data.name, topo, arrays.n_triangulated, duplicates)
         self.report({'INFO'}, summary_text(obj.name, topo, arrays.n_triangulated, duplicates))
