@@ -90,7 +90,8 @@ INSTANTIATE_TEST_SUITE_P(CellMeshes, Pipeline,
                                            Case{"cell_meshes/spines/mushroom_spine.stl", true},
                                            Case{"cell_meshes/spines/mushroom_spine_apparatus.stl", true},
                                            Case{"cell_meshes/cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj", true},
-                                           Case{"cell_meshes/cru_ttubule/single-TT.off", true}));
+                                           Case{"cell_meshes/cru_ttubule/single-TT.off", true}),
+                         gamer::testing::FileTestName());
 
 }  // namespace
 }  // namespace gamer

@@ -104,12 +104,7 @@ const Entry kTable[] = {
 
 class Corpus : public ::testing::TestWithParam<Entry> {};
 
-std::string param_name(const ::testing::TestParamInfo<Entry>& info) {
-  std::string s = std::filesystem::path(info.param.path).filename().string();
-  for (char& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return s;
-}
+void PrintTo(const Entry& e, std::ostream* os) { *os << e.path; }
 
 TEST_P(Corpus, CountsMatchReadme) {
   const Entry& e = GetParam();
@@ -157,7 +152,7 @@ Vec3 to_float_precision(const Vec3& p) {
 TEST_P(Corpus, RoundTripEveryFormat) {
   const Entry& e = GetParam();
   const SurfaceArrays m0 = read_surface(data_dir() + "/" + e.path);
-  const std::string base = temp_path(param_name({GetParam(), 0}));
+  const std::string base = temp_path(gamer::testing::file_test_name(e.path));
   struct Case {
     const char* ext;
     bool binary;
@@ -189,7 +184,7 @@ TEST_P(Corpus, RoundTripEveryFormat) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedData, Corpus, ::testing::ValuesIn(kTable), param_name);
+INSTANTIATE_TEST_SUITE_P(SharedData, Corpus, ::testing::ValuesIn(kTable), gamer::testing::FileTestName());
 
 // Files that must fail, with the documented error.
 TEST(CorpusErrors, MeshhealA003HealedIsAnErrorText) {

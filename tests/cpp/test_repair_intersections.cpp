@@ -274,7 +274,8 @@ TEST(RepairD001, CuttingOnlyTheIntersectionsThePipelineMakesNoNewOne) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CellMeshes, RepairReal,
-                         ::testing::Values(Case{"cell_meshes/d001_dendrite.obj"}, Case{"cell_meshes/bouton_1_scholl.obj"}));
+                         ::testing::Values(Case{"cell_meshes/d001_dendrite.obj"}, Case{"cell_meshes/bouton_1_scholl.obj"}),
+                         gamer::testing::FileTestName());
 
 // ------------------------------------------------------------------ errors, mesh unchanged
 

@@ -53,7 +53,8 @@ INSTANTIATE_TEST_SUITE_P(CellMeshes, RealMesh,
                          ::testing::Values("cru_ttubule/single-TT.off", "cru_ttubule/complex-myocardial-surfacemesh.off",
                                            "cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj", "d001_dendrite.obj",
                                            "spines/mushroom_spine.stl", "spines/mushroom_spine_apparatus.stl",
-                                           "bouton_1_scholl.obj"));
+                                           "bouton_1_scholl.obj"),
+                         gamer::testing::FileTestName());
 
 TEST(SmoothReal, KeepVolumeKeepsTheVolumeOfTheCellMeshesCloser) {
   // Measured on these meshes: the volume change of smoothing (10 iterations) with keep_volume is
