@@ -14,7 +14,6 @@ operators run modal (background_job: worker thread, progress in the status bar, 
 cancels); from scripts and the redo panel synchronously. On any failure or cancellation the mesh
 is left exactly as it was: nothing is written before pygamer succeeded.
 """
-import bpy
 import numpy as np
 from bpy.props import BoolProperty
 

@@ -6,7 +6,7 @@ import pytest
 
 from blendgamer import markers, mesh_io
 from blendgamer.markers import UNLISTED_COLOR, UNMARKED_COLOR
-from meshes import CUBE_F, CUBE_V, add_object, grid
+from helpers import CUBE_F, CUBE_V, add_object, grid
 
 MARKER = mesh_io.MARKER_ATTRIBUTE
 

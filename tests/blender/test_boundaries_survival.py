@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer, markers, mesh_io
-from meshes import CUBE_F, CUBE_V, add_object
+from helpers import CUBE_F, CUBE_V, add_object
 
 pygamer = _pygamer.load()
 CUBE_MARKERS = np.array([5, 5, 7, 7, 0, 0, 9, 9, 0, 0, 0, 0], dtype=np.int32)

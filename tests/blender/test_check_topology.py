@@ -8,7 +8,7 @@ import pytest
 
 from blendgamer import _pygamer, mesh_io
 from blendgamer.topology_ops import GAMER_OT_check_topology
-from meshes import CUBE_F, CUBE_V, add_object, grid, snapshot, two_cubes_sharing_a_vertex
+from helpers import CUBE_F, CUBE_V, add_object, grid, snapshot, two_cubes_sharing_a_vertex
 
 pygamer = _pygamer.load()
 

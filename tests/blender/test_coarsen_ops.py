@@ -3,137 +3,22 @@ Object Mode (whole mesh) and Edit Mode (selection), carry markers, select what t
 and leave the mesh exactly as it was on failure."""
 import os
 import sys
-import types
 
 import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, background_job, mesh_io
+from blendgamer import _pygamer, mesh_io
 from blendgamer.coarsen_ops import GAMER_OT_coarsen_dense, GAMER_OT_coarsen_flat, GAMER_OT_fill_holes
-from meshes import add_object, grid, snapshot
-from test_domains import FakeLayout
+from helpers import (add_object, default, drawn_redo_panel, expect_cancelled_at_second_progress,
+                     expect_same, grid, icosphere, info_lines, library_result, rna, set_selection,
+                     snapshot, sphere_object)
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                 "python"))
 from needle_meshes import needle_sphere  # noqa: E402
 
 pygamer = _pygamer.load()
-
-
-def rna(cls):
-    return getattr(bpy.ops.gamer, cls.bl_idname.split(".")[1]).get_rna_type()
-
-
-def default(cls, name):
-    return rna(cls).properties[name].default
-
-
-def drawn_redo_panel(cls, show_advanced):
-    """The properties cls.draw lays out, in order, with every property at its default; and the
-    layout log (rows' enabled flags among it)."""
-    log = []
-    values = {p.identifier: p.default for p in rna(cls).properties if p.identifier != "rna_type"}
-    values.update(show_advanced=show_advanced)
-    op = types.SimpleNamespace(layout=FakeLayout(log), main_options=cls.main_options,
-                               advanced_options=cls.advanced_options, active_when=cls.active_when,
-                               **values)
-    cls.draw(op, bpy.context)
-    return [c[1][1] for c in log if c[0] == "prop"], log
-
-
-def icosphere(level):
-    t = (1 + 5 ** 0.5) / 2
-    V = [np.array(v, float) / np.linalg.norm(v) for v in
-         [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
-          (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]]
-    F = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
-         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11),
-         (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-    for _ in range(level):
-        mid, F2 = {}, []
-
-        def m(a, b):
-            k = (min(a, b), max(a, b))
-            if k not in mid:
-                p = V[a] + V[b]
-                V.append(p / np.linalg.norm(p))
-                mid[k] = len(V) - 1
-            return mid[k]
-        for a, b, c in F:
-            ab, bc, ca = m(a, b), m(b, c), m(c, a)
-            F2 += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
-        F = F2
-    return np.array(V), np.array(F)
-
-
-def sphere_object(level=3, markers=True):
-    V, F = icosphere(level)
-    obj = add_object("sphere", V, F)
-    if markers:
-        z = V[F].mean(axis=1)[:, 2]
-        mesh_io.write_mesh(obj, mesh_io.read_mesh(obj).vertices, F, np.where(z > 0.2, 7, 3))
-    return obj
-
-
-def set_selection(obj, sel):
-    """Selects exactly these vertices (and the edges and faces between them)."""
-    me = obj.data
-    ev = mesh_io.edge_vertices(obj)
-    loops = np.empty(len(me.loops), dtype=np.int32)
-    me.loops.foreach_get("vertex_index", loops)
-    bpy.context.tool_settings.mesh_select_mode = (True, False, False)
-    mesh_io.write_selection(obj, sel, sel[ev].all(axis=1), sel[loops].reshape(-1, 3).all(axis=1))
-
-
-def library_result(obj, call, use_selection=False, **kw):
-    """What pygamer gives for the object's current arrays (the reference for the operator)."""
-    a = mesh_io.read_mesh(obj)
-    mesh = pygamer.SurfaceMesh.from_arrays(a.vertices, a.faces, a.markers)
-    mask = a.vertex_selection.copy() if use_selection else None
-    if mask is not None:
-        kw["mask"] = mask
-    stats = call(mesh, **kw)
-    return mesh.vertices, mesh.faces, mesh.markers, stats
-
-
-def expect_same(obj, V, F, M):
-    a = mesh_io.read_mesh(obj)
-    assert np.array_equal(a.faces, F)
-    assert np.array_equal(a.markers, M)
-    assert np.allclose(a.vertices, V, atol=1e-6)  # Blender stores float32
-
-
-def info_lines(capfd):
-    """The INFO reports an operator call printed (Blender writes them to stdout as 'Info: ...')."""
-    return [line[len("Info: "):] for line in capfd.readouterr().out.splitlines() if line.startswith("Info: ")]
-
-
-def cancel_at_second_progress(monkeypatch):
-    """Makes every background_job.Job cancel at its second progress report (as Esc would);
-    returns the list of fractions reported."""
-    calls = []
-    progress = background_job.Job.progress
-
-    def cancel(self, fraction, message):
-        calls.append(fraction)
-        self.cancel = len(calls) >= 2
-        return progress(self, fraction, message)
-    monkeypatch.setattr(background_job.Job, "progress", cancel)
-    return calls
-
-
-def expect_cancelled_at_second_progress(monkeypatch, capfd, obj, op, **kw):
-    """Runs gamer.<op> on obj, cancelled at the second progress report: CANCELLED, a WARNING, and
-    the mesh exactly as before."""
-    before = snapshot(obj)
-    calls = cancel_at_second_progress(monkeypatch)
-    capfd.readouterr()
-    assert getattr(bpy.ops.gamer, op)(**kw) == {'CANCELLED'}
-    label = getattr(bpy.ops.gamer, op).get_rna_type().name
-    assert f"Warning: {label}: cancelled, mesh unchanged" in capfd.readouterr().out.splitlines()
-    assert len(calls) == 2
-    assert snapshot(obj) == before
 
 
 def test_operators_support_undo_and_redo():

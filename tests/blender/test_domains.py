@@ -6,7 +6,7 @@ import pytest
 
 from blendgamer import domain_panel, panels
 from blendgamer.domain_props import DEFAULT_VOLUME_CONSTRAINT, domain_settings, scene_domains
-from meshes import CUBE_F, CUBE_V, add_object
+from helpers import CUBE_F, CUBE_V, LayoutRecorder, add_object
 
 
 def select_only(*objs):
@@ -101,27 +101,6 @@ def test_domain_list_filter_shows_only_domains_of_the_scene():
     assert shown == ["a"] and order == []
 
 
-class FakeLayout:
-    """Records the layout calls of a panel's draw(); prop() checks that the property exists."""
-    def __init__(self, log):
-        self.__dict__["log"] = log
-
-    def __getattr__(self, name):
-        def call(*args, **kwargs):
-            self.log.append((name, args, kwargs))
-            if name == "prop":
-                assert hasattr(args[0], args[1]), args[1]
-            if name == "template_list":
-                assert hasattr(args[2], args[3]) and hasattr(args[4], args[5])
-            if name == "operator":
-                assert hasattr(bpy.ops.gamer, args[0].split(".")[1]), args[0]
-            return FakeLayout(self.log)
-        return call
-
-    def __setattr__(self, name, value):
-        self.log.append(("set", name, value))
-
-
 @pytest.mark.parametrize("mode", ['OBJECT', 'EDIT'])
 def test_panels_draw_every_row_with_existing_properties_and_operators(mode):
     a = add_object("a", CUBE_V, CUBE_F)
@@ -131,7 +110,7 @@ def test_panels_draw_every_row_with_existing_properties_and_operators(mode):
     bpy.ops.object.mode_set(mode=mode)
     for cls in (panels.GAMER_PT_boundary_marking, panels.GAMER_PT_tetrahedralization):
         log = []
-        cls.draw(types.SimpleNamespace(layout=FakeLayout(log)), bpy.context)
+        cls.draw(types.SimpleNamespace(layout=LayoutRecorder(log)), bpy.context)
         ops = {c[1][0] for c in log if c[0] == "operator"}
         if cls is panels.GAMER_PT_boundary_marking:
             assert {"gamer.boundary_add", "gamer.boundary_remove", "gamer.boundary_remove_all",

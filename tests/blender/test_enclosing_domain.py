@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer, mesh_io
-from import_checks import check_closed_oriented, np_markers, scene_snapshot
+from helpers import check_closed_oriented, np_markers, scene_snapshot
 
 
 def _ball_object(name, location, marker=0, radius=4):

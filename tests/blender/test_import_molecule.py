@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer, import_ops, typed_values
-from import_checks import check_closed_oriented, scene_snapshot
+from helpers import check_closed_oriented, scene_snapshot
 
 
 def _pdb(data_dir):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer, markers
-from import_checks import check_closed_oriented, np_markers, scene_snapshot
+from helpers import check_closed_oriented, np_markers, scene_snapshot
 
 
 def _import(path, **options):

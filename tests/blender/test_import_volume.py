@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer
-from import_checks import check_closed_oriented, np_markers, scene_snapshot
+from helpers import check_closed_oriented, np_markers, scene_snapshot
 
 STACK = "123002002001.tif"       # 115 x 157 x 33, 8-bit ImageJ stack
 

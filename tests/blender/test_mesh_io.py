@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from blendgamer import mesh_io
-from meshes import CUBE_F, CUBE_V, add_object, grid, signed_volume
+from helpers import CUBE_F, CUBE_V, add_object, grid, signed_volume
 
 
 def random_mesh(seed=1, n=50):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer, colormap
-from meshes import CUBE_F, CUBE_V, add_object, snapshot, two_cubes_sharing_a_vertex
+from helpers import CUBE_F, CUBE_V, add_object, snapshot, two_cubes_sharing_a_vertex
 
 pygamer = _pygamer.load()
 

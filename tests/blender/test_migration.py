@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from blendgamer import markers, metadata, migrate_blendgamer2, mesh_io, properties
-from meshes import CUBE_F, CUBE_V, add_object
+from helpers import CUBE_F, CUBE_V, add_object
 
 FIXTURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fixtures")
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from blendgamer import metadata, migrate_blendgamer2, mesh_io
-from meshes import CUBE_F, CUBE_V, add_object
+from helpers import CUBE_F, CUBE_V, add_object
 
 REF = "reference/blendgamer"
 

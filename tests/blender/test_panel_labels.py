@@ -8,26 +8,10 @@ import types
 import bpy
 
 from blendgamer import domain_panel, panel_text, panels, quality_panels
-from meshes import CUBE_F, CUBE_V, add_object
+from helpers import CUBE_F, CUBE_V, LayoutRecorder, add_object
 
 NUMBER_NAME_MAX = 18          # + a value of about 4 characters
 INLINE_NAME_MAX = 7           # "N-gons" fits beside its drop-down; "Method" did not always
-
-
-class Recorder:
-    """Records label() and prop() calls of a draw() (every sub-layout records into the same list)."""
-
-    def __init__(self, log):
-        self.__dict__["log"] = log
-
-    def __getattr__(self, name):
-        def call(*args, **kwargs):
-            self.log.append((name, args, kwargs))
-            return Recorder(self.log)
-        return call
-
-    def __setattr__(self, name, value):
-        pass
 
 
 def _context(width):
@@ -44,7 +28,7 @@ def _shown_name(data, prop, kwargs):
 
 def _draw_everything(log):
     for cls in panels._classes + quality_panels._classes[1:]:
-        cls.draw(types.SimpleNamespace(layout=Recorder(log)), bpy.context)
+        cls.draw(types.SimpleNamespace(layout=LayoutRecorder(log)), bpy.context)
 
 
 def test_every_field_name_fits_the_default_sidebar():
@@ -87,7 +71,7 @@ def test_domain_rows_give_the_name_the_whole_row():
     for obj, expected in ((box, [("Enclosing Box", 'MESH_DATA'), ("2", 'NONE')]),
                           (hole, [("2jho", 'SELECT_SUBTRACT')])):
         log = []
-        domain_panel.GAMER_UL_domains.draw_item(None, bpy.context, Recorder(log), None, obj,
+        domain_panel.GAMER_UL_domains.draw_item(None, bpy.context, LayoutRecorder(log), None, obj,
                                                    0, None, "", 0)
         drawn = [(k.get("text"), k.get("icon", 'NONE')) for name, a, k in log if name == "label"]
         assert drawn == expected
@@ -99,7 +83,7 @@ def test_wrapped_labels_break_at_the_region_width_and_keep_every_word():
     for width in (200, 400):
         log = []
         context = _context(width)
-        panel_text.wrapped_labels(Recorder(log), context, text, 'CHECKMARK')
+        panel_text.wrapped_labels(LayoutRecorder(log), context, text, 'CHECKMARK')
         lines = [(k["text"], k["icon"]) for name, a, k in log if name == "label"]
         # 200 px: the default sidebar, where 22 characters fit on the screenshots.
         assert all(len(t) <= (22 if width == 200 else 50) for t, _ in lines)
@@ -112,7 +96,7 @@ def test_wrapped_labels_break_at_the_region_width_and_keep_every_word():
 
 def test_labelled_prop_puts_the_name_on_a_row_of_its_own():
     log = []
-    panel_text.labelled_prop(Recorder(log), bpy.context.scene.gamer_quality, "curvature_method",
+    panel_text.labelled_prop(LayoutRecorder(log), bpy.context.scene.gamer_quality, "curvature_method",
                              "Method:")
     calls = [(name, k.get("text")) for name, a, k in log if name in ("label", "prop")]
     assert calls == [("label", "Method:"), ("prop", "")]

@@ -11,9 +11,8 @@ import pytest
 
 from blendgamer import _pygamer, mesh_io, panels
 from blendgamer.repair_ops import GAMER_OT_repair_self_intersections
-from meshes import add_object, snapshot
-from test_coarsen_ops import expect_cancelled_at_second_progress, expect_same, icosphere, info_lines, library_result
-from test_panel_labels import Recorder
+from helpers import (LayoutRecorder, add_object, expect_cancelled_at_second_progress, expect_same,
+                     icosphere, info_lines, library_result, snapshot)
 
 pygamer = _pygamer.load()
 
@@ -113,7 +112,7 @@ def test_cancel_leaves_the_mesh_untouched(monkeypatch, capfd):
 
 def test_the_conditioning_panel_shows_the_operator():
     log = []
-    panels.GAMER_PT_surface_conditioning.draw(types.SimpleNamespace(layout=Recorder(log)), bpy.context)
+    panels.GAMER_PT_surface_conditioning.draw(types.SimpleNamespace(layout=LayoutRecorder(log)), bpy.context)
     assert ("operator", ("gamer.repair_self_intersections",)) in [(n, a) for n, a, k in log]
 
 

@@ -7,9 +7,9 @@ import pytest
 
 from blendgamer import _pygamer, mesh_io
 from blendgamer.smooth_ops import GAMER_OT_normal_smooth, GAMER_OT_refine, GAMER_OT_smooth_surface
-from meshes import add_object, signed_volume, snapshot
-from test_coarsen_ops import (default, drawn_redo_panel, expect_cancelled_at_second_progress, expect_same,
-                              info_lines, library_result, rna, set_selection, sphere_object)
+from helpers import (add_object, default, drawn_redo_panel, expect_cancelled_at_second_progress,
+                     expect_same, info_lines, library_result, rna, set_selection, signed_volume,
+                     snapshot, sphere_object)
 
 pygamer = _pygamer.load()
 OPERATORS = (GAMER_OT_smooth_surface, GAMER_OT_normal_smooth, GAMER_OT_refine)

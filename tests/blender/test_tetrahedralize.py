@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from blendgamer import _pygamer, mesh_io, tet_ops
-from meshes import snapshot
+from helpers import LayoutRecorder, snapshot
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                 "python"))
@@ -309,12 +309,11 @@ def test_ttubule_reference_file(data_dir, tmp_path):
 def test_panel_draws_every_setting_format_and_the_status(tmp_path, error):
     import types
     from blendgamer import panels, tet_props
-    from test_domains import FakeLayout
     nested_scene(tmp_path)
     tet = bpy.context.scene.gamer.tet
     tet.status, tet.status_error = "domain 1 ('Sphere') is self-intersecting: faces 1 and 2", error
     log = []
-    panels.GAMER_PT_tetrahedralization.draw(types.SimpleNamespace(layout=FakeLayout(log)),
+    panels.GAMER_PT_tetrahedralization.draw(types.SimpleNamespace(layout=LayoutRecorder(log)),
                                             bpy.context)
     props = {c[1][1] for c in log if c[0] == "prop" and c[1][0] == tet}
     assert {p for p, _, _ in tet_props.FORMATS} <= props

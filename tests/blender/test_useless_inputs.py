@@ -9,8 +9,7 @@ import numpy as np
 import pytest
 
 from blendgamer import mesh_io, tet_ops
-from import_checks import scene_snapshot
-from meshes import CUBE_F, CUBE_V, snapshot
+from helpers import CUBE_F, CUBE_V, scene_snapshot, snapshot
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                 "python"))

@@ -1,7 +1,7 @@
 """Esc in a real Blender window: the conditioning operators and Tetrahedralize run modal from a
 button (INVOKE_DEFAULT) and a real Escape key press (xdotool, XTEST) cancels them.
 
-Each test starts tests/blender/live_window.py in Blender under xvfb-run; the script asserts
+Each test starts tools/blender/live_window.py in Blender under xvfb-run; the script asserts
 nothing itself but writes what it saw (operator results, sha256 of the mesh before and after,
 objects, status line) to a JSON file that these tests check. Expected values are independent of
 the code under test: "unchanged" is the digest taken before the run, "equal to pygamer" is
@@ -18,7 +18,7 @@ import pytest
 import blender_under_test
 
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
-SCRIPT = SOURCE / "tests" / "blender" / "live_window.py"
+SCRIPT = SOURCE / "tools" / "blender" / "live_window.py"
 TOOLS = {"blender": blender_under_test.BLENDER,
          **{name: shutil.which(name) for name in ("xvfb-run", "xdotool")}}
 pytestmark = [pytest.mark.blender,

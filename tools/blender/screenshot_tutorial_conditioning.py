@@ -7,7 +7,7 @@ At the end it prints the numbers as the rows of the guide's tables ("TABLE ..." 
     xvfb-run -a -s "-screen 0 1280x1080x24" blender --factory-startup --enable-event-simulate \
         -P screenshot_tutorial_conditioning.py -- OUT_DIR d001_dendrite.obj
 
-(`tests/blender/make_tutorial_screenshots.sh conditioning` does this.) The mesh is the serial-section EM
+(`tools/blender/make_tutorial_screenshots.sh conditioning` does this.) The mesh is the serial-section EM
 dendrite d001 (shared/data/cell_meshes, µm); the close-up is one spine: the vertex farthest from
 the dendrite's long axis, looked at from the side.
 """

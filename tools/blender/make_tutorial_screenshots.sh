@@ -1,11 +1,11 @@
 #!/bin/sh
 # Regenerates the pictures of docs/tutorial-protein.md, docs/tutorial-cell.md and
 # docs/conditioning-guide.md: Blender in a virtual X server (xvfb-run, Debian package xvfb) runs
-# the real operators (tests/blender/screenshot_tutorial_*.py) and saves one screenshot per step
+# the real operators (tools/blender/screenshot_tutorial_*.py) and saves one screenshot per step
 # (the conditioning run also prints the numbers of the guide's tables as "TABLE" lines).
 # Needs a pygamer build on PYTHONPATH (default build/python). On a loaded 2-core machine each
 # tutorial takes several minutes (software OpenGL).
-# Usage: tests/blender/make_tutorial_screenshots.sh [protein|cell|conditioning ...]   (default: all)
+# Usage: tools/blender/make_tutorial_screenshots.sh [protein|cell|conditioning ...]   (default: all)
 set -eu
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 export PYTHONPATH=${PYTHONPATH:-$SRC/build/python} GAMER_SOURCE_DIR=$SRC
@@ -20,5 +20,5 @@ for which in ${*:-protein cell conditioning}; do
   esac
   # shellcheck disable=SC2086
   xvfb-run -a -s "-screen 0 1280x1080x24" blender --factory-startup --enable-event-simulate \
-    -P "$SRC/tests/blender/screenshot_tutorial_$which.py" -- $args | grep -E "SCREENSHOT|TOUR|TABLE|Error|error"
+    -P "$SRC/tools/blender/screenshot_tutorial_$which.py" -- $args | grep -E "SCREENSHOT|TOUR|TABLE|Error|error"
 done

@@ -3,7 +3,7 @@
 Not a test; run in a virtual X server (Debian package xvfb), from the repository root:
 
     PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1400x1000x24" blender --factory-startup \
-        --enable-event-simulate -P tests/blender/screenshot_markers.py -- docs/images/markers-panel.png
+        --enable-event-simulate -P tools/blender/screenshot_markers.py -- docs/images/markers-panel.png
 """
 import os
 import sys

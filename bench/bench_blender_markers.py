@@ -1,6 +1,6 @@
 """Timing of the boundary operators on a large mesh (not a test; run by hand):
 
-  PYTHONPATH=build/python blender -b --factory-startup -P tests/blender/bench_markers.py -- [N]
+  PYTHONPATH=build/python blender -b --factory-startup -P bench/bench_blender_markers.py -- [N]
 
 Builds an N x N grid of quads triangulated (2 N^2 faces; default N = 708: ~1M faces), then times
 assign (Edit Mode), select boundary, select unmarked, colour refresh, marker relabel (Object Mode)
@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
+sys.path.insert(0, os.path.dirname(HERE))
 import blendgamer  # noqa: E402
 from blendgamer import markers  # noqa: E402
 

@@ -3,7 +3,7 @@
 Not a test; run in a virtual X server (Debian package xvfb), from the repository root:
 
     PYTHONPATH=build/python xvfb-run -a -s "-screen 0 1400x1900x24" blender --factory-startup \
-        --enable-event-simulate -P tests/blender/screenshot_tetrahedralization.py -- \
+        --enable-event-simulate -P tools/blender/screenshot_tetrahedralization.py -- \
         /tmp/tet.png
 
 docs/images/tetrahedralization-panel.png is that image cropped to the box (300, 60, 1135, 1320)
