@@ -1,0 +1,73 @@
+"""Where pygamer.batch runs its objects: in this process (workers=0), on an embedded Dask
+LocalCluster, or on any Dask scheduler given by address. Dask does the scheduling and the
+fault tolerance; this module only submits one task per object and collects the rows.
+
+A worker process that dies while meshing an object (a segmentation fault or abort in compiled
+code, or the nanny stopping it at its memory limit) is replaced by its nanny, and the scheduler
+runs the object again on a fresh worker; after `crash_retries` more deaths the object is an error
+row saying so, and the run goes on.
+"""
+import importlib.util
+import logging
+import uuid
+
+from ._batch_object import mesh_object, write_result
+
+
+def run_serial(jobs, on_row):
+    """Mesh the objects one after the other in this process (no isolation: a crash ends the run)."""
+    for job in jobs:
+        on_row(mesh_object(job))
+
+
+def _crash_row(job, error, tries, memory_limit):
+    limit = f" or its memory limit of {memory_limit}" if memory_limit else ""
+    times = f"{tries} times" if tries else "on every try the scheduler allows"
+    row = {"label": job["label"], "name": job["name"], "status": "error", "attempts": tries, **job.get("box", {}),
+           "message": f"the worker process died {times} while meshing this object "
+                      f"(a crash in compiled code, such as a segmentation fault or abort{limit}): "
+                      f"{type(error).__name__}: {error}"}
+    write_result(job["out"], row)
+    return row
+
+
+def local_cluster(workers, memory_limit, crash_retries):
+    """An embedded LocalCluster: `workers` single-threaded worker processes (one object at a time
+    each, OpenMP to one thread so two workers share two cores without oversubscription)."""
+    import dask
+    from distributed import LocalCluster
+    dask.config.set({"distributed.scheduler.allowed-failures": crash_retries})
+    dashboard = ":0" if importlib.util.find_spec("bokeh") else None     # the dashboard needs bokeh
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, memory_limit=memory_limit,
+                        dashboard_address=dashboard, env={"OMP_NUM_THREADS": "1"},
+                        silence_logs=logging.ERROR)
+
+
+def dashboard_link(client):
+    """The dashboard's address, or None when the scheduler runs none."""
+    services = client.scheduler_info().get("services", {})
+    return client.dashboard_link if "dashboard" in services else None
+
+
+def run_dask(jobs, on_row, client, tries=None, memory_limit=None):
+    """Submit one task per object to client's cluster and hand each row to on_row as it finishes.
+    tries / memory_limit (when known: the embedded cluster's) go into the message of a crash row."""
+    from distributed import as_completed
+    from distributed.scheduler import KilledWorker
+    tag = uuid.uuid4().hex[:8]          # keys unique to this run on a shared scheduler
+    futures = {client.submit(mesh_object, job, key=f"gamer-batch-{tag}-{job['name']}", pure=False): job
+               for job in jobs}
+    try:
+        for future in as_completed(futures):
+            job = futures.pop(future)
+            try:
+                row = future.result()
+            except KilledWorker as e:
+                row = _crash_row(job, e, tries, memory_limit)
+            except Exception as e:          # the task could not run (unpicklable, lost): its row says why
+                row = {"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
+                       "message": f"task failed: {type(e).__name__}: {e}"}
+                write_result(job["out"], row)
+            on_row(row)
+    finally:
+        client.cancel(list(futures))

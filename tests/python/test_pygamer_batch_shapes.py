@@ -1,0 +1,95 @@
+"""pygamer.batch on a generated OME-Zarr of shapes with analytic answers (batch_shapes.py): volumes,
+genera, shared interfaces, the voxel size and origin from the metadata, and a 2-worker LocalCluster
+giving the serial run's results object by object."""
+import numpy as np
+import pytest
+
+import pygamer
+from pygamer import batch
+
+import batch_shapes
+
+# A light conditioning, so the test stays quick; the GAMer recipe is the benchmark's.
+RECIPE = [{"step": "smooth_surface", "iterations": 3}, {"step": "coarsen_dense", "iterations": 1},
+          {"step": "normal_smooth"}]
+# Columns that say when and where an object was meshed, not what came out.
+CIRCUMSTANCES = ("seconds", "worker_pid", "surface", "report", "attempts")
+
+
+@pytest.fixture(scope="module")
+def shapes(tmp_path_factory):
+    """Two cells of each kind (8 labels), chunked (16, 32, 32) so objects straddle chunks, meshed
+    serially and on a 2-worker LocalCluster."""
+    root = tmp_path_factory.mktemp("shapes")
+    labels, truth = batch_shapes.make_volume((1, 2, 3), seed=3)
+    batch_shapes.write_ome_zarr(root / "cell.zarr", labels)
+    serial = batch.run(root / "cell.zarr", root / "serial", recipe=RECIPE, workers=0)
+    cluster = batch.run(root / "cell.zarr", root / "cluster", recipe=RECIPE, workers=2)
+    return truth, labels, serial, cluster
+
+
+def _rows(summary):
+    return {r["label"]: r for r in batch.read_manifest(summary["manifest"])}
+
+
+def test_every_object_has_its_analytic_volume_and_genus(shapes):
+    truth, labels, serial, _ = shapes
+    rows = _rows(serial)
+    assert sorted(rows) == sorted(truth) == list(range(1, 9))
+    assert (serial["ok"], serial["error"], serial["skipped"]) == (8, 0, 0)
+    for label, t in truth.items():
+        r = rows[label]
+        assert r["voxels"] == np.count_nonzero(labels == label)
+        assert r["volume"] == pytest.approx(t["volume"], rel=0.02), (label, t["kind"])
+        assert (r["genus"], r["components"], r["solid"]) == (t["genus"], 1, True), (label, t["kind"])
+
+
+def test_touching_pairs_share_their_interface(shapes):
+    truth, _, serial, _ = shapes
+    rows = _rows(serial)
+    pairs = [(a, t["partner"]) for a, t in truth.items() if t.get("partner") and a < t["partner"]]
+    assert len(pairs) == 2
+    for a, b in pairs:
+        assert (rows[a]["neighbours"], rows[b]["neighbours"]) == (str(b), str(a))
+        ma, mb = pygamer.read(rows[a]["surface"]), pygamer.read(rows[b]["surface"])
+        fa, fb = ma.faces[ma.markers == b], mb.faces[mb.markers == a]
+        assert len(fa) == len(fb) > 0
+        # The same triangles: the same corner positions (interfaces are frozen during conditioning).
+        corners_a = np.sort(np.round(ma.vertices[fa], 6).reshape(len(fa), -1), axis=0)
+        corners_b = np.sort(np.round(mb.vertices[fb], 6).reshape(len(fb), -1), axis=0)
+        assert np.array_equal(np.unique(corners_a.reshape(-1, 3), axis=0), np.unique(corners_b.reshape(-1, 3), axis=0))
+        V = ma.vertices
+        area = 0.5 * np.linalg.norm(np.cross(V[fa[:, 1]] - V[fa[:, 0]], V[fa[:, 2]] - V[fa[:, 0]]), axis=1).sum()
+        # The voxelised ellipse is a staircase disc: its area is the analytic one within a few percent.
+        assert area == pytest.approx(truth[a]["interface_area"], rel=0.05)
+
+
+def test_voxel_size_and_origin_come_from_the_ome_zarr_metadata(shapes):
+    truth, labels, serial, _ = shapes
+    assert serial["source"]["voxel_size_xyz"] == list(batch_shapes.VOXEL_SIZE)
+    assert serial["source"]["origin_xyz"] == list(batch_shapes.ORIGIN)
+    assert serial["source"]["unit"] == "nanometer"
+    rows = _rows(serial)
+    size, origin = np.array(batch_shapes.VOXEL_SIZE), np.array(batch_shapes.ORIGIN)
+    for label in truth:
+        z, y, x = np.nonzero(labels == label)
+        lo = origin + np.array([x.min(), y.min(), z.min()]) * size
+        hi = origin + np.array([x.max(), y.max(), z.max()]) * size
+        V = pygamer.read(rows[label]["surface"]).vertices
+        # The surface runs between the object's voxel centres and its neighbours': within one voxel.
+        assert np.all(V.min(axis=0) >= lo - size) and np.all(V.max(axis=0) <= hi + size), label
+        assert rows[label]["bbox_lo"] == f"{x.min()} {y.min()} {z.min()}"
+
+
+def test_two_workers_give_the_serial_results_object_by_object(shapes):
+    _, _, serial, cluster = shapes
+    assert cluster["workers"] == 2 and serial["workers"] == 0
+    a, b = _rows(serial), _rows(cluster)
+    assert sorted(a) == sorted(b)
+    for label in a:
+        assert {k: v for k, v in a[label].items() if k not in CIRCUMSTANCES} == \
+               {k: v for k, v in b[label].items() if k not in CIRCUMSTANCES}, label
+        ma, mb = pygamer.read(a[label]["surface"]), pygamer.read(b[label]["surface"])
+        assert np.array_equal(ma.vertices, mb.vertices) and np.array_equal(ma.faces, mb.faces)
+        assert np.array_equal(ma.markers, mb.markers)
+    assert len({r["worker_pid"] for r in b.values()}) == 2      # both workers meshed objects
