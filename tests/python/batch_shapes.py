@@ -68,9 +68,9 @@ def make_volume(cells_zyx, seed=0, voxel_size=VOXEL_SIZE):
     return labels, truth
 
 
-def write_ome_zarr(path, labels, chunks=(16, 32, 32)):
+def write_ome_zarr(path, labels, chunks=(16, 32, 32), voxel_size=VOXEL_SIZE):
     """labels as an OME-Zarr (NGFF 0.4) image at path: one level "0", axes z, y, x in nm, the voxel
-    size as the level's scale and the origin as its translation."""
+    size (x, y, z) as the level's scale and ORIGIN as its translation."""
     import zarr
     root = zarr.open_group(str(path), mode="w")
     root.create_dataset("0", data=labels, chunks=chunks, compressor=zarr.Blosc(cname="zstd", clevel=3))
@@ -78,7 +78,7 @@ def write_ome_zarr(path, labels, chunks=(16, 32, 32)):
         "version": "0.4", "name": "labels",
         "axes": [{"name": n, "type": "space", "unit": "nanometer"} for n in "zyx"],
         "datasets": [{"path": "0", "coordinateTransformations": [
-            {"type": "scale", "scale": [VOXEL_SIZE[2], VOXEL_SIZE[1], VOXEL_SIZE[0]]},
+            {"type": "scale", "scale": [voxel_size[2], voxel_size[1], voxel_size[0]]},
             {"type": "translation", "translation": [ORIGIN[2], ORIGIN[1], ORIGIN[0]]}]}]}]
     return path
 

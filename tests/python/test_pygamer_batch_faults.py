@@ -25,7 +25,7 @@ def volume(tmp_path_factory):
     """8 labels (2 ellipsoids, 2 tori, 2 touching pairs) in an OME-Zarr; returns (path, truth)."""
     root = tmp_path_factory.mktemp("faults")
     labels, truth = batch_shapes.make_volume((1, 2, 3), seed=5, voxel_size=COARSE)
-    return batch_shapes.write_ome_zarr(root / "cell.zarr", labels), truth
+    return batch_shapes.write_ome_zarr(root / "cell.zarr", labels, voxel_size=COARSE), truth
 
 
 def _results(out):

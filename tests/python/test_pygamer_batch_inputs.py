@@ -1,0 +1,114 @@
+"""pygamer.batch's other inputs: the MitoGraph segmentations as a label TIFF, the CRU organelles as a
+folder of meshes, N5 and NPY giving the OME-Zarr's objects, label subsets and too-large objects."""
+import numpy as np
+import pytest
+
+import pygamer
+from pygamer import batch
+
+import batch_shapes
+
+LIGHT = [{"step": "smooth_surface", "iterations": 2}, {"step": "normal_smooth"}]
+COARSE = (10.0, 10.0, 12.0)
+# Columns that depend on where the files went, when and by which process.
+CIRCUMSTANCES = ("seconds", "worker_pid", "surface", "report")
+
+
+def _mitograph_labels(path):
+    """The binary segmentation of a MitoGraph STRUCTURED_POINTS file, its connected components
+    labelled 1..n (scipy.ndimage.label, faces-connected), as a (z, y, x) uint16 array."""
+    from scipy import ndimage
+    text = path.read_text()
+    dims = [int(v) for v in text.split("DIMENSIONS")[1].split("\n")[0].split()]
+    values = np.array(text.split("COLOR_SCALARS scalars 1")[1].split(), dtype=float)
+    mask = values.reshape(dims[::-1]) > 0.5
+    labels, n = ndimage.label(mask)
+    return labels.astype(np.uint16), n
+
+
+def test_mitograph_segmentation_as_a_label_tiff(data_dir, tmp_path):
+    import tifffile
+    labels, n = _mitograph_labels(data_dir / "volumes/mitograph/020714_1_61_binary.vtk")
+    # The README: 6,563 voxels are 1; MitoGraph's surface has 3 components.
+    assert np.count_nonzero(labels) == 6563 and n >= 3
+    tifffile.imwrite(tmp_path / "mito.tif", labels, imagej=True)
+    s = batch.run(tmp_path / "mito.tif", tmp_path / "out", voxel_size=(1, 1, 1), recipe=LIGHT, workers=0)
+    rows = batch.read_manifest(s["manifest"])
+    assert len(rows) == n and all(r["status"] == "ok" and r["solid"] for r in rows), rows
+    assert sum(r["voxels"] for r in rows) == 6563
+    big = [r for r in rows if r["voxels"] >= 500]
+    assert big
+    for r in big:       # mask contours enclose the voxel count within 3 % (molecules-and-volumes.md)
+        assert r["volume"] == pytest.approx(r["voxels"], rel=0.03), r["label"]
+
+
+def test_cru_organelles_as_a_folder_of_meshes(data_dir, tmp_path):
+    cru = pygamer.read(data_dir / "cell_meshes/cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj")
+    folder = tmp_path / "organelles"
+    folder.mkdir()
+    for i, part in enumerate(pygamer.split_components(cru)):
+        part.write(str(folder / f"organelle_{i}.off"))
+    s = batch.run(folder, tmp_path / "out", recipe=LIGHT, workers=0)
+    rows = batch.read_manifest(s["manifest"])
+    # The README: 4 components, Euler characteristic -4 (so the genera add up to 6), volume 2.646e7.
+    assert [r["name"] for r in rows] == [f"organelle_{i}" for i in range(4)]
+    assert all(r["status"] == "ok" and r["components"] == 1 and r["solid"] for r in rows), rows
+    assert sum(r["genus"] for r in rows) == 6
+    assert sum(r["volume"] for r in rows) == pytest.approx(2.646e7, rel=0.01)
+    assert s["source"] == {"kind": "meshes", "path": str(folder), "files": 4, "unit": None}
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    """4 labels (an ellipsoid, a torus, a touching pair) at coarse voxels, and their OME-Zarr run."""
+    root = tmp_path_factory.mktemp("inputs")
+    labels, truth = batch_shapes.make_volume((1, 1, 3), seed=7, voxel_size=COARSE)
+    zarr_path = batch_shapes.write_ome_zarr(root / "cell.zarr", labels, voxel_size=COARSE)
+    return root, labels, batch.run(zarr_path, root / "zarr_out", recipe=LIGHT, workers=0)
+
+
+def _figures(summary):
+    return [{k: v for k, v in r.items() if k not in CIRCUMSTANCES} for r in batch.read_manifest(summary["manifest"])]
+
+
+def test_n5_and_npy_give_the_ome_zarr_objects(small):
+    import zarr
+    root, labels, reference = small
+    n5 = zarr.open_group(zarr.N5Store(str(root / "cell.n5")), mode="w")
+    n5.create_dataset("labels", data=labels, chunks=(16, 16, 16))
+    n5["labels"].attrs["pixelResolution"] = {"dimensions": list(COARSE), "unit": "nm"}
+    np.save(root / "cell.npy", labels)
+    from_n5 = batch.run(root / "cell.n5", root / "n5_out", dataset="labels", origin=batch_shapes.ORIGIN,
+                        recipe=LIGHT, workers=0)
+    from_npy = batch.run(root / "cell.npy", root / "npy_out", voxel_size=COARSE, origin=batch_shapes.ORIGIN,
+                         recipe=LIGHT, workers=0)
+    assert from_n5["source"]["voxel_size_xyz"] == list(COARSE) and from_n5["source"]["unit"] == "nm"
+    assert from_n5["source"]["format"] == "n5"
+    assert _figures(from_n5) == _figures(reference) == _figures(from_npy)
+    assert reference["ok"] == 4
+
+
+def test_labels_subset_and_objects_too_large_to_mesh(small, tmp_path):
+    root, labels, _ = small
+    s = batch.run(root / "cell.zarr", tmp_path / "some", labels=[2, 4], recipe=LIGHT, workers=0)
+    assert [r["label"] for r in batch.read_manifest(s["manifest"])] == [2, 4]
+    s = batch.run(root / "cell.zarr", tmp_path / "refused", max_crop_voxels=1000, recipe=LIGHT, workers=0)
+    rows = batch.read_manifest(s["manifest"])
+    assert s["skipped"] == 4 and s["meshed"] == 0
+    z, y, x = np.nonzero(labels == 1)
+    crop = (z.max() - z.min() + 3) * (y.max() - y.min() + 3) * (x.max() - x.min() + 3)
+    assert rows[0]["message"] == (f"too large: its crop of {crop:,} voxels is above max_crop_voxels 1,000 "
+                                  "(the per-object memory bound); mesh it at a coarser scale or raise the bound")
+
+
+def test_tetrahedralized_objects_keep_their_labels_as_markers(small, tmp_path):
+    root, _, _ = small
+    s = batch.run(root / "cell.zarr", tmp_path / "tets", labels=[3, 4], recipe=LIGHT, workers=0,
+                  tetrahedralize=True, tet_formats=("vtu",))
+    rows = batch.read_manifest(s["manifest"])
+    import meshio
+    for r in rows:
+        assert r["status"] == "ok" and r["tets"] > 0, r
+        m = meshio.read(r["tet_files"].split()[0])
+        cells = np.concatenate([d for d in m.cell_data[next(iter(m.cell_data))]])
+        assert set(np.unique(cells)) == {r["label"]}
