@@ -20,14 +20,15 @@ bl_info = {
 
 from . import (boundary_ops, boundary_panel, boundary_props, coarsen_ops, domain_ops, domain_props,  # noqa: E402
                domain_tools_ops, import_ops, metadata, migrate_blendgamer2, panels, properties,
-               quality_ops, quality_panels, quality_props, repair_ops, smooth_ops, tet_ops, tet_props,
-               topology_ops)
+               quality_ops, quality_panels, quality_props, repair_ops, smooth_ops, tet_cutaway_live,
+               tet_cutaway_ops, tet_cutaway_panel, tet_cutaway_props, tet_ops, tet_props, topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last; the Mesh
-# Quality sub-panels after panels (their parent).
+# Quality and Cut-Away sub-panels after panels (their parents).
 _modules = (boundary_props, domain_props, tet_props, migrate_blendgamer2, properties, quality_props,
-            topology_ops, boundary_ops, domain_ops, coarsen_ops, repair_ops, smooth_ops, domain_tools_ops, import_ops,
-            quality_ops, tet_ops, metadata, boundary_panel, panels, quality_panels)
+            tet_cutaway_props, topology_ops, boundary_ops, domain_ops, coarsen_ops, repair_ops, smooth_ops,
+            domain_tools_ops, import_ops, quality_ops, tet_ops, tet_cutaway_ops, tet_cutaway_live, metadata,
+            boundary_panel, panels, quality_panels, tet_cutaway_panel)
 
 
 def register():

@@ -17,7 +17,7 @@ import numpy as np
 from bpy.props import BoolProperty
 from bpy.types import Operator
 
-from . import mesh_io
+from . import mesh_io, viewport_display
 from .boundary_props import UNLISTED_COLOR, UNMARKED, UNMARKED_COLOR, active_boundary
 from .text import plural
 
@@ -487,16 +487,6 @@ class GAMER_OT_select_marked_faces(Operator):
         return {'FINISHED'}
 
 
-def _view3d_spaces(context):
-    screens = [context.screen] if context.screen is not None else list(bpy.data.screens)
-    for screen in screens:
-        for area in screen.areas:
-            if area.type == 'VIEW_3D':
-                for space in area.spaces:
-                    if space.type == 'VIEW_3D':
-                        yield space
-
-
 class GAMER_OT_show_marker_colors(Operator):
     """Rewrite the gamer_marker_color attribute from the boundary colours, make it the active
     colour attribute and show it (Solid shading, Attribute colour); materials are not touched"""
@@ -515,11 +505,7 @@ class GAMER_OT_show_marker_colors(Operator):
         attr = me.color_attributes.get(COLOR_ATTRIBUTE)
         if attr is not None:
             me.color_attributes.active_color = attr
-        n = 0
-        for space in _view3d_spaces(context):
-            space.shading.type = 'SOLID'
-            space.shading.color_type = 'VERTEX'   # shown as "Attribute" (3.2+, 4.x, 5.x)
-            n += 1
+        n = viewport_display.show_attribute_colors(context)
         self.report({'INFO'}, f"{obj.name}: marker colours written to '{COLOR_ATTRIBUTE}'; "
                     f"{plural(n, '3D view')} set to Solid shading with Attribute colour")
         return {'FINISHED'}

@@ -203,13 +203,7 @@ def _check_arrays(obj, vertices, faces, markers):
 
 
 def _marker_attribute(me):
-    attr = me.attributes.get(MARKER_ATTRIBUTE)
-    if attr is not None and (attr.domain != 'FACE' or attr.data_type != 'INT'):
-        me.attributes.remove(attr)
-        attr = None
-    if attr is None:
-        attr = me.attributes.new(MARKER_ATTRIBUTE, 'INT', 'FACE')
-    return attr
+    return attribute(me, MARKER_ATTRIBUTE, 'INT', 'FACE')
 
 
 def write_mesh(obj, vertices, faces, markers=None, *, world=False):
@@ -270,16 +264,25 @@ def write_mesh(obj, vertices, faces, markers=None, *, world=False):
     return 'REBUILT'
 
 
-def color_attribute(mesh, name, data_type, domain):
-    """The colour attribute `name` of a mesh datablock, made when missing; one of another type or
-    domain (left by another tool or an older add-on) is replaced, so writing colours cannot fail."""
-    attr = mesh.color_attributes.get(name)
+def _made_or_replaced(attributes, name, data_type, domain):
+    attr = attributes.get(name)
     if attr is not None and (attr.domain != domain or attr.data_type != data_type):
-        mesh.color_attributes.remove(attr)
+        attributes.remove(attr)
         attr = None
     if attr is None:
-        attr = mesh.color_attributes.new(name, data_type, domain)
+        attr = attributes.new(name, data_type, domain)
     return attr
+
+
+def attribute(mesh, name, data_type, domain):
+    """The attribute `name` of a mesh datablock, made when missing; one of another type or domain
+    (left by another tool or an older add-on) is replaced, so writing values cannot fail."""
+    return _made_or_replaced(mesh.attributes, name, data_type, domain)
+
+
+def color_attribute(mesh, name, data_type, domain):
+    """The colour attribute `name` of a mesh datablock, made or replaced as attribute() does."""
+    return _made_or_replaced(mesh.color_attributes, name, data_type, domain)
 
 
 def edge_vertices(obj):

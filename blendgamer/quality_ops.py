@@ -12,7 +12,7 @@ import numpy as np
 from bpy.props import EnumProperty, IntProperty
 from bpy.types import Operator
 
-from . import _pygamer, colormap, mesh_io
+from . import _pygamer, colormap, mesh_io, viewport_display
 from .quality_props import CHECK_ITEMS, SIGNED
 
 _DOMAIN_MODE = {'VERT': (True, False, False), 'EDGE': (False, True, False), 'FACE': (False, False, True)}
@@ -263,12 +263,7 @@ class GAMER_OT_curvature(Operator):
         try:
             me = obj.data
             name = f"gamer_{s.curvature_method}_{s.curvature_quantity}"
-            attr = me.attributes.get(name)
-            if attr is not None and (attr.domain != 'POINT' or attr.data_type != 'FLOAT'):
-                me.attributes.remove(attr)
-                attr = None
-            if attr is None:
-                attr = me.attributes.new(name, 'FLOAT', 'POINT')
+            attr = mesh_io.attribute(me, name, 'FLOAT', 'POINT')
             attr.data.foreach_set("value", values.astype(np.float32))
             col = mesh_io.color_attribute(me, "gamer_curvature_color", 'FLOAT_COLOR', 'POINT')
             col.data.foreach_set("color", rgba.ravel())
@@ -278,21 +273,10 @@ class GAMER_OT_curvature(Operator):
         finally:
             if was_edit:
                 bpy.ops.object.mode_set(mode='EDIT')
-        img = bpy.data.images.get("GAMer Curvature Histogram")
-        if img is not None:
-            bpy.data.images.remove(img)
-        img = bpy.data.images.load(png, check_existing=False)
-        img.name = "GAMer Curvature Histogram"
-        img.pack()
-        os.remove(png)
-        for window in context.window_manager.windows:
-            for area in window.screen.areas:
-                if area.type == 'IMAGE_EDITOR':
-                    area.spaces.active.image = img
-                elif area.type == 'VIEW_3D':
-                    shading = area.spaces.active.shading
-                    if shading.type == 'SOLID':
-                        shading.color_type = 'VERTEX'
+        img = viewport_display.show_histogram_image(context, png, "GAMer Curvature Histogram")
+        for space in viewport_display.view3d_spaces(context):
+            if space.shading.type == 'SOLID':
+                space.shading.color_type = 'VERTEX'
         self.report({'INFO'}, f"{name}: {values.min():.4g} .. {values.max():.4g}, colours over "
                               f"[{lo:.4g}, {hi:.4g}]; histogram image '{img.name}'")
         return {'FINISHED'}

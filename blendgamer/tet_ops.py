@@ -143,6 +143,16 @@ def write_files(pygamer, stem, settings, mesh, domains):
     return files
 
 
+def result_collection(scene):
+    """The collection RESULT_COLLECTION, made when missing and linked into the scene."""
+    coll = bpy.data.collections.get(RESULT_COLLECTION)
+    if coll is None:
+        coll = bpy.data.collections.new(RESULT_COLLECTION)
+    if scene.collection.children.get(coll.name) is None:
+        scene.collection.children.link(coll)
+    return coll
+
+
 def load_boundary_object(name, mesh):
     """The marked faces of a TetMesh as a mesh object (gamer_marker = face marker) in the collection
     RESULT_COLLECTION; an earlier object of that name in it is replaced. Returns the object."""
@@ -150,11 +160,7 @@ def load_boundary_object(name, mesh):
     used, inverse = np.unique(faces.ravel(), return_inverse=True)
     V = np.asarray(mesh.vertices)[used]
     F = inverse.reshape(-1, 3).astype(np.int32)
-    coll = bpy.data.collections.get(RESULT_COLLECTION)
-    if coll is None:
-        coll = bpy.data.collections.new(RESULT_COLLECTION)
-    if bpy.context.scene.collection.children.get(coll.name) is None:
-        bpy.context.scene.collection.children.link(coll)
+    coll = result_collection(bpy.context.scene)
     old = coll.objects.get(name)
     if old is not None:
         old_mesh = old.data
@@ -261,6 +267,9 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
         metadata.stamp(None, context.scene)
         last_result = {"mesh": mesh, "stats": stats, "quality": quality, "files": files,
                        "object": obj_name}
+        if obj_name is not None:
+            from . import tet_cutaway_ops     # (imports this module)
+            tet_cutaway_ops.after_run(context)
         self.report({'INFO'}, "Tetrahedralize: " + settings.status)
         return {'FINISHED'}
 

@@ -7,7 +7,7 @@ import types
 
 import bpy
 
-from blendgamer import boundary_panel, panel_text, panels, quality_panels
+from blendgamer import boundary_panel, panel_text, panels, quality_panels, tet_cutaway_panel
 from meshes import CUBE_F, CUBE_V, add_object
 
 NUMBER_NAME_MAX = 18          # + a value of about 4 characters
@@ -43,7 +43,7 @@ def _shown_name(data, prop, kwargs):
 
 
 def _draw_everything(log):
-    for cls in panels._classes + quality_panels._classes[1:]:
+    for cls in panels._classes + quality_panels._classes[1:] + tet_cutaway_panel._classes:
         cls.draw(types.SimpleNamespace(layout=Recorder(log)), bpy.context)
 
 

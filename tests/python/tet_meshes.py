@@ -61,3 +61,24 @@ def nested_mesh(core):
     s = icosphere((0.1, 0, 0), 1.0, 1, 20)
     s["markers"][:5] = 21
     return core.tetrahedralize([dict(b, marker=1), dict(s, marker=2)]), b, s
+
+
+def cube_grid_tets(n, size=1.0):
+    """The cube [0, size]^3 as n^3 small cubes of 6 tetrahedra each (Kuhn's split along the main
+    diagonal of each small cube), all positively oriented: (V (n+1)^3 x 3, T 6 n^3 x 4)."""
+    k = np.arange(n + 1)
+    x, y, z = np.meshgrid(k, k, k, indexing="ij")
+    V = np.column_stack([x.ravel(), y.ravel(), z.ravel()]).astype(np.float64) * (size / n)
+    index = np.arange((n + 1) ** 3).reshape(n + 1, n + 1, n + 1)
+    origin = index[:-1, :-1, :-1].ravel()
+    step = np.array([(n + 1) ** 2, n + 1, 1])          # index offset of one step along x, y, z
+    tets = []
+    for axes in ((0, 1, 2), (0, 2, 1), (1, 0, 2), (1, 2, 0), (2, 0, 1), (2, 1, 0)):
+        a = origin
+        b = a + step[axes[0]]
+        c = b + step[axes[1]]
+        tets.append(np.column_stack([a, b, c, c + step[axes[2]]]))
+    T = np.concatenate(tets)
+    negative = tet_volumes(V, T) < 0
+    T[negative, 0], T[negative, 1] = T[negative, 1], T[negative, 0]
+    return V, T
