@@ -18,16 +18,16 @@ bl_info = {
     "support": "COMMUNITY",
 }
 
-from . import (boundary_ops, boundary_panel, boundary_props, coarsen_ops, domain_ops, domain_props,  # noqa: E402
-               domain_tools_ops, import_ops, metadata, migrate_blendgamer2, panels, properties,
-               quality_ops, quality_panels, quality_props, repair_ops, smooth_ops, tet_ops, tet_props,
+from . import (batch_import_ops, boundary_ops, boundary_panel, boundary_props, coarsen_ops,  # noqa: E402
+               domain_ops, domain_props, domain_tools_ops, import_ops, metadata, migrate_blendgamer2, panels,
+               properties, quality_ops, quality_panels, quality_props, repair_ops, smooth_ops, tet_ops, tet_props,
                topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last; the Mesh
 # Quality sub-panels after panels (their parent).
 _modules = (boundary_props, domain_props, tet_props, migrate_blendgamer2, properties, quality_props,
             topology_ops, boundary_ops, domain_ops, coarsen_ops, repair_ops, smooth_ops, domain_tools_ops, import_ops,
-            quality_ops, tet_ops, metadata, boundary_panel, panels, quality_panels)
+            batch_import_ops, quality_ops, tet_ops, metadata, boundary_panel, panels, quality_panels)
 
 
 def register():

@@ -114,8 +114,8 @@ def keep_cavities_property(default):
                         "(off: fill them); their volumes are reported either way", default=default)
 
 
-class _GamerImport(ImportHelper):
-    """What the File > Import operators share: pygamer is loaded, the file read by read_file,
+class GamerImport(ImportHelper):
+    """What the File > Import operators (and batch_import_ops) share: pygamer is loaded, the file read by read_file,
     every failure reported as an ERROR "<report_name>: <what and where>" with nothing added to
     the scene, success as one INFO line; dialogs lay out with split properties in boxes."""
     report_name = ""   # "Import surface", ...
@@ -204,7 +204,7 @@ def import_surface(context, filepath, groups_as_markers=True):
     return obj, add_marker_boundaries(obj, names), notes
 
 
-class GAMER_OT_import_surface(_GamerImport, Operator):
+class GAMER_OT_import_surface(GamerImport, Operator):
     """Import a triangle surface mesh (OFF, OBJ, PLY, STL, Medit MESH, VTK) with its face
     markers, each marker value as a boundary"""
     bl_idname = "import_scene.gamer_surface"
@@ -236,7 +236,7 @@ class GAMER_OT_import_surface(_GamerImport, Operator):
                 f"{name}, {marked}" + (f" ({', '.join(notes)})" if notes else ""))
 
 
-class GAMER_OT_import_molecule(_GamerImport, Operator):
+class GAMER_OT_import_molecule(GamerImport, Operator):
     """Import a PDB, PQR or mmCIF structure as a closed molecular surface mesh (Angstrom)"""
     bl_idname = "import_scene.gamer_molecule"
     bl_label = "Import Molecule as GAMer Surface"
@@ -319,7 +319,7 @@ class GAMER_OT_import_molecule(_GamerImport, Operator):
                 f"{stats['seconds']:.2f} s")
 
 
-class GAMER_OT_import_volume(_GamerImport, Operator):
+class GAMER_OT_import_volume(GamerImport, Operator):
     """Import a volume (MRC/CCP4 map, TIFF stack, NumPy array) as closed surface mesh(es) in the
     volume's units"""
     bl_idname = "import_scene.gamer_volume"

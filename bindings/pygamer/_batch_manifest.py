@@ -78,3 +78,22 @@ def write_json(path, data):
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(data, f, indent=1)
     os.replace(tmp, path)
+
+
+def select_rows(rows, *, largest=None, volume_range=None, errors_only=False):
+    """The rows to look at: errors_only (status "error"), or the ok rows with a volume in
+    volume_range (lo, hi; inclusive), of which the `largest` by volume, largest first; without
+    options every ok row, by label. Raises ValueError for a negative count or a range with lo > hi."""
+    if errors_only:
+        return [r for r in rows if r["status"] == "error"]
+    chosen = [r for r in rows if r["status"] == "ok" and r.get("volume") is not None]
+    if volume_range is not None:
+        lo, hi = volume_range
+        if lo > hi:
+            raise ValueError(f"volume range {lo:g}..{hi:g} is empty (minimum above maximum)")
+        chosen = [r for r in chosen if lo <= r["volume"] <= hi]
+    if largest is not None:
+        if largest < 0:
+            raise ValueError(f"the number of largest objects must be >= 0, got {largest}")
+        chosen = sorted(chosen, key=lambda r: -r["volume"])[:largest]
+    return chosen

@@ -23,9 +23,10 @@ from ._batch_recipe import RecipeError
 from ._batch_source import MeshFolderSource, SourceError, open_source
 from ._core import FileError
 
-__all__ = ["run", "read_manifest", "main", "BatchError", "RecipeError", "SourceError", "DEFAULT_MAX_CROP_VOXELS"]
+__all__ = ["run", "read_manifest", "select_rows", "main", "BatchError", "RecipeError", "SourceError", "DEFAULT_MAX_CROP_VOXELS"]
 
 read_manifest = _batch_manifest.read_manifest
+select_rows = _batch_manifest.select_rows
 # A crop this large (512^3) needs a few GB to contour and condition: bigger objects are refused
 # (status "skipped", with the reason) instead of taking their worker past its memory limit.
 DEFAULT_MAX_CROP_VOXELS = 512 ** 3
@@ -93,10 +94,22 @@ def _job(label, obj, source, objects_dir, steps, tet, max_crop_voxels):
     return {**job, "lo": lo, "hi": hi, "box": box}, None
 
 
+class _NoBar:
+    def update(self, n):
+        pass
+
+    def close(self):
+        pass
+
+
 def _progress_bar(total, initial, enabled):
+    """A tqdm bar on stderr (done / total, rate, time left), or nothing. A tqdm object, even a
+    disabled one, makes Blender 3.4 crash when it quits (its multiprocessing lock): none is made
+    unless asked for."""
+    if not enabled:
+        return _NoBar()
     from tqdm import tqdm
-    return tqdm(total=total, initial=initial, unit="object", desc="meshing", disable=not enabled,
-                file=sys.stderr, smoothing=0.1)
+    return tqdm(total=total, initial=initial, unit="object", desc="meshing", file=sys.stderr, smoothing=0.1)
 
 
 def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None, recipe=None,

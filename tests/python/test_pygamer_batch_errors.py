@@ -112,3 +112,15 @@ def test_the_command_exits_2_with_the_message_and_no_traceback(tmp_path, npy):
                          "1", "1", "1", "--workers", "0"], capture_output=True, text=True, timeout=300)
     assert ok.returncode == 0, ok.stderr
     assert ok.stdout.startswith("pygamer.batch: 1 ok, 0 errors, 0 skipped of 1 objects (1 meshed now in ")
+
+
+def test_selecting_rows_refuses_an_empty_range_and_a_negative_count():
+    rows = [{"label": 1, "status": "ok", "volume": 2.0}, {"label": 2, "status": "error", "volume": None},
+            {"label": 3, "status": "ok", "volume": 5.0}]
+    assert [r["label"] for r in batch.select_rows(rows, largest=1)] == [3]
+    assert [r["label"] for r in batch.select_rows(rows, volume_range=(1, 3))] == [1]
+    assert [r["label"] for r in batch.select_rows(rows, errors_only=True)] == [2]
+    with pytest.raises(ValueError, match=r"volume range 3..1 is empty \(minimum above maximum\)"):
+        batch.select_rows(rows, volume_range=(3, 1))
+    with pytest.raises(ValueError, match="the number of largest objects must be >= 0, got -1"):
+        batch.select_rows(rows, largest=-1)
