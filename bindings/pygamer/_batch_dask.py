@@ -37,16 +37,21 @@ def local_cluster(workers, memory_limit, crash_retries):
     import dask
     from distributed import LocalCluster
     dask.config.set({"distributed.scheduler.allowed-failures": crash_retries})
-    dashboard = ":0" if importlib.util.find_spec("bokeh") else None     # the dashboard needs bokeh
+    dashboard = ":0" if _has_bokeh() else None     # the dashboard needs bokeh
     return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, memory_limit=memory_limit,
                         dashboard_address=dashboard, env={"OMP_NUM_THREADS": "1"},
                         silence_logs=logging.ERROR)
 
 
+def _has_bokeh():
+    return importlib.util.find_spec("bokeh") is not None
+
+
 def dashboard_link(client):
-    """The dashboard's address, or None when the scheduler runs none."""
+    """The dashboard's address, or None when the scheduler has no dashboard to show (without bokeh
+    its web server still answers, but has no dashboard pages)."""
     services = client.scheduler_info().get("services", {})
-    return client.dashboard_link if "dashboard" in services else None
+    return client.dashboard_link if "dashboard" in services and client.run_on_scheduler(_has_bokeh) else None
 
 
 def run_dask(jobs, on_row, client, tries=None, memory_limit=None):

@@ -24,8 +24,9 @@ def shapes(tmp_path_factory):
     labels, truth = batch_shapes.make_volume((1, 2, 3), seed=3)
     batch_shapes.write_ome_zarr(root / "cell.zarr", labels)
     serial = batch.run(root / "cell.zarr", root / "serial", recipe=RECIPE, workers=0)
-    cluster = batch.run(root / "cell.zarr", root / "cluster", recipe=RECIPE, workers=2)
-    return truth, labels, serial, cluster
+    messages = []
+    cluster = batch.run(root / "cell.zarr", root / "cluster", recipe=RECIPE, workers=2, log=messages.append)
+    return truth, labels, serial, cluster, messages
 
 
 def _rows(summary):
@@ -33,7 +34,7 @@ def _rows(summary):
 
 
 def test_every_object_has_its_analytic_volume_and_genus(shapes):
-    truth, labels, serial, _ = shapes
+    truth, labels, serial, _, _ = shapes
     rows = _rows(serial)
     assert sorted(rows) == sorted(truth) == list(range(1, 9))
     assert (serial["ok"], serial["error"], serial["skipped"]) == (8, 0, 0)
@@ -45,7 +46,7 @@ def test_every_object_has_its_analytic_volume_and_genus(shapes):
 
 
 def test_touching_pairs_share_their_interface(shapes):
-    truth, _, serial, _ = shapes
+    truth, _, serial, _, _ = shapes
     rows = _rows(serial)
     pairs = [(a, t["partner"]) for a, t in truth.items() if t.get("partner") and a < t["partner"]]
     assert len(pairs) == 2
@@ -65,7 +66,7 @@ def test_touching_pairs_share_their_interface(shapes):
 
 
 def test_voxel_size_and_origin_come_from_the_ome_zarr_metadata(shapes):
-    truth, labels, serial, _ = shapes
+    truth, labels, serial, _, _ = shapes
     assert serial["source"]["voxel_size_xyz"] == list(batch_shapes.VOXEL_SIZE)
     assert serial["source"]["origin_xyz"] == list(batch_shapes.ORIGIN)
     assert serial["source"]["unit"] == "nanometer"
@@ -82,7 +83,7 @@ def test_voxel_size_and_origin_come_from_the_ome_zarr_metadata(shapes):
 
 
 def test_two_workers_give_the_serial_results_object_by_object(shapes):
-    _, _, serial, cluster = shapes
+    _, _, serial, cluster, _ = shapes
     assert cluster["workers"] == 2 and serial["workers"] == 0
     a, b = _rows(serial), _rows(cluster)
     assert sorted(a) == sorted(b)
@@ -93,3 +94,22 @@ def test_two_workers_give_the_serial_results_object_by_object(shapes):
         assert np.array_equal(ma.vertices, mb.vertices) and np.array_equal(ma.faces, mb.faces)
         assert np.array_equal(ma.markers, mb.markers)
     assert len({r["worker_pid"] for r in b.values()}) == 2      # both workers meshed objects
+
+
+def test_the_dashboard_link_is_shown_when_the_scheduler_has_a_dashboard(shapes):
+    import importlib.util
+    messages = shapes[4]
+    assert messages[0].startswith("found 8 objects in ")
+    assert messages[1] == "8 objects: 0 done before, 8 to mesh, 0 too large"
+    links = [m for m in messages if m.startswith("Dask dashboard: http://")]
+    # The dashboard needs bokeh (not a dependency of Debian's python3-distributed).
+    assert len(links) == (1 if importlib.util.find_spec("bokeh") else 0), messages
+
+
+def test_the_progress_bar_counts_objects_with_rate_and_time_left(tmp_path, capsys):
+    labels = np.zeros((6, 6, 14), dtype=np.uint8)
+    labels[1:5, 1:5, 1:5], labels[1:5, 1:5, 8:12] = 1, 2
+    np.save(tmp_path / "two.npy", labels)
+    batch.run(tmp_path / "two.npy", tmp_path / "out", voxel_size=(1, 1, 1), recipe=RECIPE, workers=0, progress=True)
+    err = capsys.readouterr().err
+    assert "meshing: 100%" in err and "| 2/2 [" in err and "object/s]" in err, err
