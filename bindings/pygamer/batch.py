@@ -95,6 +95,8 @@ def _job(label, obj, source, objects_dir, steps, tet, max_crop_voxels):
 
 
 class _NoBar:
+    """What run() calls on a progress bar, doing nothing (no bar asked for)."""
+
     def update(self, n):
         pass
 

@@ -100,6 +100,8 @@ def test_an_output_folder_of_another_run_and_unknown_labels_are_refused(tmp_path
         batch.run(npy, tmp_path / "out", voxel_size=(1, 1, 1), recipe=[{"step": "normal_smooth"}], workers=0)
     with pytest.raises(BatchError, match=r"cube.npy: no object with label 7 \(labels: 1..1\)"):
         batch.run(npy, tmp_path / "out", voxel_size=(1, 1, 1), recipe=LIGHT, workers=0, labels=[7])
+    with pytest.raises(BatchError, match="workers must be >= 1 with a scheduler, or >= 0 without; got -1"):
+        batch.run(npy, tmp_path / "other", voxel_size=(1, 1, 1), recipe=LIGHT, workers=-1)
 
 
 def test_the_command_exits_2_with_the_message_and_no_traceback(tmp_path, npy):
