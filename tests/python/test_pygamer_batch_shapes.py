@@ -45,20 +45,27 @@ def test_every_object_has_its_analytic_volume_and_genus(shapes):
         assert (r["genus"], r["components"], r["solid"]) == (t["genus"], 1, True), (label, t["kind"])
 
 
+def _corners(V, F):
+    """The distinct corner positions of faces F, rounded to 1e-6 nm, sorted."""
+    return np.unique(np.round(V[F].reshape(-1, 3), 6), axis=0)
+
+
 def test_touching_pairs_share_their_interface(shapes):
-    truth, _, serial, _, _ = shapes
+    truth, labels, serial, _, _ = shapes
     rows = _rows(serial)
     pairs = [(a, t["partner"]) for a, t in truth.items() if t.get("partner") and a < t["partner"]]
     assert len(pairs) == 2
+    whole, _ = pygamer.label_surfaces(labels, spacing=batch_shapes.VOXEL_SIZE, origin=batch_shapes.ORIGIN)
     for a, b in pairs:
         assert (rows[a]["neighbours"], rows[b]["neighbours"]) == (str(b), str(a))
         ma, mb = pygamer.read(rows[a]["surface"]), pygamer.read(rows[b]["surface"])
         fa, fb = ma.faces[ma.markers == b], mb.faces[mb.markers == a]
         assert len(fa) == len(fb) > 0
-        # The same triangles: the same corner positions (interfaces are frozen during conditioning).
-        corners_a = np.sort(np.round(ma.vertices[fa], 6).reshape(len(fa), -1), axis=0)
-        corners_b = np.sort(np.round(mb.vertices[fb], 6).reshape(len(fb), -1), axis=0)
-        assert np.array_equal(np.unique(corners_a.reshape(-1, 3), axis=0), np.unique(corners_b.reshape(-1, 3), axis=0))
+        # The same triangles: the same corner positions (interfaces are frozen during conditioning),
+        # and those of label_surfaces on the whole volume, though each object saw only its crop.
+        w = whole[a]
+        assert np.array_equal(_corners(ma.vertices, fa), _corners(mb.vertices, fb))
+        assert np.array_equal(_corners(ma.vertices, fa), _corners(w.vertices, w.faces[w.markers == b]))
         V = ma.vertices
         area = 0.5 * np.linalg.norm(np.cross(V[fa[:, 1]] - V[fa[:, 0]], V[fa[:, 2]] - V[fa[:, 0]]), axis=1).sum()
         # The voxelised ellipse is a staircase disc: its area is the analytic one within a few percent.
