@@ -20,18 +20,19 @@ bl_info = {
     "support": "COMMUNITY",
 }
 
-from . import (boundary_ops, boundary_panel, boundary_props, coarsen_ops, domain_ops,  # noqa: E402
-               domain_panel, domain_props, domain_tools_ops, import_ops, metadata, migrate_blendgamer2,
-               panels, properties, quality_ops, quality_panels, quality_props, repair_ops, smooth_ops,
-               tet_cutaway_live, tet_cutaway_ops, tet_cutaway_panel, tet_cutaway_props, tet_ops,
-               tet_props, topology_ops)
+from . import (batch_import_ops, boundary_ops, boundary_panel, boundary_props, coarsen_ops,  # noqa: E402
+               domain_ops, domain_panel, domain_props, domain_tools_ops, import_ops, metadata,
+               migrate_blendgamer2, panels, properties, quality_ops, quality_panels, quality_props,
+               repair_ops, smooth_ops, tet_cutaway_live, tet_cutaway_ops, tet_cutaway_panel,
+               tet_cutaway_props, tet_ops, tet_props, topology_ops)
 
 # Registration order: data first (operators and panels refer to it), layout last; the Mesh
 # Quality and Cut-Away sub-panels after panels (their parents).
 _modules = (boundary_props, domain_props, tet_props, migrate_blendgamer2, properties, quality_props,
             tet_cutaway_props, topology_ops, boundary_ops, domain_ops, coarsen_ops, repair_ops, smooth_ops,
-            domain_tools_ops, import_ops, quality_ops, tet_ops, tet_cutaway_ops, tet_cutaway_live, metadata,
-            boundary_panel, domain_panel, panels, quality_panels, tet_cutaway_panel)
+            domain_tools_ops, import_ops, batch_import_ops, quality_ops, tet_ops, tet_cutaway_ops,
+            tet_cutaway_live, metadata, boundary_panel, domain_panel, panels, quality_panels,
+            tet_cutaway_panel)
 
 
 def register():

@@ -24,8 +24,9 @@ def shapes(tmp_path_factory):
     labels, truth = batch_shapes.make_volume((1, 2, 3), seed=3)
     batch_shapes.write_ome_zarr(root / "cell.zarr", labels)
     serial = batch.run(root / "cell.zarr", root / "serial", recipe=RECIPE, workers=0)
-    cluster = batch.run(root / "cell.zarr", root / "cluster", recipe=RECIPE, workers=2)
-    return truth, labels, serial, cluster
+    messages = []
+    cluster = batch.run(root / "cell.zarr", root / "cluster", recipe=RECIPE, workers=2, log=messages.append)
+    return truth, labels, serial, cluster, messages
 
 
 def _rows(summary):
@@ -33,7 +34,7 @@ def _rows(summary):
 
 
 def test_every_object_has_its_analytic_volume_and_genus(shapes):
-    truth, labels, serial, _ = shapes
+    truth, labels, serial, _, _ = shapes
     rows = _rows(serial)
     assert sorted(rows) == sorted(truth) == list(range(1, 9))
     assert (serial["ok"], serial["error"], serial["skipped"]) == (8, 0, 0)
@@ -44,20 +45,27 @@ def test_every_object_has_its_analytic_volume_and_genus(shapes):
         assert (r["genus"], r["components"], r["solid"]) == (t["genus"], 1, True), (label, t["kind"])
 
 
+def _corners(V, F):
+    """The distinct corner positions of faces F, rounded to 1e-6 nm, sorted."""
+    return np.unique(np.round(V[F].reshape(-1, 3), 6), axis=0)
+
+
 def test_touching_pairs_share_their_interface(shapes):
-    truth, _, serial, _ = shapes
+    truth, labels, serial, _, _ = shapes
     rows = _rows(serial)
     pairs = [(a, t["partner"]) for a, t in truth.items() if t.get("partner") and a < t["partner"]]
     assert len(pairs) == 2
+    whole, _ = pygamer.label_surfaces(labels, spacing=batch_shapes.VOXEL_SIZE, origin=batch_shapes.ORIGIN)
     for a, b in pairs:
         assert (rows[a]["neighbours"], rows[b]["neighbours"]) == (str(b), str(a))
         ma, mb = pygamer.read(rows[a]["surface"]), pygamer.read(rows[b]["surface"])
         fa, fb = ma.faces[ma.markers == b], mb.faces[mb.markers == a]
         assert len(fa) == len(fb) > 0
-        # The same triangles: the same corner positions (interfaces are frozen during conditioning).
-        corners_a = np.sort(np.round(ma.vertices[fa], 6).reshape(len(fa), -1), axis=0)
-        corners_b = np.sort(np.round(mb.vertices[fb], 6).reshape(len(fb), -1), axis=0)
-        assert np.array_equal(np.unique(corners_a.reshape(-1, 3), axis=0), np.unique(corners_b.reshape(-1, 3), axis=0))
+        # The same triangles: the same corner positions (interfaces are frozen during conditioning),
+        # and those of label_surfaces on the whole volume, though each object saw only its crop.
+        w = whole[a]
+        assert np.array_equal(_corners(ma.vertices, fa), _corners(mb.vertices, fb))
+        assert np.array_equal(_corners(ma.vertices, fa), _corners(w.vertices, w.faces[w.markers == b]))
         V = ma.vertices
         area = 0.5 * np.linalg.norm(np.cross(V[fa[:, 1]] - V[fa[:, 0]], V[fa[:, 2]] - V[fa[:, 0]]), axis=1).sum()
         # The voxelised ellipse is a staircase disc: its area is the analytic one within a few percent.
@@ -65,7 +73,7 @@ def test_touching_pairs_share_their_interface(shapes):
 
 
 def test_voxel_size_and_origin_come_from_the_ome_zarr_metadata(shapes):
-    truth, labels, serial, _ = shapes
+    truth, labels, serial, _, _ = shapes
     assert serial["source"]["voxel_size_xyz"] == list(batch_shapes.VOXEL_SIZE)
     assert serial["source"]["origin_xyz"] == list(batch_shapes.ORIGIN)
     assert serial["source"]["unit"] == "nanometer"
@@ -82,7 +90,7 @@ def test_voxel_size_and_origin_come_from_the_ome_zarr_metadata(shapes):
 
 
 def test_two_workers_give_the_serial_results_object_by_object(shapes):
-    _, _, serial, cluster = shapes
+    _, _, serial, cluster, _ = shapes
     assert cluster["workers"] == 2 and serial["workers"] == 0
     a, b = _rows(serial), _rows(cluster)
     assert sorted(a) == sorted(b)
@@ -93,3 +101,22 @@ def test_two_workers_give_the_serial_results_object_by_object(shapes):
         assert np.array_equal(ma.vertices, mb.vertices) and np.array_equal(ma.faces, mb.faces)
         assert np.array_equal(ma.markers, mb.markers)
     assert len({r["worker_pid"] for r in b.values()}) == 2      # both workers meshed objects
+
+
+def test_the_dashboard_link_is_shown_when_the_scheduler_has_a_dashboard(shapes):
+    import importlib.util
+    messages = shapes[4]
+    assert messages[0].startswith("found 8 objects in ")
+    assert messages[1] == "8 objects: 0 done before, 8 to mesh, 0 too large"
+    links = [m for m in messages if m.startswith("Dask dashboard: http://")]
+    # The dashboard needs bokeh (not a dependency of Debian's python3-distributed).
+    assert len(links) == (1 if importlib.util.find_spec("bokeh") else 0), messages
+
+
+def test_the_progress_bar_counts_objects_with_rate_and_time_left(tmp_path, capsys):
+    labels = np.zeros((6, 6, 14), dtype=np.uint8)
+    labels[1:5, 1:5, 1:5], labels[1:5, 1:5, 8:12] = 1, 2
+    np.save(tmp_path / "two.npy", labels)
+    batch.run(tmp_path / "two.npy", tmp_path / "out", voxel_size=(1, 1, 1), recipe=RECIPE, workers=0, progress=True)
+    err = capsys.readouterr().err
+    assert "meshing: 100%" in err and "| 2/2 [" in err and "object/s]" in err, err
