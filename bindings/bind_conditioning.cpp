@@ -151,10 +151,6 @@ void bind_smoothing(py::module_& m) {
       .def_readwrite("guard_intersections", &NormalSmoothOptions::guard_intersections,
                      "Put back moves that would create a self-intersection.");
 
-  m.def("_check_smooth_options", [](const SmoothOptions& o) { check_options(o); });
-  m.def("_check_flip_options", [](const EdgeFlipOptions& o) { check_options(o); });
-  m.def("_check_normal_smooth_options", [](const NormalSmoothOptions& o) { check_options(o); });
-
   m.def(
       "_smooth_surface",
       [](SurfaceMesh& mesh, const SmoothOptions& o, const MaskArg& mask, const ProgressArg& progress) {

@@ -81,3 +81,52 @@ def angle_below_60(value, name, where):
 
 #: The checks above by option name (smoothing and coarsening options).
 OPTION_CHECKS = {"keep_volume": switch, "sliver_angle": angle_below_60}
+
+
+def _fields(options):
+    return sorted(k for k in dir(options) if not k.startswith("_"))
+
+
+def options(cls, given, where, nested=None):
+    """An options object of the C++ struct cls with the C++ defaults and the given values. An unknown option, or a value of the wrong type or outside what
+    OPTION_CHECKS allow, is a ValueError naming where, the option and the value; the C++ range
+    checks run once, inside the call, and are ValueErrors too. nested maps an option whose value
+    may be a dict to the struct of its fields (smooth_surface's flip)."""
+    o = cls()
+    valid = _fields(o)
+    for name, value in given.items():
+        if name not in valid:
+            raise ValueError(f"{where}: unknown option {name!r} (valid: {', '.join(valid)})")
+        if nested and name in nested and isinstance(value, dict):
+            value = options(nested[name], value, f"{where} {name}")
+        if name in OPTION_CHECKS:
+            value = OPTION_CHECKS[name](value, name, where)
+        try:
+            setattr(o, name, value)
+        except TypeError:
+            raise ValueError(f"{where}: option {name!r} must be {_kind(getattr(o, name))}, "
+                             f"got {value!r}") from None
+    return o
+
+
+def _kind(default):
+    if isinstance(default, bool):
+        return "True or False"
+    if isinstance(default, int):
+        return "an integer"
+    if isinstance(default, float):
+        return "a number"
+    return f"a {type(default).__name__}"
+
+
+def mask(values, n_vertices, name="mask"):
+    """None, or a C-contiguous (n_vertices,) bool array (True = the vertex may change)."""
+    if values is None:
+        return None
+    a = np.asarray(values)
+    if a.ndim != 1 or a.shape[0] != n_vertices:
+        raise ValueError(f"{name} must have shape ({n_vertices},) (one per vertex), got shape {a.shape}")
+    if a.dtype != bool:
+        raise ValueError(f"{name} must be a bool array (True = may change), got dtype {a.dtype} "
+                         f"(use {name}.astype(bool))")
+    return np.ascontiguousarray(a)

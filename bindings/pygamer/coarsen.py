@@ -12,37 +12,15 @@ KEEP_REASONS = ("boundary", "nonmanifold", "marker_interface", "masked", "no_val
 _DENSE, _FLAT, _BOTH = _core.CoarsenDenseOptions(), _core.CoarsenFlatOptions(), _core.CoarsenOptions()
 
 
+def _given(**options):
+    """The options given a value (None keeps the C++ default)."""
+    return {k: v for k, v in options.items() if v is not None}
+
+
 def _mesh(mesh):
     if not isinstance(mesh, _core.SurfaceMesh):
         raise TypeError(f"mesh must be a pygamer.SurfaceMesh, got {type(mesh).__name__}")
     return mesh
-
-
-def _mask(mesh, mask):
-    """None, or (n_vertices,) bool: True where the operation may change the vertex."""
-    if mask is None:
-        return None
-    a = np.asarray(mask)
-    if a.dtype != bool:
-        raise ValueError(f"mask must be a boolean array (True = may change), got dtype {a.dtype}")
-    if a.ndim != 1 or a.shape[0] != mesh.n_vertices:
-        raise ValueError(f"mask must have shape ({mesh.n_vertices},) (one entry per vertex), got shape {a.shape}")
-    return np.ascontiguousarray(a)
-
-
-def _options(cls, given, where):
-    """An options object with the given fields set (None = keep the C++ default); the options
-    _validate.OPTION_CHECKS knows are checked first (ValueError naming where, the option and the value)."""
-    o = cls()
-    for name, value in given.items():
-        if value is None:
-            continue
-        if not hasattr(o, name):
-            raise TypeError(f"unknown option {name!r}")
-        if name in _validate.OPTION_CHECKS:
-            value = _validate.OPTION_CHECKS[name](value, name, where)
-        setattr(o, name, value)
-    return o
 
 
 def coarsen_dense(mesh, rate=_DENSE.rate, weight=_DENSE.weight, iterations=_DENSE.iterations,
@@ -66,19 +44,18 @@ def coarsen_dense(mesh, rate=_DENSE.rate, weight=_DENSE.weight, iterations=_DENS
     criterion was met but that were kept), kept_reasons (str array, see KEEP_REASONS),
     kept_reason_codes (int32) and vertex_source (int32, for each vertex row after the call the row
     it had before, when the mesh was built from arrays).
-    Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, ValueError for a
-    wrong mask, a sliver_angle outside [0, 60) or a keep_volume that is not True or False (naming
-    the value), MeshError for other invalid option values (e.g. a rate that is not positive).
+    Raises TypeError for a mesh that is not a SurfaceMesh, ValueError for a wrong mask or an invalid
+    option value (naming the option and the value: a rate that is not positive, a sliver_angle
+    outside [0, 60), a keep_volume that is not True or False, ...).
     progress: optional callable(fraction, message), called before every pass and at the end;
     returning False restores the mesh and raises pygamer.Cancelled.
     """
     _mesh(mesh)
-    o = _options(_core.CoarsenDenseOptions, dict(rate=rate, weight=weight, iterations=iterations,
-                                                 smooth_iterations=smooth_iterations,
-                                                 guard_intersections=guard_intersections,
-                                                 sliver_angle=sliver_angle, keep_volume=keep_volume),
-                 "coarsen_dense")
-    return _core._coarsen_dense(mesh, o, _mask(mesh, mask), _progress(progress))
+    o = _validate.options(_core.CoarsenDenseOptions,
+                          _given(rate=rate, weight=weight, iterations=iterations,
+                               smooth_iterations=smooth_iterations, guard_intersections=guard_intersections,
+                               sliver_angle=sliver_angle, keep_volume=keep_volume), "coarsen_dense")
+    return _core._coarsen_dense(mesh, o, _validate.mask(mask, mesh.n_vertices), _progress(progress))
 
 
 def coarsen_flat(mesh, rate=_FLAT.rate, weight=_FLAT.weight, rings=_FLAT.rings, iterations=_FLAT.iterations,
@@ -92,12 +69,11 @@ def coarsen_flat(mesh, rate=_FLAT.rate, weight=_FLAT.weight, rings=_FLAT.rings, 
     options, mask, progress, the returned stats and the errors raised as in coarsen_dense.
     """
     _mesh(mesh)
-    o = _options(_core.CoarsenFlatOptions, dict(rate=rate, weight=weight, rings=rings, iterations=iterations,
-                                                smooth_iterations=smooth_iterations,
-                                                guard_intersections=guard_intersections,
-                                                sliver_angle=sliver_angle, keep_volume=keep_volume),
-                 "coarsen_flat")
-    return _core._coarsen_flat(mesh, o, _mask(mesh, mask), _progress(progress))
+    o = _validate.options(_core.CoarsenFlatOptions,
+                          _given(rate=rate, weight=weight, rings=rings, iterations=iterations,
+                               smooth_iterations=smooth_iterations, guard_intersections=guard_intersections,
+                               sliver_angle=sliver_angle, keep_volume=keep_volume), "coarsen_flat")
+    return _core._coarsen_flat(mesh, o, _validate.mask(mask, mesh.n_vertices), _progress(progress))
 
 
 def coarsen(mesh, rate=_BOTH.rate, dense_weight=_BOTH.dense_weight, flat_weight=_BOTH.flat_weight,
@@ -108,15 +84,15 @@ def coarsen(mesh, rate=_BOTH.rate, dense_weight=_BOTH.dense_weight, flat_weight=
 
     The defaults are the C++ ones (CoarsenOptions; None also means the default); a weight of 0
     leaves its factor out. The other options, mask, progress, the returned stats and the errors
-    raised as in coarsen_dense (MeshError also when both weights are 0).
+    raised as in coarsen_dense (a ValueError also when both weights are 0).
     """
     _mesh(mesh)
-    o = _options(_core.CoarsenOptions, dict(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight,
-                                            rings=rings, iterations=iterations, smooth_iterations=smooth_iterations,
-                                            guard_intersections=guard_intersections,
-                                            sliver_angle=sliver_angle, keep_volume=keep_volume),
-                 "coarsen")
-    return _core._coarsen(mesh, o, _mask(mesh, mask), _progress(progress))
+    o = _validate.options(_core.CoarsenOptions,
+                          _given(rate=rate, dense_weight=dense_weight, flat_weight=flat_weight, rings=rings,
+                               iterations=iterations, smooth_iterations=smooth_iterations,
+                               guard_intersections=guard_intersections, sliver_angle=sliver_angle,
+                               keep_volume=keep_volume), "coarsen")
+    return _core._coarsen(mesh, o, _validate.mask(mask, mesh.n_vertices), _progress(progress))
 
 
 def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, density=None, progress=None):
@@ -130,13 +106,14 @@ def fill_holes(mesh, max_hole_edges=None, marker=None, refine=None, fair=None, d
     and unfilled_vertices (int32 rows of every loop left open). progress: optional
     callable(fraction, message), called before every hole and at the end; returning False restores
     the mesh and raises pygamer.Cancelled.
-    Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, ValueError for a
-    max_hole_edges that is not a non-negative integer, MeshError for a density that is not positive.
+    Raises TypeError for a mesh that is not a SurfaceMesh, ValueError for a max_hole_edges that is
+    not a non-negative integer or a density that is not positive.
     """
     _mesh(mesh)
     if max_hole_edges is not None and (isinstance(max_hole_edges, bool) or int(max_hole_edges) != max_hole_edges
                                        or max_hole_edges < 0):
         raise ValueError(f"max_hole_edges must be a non-negative integer, got {max_hole_edges!r}")
-    o = _options(_core.FillHolesOptions, dict(max_hole_edges=max_hole_edges, marker=marker, refine=refine,
-                                              fair=fair, density=density), "fill_holes")
+    o = _validate.options(_core.FillHolesOptions, _given(max_hole_edges=max_hole_edges, marker=marker,
+                                                       refine=refine, fair=fair, density=density),
+                          "fill_holes")
     return _core._fill_holes(mesh, o, _progress(progress))

@@ -1,13 +1,13 @@
 """Repair of self-intersecting surfaces: cut out the tangled faces (and pleats), re-fill the holes.
 Defaults live in C++ (pygamer.RepairIntersectionsOptions)."""
-from . import _core
+from . import _core, _validate
 from ._core import RepairIntersectionsOptions
-from .smoothing import _defaults, _mesh, _options, _progress
+from .smoothing import _defaults, _mesh, _progress
 
 
 def repair_self_intersections(mesh, progress=None, **options):
     mesh = _mesh(mesh, "repair_self_intersections")
-    o = _options(RepairIntersectionsOptions, "repair_self_intersections", options, None)
+    o = _validate.options(RepairIntersectionsOptions, options, "repair_self_intersections")
     return _core._repair_self_intersections(mesh, o, _progress(progress))
 
 
@@ -30,8 +30,8 @@ surface), iterations, volume_before/after, euler_before/after (a cut region that
 lowers the genus) and faces_left (int32 rows of the faces still intersecting).
 progress: optional callable(fraction, message), called before every iteration and at the end;
 returning False raises pygamer.Cancelled with the mesh unchanged.
-Raises TypeError for a mesh that is not a SurfaceMesh or an unknown option, MeshError (mesh
-unchanged) for an invalid option value, an input with intersections that is not closed, manifold
+Raises TypeError for a mesh that is not a SurfaceMesh, ValueError for an unknown or invalid option
+(naming it and the value), MeshError (mesh unchanged) for an input with intersections that is not closed, manifold
 and consistently oriented, a hole that cannot be filled, a component larger than max_speck_faces
 that would be cut away whole, or no face left.
 """

@@ -3,7 +3,7 @@ mesh report (a JSON-serialisable dict), its writer (JSON + readable text) and it
 
 Every index in a result is a row of mesh.vertices / mesh.faces. Option defaults live in C++
 (pygamer._core.QualityOptions, CurvatureOptions, DistanceOptions); keyword arguments override them
-and unknown names raise ValueError.
+and unknown names or invalid values raise ValueError (naming the option and the value).
 """
 import json
 import math
@@ -11,20 +11,10 @@ import os
 
 import numpy as np
 
-from . import _core
+from . import _core, _validate
 
 CURVATURE_QUANTITIES = ("mean", "gaussian", "k1", "k2", "deviatoric")
 SIGNED_QUANTITIES = ("mean", "gaussian", "k1", "k2")
-
-
-def _options(cls, overrides, what):
-    o = cls()
-    for name, value in (overrides or {}).items():
-        if name.startswith("_") or not hasattr(o, name):
-            known = ", ".join(n for n in dir(o) if not n.startswith("_"))
-            raise ValueError(f"unknown {what} option '{name}' (known: {known})")
-        setattr(o, name, value)
-    return o
 
 
 def _require_mesh(mesh, name="mesh"):
@@ -36,11 +26,10 @@ def mesh_quality(mesh, **options):
     """Quality metrics as a dict of numpy arrays and numbers (see docs/analysis.md).
     Options: min_angle_deg (15), max_angle_deg (150), wagon_wheel_valence (8),
     degeneracy_tolerance (1e-4 x mean edge length), angle_bin_deg (5), histogram_bins (20),
-    aspect_ratio_histogram_max (10). Raises ValueError for an unknown option, MeshError for an
-    invalid value (e.g. a negative degeneracy_tolerance), TypeError for a mesh that is not a
-    SurfaceMesh."""
+    aspect_ratio_histogram_max (10). Raises ValueError for an unknown option or an invalid value
+    (e.g. a negative degeneracy_tolerance), TypeError for a mesh that is not a SurfaceMesh."""
     _require_mesh(mesh)
-    return _core.mesh_quality(mesh, _options(_core.QualityOptions, options, "quality"))
+    return _core.mesh_quality(mesh, _validate.options(_core.QualityOptions, options or {}, "mesh_quality"))
 
 
 def topology_summary(mesh):
@@ -61,10 +50,10 @@ def curvature(mesh, method="mdsb", **options):
     """Per-vertex curvature: dict with mean, gaussian, k1, k2, deviatoric (n,) float64, normals (n, 3),
     boundary (n,) bool and, for method="jet", direction1/direction2 (n, 3). Options: jet_degree (2),
     jet_rings (2), smoothing_passes (0). Sign: positive mean curvature on a sphere with outward normals.
-    Raises ValueError for an unknown option or method, MeshError for an invalid option value,
-    TypeError for a mesh that is not a SurfaceMesh."""
+    Raises ValueError for an unknown option or method or an invalid option value, TypeError for a
+    mesh that is not a SurfaceMesh."""
     _require_mesh(mesh)
-    o = _options(_core.CurvatureOptions, options, "curvature")
+    o = _validate.options(_core.CurvatureOptions, options or {}, "curvature")
     if method not in ("mdsb", "jet"):
         raise ValueError(f"method must be 'mdsb' or 'jet', got {method!r}")
     o.method = method
@@ -78,7 +67,7 @@ def surface_distance(a, b, **options):
     SurfaceMesh."""
     _require_mesh(a, "a")
     _require_mesh(b, "b")
-    return _core.surface_distance(a, b, _options(_core.DistanceOptions, options, "distance"))
+    return _core.surface_distance(a, b, _validate.options(_core.DistanceOptions, options or {}, "surface_distance"))
 
 
 # ----------------------------------------------------------------------------- the report
@@ -133,7 +122,7 @@ def report(mesh, reference=None, *, quality=None, curvature_methods=("mdsb",), i
     _require_mesh(mesh)
     q = mesh_quality(mesh, **(quality or {}))
     t = topology_summary(mesh)
-    qopt = _options(_core.QualityOptions, quality, "quality")
+    qopt = _validate.options(_core.QualityOptions, quality or {}, "mesh_quality")
     out = {
         "gamer_version": _core.__version__,
         "mesh": {"n_vertices": int(q["n_vertices"]), "n_edges": int(q["n_edges"]), "n_faces": int(q["n_faces"])},

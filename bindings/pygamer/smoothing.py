@@ -19,41 +19,6 @@ def _fields(cls):
     return [k for k in dir(cls()) if not k.startswith("_")]
 
 
-def _options(cls, where, overrides, check):
-    """An options object with the C++ defaults and the given overrides; ValueError if invalid."""
-    o = cls()
-    valid = _fields(cls)
-    for key, value in overrides.items():
-        if key not in valid:
-            raise TypeError(f"{where}() got an unexpected option {key!r} (valid: {', '.join(valid)})")
-        if key == "flip" and isinstance(value, dict):
-            value = _options(EdgeFlipOptions, where + " flip", value, None)
-        if key in _validate.OPTION_CHECKS:
-            value = _validate.OPTION_CHECKS[key](value, key, where)
-        try:
-            setattr(o, key, value)
-        except TypeError as e:
-            raise TypeError(f"{where}(): option {key!r} has the wrong type ({type(value).__name__}): {e}") from None
-    if check is not None:
-        try:
-            check(o)
-        except MeshError as e:
-            raise ValueError(str(e)) from None
-    return o
-
-
-def _mask(mask, mesh, name="mask"):
-    """None, or a C-contiguous (n_vertices,) bool array."""
-    if mask is None:
-        return None
-    a = np.asarray(mask)
-    if a.ndim != 1 or a.shape[0] != mesh.n_vertices:
-        raise ValueError(f"{name} must have shape ({mesh.n_vertices},) (one per vertex), got shape {a.shape}")
-    if a.dtype != bool:
-        raise ValueError(f"{name} must be a bool array, got dtype {a.dtype} (use {name}.astype(bool))")
-    return np.ascontiguousarray(a)
-
-
 def _progress(progress):
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be callable(fraction, message) or None, got {type(progress).__name__}")
@@ -72,15 +37,28 @@ def _defaults(cls):
 
 
 def smooth_surface(mesh, mask=None, progress=None, **options):
-    o = _options(SmoothOptions, "smooth_surface", options, _core._check_smooth_options)
-    return _core._smooth_surface(_mesh(mesh, "smooth_surface"), o, _mask(mask, mesh), _progress(progress))
+    _refuse_ridge_fields_in_flip(options.get("flip"))
+    o = _validate.options(SmoothOptions, options, "smooth_surface", nested={"flip": EdgeFlipOptions})
+    return _core._smooth_surface(_mesh(mesh, "smooth_surface"), o, _validate.mask(mask, mesh.n_vertices),
+                                 _progress(progress))
+
+
+def _refuse_ridge_fields_in_flip(flip):
+    """The flips of smooth_surface take preserve_ridges and ridge_angle from smooth_surface's own
+    options (a ridge kept still must not be flipped away); set inside flip they would be ignored."""
+    if isinstance(flip, dict):
+        given = sorted({"preserve_ridges", "ridge_angle"} & set(flip))
+        if given:
+            raise ValueError(f"smooth_surface: set {' and '.join(given)} on smooth_surface itself, not "
+                             "inside flip: its flips take them from there")
 
 
 smooth_surface.__doc__ = f"""Angle-weighted vertex smoothing damped by the local structure tensor, with
 quality edge flips in every iteration (GAMer's smooth; Yu et al. 2008).
 
 Options (C++ defaults): {_defaults(SmoothOptions)}; flip: dict or EdgeFlipOptions with
-{_defaults(EdgeFlipOptions)} (its ridge fields come from preserve_ridges / ridge_angle).
+{_defaults(EdgeFlipOptions)}; its preserve_ridges and ridge_angle are smooth_surface's own (setting
+them inside flip is a ValueError).
 ridge_angle is in degrees. keep_volume takes the volume-changing part out of the angle move (False
 gives GAMer's move, which shrinks curved parts); noise_weight weighs the normal-noise term (0 gives
 GAMer's target). Boundary, non-manifold and unselected vertices do not move; with
@@ -91,13 +69,13 @@ it (not with preserve_ridges). Returns a dict: iterations, free_vertices, fixed_
 ridge_vertices, vertices_moved, flips, flips_per_iteration, cap_flips (of the flips), moves_put_back
 and flips_refused (by the intersection guard), max_displacement, min/max_angle_before/after
 (degrees).
-Raises ValueError for invalid options (naming the option and the value, e.g. a keep_volume that
-is not True or False) or mask, TypeError for unknown options."""
+Raises ValueError for an unknown or invalid option (naming the option and the value, e.g. a
+keep_volume that is not True or False) or mask, TypeError for a mesh that is not a SurfaceMesh."""
 
 
 def flip_edges(mesh, mask=None, **options):
-    o = _options(EdgeFlipOptions, "flip_edges", options, _core._check_flip_options)
-    return _core._flip_edges(_mesh(mesh, "flip_edges"), o, _mask(mask, mesh))
+    o = _validate.options(EdgeFlipOptions, options, "flip_edges")
+    return _core._flip_edges(_mesh(mesh, "flip_edges"), o, _validate.mask(mask, mesh.n_vertices))
 
 
 flip_edges.__doc__ = f"""One pass of independent quality edge flips (the flip step of smooth_surface).
@@ -105,13 +83,14 @@ flip_edges.__doc__ = f"""One pass of independent quality edge flips (the flip st
 Options (C++ defaults): {_defaults(EdgeFlipOptions)}. A flip needs all four vertices of its quad
 selected by the mask. Returns a dict: edges_considered, candidates, flipped, rejected_ridge,
 rejected_intersection (always 0 here: only smooth_surface guards its flips).
-Raises ValueError for invalid options or mask, TypeError for unknown options or a mesh that is not
-a SurfaceMesh."""
+Raises ValueError for an unknown or invalid option or mask, TypeError for a mesh that is not a
+SurfaceMesh."""
 
 
 def normal_smooth(mesh, mask=None, progress=None, **options):
-    o = _options(NormalSmoothOptions, "normal_smooth", options, _core._check_normal_smooth_options)
-    return _core._normal_smooth(_mesh(mesh, "normal_smooth"), o, _mask(mask, mesh), _progress(progress))
+    o = _validate.options(NormalSmoothOptions, options, "normal_smooth")
+    return _core._normal_smooth(_mesh(mesh, "normal_smooth"), o, _validate.mask(mask, mesh.n_vertices),
+                                _progress(progress))
 
 
 normal_smooth.__doc__ = f"""Anisotropic normal smoothing (GAMer's normalSmooth): face normals averaged with
@@ -121,8 +100,8 @@ Options (C++ defaults): {_defaults(NormalSmoothOptions)}. Boundary, non-manifold
 vertices do not move; guard_intersections shortens or puts back moves that would make two faces
 intersect (as smooth_surface does). Returns a dict: iterations, free_vertices, vertices_moved,
 moves_put_back (by the intersection guard), max_displacement, min/max_angle_before/after (degrees). progress(fraction, message) returning False cancels: the mesh
-is restored and pygamer.Cancelled is raised. Raises ValueError for invalid options or mask,
-TypeError for unknown options or a mesh that is not a SurfaceMesh."""
+is restored and pygamer.Cancelled is raised. Raises ValueError for an unknown or invalid option or
+mask, TypeError for a mesh that is not a SurfaceMesh."""
 
 
 def refine(mesh, mask=None):
@@ -130,7 +109,7 @@ def refine(mesh, mask=None):
     three vertices are selected are split 1 -> 4, their neighbours just enough to stay conforming.
     Returns a dict: vertices_before/after, faces_before/after, faces_split, faces_closed.
     Raises ValueError for a wrong mask, TypeError for a mesh that is not a SurfaceMesh."""
-    return _core._refine(_mesh(mesh, "refine"), _mask(mask, mesh))
+    return _core._refine(_mesh(mesh, "refine"), _validate.mask(mask, mesh.n_vertices))
 
 
 def _vector3(value, name):

@@ -382,18 +382,18 @@ double criterion(const SurfaceMesh& mesh, VertexId v, double mean, const Coarsen
 
 void check_options(double rate, double dense_w, double flat_w, int rings, int iterations, int smooth_iterations,
                    double sliver_angle) {
-  if (!(rate > 0) || !std::isfinite(rate)) throw MeshError("coarsen: rate must be a positive number, got " + std::to_string(rate));
+  if (!(rate > 0) || !std::isfinite(rate)) throw InvalidArgument("coarsen: rate must be a positive number, got " + std::to_string(rate));
   if (!(dense_w >= 0) || !std::isfinite(dense_w))
-    throw MeshError("coarsen: the dense weight must be >= 0, got " + std::to_string(dense_w));
+    throw InvalidArgument("coarsen: the dense weight must be >= 0, got " + std::to_string(dense_w));
   if (!(flat_w >= 0) || !std::isfinite(flat_w))
-    throw MeshError("coarsen: the flat weight must be >= 0, got " + std::to_string(flat_w));
-  if (dense_w == 0 && flat_w == 0) throw MeshError("coarsen: at least one of the dense and flat weights must be > 0");
-  if (rings < 1 || rings > 5) throw MeshError("coarsen: rings must be in 1..5, got " + std::to_string(rings));
-  if (iterations < 0) throw MeshError("coarsen: iterations must be >= 0, got " + std::to_string(iterations));
+    throw InvalidArgument("coarsen: the flat weight must be >= 0, got " + std::to_string(flat_w));
+  if (dense_w == 0 && flat_w == 0) throw InvalidArgument("coarsen: at least one of the dense and flat weights must be > 0");
+  if (rings < 1 || rings > 5) throw InvalidArgument("coarsen: rings must be in 1..5, got " + std::to_string(rings));
+  if (iterations < 0) throw InvalidArgument("coarsen: iterations must be >= 0, got " + std::to_string(iterations));
   if (smooth_iterations < 0)
-    throw MeshError("coarsen: smooth_iterations must be >= 0, got " + std::to_string(smooth_iterations));
+    throw InvalidArgument("coarsen: smooth_iterations must be >= 0, got " + std::to_string(smooth_iterations));
   if (!(sliver_angle >= 0 && sliver_angle < 60))
-    throw MeshError("coarsen: sliver_angle must be in [0, 60) degrees, got " + std::to_string(sliver_angle));
+    throw InvalidArgument("coarsen: sliver_angle must be in [0, 60) degrees, got " + std::to_string(sliver_angle));
 }
 
 }  // namespace
@@ -401,7 +401,7 @@ void check_options(double rate, double dense_w, double flat_w, int rings, int it
 CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vector<bool>* mask) {
   check_options(o.rate, o.dense_weight, o.flat_weight, o.rings, o.iterations, o.smooth_iterations, o.sliver_angle);
   if (mask && mask->size() != mesh.capacity<0>())
-    throw MeshError("coarsen: the mask has " + std::to_string(mask->size()) + " entries for " +
+    throw InvalidArgument("coarsen: the mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex slots");
   CoarsenStats stats;
   stats.vertices_before = mesh.size<0>();
@@ -596,7 +596,7 @@ CoarsenStats coarsen_dense(SurfaceMesh& mesh, const CoarsenDenseOptions& d, cons
   o.rate = d.rate;
   o.dense_weight = d.weight;
   o.flat_weight = 0;
-  if (!(d.weight > 0)) throw MeshError("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
+  if (!(d.weight > 0)) throw InvalidArgument("coarsen_dense: weight must be > 0, got " + std::to_string(d.weight));
   return coarsen(mesh, o, mask);
 }
 
@@ -607,7 +607,7 @@ CoarsenStats coarsen_flat(SurfaceMesh& mesh, const CoarsenFlatOptions& f, const 
   o.dense_weight = 0;
   o.flat_weight = f.weight;
   o.rings = f.rings;
-  if (!(f.weight > 0)) throw MeshError("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
+  if (!(f.weight > 0)) throw InvalidArgument("coarsen_flat: weight must be > 0, got " + std::to_string(f.weight));
   return coarsen(mesh, o, mask);
 }
 

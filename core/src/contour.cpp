@@ -439,7 +439,7 @@ inline Vec3 lattice_dir(int d) { return Vec3(d & 1, (d >> 1) & 1, (d >> 2) & 1);
 
 SurfaceArrays contour_grid(const ScalarGrid& grid, const ContourOptions& options, ContourStats* stats) {
   check_grid(grid, "contour_grid");
-  if (!std::isfinite(options.isovalue)) throw MeshError("contour_grid: isovalue must be finite");
+  if (!std::isfinite(options.isovalue)) throw InvalidArgument("contour_grid: isovalue must be finite, got " + std::to_string(options.isovalue));
   const float iso = float(options.isovalue);
   const bool above = options.inside_above;
   auto classify = [iso, above](float v) -> std::uint8_t { return above ? v >= iso : v <= iso; };

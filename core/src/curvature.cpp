@@ -61,11 +61,11 @@ void check(const SurfaceArrays& a, const CurvatureOptions& o) {
         throw MeshError("curvature: face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
                         " but there are only " + std::to_string(a.vertices.size()) + " vertices");
   if (o.jet_degree < 2 || o.jet_degree > 4)
-    throw MeshError("curvature: jet_degree must be 2, 3 or 4 (got " + std::to_string(o.jet_degree) + ")");
+    throw InvalidArgument("curvature: jet_degree must be 2, 3 or 4 (got " + std::to_string(o.jet_degree) + ")");
   if (o.jet_rings < 1 || o.jet_rings > 8)
-    throw MeshError("curvature: jet_rings must be between 1 and 8 (got " + std::to_string(o.jet_rings) + ")");
+    throw InvalidArgument("curvature: jet_rings must be between 1 and 8 (got " + std::to_string(o.jet_rings) + ")");
   if (o.smoothing_passes < 0)
-    throw MeshError("curvature: smoothing_passes must be >= 0 (got " + std::to_string(o.smoothing_passes) + ")");
+    throw InvalidArgument("curvature: smoothing_passes must be >= 0 (got " + std::to_string(o.smoothing_passes) + ")");
 }
 
 // What corner k of a face contributes at its vertex: angle, unit-normal weight, and for MDSB the

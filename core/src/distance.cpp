@@ -113,7 +113,7 @@ double SurfaceDistanceIndex::distance(const Vec3& p, Vec3* closest, Index* face)
 
 OneSidedDistance one_sided_distance(const SurfaceArrays& a, const SurfaceArrays& b, const DistanceOptions& o) {
   check_surface(a, "A");
-  if (o.face_sample_order < 0) throw MeshError("surface_distance: face_sample_order must be >= 0");
+  if (o.face_sample_order < 0) throw InvalidArgument("surface_distance: face_sample_order must be >= 0, got " + std::to_string(o.face_sample_order));
   const SurfaceDistanceIndex index(b);
   const std::vector<Vec3> pts = samples(a, o.face_sample_order);
   std::vector<double> d(pts.size());

@@ -114,7 +114,7 @@ Plain plain_flip(const SurfaceMesh& m, const QuadView& g, const EdgeFlipOptions&
 namespace flip_detail {
 
 void check_options(const EdgeFlipOptions& o, const std::string& where) {
-  auto fail = [&](const std::string& what) { throw MeshError(where + ": " + what); };
+  auto fail = [&](const std::string& what) { throw InvalidArgument(where + ": " + what); };
   if (!(o.ridge_angle > 0 && o.ridge_angle < 180))
     fail("ridge_angle must be in (0, 180) degrees, got " + std::to_string(o.ridge_angle));
   if (!(o.valence_weight >= 0) || !std::isfinite(o.valence_weight))
@@ -324,7 +324,7 @@ void check_options(const EdgeFlipOptions& options) { flip_detail::check_options(
 EdgeFlipStats flip_edges(SurfaceMesh& mesh, const EdgeFlipOptions& options, const std::vector<bool>* mask) {
   flip_detail::check_options(options, "flip_edges");
   if (mask && mask->size() < mesh.capacity<0>())
-    throw MeshError("flip_edges: mask has " + std::to_string(mask->size()) + " entries for " +
+    throw InvalidArgument("flip_edges: mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex handles");
   VertexFaces vf;
   vf.build(mesh);

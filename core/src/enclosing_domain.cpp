@@ -129,7 +129,7 @@ SurfaceArrays enclosing_domain(const std::vector<SurfaceArrays>& surfaces, const
     }
   }
   if (nv == 0) throw MeshError("enclosing_domain: the surfaces have no vertices");
-  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw MeshError("enclosing_domain: margin must be >= 0");
+  if (!(o.margin >= 0) || !std::isfinite(o.margin)) throw InvalidArgument("enclosing_domain: margin must be >= 0, got " + std::to_string(o.margin));
   double edge = o.edge_length;
   if (edge == 0 && edge_weight) edge = edge_sum / double(edge_weight);
   // Surfaces collapsed to one point (zero volume and zero size, e.g. an object scaled to 0): no size
@@ -140,7 +140,7 @@ SurfaceArrays enclosing_domain(const std::vector<SurfaceArrays>& surfaces, const
                     ")), so there is nothing to enclose; check their vertices (in Blender, an object scaled to 0: "
                     "see its Scale), or give edge_length > 0 and an absolute margin (relative=False) to box the point");
   if (!(edge > 0) || !std::isfinite(edge))
-    throw MeshError("enclosing_domain: edge_length must be positive (or surfaces with faces to derive it from)");
+    throw InvalidArgument("enclosing_domain: edge_length must be positive (or surfaces with faces to derive it from)");
   const Vec3 size = hi - lo;
   const double margin = o.relative ? o.margin * size.maxCoeff() : o.margin;
   SurfaceArrays out;

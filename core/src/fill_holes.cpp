@@ -238,7 +238,7 @@ void smooth_new_vertices(Patch& p, int iterations) {
 
 FillHolesStats fill_holes(SurfaceMesh& mesh, const FillHolesOptions& o) {
   if (!(o.density > 0) || !std::isfinite(o.density))
-    throw MeshError("fill_holes: density must be a positive number, got " + std::to_string(o.density));
+    throw InvalidArgument("fill_holes: density must be a positive number, got " + std::to_string(o.density));
   FillHolesStats stats;
   SurfaceMesh backup;
   if (o.progress) backup = mesh;

@@ -31,12 +31,12 @@ SurfaceArrays molecular_surface(const std::vector<Vec3>& c, const std::vector<do
     throw MeshError("molecular_surface: " + std::to_string(c.size()) + " centres but " + std::to_string(r.size()) +
                     " radii");
   if (!(o.spacing > 0) || !std::isfinite(o.spacing))
-    throw MeshError("molecular_surface: spacing must be positive (Angstrom)");
+    throw InvalidArgument("molecular_surface: spacing must be positive (Angstrom), got " + std::to_string(o.spacing));
   if (!(o.probe_radius >= 0) || !std::isfinite(o.probe_radius))
-    throw MeshError("molecular_surface: probe_radius must be >= 0");
+    throw InvalidArgument("molecular_surface: probe_radius must be >= 0, got " + std::to_string(o.probe_radius));
   if (o.method == SurfaceMethod::kGaussian) {
-    if (!(o.blobbyness < 0)) throw MeshError("molecular_surface: blobbyness must be negative");
-    if (!(o.isovalue > 0)) throw MeshError("molecular_surface: isovalue must be positive");
+    if (!(o.blobbyness < 0)) throw InvalidArgument("molecular_surface: blobbyness must be negative, got " + std::to_string(o.blobbyness));
+    if (!(o.isovalue > 0)) throw InvalidArgument("molecular_surface: isovalue must be positive, got " + std::to_string(o.isovalue));
   }
   for (std::size_t a = 0; a < c.size(); ++a) {
     if (!(r[a] > 0) || !std::isfinite(r[a]))

@@ -53,8 +53,8 @@ double element_radius(const std::string& element, double default_radius) {
 }
 
 std::size_t assign_radii(Molecule& mol, const RadiusOptions& o) {
-  if (!(o.scale > 0)) throw MeshError("assign_radii: scale must be positive");
-  if (!(o.default_radius > 0)) throw MeshError("assign_radii: default_radius must be positive");
+  if (!(o.scale > 0)) throw InvalidArgument("assign_radii: scale must be positive, got " + std::to_string(o.scale));
+  if (!(o.default_radius > 0)) throw InvalidArgument("assign_radii: default_radius must be positive, got " + std::to_string(o.default_radius));
   for (const auto& [k, r] : o.overrides)
     if (!(r > 0)) throw MeshError("assign_radii: override '" + k + "' has non-positive radius");
   std::size_t fallback = 0;

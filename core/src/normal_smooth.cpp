@@ -77,16 +77,16 @@ struct FaceData {
 
 void check_options(const NormalSmoothOptions& options) {
   if (!(options.anisotropy >= 0) || !std::isfinite(options.anisotropy))
-    throw MeshError("normal_smooth: anisotropy must be finite and >= 0, got " + std::to_string(options.anisotropy));
+    throw InvalidArgument("normal_smooth: anisotropy must be finite and >= 0, got " + std::to_string(options.anisotropy));
   if (options.iterations < 0)
-    throw MeshError("normal_smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
+    throw InvalidArgument("normal_smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
 }
 
 NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& options, const std::vector<bool>* mask,
                                 const ProgressCallback& progress) {
   check_options(options);
   if (mask && mask->size() < mesh.capacity<0>())
-    throw MeshError("normal_smooth: mask has " + std::to_string(mask->size()) + " entries for " +
+    throw InvalidArgument("normal_smooth: mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex handles");
   NormalSmoothStats stats;
   const AngleRange before = angle_range_degrees(mesh);

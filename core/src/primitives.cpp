@@ -40,8 +40,8 @@ SurfaceArrays subdivide_on_sphere(const SurfaceArrays& in, double radius, const 
 }  // namespace
 
 SurfaceArrays icosphere(int level, double radius, const Vec3& center) {
-  if (level < 0 || level > 10) throw MeshError("icosphere: level must be in [0, 10], got " + std::to_string(level));
-  if (!(radius > 0)) throw MeshError("icosphere: radius must be positive");
+  if (level < 0 || level > 10) throw InvalidArgument("icosphere: level must be in [0, 10], got " + std::to_string(level));
+  if (!(radius > 0)) throw InvalidArgument("icosphere: radius must be positive, got " + std::to_string(radius));
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   SurfaceArrays m;
   const double raw[12][3] = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
@@ -55,7 +55,7 @@ SurfaceArrays icosphere(int level, double radius, const Vec3& center) {
 }
 
 SurfaceArrays box(const Vec3& lo, const Vec3& hi, int n) {
-  if (n < 1) throw MeshError("box: subdivisions must be at least 1");
+  if (n < 1) throw InvalidArgument("box: subdivisions must be at least 1, got " + std::to_string(n));
   if (!((hi - lo).array() > 0).all()) throw MeshError("box: hi must exceed lo on every axis");
   SurfaceArrays m;
   std::unordered_map<std::uint64_t, Index> index_of;  // lattice point -> vertex (shared by sides)

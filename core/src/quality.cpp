@@ -66,9 +66,9 @@ Summary summarize(const std::vector<double>& values) {
 
 QualityReport mesh_quality(const SurfaceArrays& arrays, const QualityOptions& o) {
   check_faces(arrays, "mesh_quality");
-  if (!(o.degeneracy_tolerance >= 0)) throw MeshError("mesh_quality: degeneracy_tolerance must be >= 0");
-  if (o.wagon_wheel_valence < 1) throw MeshError("mesh_quality: wagon_wheel_valence must be >= 1");
-  if (!(o.angle_bin_deg > 0 && o.angle_bin_deg <= 180)) throw MeshError("mesh_quality: angle_bin_deg must be in (0, 180]");
+  if (!(o.degeneracy_tolerance >= 0)) throw InvalidArgument("mesh_quality: degeneracy_tolerance must be >= 0, got " + std::to_string(o.degeneracy_tolerance));
+  if (o.wagon_wheel_valence < 1) throw InvalidArgument("mesh_quality: wagon_wheel_valence must be >= 1, got " + std::to_string(o.wagon_wheel_valence));
+  if (!(o.angle_bin_deg > 0 && o.angle_bin_deg <= 180)) throw InvalidArgument("mesh_quality: angle_bin_deg must be in (0, 180], got " + std::to_string(o.angle_bin_deg));
   const auto& V = arrays.vertices;
   const auto& F = arrays.faces;
   const std::ptrdiff_t nf = static_cast<std::ptrdiff_t>(F.size());

@@ -19,7 +19,7 @@ double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 RefineStats refine(SurfaceMesh& mesh, const std::vector<bool>* mask) {
   if (mask && mask->size() < mesh.capacity<0>())
-    throw MeshError("refine: mask has " + std::to_string(mask->size()) + " entries for " +
+    throw InvalidArgument("refine: mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex handles");
   RefineStats st;
   st.vertices_before = mesh.size<0>();

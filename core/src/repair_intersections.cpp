@@ -23,14 +23,14 @@ std::string point_text(const Vec3& p) {
 
 void check_options(const RepairIntersectionsOptions& o) {
   if (o.rings < 0 || o.rings > 10)
-    throw MeshError(std::string(kWhere) + "rings must be in 0..10, got " + std::to_string(o.rings));
+    throw InvalidArgument(std::string(kWhere) + "rings must be in 0..10, got " + std::to_string(o.rings));
   if (o.max_iterations < 1)
-    throw MeshError(std::string(kWhere) + "max_iterations must be >= 1, got " + std::to_string(o.max_iterations));
+    throw InvalidArgument(std::string(kWhere) + "max_iterations must be >= 1, got " + std::to_string(o.max_iterations));
   if (!(o.pleat_angle >= 0 && o.pleat_angle <= 180))
-    throw MeshError(std::string(kWhere) + "pleat_angle must be in 0..180 degrees, got " +
+    throw InvalidArgument(std::string(kWhere) + "pleat_angle must be in 0..180 degrees, got " +
                     std::to_string(o.pleat_angle));
   if (o.max_growth < 0)
-    throw MeshError(std::string(kWhere) + "max_growth must be >= 0, got " + std::to_string(o.max_growth));
+    throw InvalidArgument(std::string(kWhere) + "max_growth must be >= 0, got " + std::to_string(o.max_growth));
 }
 
 // The cut and the fill need a closed, manifold, consistently oriented surface: every vertex is

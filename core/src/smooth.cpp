@@ -86,7 +86,7 @@ namespace {
 
 void check_rings(int rings, const char* where) {
   if (rings < 1 || rings > 5)
-    throw MeshError(std::string(where) + ": rings must be in 1..5, got " + std::to_string(rings));
+    throw InvalidArgument(std::string(where) + ": rings must be in 1..5, got " + std::to_string(rings));
 }
 
 void face_normals(const SurfaceMesh& m, LargeVector<Vec3>& normals) {
@@ -103,10 +103,10 @@ void face_normals(const SurfaceMesh& m, LargeVector<Vec3>& normals) {
 
 void check_options(const SmoothOptions& options) {
   if (options.iterations < 0)
-    throw MeshError("smooth_surface: iterations must be >= 0, got " + std::to_string(options.iterations));
+    throw InvalidArgument("smooth_surface: iterations must be >= 0, got " + std::to_string(options.iterations));
   check_rings(options.rings, "smooth_surface");
   if (!(options.noise_weight >= 0 && options.noise_weight <= 2))
-    throw MeshError("smooth_surface: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
+    throw InvalidArgument("smooth_surface: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
   EdgeFlipOptions flip = options.flip;
   flip.preserve_ridges = options.preserve_ridges;
   flip.ridge_angle = options.ridge_angle;
@@ -120,7 +120,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
   flip.preserve_ridges = options.preserve_ridges;
   flip.ridge_angle = options.ridge_angle;
   if (mask && mask->size() < mesh.capacity<0>())
-    throw MeshError("smooth_surface: mask has " + std::to_string(mask->size()) + " entries for " +
+    throw InvalidArgument("smooth_surface: mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex handles");
 
   SmoothStats stats;
@@ -237,10 +237,10 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
 std::size_t smooth_vertices(SurfaceMesh& mesh, const std::vector<VertexId>& vertices, const VertexSmoothOptions& options,
                             SmoothWorkspace* workspace) {
   if (options.iterations < 0)
-    throw MeshError("smooth_vertices: iterations must be >= 0, got " + std::to_string(options.iterations));
+    throw InvalidArgument("smooth_vertices: iterations must be >= 0, got " + std::to_string(options.iterations));
   check_rings(options.rings, "smooth_vertices");
   if (!(options.noise_weight >= 0 && options.noise_weight <= 2))
-    throw MeshError("smooth_vertices: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
+    throw InvalidArgument("smooth_vertices: noise_weight must be in [0, 2], got " + std::to_string(options.noise_weight));
   SmoothWorkspace local_ws;
   SmoothWorkspace::Impl& ws = workspace ? *workspace->impl : *local_ws.impl;
   ws.fit(static_cast<std::size_t>(omp_get_max_threads()));

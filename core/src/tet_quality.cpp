@@ -13,7 +13,7 @@ TetQualityReport tet_quality(const TetArrays& m, const TetQualityOptions& opt) {
   TetQualityReport r;
   const std::size_t n = m.cells.size();
   r.num_cells = n;
-  if (opt.volume_bins < 1) throw MeshError("tet_quality: volume_bins must be >= 1");
+  if (opt.volume_bins < 1) throw InvalidArgument("tet_quality: volume_bins must be >= 1, got " + std::to_string(opt.volume_bins));
   std::vector<double> vol(n), mind(n), maxd(n), re(n), rr(n);
   r.dihedral_histogram.assign(18, 0);
   constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // face opposite corner i

@@ -32,7 +32,7 @@ void translate(SurfaceMesh& mesh, const Vec3& offset) {
 
 void scale(SurfaceMesh& mesh, const Vec3& factors, const Vec3& center) {
   if (!factors.allFinite() || !center.allFinite())
-    throw MeshError("scale: factors " + vec_string(factors) + " and center must be finite");
+    throw InvalidArgument("scale: factors " + vec_string(factors) + " and center must be finite");
   if ((factors.array() == 0).any()) throw MeshError("scale: factors " + vec_string(factors) + " include 0");
   mesh.for_each<0>([&](VertexId v) {
     Vec3& p = mesh.data(v).position;

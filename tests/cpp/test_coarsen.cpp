@@ -297,7 +297,7 @@ TEST(Coarsen, BadOptionsThrowWithTheirName) {
   auto message = [&](auto f) {
     try {
       f();
-    } catch (const MeshError& e) {
+    } catch (const InvalidArgument& e) {
       return std::string(e.what());
     }
     return std::string("no throw");
@@ -427,7 +427,7 @@ TEST(Coarsen, SliverAngleOutOfRangeThrows) {
     try {
       coarsen_dense(m, o);
       ADD_FAILURE() << "no error for sliver_angle " << bad;
-    } catch (const MeshError& e) {
+    } catch (const InvalidArgument& e) {
       EXPECT_NE(std::string(e.what()).find("sliver_angle must be in [0, 60)"), std::string::npos) << e.what();
     }
   }

@@ -155,7 +155,7 @@ TEST(Contour, RejectsMalformedGrids) {
   g.dims = {0, 2, 2};
   EXPECT_THROW(contour_grid(g), MeshError);
   g.dims = {2, 2, 2};
-  EXPECT_THROW(contour_grid(g, ContourOptions{NAN, true}), MeshError);
+  EXPECT_THROW(contour_grid(g, ContourOptions{NAN, true}), InvalidArgument);
 }
 
 // Three labels that touch (two boxes side by side and a third on top of both): each label's surface is

@@ -201,15 +201,15 @@ TEST(Curvature, ErrorsNameTheOption) {
   try {
     curvature(s, o);
     FAIL();
-  } catch (const MeshError& e) {
+  } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("jet_degree"), std::string::npos);
   }
   o = {};
   o.jet_rings = 0;
-  EXPECT_THROW(curvature(s, o), MeshError);
+  EXPECT_THROW(curvature(s, o), InvalidArgument);
   o = {};
   o.smoothing_passes = -1;
-  EXPECT_THROW(curvature(s, o), MeshError);
+  EXPECT_THROW(curvature(s, o), InvalidArgument);
   SurfaceArrays bad = s;
   bad.faces[3][1] = 999;
   EXPECT_THROW(curvature(bad), MeshError);

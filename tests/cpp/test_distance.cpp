@@ -95,7 +95,7 @@ TEST(Distance, Errors) {
   }
   DistanceOptions o;
   o.face_sample_order = -1;
-  EXPECT_THROW(surface_distance(grid(1, 1), grid(1, 1), o), MeshError);
+  EXPECT_THROW(surface_distance(grid(1, 1), grid(1, 1), o), InvalidArgument);
   SurfaceArrays bad = grid(1, 1);
   bad.faces[0][2] = 50;
   EXPECT_THROW(surface_distance(bad, grid(1, 1)), MeshError);

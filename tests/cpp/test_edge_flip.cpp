@@ -152,7 +152,7 @@ TEST(EdgeFlip, MaskLimitsFlipsToSelectedQuads) {
   mask[3] = true;
   EXPECT_EQ(flip_edges(m, {}, &mask).flipped, 1u);
   std::vector<bool> small = {true};
-  EXPECT_THROW(flip_edges(m, {}, &small), MeshError);
+  EXPECT_THROW(flip_edges(m, {}, &small), InvalidArgument);
 }
 
 TEST(EdgeFlip, InvalidOptionsThrow) {
@@ -165,7 +165,7 @@ TEST(EdgeFlip, InvalidOptionsThrow) {
            [](EdgeFlipOptions& o) { o.keep_min_angle = -1; }, [](EdgeFlipOptions& o) { o.max_area_growth = NAN; }}) {
     EdgeFlipOptions o;
     change(o);
-    EXPECT_THROW(flip_edges(m, o), MeshError);
+    EXPECT_THROW(flip_edges(m, o), InvalidArgument);
     EXPECT_TRUE(same_arrays(m, before));
   }
 }

@@ -168,7 +168,7 @@ TEST(FillHoles, ClosedMeshIsANoOpAndBadDensityThrows) {
   try {
     fill_holes(m, o);
     FAIL() << "no throw";
-  } catch (const MeshError& e) {
+  } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("density"), std::string::npos);
   }
 }

@@ -173,11 +173,11 @@ TEST(MolecularSurface, RejectsBadInput) {
   EXPECT_THROW(molecular_surface(c, std::vector<double>{0.0}), MeshError);
   MolecularSurfaceOptions o;
   o.spacing = 0;
-  EXPECT_THROW(molecular_surface(c, std::vector<double>{1.0}, o), MeshError);
+  EXPECT_THROW(molecular_surface(c, std::vector<double>{1.0}, o), InvalidArgument);
   o = {};
   o.method = SurfaceMethod::kGaussian;
   o.blobbyness = 0.1;
-  EXPECT_THROW(molecular_surface(c, std::vector<double>{1.0}, o), MeshError);
+  EXPECT_THROW(molecular_surface(c, std::vector<double>{1.0}, o), InvalidArgument);
   o = {};
   o.spacing = 1e-4;
   try {

@@ -145,12 +145,12 @@ TEST(NormalSmooth, ErrorsAndCancellation) {
   const SurfaceMesh before = m;
   NormalSmoothOptions o;
   o.anisotropy = -1;
-  EXPECT_THROW(normal_smooth(m, o), MeshError);
+  EXPECT_THROW(normal_smooth(m, o), InvalidArgument);
   o = {};
   o.iterations = -1;
-  EXPECT_THROW(normal_smooth(m, o), MeshError);
+  EXPECT_THROW(normal_smooth(m, o), InvalidArgument);
   std::vector<bool> small(2);
-  EXPECT_THROW(normal_smooth(m, {}, &small), MeshError);
+  EXPECT_THROW(normal_smooth(m, {}, &small), InvalidArgument);
   o = {};
   o.iterations = 4;
   int calls = 0;

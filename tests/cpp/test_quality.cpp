@@ -145,13 +145,13 @@ TEST(Quality, ErrorsNameTheProblem) {
   a.faces = {{0, 1, 2}};
   QualityOptions o;
   o.degeneracy_tolerance = -1;
-  EXPECT_THROW(mesh_quality(a, o), MeshError);
+  EXPECT_THROW(mesh_quality(a, o), InvalidArgument);
   o = {};
   o.wagon_wheel_valence = 0;
-  EXPECT_THROW(mesh_quality(a, o), MeshError);
+  EXPECT_THROW(mesh_quality(a, o), InvalidArgument);
   o = {};
   o.angle_bin_deg = 0;
-  EXPECT_THROW(mesh_quality(a, o), MeshError);
+  EXPECT_THROW(mesh_quality(a, o), InvalidArgument);
 }
 
 TEST(Histogram, BinsAndOverflow) {

@@ -119,7 +119,7 @@ TEST(Refine, OpenAndNonManifoldMeshes) {
   EXPECT_EQ(m.nonmanifold_facets().size(), 2u);  // both halves of the split edge keep three faces
   EXPECT_EQ(m.boundary_facets().size(), 2 * boundary);
   std::vector<bool> small(2, true);
-  EXPECT_THROW(refine(m, &small), MeshError);
+  EXPECT_THROW(refine(m, &small), InvalidArgument);
 }
 
 TEST(Refine, EmptyMaskChangesNothing) {

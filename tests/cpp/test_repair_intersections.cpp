@@ -279,16 +279,17 @@ INSTANTIATE_TEST_SUITE_P(CellMeshes, RepairReal,
 
 // ------------------------------------------------------------------ errors, mesh unchanged
 
-template <class F>
+// The message of the E that call() throws (a MeshError unless said), checking the mesh is unchanged.
+template <class E = MeshError, class F>
 std::string error_of(SurfaceMesh& m, F&& call) {
   const SurfaceMesh before = m;
   try {
     call();
-  } catch (const MeshError& e) {
+  } catch (const E& e) {
     EXPECT_TRUE(testing::same_arrays(m, before));
     return e.what();
   }
-  ADD_FAILURE() << "no MeshError";
+  ADD_FAILURE() << "no exception of the expected type";
   return {};
 }
 
@@ -297,7 +298,7 @@ TEST(RepairIntersectionsErrors, InvalidOptionsAreRefused) {
   auto with = [&](auto set) {
     RepairIntersectionsOptions o;
     set(o);
-    return error_of(m, [&] { repair_self_intersections(m, o); });
+    return error_of<InvalidArgument>(m, [&] { repair_self_intersections(m, o); });
   };
   EXPECT_EQ(with([](auto& o) { o.rings = -1; }), "repair_self_intersections: rings must be in 0..10, got -1");
   EXPECT_EQ(with([](auto& o) { o.rings = 11; }), "repair_self_intersections: rings must be in 0..10, got 11");
@@ -311,7 +312,7 @@ TEST(RepairIntersectionsErrors, InvalidOptionsAreRefused) {
   SurfaceMesh clean = surface_from_arrays(icosphere(1));
   RepairIntersectionsOptions bad;
   bad.rings = -1;
-  EXPECT_THROW(repair_self_intersections(clean, bad), MeshError);
+  EXPECT_THROW(repair_self_intersections(clean, bad), InvalidArgument);
 }
 
 TEST(RepairIntersectionsErrors, InputThatIsNotAClosedOrientedManifold) {

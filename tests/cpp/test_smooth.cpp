@@ -243,7 +243,7 @@ TEST(Smooth, InvalidArgumentsThrowAndLeaveTheMeshAlone) {
     try {
       smooth_surface(m, o, mask);
       ADD_FAILURE() << "no error for " << text;
-    } catch (const MeshError& e) {
+    } catch (const InvalidArgument& e) {
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
     }
     EXPECT_TRUE(same_arrays(m, before));
@@ -276,10 +276,10 @@ TEST(Smooth, InvalidArgumentsThrowAndLeaveTheMeshAlone) {
   expect_error({}, "mask", &small);
   VertexSmoothOptions vo;
   vo.rings = 9;
-  EXPECT_THROW(smooth_vertices(m, {VertexId(0)}, vo), MeshError);
+  EXPECT_THROW(smooth_vertices(m, {VertexId(0)}, vo), InvalidArgument);
   vo = {};
   vo.iterations = -2;
-  EXPECT_THROW(smooth_vertices(m, {VertexId(0)}, vo), MeshError);
+  EXPECT_THROW(smooth_vertices(m, {VertexId(0)}, vo), InvalidArgument);
 }
 
 TEST(Smooth, ZeroIterationsAndEmptyMeshDoNothing) {

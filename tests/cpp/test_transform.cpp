@@ -33,7 +33,7 @@ TEST(Transform, TranslateAndScale) {
   EXPECT_NO_THROW(m.validate());
   const SurfaceMesh mid = m;
   EXPECT_THROW(scale(m, Vec3(1, 0, 1)), MeshError);
-  EXPECT_THROW(scale(m, std::nan("")), MeshError);
+  EXPECT_THROW(scale(m, std::nan("")), InvalidArgument);
   EXPECT_THROW(translate(m, Vec3(INFINITY, 0, 0)), MeshError);
   EXPECT_TRUE(same_arrays(m, mid));
 }

@@ -73,12 +73,12 @@ TEST(EnclosingDomain, Errors) {
   EXPECT_THROW(enclosing_domain({}), MeshError);
   SurfaceArrays pts;
   pts.vertices = {Vec3(0, 0, 0), Vec3(1, 1, 1)};
-  EXPECT_THROW(enclosing_domain({pts}), MeshError);  // no faces, no edge length given
+  EXPECT_THROW(enclosing_domain({pts}), InvalidArgument);  // no faces, no edge length given
   EnclosingDomainOptions o;
   o.edge_length = 0.5;
   EXPECT_TRUE(is_closed_oriented_manifold(enclosing_domain({pts}, o)));
   o.margin = -1;
-  EXPECT_THROW(enclosing_domain({pts}, o), MeshError);
+  EXPECT_THROW(enclosing_domain({pts}, o), InvalidArgument);
   // A surface collapsed to one point has faces but no size: the message says so.
   SurfaceArrays point;
   point.vertices.assign(4, Vec3(1, 2, 3));

@@ -44,9 +44,9 @@ def test_cube_quality_geometry_and_thresholds():
 
 
 def test_quality_options_are_validated(torus):
-    with pytest.raises(ValueError, match="unknown quality option 'min_angle'"):
+    with pytest.raises(ValueError, match=r"^mesh_quality: unknown option 'min_angle' \(valid: angle_bin_deg, "):
         pygamer.mesh_quality(torus, min_angle=10)
-    with pytest.raises(pygamer.MeshError, match="wagon_wheel_valence"):
+    with pytest.raises(ValueError, match="^mesh_quality: wagon_wheel_valence must be >= 1, got 0$"):
         pygamer.mesh_quality(torus, wagon_wheel_valence=0)
     with pytest.raises(TypeError, match="SurfaceMesh"):
         pygamer.mesh_quality(np.zeros((3, 3)))
@@ -101,7 +101,7 @@ def test_curvature_torus_outer_equator_both_methods(torus):
     assert "direction1" in pygamer.curvature(torus, method="jet")
     with pytest.raises(ValueError, match="method"):
         pygamer.curvature(torus, method="cubic")
-    with pytest.raises(pygamer.MeshError, match="jet_degree"):
+    with pytest.raises(ValueError, match=r"^curvature: jet_degree must be 2, 3 or 4 \(got 7\)$"):
         pygamer.curvature(torus, method="jet", jet_degree=7)
 
 

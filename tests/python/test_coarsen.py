@@ -95,13 +95,13 @@ def test_coarsen_flat_on_a_flat_grid_keeps_the_boundary():
 def test_combined_coarsen_runs_and_option_errors(sphere):
     s = pygamer.coarsen(sphere, rate=2.0, dense_weight=10, flat_weight=0.5)
     assert s["vertices_after"] <= s["vertices_before"]
-    with pytest.raises(pygamer.MeshError, match="rate"):
+    with pytest.raises(ValueError, match="^coarsen: rate must be a positive number, got 0"):
         pygamer.coarsen_dense(sphere, rate=0)
-    with pytest.raises(pygamer.MeshError, match="rings"):
+    with pytest.raises(ValueError, match="^coarsen: rings must be in 1..5, got 9$"):
         pygamer.coarsen_flat(sphere, rings=9)
     with pytest.raises(ValueError, match="mask must have shape"):
         pygamer.coarsen_dense(sphere, mask=np.ones(3, bool))
-    with pytest.raises(ValueError, match="boolean"):
+    with pytest.raises(ValueError, match=r"^mask must be a bool array \(True = may change\), got dtype float64"):
         pygamer.coarsen_dense(sphere, mask=np.ones(sphere.n_vertices))
     with pytest.raises(TypeError, match="SurfaceMesh"):
         pygamer.coarsen_dense("mesh")
@@ -132,5 +132,5 @@ def test_fill_holes_limit_and_errors():
     assert s["holes_filled"] == 1 and mesh.topology()["boundary_edges"].shape == (0, 2)
     with pytest.raises(ValueError, match="max_hole_edges"):
         pygamer.fill_holes(mesh, max_hole_edges=-1)
-    with pytest.raises(pygamer.MeshError, match="density"):
+    with pytest.raises(ValueError, match="^fill_holes: density must be a positive number, got 0"):
         pygamer.fill_holes(mesh, density=0)

@@ -90,12 +90,12 @@ def test_options_defaults_and_checks():
     assert "pleat_angle=120.0" in pygamer.repair_self_intersections.__doc__
     mesh = pygamer.read(SPINE)
     valid = "max_growth, max_hole_edges, max_iterations, max_speck_faces, pleat_angle, rings"
-    with pytest.raises(TypeError, match=rf"repair_self_intersections\(\) got an unexpected option 'ring' \(valid: "
-                                        rf"{valid}\)"):
+    with pytest.raises(ValueError, match=rf"^repair_self_intersections: unknown option 'ring' \(valid: "
+                                         rf"{valid}\)$"):
         pygamer.repair_self_intersections(mesh, ring=2)
-    with pytest.raises(TypeError, match="option 'rings' has the wrong type"):
+    with pytest.raises(ValueError, match="^repair_self_intersections: option 'rings' must be an integer, got 'two'$"):
         pygamer.repair_self_intersections(mesh, rings="two")
-    with pytest.raises(pygamer.MeshError, match=r"^repair_self_intersections: rings must be in 0\.\.10, got 12$"):
+    with pytest.raises(ValueError, match=r"^repair_self_intersections: rings must be in 0\.\.10, got 12$"):
         pygamer.repair_self_intersections(mesh, rings=12)
     with pytest.raises(TypeError, match="needs a pygamer.SurfaceMesh"):
         pygamer.repair_self_intersections(np.zeros((3, 3)))

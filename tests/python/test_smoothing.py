@@ -76,7 +76,7 @@ def test_smooth_surface_noisy_sphere():
 def test_smooth_surface_options_and_errors():
     m = sphere(2, noise=0.02)
     V0 = m.vertices
-    with pytest.raises(TypeError, match="unexpected option 'iteratons'"):
+    with pytest.raises(ValueError, match=r"^smooth_surface: unknown option 'iteratons' \(valid: cap_flips, "):
         pygamer.smooth_surface(m, iteratons=3)
     with pytest.raises(ValueError, match="rings"):
         pygamer.smooth_surface(m, rings=7)
@@ -84,8 +84,14 @@ def test_smooth_surface_options_and_errors():
         pygamer.smooth_surface(m, ridge_angle=200.0)
     with pytest.raises(ValueError, match="valence_weight"):
         pygamer.smooth_surface(m, flip={"valence_weight": -1.0})
-    with pytest.raises(TypeError, match="iterations"):
+    with pytest.raises(ValueError, match="^smooth_surface: option 'iterations' must be an integer, got 'many'$"):
         pygamer.smooth_surface(m, iterations="many")
+    for inside_flip in ({"preserve_ridges": True}, {"ridge_angle": 30.0, "preserve_ridges": False}):
+        with pytest.raises(ValueError, match="^smooth_surface: set (preserve_ridges|preserve_ridges and "
+                                             "ridge_angle) on smooth_surface itself, not inside flip"):
+            pygamer.smooth_surface(m, flip=inside_flip)
+    with pytest.raises(ValueError, match=r"^smooth_surface: iterations must be >= 0, got -1$"):
+        pygamer.smooth_surface(m, iterations=-1)
     with pytest.raises(TypeError, match="SurfaceMesh"):
         pygamer.smooth_surface(V0)
     with pytest.raises(TypeError, match="progress"):

@@ -38,7 +38,7 @@ def test_single_tt_stays_clean(iterations):
 
 
 def test_guard_must_be_a_bool():
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="^smooth_surface: option 'guard_intersections' must be True or False, got 'yes'$"):
         pygamer.smooth_surface(pygamer.read(SINGLE_TT), guard_intersections="yes")
 
 
@@ -90,7 +90,7 @@ def test_cap_flips_lift_the_last_caps_of_single_tt_and_can_be_turned_off():
     # preserve_ridges never flips a sharp edge, so it makes no cap flip either.
     ridges = pygamer.smooth_surface(pygamer.read(SINGLE_TT), iterations=10, preserve_ridges=True)
     assert ridges["cap_flips"] == 0
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="option 'cap_flips' must be True or False"):
         pygamer.smooth_surface(pygamer.read(SINGLE_TT), cap_flips="yes")
 
 
@@ -103,5 +103,5 @@ def test_normal_smooth_guard_is_an_option_on_by_default_with_its_statistics():
     plain = pygamer.normal_smooth(unguarded, guard_intersections=False)
     assert stats["moves_put_back"] == 0 and plain["moves_put_back"] == 0 and stats["vertices_moved"] > 0
     assert np.array_equal(guarded.vertices, unguarded.vertices)
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="^normal_smooth: option 'guard_intersections' must be True or False"):
         pygamer.normal_smooth(pygamer.read(SINGLE_TT), guard_intersections="yes")

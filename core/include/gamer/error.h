@@ -33,6 +33,15 @@ class FileError : public Error {
   std::uint64_t line_;
 };
 
+// An option or argument value outside what the operation accepts (a negative iteration count, a
+// mask of the wrong length): what() names the function, the option and the value. Not an Error:
+// it derives from std::invalid_argument, which the Python bindings turn into ValueError, the
+// exception Python code raises for a bad argument.
+class InvalidArgument : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 // The user asked for the operation to stop (progress callback returned false).
 class Cancelled : public Error {
  public:
