@@ -178,7 +178,7 @@ void bind_molecule(py::module_& m) {
       [](const py::array_t<double, py::array::c_style | py::array::forcecast>& xyz,
          const py::array_t<double, py::array::c_style | py::array::forcecast>& radius, const std::string& method,
          double spacing, double probe_radius, double blobbyness, double isovalue, bool keep_cavities, int marker,
-         const py::object& progress) {
+         double edge_margin, const py::object& progress) {
         auto c = vec3_arg(xyz, "xyz");
         if (radius.ndim() != 1 || std::size_t(radius.shape(0)) != c.size())
           throw py::value_error("radius must have shape (n,) with n = " + std::to_string(c.size()));
@@ -191,6 +191,7 @@ void bind_molecule(py::module_& m) {
         o.isovalue = isovalue;
         o.keep_cavities = keep_cavities;
         o.marker = marker;
+        o.edge_margin = edge_margin;
         o.progress = wrap_progress(progress);
         MolecularSurfaceStats st;
         SurfaceArrays s;
@@ -202,7 +203,8 @@ void bind_molecule(py::module_& m) {
       },
       py::arg("xyz"), py::arg("radius"), py::arg("method") = "ses", py::arg("spacing") = 0.5,
       py::arg("probe_radius") = 1.4, py::arg("blobbyness") = -0.2, py::arg("isovalue") = 1.0,
-      py::arg("keep_cavities") = false, py::arg("marker") = 0, py::arg("progress") = py::none(),
+      py::arg("keep_cavities") = false, py::arg("marker") = 0,
+      py::arg("edge_margin") = MolecularSurfaceOptions{}.edge_margin, py::arg("progress") = py::none(),
       "Closed, oriented molecular surface (method 'ses', 'sas' or 'gaussian'). Returns (V, F, stats).");
 
   m.def(

@@ -78,7 +78,7 @@ def _atoms(molecule, read_options):
 
 
 def molecular_surface(molecule, method=None, *, spacing=None, probe_radius=None, blobbyness=None,
-                      isovalue=None, keep_cavities=None, marker=None, progress=None,
+                      isovalue=None, keep_cavities=None, marker=None, edge_margin=None, progress=None,
                       **read_options):
     """Closed, oriented, manifold molecular surface as a SurfaceMesh.
 
@@ -93,6 +93,8 @@ def molecular_surface(molecule, method=None, *, spacing=None, probe_radius=None,
         isovalue       Gaussian level, > 0 (1.0)
         keep_cavities  keep internal cavity surfaces (False: fill them)
         marker         marker of every face (0)
+        edge_margin    no vertex nearer than this fraction of the spacing to a grid sample, in
+                       [0, 0.5) (0.25; 0 = the exact interpolated crossings, with their slivers)
         progress       callable(fraction, message); returning False cancels (pygamer.Cancelled)
 
     Returns (mesh, stats); stats as _core.molecular_surface (grid_dims, spacing, atoms, vertices,
@@ -105,7 +107,8 @@ def molecular_surface(molecule, method=None, *, spacing=None, probe_radius=None,
     xyz, radius, mol = _atoms(molecule, read_options)
     V, F, stats = _core.molecular_surface(xyz, radius, **_given(
         method=method, spacing=spacing, probe_radius=probe_radius, blobbyness=blobbyness,
-        isovalue=isovalue, keep_cavities=keep_cavities, marker=marker, progress=progress))
+        isovalue=isovalue, keep_cavities=keep_cavities, marker=marker, edge_margin=edge_margin,
+        progress=progress))
     stats["molecule"] = mol
     return _mesh(V, F, np.full(len(F), marker or 0, dtype=np.int32)), stats
 

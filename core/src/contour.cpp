@@ -440,6 +440,9 @@ inline Vec3 lattice_dir(int d) { return Vec3(d & 1, (d >> 1) & 1, (d >> 2) & 1);
 SurfaceArrays contour_grid(const ScalarGrid& grid, const ContourOptions& options, ContourStats* stats) {
   check_grid(grid, "contour_grid");
   if (!std::isfinite(options.isovalue)) throw MeshError("contour_grid: isovalue must be finite");
+  if (!(options.edge_margin >= 0 && options.edge_margin < 0.5))
+    throw MeshError("contour_grid: edge_margin must be in [0, 0.5), got " + std::to_string(options.edge_margin));
+  const double margin = std::max(1e-3, options.edge_margin);
   const float iso = float(options.isovalue);
   const bool above = options.inside_above;
   auto classify = [iso, above](float v) -> std::uint8_t { return above ? v >= iso : v <= iso; };
@@ -457,7 +460,7 @@ SurfaceArrays contour_grid(const ScalarGrid& grid, const ContourOptions& options
       const double v1 = grid.values[grid.index(X1 - 1, Y1 - 1, Z1 - 1)];
       t = (options.isovalue - v0) / (v1 - v0);
       if (!std::isfinite(t)) t = 0.5;
-      t = std::clamp(t, 1e-3, 1.0 - 1e-3);
+      t = std::clamp(t, margin, 1.0 - margin);
     }
     return p0 + t * (p1 - p0);
   };

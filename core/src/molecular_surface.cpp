@@ -34,6 +34,8 @@ SurfaceArrays molecular_surface(const std::vector<Vec3>& c, const std::vector<do
     throw MeshError("molecular_surface: spacing must be positive (Angstrom)");
   if (!(o.probe_radius >= 0) || !std::isfinite(o.probe_radius))
     throw MeshError("molecular_surface: probe_radius must be >= 0");
+  if (!(o.edge_margin >= 0 && o.edge_margin < 0.5))
+    throw MeshError("molecular_surface: edge_margin must be in [0, 0.5), got " + std::to_string(o.edge_margin));
   if (o.method == SurfaceMethod::kGaussian) {
     if (!(o.blobbyness < 0)) throw MeshError("molecular_surface: blobbyness must be negative");
     if (!(o.isovalue > 0)) throw MeshError("molecular_surface: isovalue must be positive");
@@ -111,6 +113,7 @@ SurfaceArrays molecular_surface(const std::vector<Vec3>& c, const std::vector<do
   report(0.7, "contouring");
   ContourOptions co;
   co.isovalue = iso;
+  co.edge_margin = o.edge_margin;
   ContourStats cs;
   SurfaceArrays s = contour_grid(g, co, &cs);
   if (o.marker != kUnmarked) s.markers.assign(s.faces.size(), o.marker);

@@ -45,6 +45,18 @@ def stored(mesh, blender_precision):
     return pygamer.SurfaceMesh.from_arrays(V, mesh.faces, mesh.markers)
 
 
+def condition(protein, smooth_iterations=10, coarsen_iterations=2, blender_precision=False):
+    """The conditioning steps: smooth, coarsen dense, smooth, normal smooth (each step's mesh as
+    the next one sees it, see stored()); returns the conditioned mesh."""
+    for step in (lambda m: pygamer.smooth_surface(m, iterations=smooth_iterations),
+                 lambda m: pygamer.coarsen_dense(m, iterations=coarsen_iterations),
+                 lambda m: pygamer.smooth_surface(m, iterations=smooth_iterations),
+                 pygamer.normal_smooth):
+        step(protein)
+        protein = stored(protein, blender_precision)
+    return protein
+
+
 def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, margin=0.5,
         box_edge_length=0.0, max_radius_edge_ratio=1.3, min_dihedral_angle=10.0,
         blender_precision=False, log=print):
@@ -66,12 +78,7 @@ def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, ma
     protein = stored(protein, blender_precision)
     raw = protein.copy()
 
-    for step in (lambda m: pygamer.smooth_surface(m, iterations=smooth_iterations),
-                 lambda m: pygamer.coarsen_dense(m, iterations=coarsen_iterations),
-                 lambda m: pygamer.smooth_surface(m, iterations=smooth_iterations),
-                 pygamer.normal_smooth):
-        step(protein)
-        protein = stored(protein, blender_precision)
+    protein = condition(protein, smooth_iterations, coarsen_iterations, blender_precision)
     log(f"conditioned: {protein.n_vertices} vertices, min angle "
         f"{summary['surface_raw']['min_angle']:.1f} -> {min_angle(protein):.1f} deg")
     protein.write(out / f"{stem}_surface.ply")

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <string>
@@ -65,6 +66,18 @@ inline double volume_of(const SurfaceArrays& s) {
   double v = 0;
   for (const auto& f : s.faces) v += s.vertices[f[0]].dot(s.vertices[f[1]].cross(s.vertices[f[2]]));
   return v / 6.0;
+}
+
+// Smallest corner angle of the faces, in degrees (180 for no faces).
+inline double smallest_angle_deg(const SurfaceArrays& s) {
+  double worst = 180;
+  for (const auto& f : s.faces)
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d u = s.vertices[f[(k + 1) % 3]] - s.vertices[f[k]];
+      const Eigen::Vector3d w = s.vertices[f[(k + 2) % 3]] - s.vertices[f[k]];
+      worst = std::min(worst, std::atan2(u.cross(w).norm(), u.dot(w)) * 180 / 3.14159265358979323846);
+    }
+  return worst;
 }
 
 inline std::string data_dir() {

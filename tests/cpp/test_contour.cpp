@@ -10,6 +10,7 @@
 
 using namespace gamer;
 using gamer::testing::is_closed_oriented_manifold;
+using gamer::testing::smallest_angle_deg;
 using gamer::testing::volume_of;
 
 namespace {
@@ -156,6 +157,44 @@ TEST(Contour, RejectsMalformedGrids) {
   EXPECT_THROW(contour_grid(g), MeshError);
   g.dims = {2, 2, 2};
   EXPECT_THROW(contour_grid(g, ContourOptions{NAN, true}), MeshError);
+  for (double margin : {-0.01, 0.5, double(NAN)}) {
+    ContourOptions o;
+    o.edge_margin = margin;
+    try {
+      contour_grid(g, o);
+      FAIL() << margin;
+    } catch (const MeshError& e) {
+      EXPECT_NE(std::string(e.what()).find("edge_margin must be in [0, 0.5)"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// edge_margin keeps every vertex at least that fraction of the spacing from every sample: on an
+// axis edge the distance to its nearer end is t h >= m h, on a face or body diagonal more, and every
+// other sample is farther than the edge's ends. It moves a vertex along its edge only, by at most m
+// times the longest lattice edge (the body diagonal, sqrt(3) h), so the triangles are the same and
+// the volume changes by at most area x that. The exact crossings near samples make slivers.
+TEST(Contour, EdgeMarginKeepsVerticesOffTheSamples) {
+  const double r = 5.0, h = 0.5;
+  const ScalarGrid g = sphere_field(r, h, Vec3(1.3, -2.0, 0.7));
+  const SurfaceArrays exact = contour_grid(g);
+  ContourOptions o;
+  o.edge_margin = 0.25;
+  const SurfaceArrays s = contour_grid(g, o);
+  EXPECT_TRUE(is_closed_oriented_manifold(s));
+  ASSERT_EQ(s.faces, exact.faces);
+  ASSERT_EQ(s.vertices.size(), exact.vertices.size());
+  double nearest = 1e9, shift = 0;
+  for (std::size_t i = 0; i < s.vertices.size(); ++i) {
+    const Eigen::Array3d f = ((s.vertices[i] - g.origin) / h).array();
+    nearest = std::min(nearest, (f - f.round()).matrix().norm());
+    shift = std::max(shift, (s.vertices[i] - exact.vertices[i]).norm());
+  }
+  EXPECT_GE(nearest, 0.25 - 1e-9);
+  EXPECT_LE(shift, 0.25 * std::sqrt(3.0) * h + 1e-12);
+  const double area = 4 * M_PI * r * r;
+  EXPECT_LE(std::abs(volume_of(s) - volume_of(exact)), 1.05 * area * shift);
+  EXPECT_GT(smallest_angle_deg(s), 2 * smallest_angle_deg(exact)) << smallest_angle_deg(exact);
 }
 
 // Three labels that touch (two boxes side by side and a third on top of both): each label's surface is

@@ -14,6 +14,7 @@
 using namespace gamer;
 using gamer::testing::data_dir;
 using gamer::testing::is_closed_oriented_manifold;
+using gamer::testing::smallest_angle_deg;
 using gamer::testing::volume_of;
 
 namespace {
@@ -38,7 +39,13 @@ TEST(MolecularSurface, SingleAtomIsItsSphere) {
     EXPECT_EQ(st.spacing, 0.2);
     EXPECT_EQ(st.components, 1);
     EXPECT_TRUE(st.cavity_volumes.empty());
-    EXPECT_NEAR(st.area, 4 * kPi * R * R, 0.02 * 4 * kPi * R * R);
+    // The default edge_margin moves vertices along their lattice edges off the sphere by up to a
+    // quarter edge: the same volume, a rougher triangulation with more area (4.5 % here at 0.2 A).
+    EXPECT_NEAR(st.area, 4 * kPi * R * R, 0.05 * 4 * kPi * R * R);
+    o.edge_margin = 0;
+    MolecularSurfaceStats without_margin;
+    molecular_surface(c, r, o, &without_margin);
+    EXPECT_NEAR(without_margin.area, 4 * kPi * R * R, 0.02 * 4 * kPi * R * R);
   }
 }
 
@@ -125,6 +132,30 @@ TEST(MolecularSurface, LysozymeSesMatchesMsms) {
                                                << st.grid_dims[2];
 }
 
+// By default no vertex is nearer than a quarter spacing to a grid sample (edge_margin, see
+// contour.h): on 2JHO the exact crossings (edge_margin 0) make needles of a few hundredths of a
+// degree; the same triangles with the vertices kept off the samples have none below a degree.
+TEST(MolecularSurface, SesVerticesKeepOffTheGridSamples) {
+  Molecule m = read_pdb(protein("2jho.pdb"));
+  assign_radii(m);
+  MolecularSurfaceOptions o;
+  o.spacing = 1.0;
+  EXPECT_EQ(o.edge_margin, 0.25);
+  MolecularSurfaceStats st;
+  const SurfaceArrays s = molecular_surface(m, o, &st);
+  o.edge_margin = 0;
+  const SurfaceArrays exact = molecular_surface(m, o);
+  ASSERT_EQ(s.faces, exact.faces);
+  double nearest = 1e9;
+  for (const Vec3& v : s.vertices) {
+    const Eigen::Array3d f = ((v - st.grid_origin) / st.spacing).array();
+    nearest = std::min(nearest, (f - f.round()).matrix().norm());
+  }
+  EXPECT_GE(nearest, 0.25 - 1e-9);
+  EXPECT_LT(smallest_angle_deg(exact), 0.1);
+  EXPECT_GT(smallest_angle_deg(s), 1.0);
+}
+
 TEST(MolecularSurface, ProteinsClosedAndThreadIndependent) {
   Molecule m = read_pdb(protein("2jho.pdb"));
   assign_radii(m);
@@ -185,6 +216,14 @@ TEST(MolecularSurface, RejectsBadInput) {
     FAIL();
   } catch (const MeshError& e) {
     EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos);
+  }
+  o = {};
+  o.edge_margin = 0.5;
+  try {
+    molecular_surface(c, std::vector<double>{1.0}, o);
+    FAIL();
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("molecular_surface: edge_margin must be in [0, 0.5)"), std::string::npos);
   }
   EXPECT_THROW(parse_surface_method("vdw"), MeshError);
   EXPECT_EQ(parse_surface_method("SES"), SurfaceMethod::kSES);

@@ -71,6 +71,22 @@ def test_molecule_inputs_and_options_pass_through():
         pygamer.molecular_surface(42)
 
 
+def test_edge_margin_moves_vertices_along_their_edges_only():
+    """edge_margin (default 0.25) keeps vertices off the grid samples; 0 gives the exact crossings.
+    The triangles are the same, each vertex moves by at most a quarter of a body diagonal."""
+    m = pygamer.read_molecule(PDB)
+    kept, st = pygamer.molecular_surface(m, spacing=1.0)
+    exact, _ = pygamer.molecular_surface(m, spacing=1.0, edge_margin=0.0)
+    assert np.array_equal(kept.faces, exact.faces)
+    assert np.abs(kept.vertices - exact.vertices).max() > 0.1
+    assert np.linalg.norm(kept.vertices - exact.vertices, axis=1).max() <= 0.25 * np.sqrt(3) + 1e-12
+    f = (kept.vertices - np.asarray(st["grid_origin"])) / st["spacing"]
+    assert np.linalg.norm(f - np.round(f), axis=1).min() >= 0.25 - 1e-9
+    for bad in (-0.1, 0.5):
+        with pytest.raises(pygamer.MeshError, match=r"edge_margin must be in \[0, 0.5\)"):
+            pygamer.molecular_surface(m, spacing=1.0, edge_margin=bad)
+
+
 def test_read_molecule_chain_filter_and_hetatm():
     every = pygamer.read_molecule(PDB)
     chains = sorted(set(every["chain"]))

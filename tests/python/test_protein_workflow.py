@@ -23,6 +23,18 @@ def run(tmp_path_factory):
     return out, summary
 
 
+def test_main_jobs_conditioning_at_one_angstrom_leaves_no_angle_below_twenty_degrees():
+    # The README's main job (1 A grid, the workflow's conditioning with Blender's float32 rounding
+    # after every step): issue 21 asks for a smallest angle of at least 20 degrees (so no face below
+    # 15) and no self-intersection. It ended at 11.1 degrees with 3 faces below 15 while the SES kept
+    # the exact grid crossings, whose sub-voxel folds no step could remove.
+    protein, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.0,
+                                           keep_cavities=False)
+    protein = wf.condition(wf.stored(protein, True), blender_precision=True)
+    assert wf.min_angle(protein) >= 20.0
+    assert len(pygamer.self_intersections(protein)) == 0
+
+
 def test_surface_is_a_closed_oriented_hole_and_tets_fill_the_box_around_it(run):
     out, summary = run
     protein = pygamer.read(out / "2jho_surface.ply")

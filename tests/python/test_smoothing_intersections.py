@@ -57,9 +57,10 @@ def test_protein_pipeline_at_half_angstrom_ends_without_self_intersections():
 
 def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
     # 2JHO at 1 A after smoothing: unguarded coarsening re-triangulates holes through nearby
-    # folds of the surface (5 pairs); the guard keeps those vertices and names the reason.
+    # folds of the surface (5 pairs); the guard keeps those vertices and names the reason. The folds
+    # are those of the exact grid crossings (edge_margin=0); the default margin has none to show.
     smoothed, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.0,
-                                            keep_cavities=False)
+                                            keep_cavities=False, edge_margin=0.0)
     pygamer.smooth_surface(smoothed, iterations=10)
     assert len(pygamer.self_intersections(smoothed)) == 0
     unguarded, guarded = smoothed.copy(), smoothed.copy()

@@ -59,6 +59,13 @@ struct ContourOptions {
   double isovalue = 0.0;  // samples with value >= isovalue are inside
   // false: inside is value <= isovalue instead (e.g. for distance fields that are negative inside).
   bool inside_above = true;
+  // Each vertex sits on a lattice edge at the interpolated crossing t in (0, 1), clamped to
+  // [edge_margin, 1 - edge_margin]. A crossing near a sample gives the triangles around that
+  // sample edges of a t-th of the spacing next to full-length ones: needles and caps down to
+  // 0.03 degrees, and sub-voxel folds that conditioning cannot remove (docs/molecules-and-volumes.md).
+  // A margin m moves no vertex by more than m spacings. Must be in [0, 0.5); 0 keeps the exact
+  // crossing (down to 1e-3 from a sample, as before).
+  double edge_margin = 0.0;
 };
 
 struct ContourStats {

@@ -37,6 +37,10 @@ struct MolecularSurfaceOptions {
   double blobbyness = -0.2;   // Gaussian decay B (< 0)
   double isovalue = 1.0;      // Gaussian contour level (> 0)
   bool keep_cavities = false; // keep internal cavity surfaces (true) or fill the cavities (false)
+  // Vertices no nearer than this fraction of the spacing to a grid sample (ContourOptions::edge_margin):
+  // on 2JHO at 1 A the raw SES's smallest angle goes from 0.03 to 8 degrees and its sub-voxel folds,
+  // which kept conditioning at 1 degree, are gone; the surface moves by at most a quarter spacing.
+  double edge_margin = 0.25;
   int marker = kUnmarked;     // marker written on every face
   ProgressCallback progress;  // optional; returning false cancels (throws gamer::Cancelled)
 };
