@@ -57,6 +57,7 @@ py::dict smooth_stats_dict(const SmoothStats& s) {
   py::dict d = smoothing_stats_dict(s);
   d["fixed_vertices"] = s.fixed_vertices;
   d["ridge_vertices"] = s.ridge_vertices;
+  d["ridge_sliding"] = s.ridge_sliding;
   d["flips"] = s.flips;
   d["flips_per_iteration"] = s.flips_per_iteration;
   d["moves_put_back"] = s.moves_put_back;

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -135,7 +136,11 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     VertexFaces vf;
     vf.build(mesh);
     const std::vector<std::uint8_t> cls = flip_detail::classify_vertices(mesh, vf);
-    std::vector<char> ridge(nv, 0);
+    // With preserve_ridges: the sharp edges at each vertex (counted up to 3) and the other ends of the
+    // first two. A vertex with two is on a ridge line and slides along it; one with one (a ridge's
+    // end) or three or more (a corner) stays.
+    std::vector<std::uint8_t> sharp(nv, 0);
+    std::vector<std::array<Index, 2>> ends(nv, {kInvalidIndex, kInvalidIndex});
     if (options.preserve_ridges) {
       const double cos_ridge = std::cos(options.ridge_angle / kDeg);
       mesh.for_each<1>([&](EdgeId e) {
@@ -148,15 +153,27 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         if (c != 2) return;
         const Vec3 a = face_area_vector(mesh, f[0]), b = face_area_vector(mesh, f[1]);
         const double la = a.norm(), lb = b.norm();
-        if (la > 0 && lb > 0 && a.dot(b) < cos_ridge * la * lb)
-          for (Index v : mesh.vertices(e)) ridge[v] = 1;
+        if (!(la > 0 && lb > 0 && a.dot(b) < cos_ridge * la * lb)) return;
+        const auto& n = mesh.vertices(e);
+        for (int k = 0; k < 2; ++k) {
+          std::uint8_t& count = sharp[n[k]];
+          if (count < 2) ends[n[k]][count] = n[1 - k];
+          count = static_cast<std::uint8_t>(std::min(3, count + 1));
+        }
       });
     }
     LargeVector<Index> movable;
+    std::vector<std::array<Index, 2>> slide;  // per movable vertex: its ridge line's ends, or invalid
     mesh.for_each<0>([&](VertexId v) {
-      if (ridge[v.index]) ++stats.ridge_vertices;
+      const std::uint8_t count = sharp[v.index];
+      const bool sliding = count == 2, ridge_fixed = count == 1 || count == 3;
+      if (ridge_fixed) ++stats.ridge_vertices;
       const bool selected = !mask || (*mask)[v.index];
-      if (cls[v.index] == kInterior && selected && !ridge[v.index]) movable.push_back(v.index);
+      if (cls[v.index] == kInterior && selected && !ridge_fixed) {
+        movable.push_back(v.index);
+        slide.push_back(sliding ? ends[v.index] : std::array<Index, 2>{kInvalidIndex, kInvalidIndex});
+        stats.ridge_sliding += sliding;
+      }
     });
     stats.free_vertices = movable.size();
     stats.fixed_vertices = mesh.size<0>() - movable.size();
@@ -202,8 +219,13 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         MoveScratch s;
         s.stamps = &stamps[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(dynamic, 1024)
-        for (std::int64_t i = 0; i < nm; ++i) ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight,
-                                                                  options.keep_volume, s, moved[i]);
+        for (std::int64_t i = 0; i < nm; ++i) {
+          const auto& e = slide[static_cast<std::size_t>(i)];
+          RidgeLine line;
+          if (e[0] != kInvalidIndex) line = {position(cm, e[0]), position(cm, e[1])};
+          ok[i] = vertex_move(cm, src, movable[i], options.rings, options.noise_weight, options.keep_volume, s, moved[i],
+                              e[0] != kInvalidIndex ? &line : nullptr);
+        }
       }
       stats.moves_put_back += guarded_step(mesh, movable, moved, ok, guard ? &*guard : nullptr, step_vertices, step_old,
                                            stats.max_displacement, ever_moved);

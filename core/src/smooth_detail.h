@@ -371,15 +371,43 @@ inline bool star_folded(const std::vector<Vec3>& face_vectors, const Vec3& area)
   return false;
 }
 
+// The two neighbours of a vertex on a ridge line (exactly two of its edges are sharp), where they are.
+struct RidgeLine {
+  Vec3 a, b;
+};
+
+// A vertex on a ridge line moves only along it: to the point nearest its free move on the segments
+// from x towards a and towards b, at most a third of the way (so that two neighbours on the line,
+// moving at the same time, never meet). Each step moves the vertex along one of its own ridge edges,
+// so the ridge stays on the polyline it was (feature vertices slide along their feature edges, as in
+// Botsch and Kobbelt, "A remeshing approach to multiresolution modeling", SGP 2004).
+inline Vec3 along_ridge(const Vec3& x, const RidgeLine& r, const Vec3& free_move) {
+  Vec3 best = x;
+  double best_d2 = (free_move - x).squaredNorm();
+  for (const Vec3* end : {&r.a, &r.b}) {
+    const Vec3 d = (*end - x) / 3.0;
+    const double dd = d.squaredNorm();
+    if (!(dd > 0)) continue;
+    const Vec3 p = x + std::clamp((free_move - x).dot(d) / dd, 0.0, 1.0) * d;
+    const double d2 = (free_move - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = p;
+    }
+  }
+  return best;
+}
+
 // The damped move of a free vertex v; false when v cannot move (not interior manifold, or no
 // information). new_position receives the moved position. noise_weight scales the normal part of
 // the bi-Laplacian term U(v) - mean U(s) added to the angle target (0: angle target only).
 // keep_volume takes the volume-changing component out of the damped angle move.
+// ridge: v is on a ridge line and moves only along it (along_ridge), else nullptr.
 // s.seen and s.table must hold v's faces and neighbour table (neighbour_table); vertex_move below
 // builds them first.
 template <class Source>
 bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight,
-                            bool keep_volume, MoveScratch& s, Vec3& new_position) {
+                            bool keep_volume, MoveScratch& s, Vec3& new_position, const RidgeLine* ridge = nullptr) {
   if (s.table.size() < 3) return false;
   for (const auto& e : s.table)
     if (e.count != 2) return false;
@@ -419,6 +447,7 @@ bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, in
     moved += step;
   }
   if (!moved.allFinite()) return false;
+  if (ridge) moved = along_ridge(x, *ridge, moved);
   // Quality guard: the smallest angle of the faces around v (neighbours where they are now) must not
   // get smaller; otherwise try half and a quarter of the move, else stay.
   const double before = local_angle_key(m, v, x, s.seen);
@@ -435,11 +464,11 @@ bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, in
 // vertex_move_from_table with v's faces and neighbour table built first.
 template <class Source>
 bool vertex_move(const SurfaceMesh& m, const Source& src, Index v, int rings, double noise_weight, bool keep_volume,
-                 MoveScratch& s, Vec3& new_position) {
+                 MoveScratch& s, Vec3& new_position, const RidgeLine* ridge = nullptr) {
   s.faces.clear();
   src.for_each_face(m, v, [&](Index f) { s.faces.push_back(f); });
   neighbour_table(m, v, s.faces, s.table, s.seen);
-  return vertex_move_from_table(m, src, v, rings, noise_weight, keep_volume, s, new_position);
+  return vertex_move_from_table(m, src, v, rings, noise_weight, keep_volume, s, new_position, ridge);
 }
 
 }  // namespace gamer::smooth_detail

@@ -138,7 +138,8 @@ TEST(Smooth, BoundaryAndNonManifoldVerticesDoNotMove) {
 }
 
 TEST(Smooth, CubeRidgesArePreservedOnlyWithPreserveRidges) {
-  // A subdivided cube whose side vertices are jittered inside their side planes.
+  // A subdivided cube whose side vertices are jittered inside their side planes (and the vertices of
+  // its edges along the edges).
   SurfaceArrays a = box(Vec3(0, 0, 0), Vec3(1, 1, 1), 8);
   std::mt19937 gen(11);
   for (Vec3& p : a.vertices) {
@@ -148,20 +149,28 @@ TEST(Smooth, CubeRidgesArePreservedOnlyWithPreserveRidges) {
     }
   }
   const SurfaceMesh input = surface_from_arrays(a);
-  // Ridge and corner vertices: two or three coordinates at 0 or 1.
-  std::vector<Index> ridge;
+  // Corners: three coordinates at 0 or 1; vertices of the cube's edges: two.
+  std::vector<Index> corners, on_edges;
   input.for_each<0>([&](VertexId v) {
     int extreme = 0;
     for (int k = 0; k < 3; ++k) extreme += position(input, v)[k] == 0 || position(input, v)[k] == 1;
-    if (extreme >= 2) ridge.push_back(v.index);
+    if (extreme == 3) corners.push_back(v.index);
+    if (extreme == 2) on_edges.push_back(v.index);
   });
-  ASSERT_EQ(ridge.size(), 8u + 12u * 7u);
+  ASSERT_EQ(corners.size(), 8u);
+  ASSERT_EQ(on_edges.size(), 12u * 7u);
   std::set<std::array<Index, 2>> sharp;
   input.for_each<1>([&](EdgeId e) {
     if (dihedral_angle_degrees(input, e) > 60) sharp.insert(input.vertices(e));
   });
   ASSERT_EQ(sharp.size(), 12u * 8u);
 
+  // What happened to the ridges: how far a corner moved, how far a vertex of a cube edge left its
+  // edge's line (its two coordinates at 0 or 1), how far one moved along it, sharp edges lost.
+  struct Ridges {
+    double corner_moved = 0, left_line = 0, slid = 0;
+    std::size_t lost = 0;
+  };
   auto run = [&](bool preserve, double angle) {
     SurfaceMesh m = input;
     const TopologySnapshot topo = snapshot(m);
@@ -169,28 +178,40 @@ TEST(Smooth, CubeRidgesArePreservedOnlyWithPreserveRidges) {
     o.iterations = 10;
     o.preserve_ridges = preserve;
     o.ridge_angle = angle;
-    smooth_surface(m, o);
+    const SmoothStats st = smooth_surface(m, o);
     expect_topology_kept(m, topo);
-    double worst = 0;
-    for (Index v : ridge) worst = std::max(worst, (position(m, v) - position(input, v)).norm());
+    if (preserve && angle < 90) {
+      EXPECT_EQ(st.ridge_vertices, corners.size());
+      EXPECT_EQ(st.ridge_sliding, on_edges.size());
+    }
+    Ridges r;
+    for (Index v : corners) r.corner_moved = std::max(r.corner_moved, (position(m, v) - position(input, v)).norm());
+    for (Index v : on_edges) {
+      const Vec3 d = position(m, v) - position(input, v);
+      for (int k = 0; k < 3; ++k) {
+        const bool extreme = position(input, v)[k] == 0 || position(input, v)[k] == 1;
+        if (extreme) r.left_line = std::max(r.left_line, std::abs(d[k]));
+        else r.slid = std::max(r.slid, std::abs(d[k]));
+      }
+    }
     const auto edges = edge_set(m);
-    std::size_t lost = 0;
-    for (const auto& e : sharp) lost += !edges.count(e);
-    return std::make_pair(worst, lost);
+    for (const auto& e : sharp) r.lost += !edges.count(e);
+    return r;
   };
-  const auto on = run(true, 60);
-  EXPECT_LT(on.first, 1e-3);
-  EXPECT_EQ(on.second, 0u);  // no flip crossed a ridge
-  const auto off = run(false, 60);
-  EXPECT_TRUE(off.first > 1e-3 || off.second > 0) << off.first << " " << off.second;
-  // The threshold is in degrees: cube edges (90) are sharp below 90, not above.
-  const auto at89 = run(true, 89);
-  EXPECT_LT(at89.first, 1e-3);
-  EXPECT_EQ(at89.second, 0u);
-  const auto at91 = run(true, 91);
-  EXPECT_TRUE(at91.first > 1e-3 || at91.second > 0);
-  std::printf("cube: ridge displacement on %.2e off %.2e, sharp edges lost on %zu off %zu\n", on.first, off.first,
-              on.second, off.second);
+  // Kept: corners fixed, edge vertices exactly on their edges (each step moves a vertex along one of
+  // its own ridge edges, which lies on the cube edge), and sliding there to even out the jitter.
+  for (double angle : {60.0, 89.0}) {
+    const Ridges on = run(true, angle);
+    EXPECT_EQ(on.corner_moved, 0.0) << angle;
+    EXPECT_EQ(on.left_line, 0.0) << angle;
+    EXPECT_GT(on.slid, 1e-3) << angle;
+    EXPECT_EQ(on.lost, 0u) << angle;  // no flip crossed a ridge
+  }
+  // Not kept without preserve_ridges, nor with a threshold above the cube's 90 degrees.
+  for (const auto& [preserve, angle] : {std::pair<bool, double>{false, 60.0}, {true, 91.0}}) {
+    const Ridges off = run(preserve, angle);
+    EXPECT_TRUE(off.corner_moved > 1e-3 || off.left_line > 1e-3 || off.lost > 0) << preserve << " " << angle;
+  }
 }
 
 TEST(Smooth, MarkerInterfacesAreKept) {

@@ -43,8 +43,12 @@
 //   faces would meet another face is refused.
 // Fixed vertices: boundary vertices (on an edge with one face), non-manifold vertices (on an edge
 // with three or more faces, or a pinch / bow-tie), isolated vertices, vertices not selected by the
-// mask, and with preserve_ridges every vertex on a sharp edge of the input (dihedral angle above
-// ridge_angle), so ridges and corners stay where they are.
+// mask, and with preserve_ridges the ends of ridges and the corners: vertices on one sharp edge of
+// the input (dihedral angle above ridge_angle), or on three or more. A vertex on exactly two sharp
+// edges is on a ridge line and slides along it: its move goes to the nearest point of its two sharp
+// edges (at most a third of the way along), so the ridge stays on the polyline it was while the
+// triangles at it even out (fixing these vertices too kept 2JHO's SES at 1 degree through GAMer's
+// tutorial recipe: the needles along its creases could neither move nor be flipped).
 // Each iteration then runs one pass of independent quality flips (edge_flip.h) with the same
 // ridge settings and mask. With cap_flips (not with preserve_ridges) the pass also removes caps at
 // creases: a face (a, b, c) with an angle above 120 degrees at c whose edge (a, b) cannot be flipped
@@ -73,7 +77,7 @@ struct SmoothOptions {
   bool flip_edges = true;        // run the edge-flip pass in every iteration
   bool guard_intersections = true;  // no new self-intersections: moves that make faces intersect are shortened or put back (see below)
   bool cap_flips = true;         // caps at creases: flip their long edge with the apex moved onto it (see below)
-  bool preserve_ridges = false;  // keep sharp edges: no flips across them, their vertices fixed
+  bool preserve_ridges = false;  // keep sharp edges: no flips across them, their vertices slide along them (see above)
   double ridge_angle = 60.0;     // degrees between face normals above which an edge is sharp, (0, 180)
   EdgeFlipOptions flip;          // remaining flip settings; its ridge fields are taken from above
 };
@@ -82,7 +86,8 @@ struct SmoothStats {
   int iterations = 0;               // iterations done
   std::size_t free_vertices = 0;    // vertices allowed to move
   std::size_t fixed_vertices = 0;   // live vertices kept fixed (boundary, non-manifold, mask, ridge)
-  std::size_t ridge_vertices = 0;   // of those, fixed because they are on a sharp edge
+  std::size_t ridge_vertices = 0;   // of those, fixed as a ridge's end or a corner (preserve_ridges)
+  std::size_t ridge_sliding = 0;    // of the free vertices, those on a ridge line, moving only along it
   std::size_t vertices_moved = 0;   // distinct vertices whose position changed
   std::size_t flips = 0;            // edge flips over all iterations
   std::size_t moves_put_back = 0;   // vertex moves shortened or undone by the intersection guard, over all iterations
