@@ -4,6 +4,7 @@ Arrays: V (n, 3) float64 positions, F (m, 3) int faces (rows of V, counter-clock
 outside), markers (m,) int32 (0 = unmarked). Errors: ValueError for malformed arguments,
 MeshError for meshes an operation cannot handle, FileError (a MeshError and an OSError) for files.
 """
+from . import _openmp  # noqa: F401  (before _core: sets libgomp's wait policy)
 from ._core import Cancelled, FileError, MeshError  # noqa: F401
 from .mesh import SurfaceMesh, TetMesh, read  # noqa: F401
 from .coarsen import KEEP_REASONS, coarsen, coarsen_dense, coarsen_flat, fill_holes  # noqa: F401

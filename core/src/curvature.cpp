@@ -9,6 +9,7 @@
 
 #include "gamer/error.h"
 #include "gamer/geometry.h"
+#include "parallel_schedule.h"
 
 namespace gamer {
 
@@ -296,7 +297,7 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
     for (int pass = 0; pass < 3; ++pass) {
       std::vector<std::uint8_t> now = filled;
       std::vector<double> H = r.mean, K = r.gaussian;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk)
       for (std::ptrdiff_t v = 0; v < snv; ++v) {
         if (filled[v]) continue;
         double h = 0, k = 0;
@@ -323,7 +324,7 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
   // Smoothing of k1, k2 (Jacobi over the 1-ring, the vertex included).
   for (int pass = 0; pass < o.smoothing_passes; ++pass) {
     std::vector<double> k1 = r.k1, k2 = r.k2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk)
     for (std::ptrdiff_t v = 0; v < snv; ++v) {
       if (rings[v].empty()) continue;
       double a = r.k1[v], b = r.k2[v];

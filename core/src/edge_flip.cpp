@@ -10,6 +10,7 @@
 #include "cap_flip.h"
 #include "edge_flip_detail.h"
 #include "gamer/error.h"
+#include "parallel_schedule.h"
 
 namespace gamer {
 namespace {
@@ -182,7 +183,7 @@ std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const VertexFa
     std::vector<Index> seen, queue;
     std::vector<char> reached;
     Index a[kFanMax], b[kFanMax];
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, kBusyCoreChunk)
     for (std::int64_t i = 0; i < nv; ++i) {
       const Index v = static_cast<Index>(i);
       if (!m.alive(VertexId(v)) || vf.count(v) == 0) continue;
@@ -206,7 +207,7 @@ std::vector<std::uint8_t> classify_vertices(const SurfaceMesh& m, const VertexFa
 std::vector<Index> valences(const SurfaceMesh& m) {
   const std::int64_t nv = static_cast<std::int64_t>(m.capacity<0>());
   std::vector<Index> val(static_cast<std::size_t>(nv), 0);
-#pragma omp parallel for schedule(static) if (nv > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nv > kParallelMin)
   for (std::int64_t i = 0; i < nv; ++i) {
     const VertexId v(static_cast<Index>(i));
     if (m.alive(v)) val[i] = static_cast<Index>(m.up_count(v));
@@ -227,7 +228,7 @@ EdgeFlipStats flip_pass(SurfaceMesh& m, const EdgeFlipOptions& o, const std::vec
 #pragma omp parallel reduction(+ : considered, ridge) if (ne > kParallelMin)
   {
     std::vector<Candidate>& out = found[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, kBusyCoreChunk)
     for (std::int64_t i = 0; i < ne; ++i) {
       const EdgeId e(static_cast<Index>(i));
       if (!cm.alive(e)) continue;

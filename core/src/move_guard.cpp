@@ -11,6 +11,7 @@
 #include "gamer/geometry.h"
 #include "gamer/intersections.h"
 #include "smooth_detail.h"
+#include "parallel_schedule.h"
 
 namespace gamer::smooth_detail {
 
@@ -63,14 +64,14 @@ void MoveGuard::index_faces(const SurfaceMesh& m) {
   });
   LargeVector<Aabb> boxes(faces_.size());
   const std::int64_t n = static_cast<std::int64_t>(faces_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (n > kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) boxes[i] = face_box(m, faces_[i]);
   bvh_.build(std::move(boxes), 8);
 }
 
 void MoveGuard::refit(const SurfaceMesh& m) {
   const std::int64_t n = static_cast<std::int64_t>(faces_.size());
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (n > kParallelMin)
   for (std::int64_t i = 0; i < n; ++i) bvh_.set_box(static_cast<Index>(i), face_box(m, faces_[i]));
   bvh_.refit();
 }

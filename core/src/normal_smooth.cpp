@@ -15,6 +15,7 @@
 #include "gamer/smooth.h"
 #include "move_guard.h"
 #include "smooth_detail.h"
+#include "parallel_schedule.h"
 
 namespace gamer {
 
@@ -120,7 +121,7 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     LargeVector<Index> step_vertices;
     LargeVector<Vec3> step_old;
     for (int it = 0; it < options.iterations; ++it) {
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
         const FaceId f(static_cast<Index>(i));
         if (!cm.alive(f)) continue;
@@ -133,7 +134,7 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
       }
       // Averaged normal of every face over its edge neighbours (found in the faces of the edge's
       // first vertex; reversed across an inconsistent edge).
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
         const FaceId f(static_cast<Index>(i));
         if (!cm.alive(f)) continue;

@@ -14,6 +14,7 @@
 #include "gamer/geometry.h"
 #include "move_guard.h"
 #include "smooth_detail.h"
+#include "parallel_schedule.h"
 
 namespace gamer {
 
@@ -39,7 +40,7 @@ AngleRange angle_range_degrees(const SurfaceMesh& mesh) {
   // Through corner cosines (law of cosines): one acos at the end instead of three atan2 per face.
   const std::int64_t nf = static_cast<std::int64_t>(mesh.capacity<2>());
   double max_cos = -1, min_cos = 1;
-#pragma omp parallel for schedule(static) reduction(max : max_cos) reduction(min : min_cos) if (nf > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) reduction(max : max_cos) reduction(min : min_cos) if (nf > kParallelMin)
   for (std::int64_t i = 0; i < nf; ++i) {
     const FaceId f(static_cast<Index>(i));
     if (!mesh.alive(f)) continue;
@@ -93,7 +94,7 @@ void check_rings(int rings, const char* where) {
 void face_normals(const SurfaceMesh& m, LargeVector<Vec3>& normals) {
   const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
   normals.resize(static_cast<std::size_t>(nf));
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
   for (std::int64_t i = 0; i < nf; ++i) {
     const FaceId f(static_cast<Index>(i));
     if (m.alive(f)) normals[i] = face_normal(m, f);
@@ -205,7 +206,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
       // noise_weight 0 an empty table there was read out of bounds (a segfault).
       umbrellas.resize(nv);
       const std::int64_t n_slots = static_cast<std::int64_t>(nv);
-#pragma omp parallel for schedule(static) if (n_slots > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (n_slots > kParallelMin)
       for (std::int64_t i = 0; i < n_slots; ++i) {
         const Index v = static_cast<Index>(i);
         umbrellas[i] = umbrella_vector(mesh, v, [&](auto&& f) {
