@@ -69,7 +69,13 @@ def test_single_atom_gaussian_is_sphere():
     V, F, st = _core.molecular_surface(np.zeros((1, 3)), np.array([1.5]), method="gaussian", spacing=0.15)
     vol = check_closed_oriented(V, F)
     assert vol == pytest.approx(4 / 3 * np.pi * 1.5**3, rel=0.01)
-    assert np.allclose(np.linalg.norm(V, axis=1), 1.5, atol=0.02)
+    # The default edge_margin (0.25) moves each vertex along its lattice edge by up to a quarter of
+    # it (a body diagonal: 0.25 * sqrt(3) * spacing) off the interpolated crossing; the crossings
+    # themselves are within 0.02 of the sphere.
+    assert np.allclose(np.linalg.norm(V, axis=1), 1.5, atol=0.02 + 0.25 * np.sqrt(3) * 0.15)
+    exact, _, _ = _core.molecular_surface(np.zeros((1, 3)), np.array([1.5]), method="gaussian", spacing=0.15,
+                                          edge_margin=0.0)
+    assert np.allclose(np.linalg.norm(exact, axis=1), 1.5, atol=0.02)
 
 
 def test_progress_and_cancel():
