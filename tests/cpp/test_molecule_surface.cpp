@@ -222,7 +222,7 @@ TEST(MolecularSurface, RejectsBadInput) {
   try {
     molecular_surface(c, std::vector<double>{1.0}, o);
     FAIL();
-  } catch (const MeshError& e) {
+  } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("molecular_surface: edge_margin must be in [0, 0.5)"), std::string::npos);
   }
   EXPECT_THROW(parse_surface_method("vdw"), MeshError);
