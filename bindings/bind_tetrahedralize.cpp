@@ -9,6 +9,7 @@
 #include "bind.h"
 #include "gamer/error.h"
 #include "gamer/region_point.h"
+#include "gamer/tet_bounds.h"
 #include "gamer/tet_export.h"
 #include "gamer/tet_quality.h"
 #include "gamer/tetrahedralize.h"
@@ -77,6 +78,24 @@ MarkerNames to_names(const py::object& cell_names, const py::object& face_names)
   return n;
 }
 
+// TetBoundsReport as a dict (the same field names).
+py::dict bounds_dict(const TetBoundsReport& b) {
+  py::dict d;
+  d["met"] = b.met;
+  d["message"] = b.message;
+  d["asked_min_dihedral"] = b.asked_min_dihedral;
+  d["asked_max_radius_edge"] = b.asked_max_radius_edge;
+  d["min_dihedral"] = b.min_dihedral;
+  d["max_radius_edge"] = b.max_radius_edge;
+  d["cells_below_dihedral"] = b.cells_below_dihedral;
+  d["cells_above_radius_edge"] = b.cells_above_radius_edge;
+  d["bad_cells_on_surface"] = b.bad_cells_on_surface;
+  d["bad_cells_all_on_surface"] = b.bad_cells_all_on_surface;
+  d["worst_cell"] = b.worst_cell;
+  d["worst_centroid"] = py::make_tuple(b.worst_centroid.x(), b.worst_centroid.y(), b.worst_centroid.z());
+  return d;
+}
+
 py::list vec3_list(const std::vector<Vec3>& v) {
   py::list l;
   for (const auto& p : v) l.append(py::make_tuple(p.x(), p.y(), p.z()));
@@ -96,6 +115,10 @@ void bind_tetrahedralize(py::module_& m) {
                      "Minimum dihedral angle in degrees, TetGen q<ratio>/<angle> (10), in [0, 70.5).")
       .def_readwrite("optimization_level", &TetOptions::optimization_level,
                      "Mesh optimisation level, TetGen O<level> (2), 0..10 (0 = none).")
+      .def_readwrite("optimization_max_dihedral", &TetOptions::optimization_max_dihedral,
+                     "TetGen o/<angle> (165, TetGen's default), degrees in (90, 180): the optimisation works on "
+                     "tets whose largest dihedral angle exceeds it; 150 removes most slivers but may break the "
+                     "radius-edge and volume bounds.")
       .def_readwrite("keep_input_surface", &TetOptions::keep_input_surface,
                      "No Steiner points on the input faces, TetGen Y (True).")
       .def_readwrite("max_volume", &TetOptions::max_volume,
@@ -182,13 +205,16 @@ void bind_tetrahedralize(py::module_& m) {
         st["total_seconds"] = s.total_seconds;
         st["child_max_rss_kb"] = s.child_max_rss_kb;
         st["log"] = s.log;
+        if (opt.quality) st["bounds"] = bounds_dict(s.bounds);
         out["stats"] = st;
         return out;
       },
       py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
       "Tetrahedralize closed surfaces (list of dicts {V, F, markers, marker, is_hole, max_volume, region_point}).\n"
       "Options: a TetOptions and/or its fields as keywords. progress(fraction, message) -> bool (False cancels).\n"
-      "Returns {vertices, cells, cell_markers, faces, face_markers, vertex_markers, [edge_nodes], stats}.");
+      "Returns {vertices, cells, cell_markers, faces, face_markers, vertex_markers, [edge_nodes], stats}; with\n"
+      "quality, stats['bounds'] says whether the asked bounds were met (met, message, ...).");
+
 
   m.def(
       "check_tet_domains",

@@ -85,6 +85,7 @@ def tet_options(settings):
         "max_radius_edge_ratio": typed(settings.max_radius_edge_ratio),
         "min_dihedral_angle": typed(settings.min_dihedral_angle),
         "optimization_level": int(settings.optimization_level),
+        "optimization_max_dihedral": typed(settings.optimization_max_dihedral),
         "keep_input_surface": bool(settings.keep_input_surface),
         "max_volume": typed(settings.max_volume) if settings.use_max_volume else None,
         "second_order": bool(settings.second_order),
@@ -188,6 +189,9 @@ def status_text(stats, quality, files, stem):
             f"{quality['num_slivers']} slivers")
     if files:
         text += f"; {len(files)} files in {os.path.dirname(stem)}"
+    bounds = stats.get("bounds")
+    if bounds and not bounds["met"]:
+        text += f". Warning: {bounds['message']}"
     return text
 
 
@@ -261,7 +265,8 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
         metadata.stamp(None, context.scene)
         last_result = {"mesh": mesh, "stats": stats, "quality": quality, "files": files,
                        "object": obj_name}
-        self.report({'INFO'}, "Tetrahedralize: " + settings.status)
+        bounds_met = stats.get("bounds", {}).get("met", True)
+        self.report({'INFO'} if bounds_met else {'WARNING'}, "Tetrahedralize: " + settings.status)
         return {'FINISHED'}
 
 

@@ -21,6 +21,7 @@ def draw_tet_settings(layout, context):
     sub.prop(settings, "min_dihedral_angle")
     col = box.column(align=True)
     col.prop(settings, "optimization_level")
+    col.prop(settings, "optimization_max_dihedral")
     col.prop(settings, "keep_input_surface")
     # Checkbox and value on one row cut the name ("Global Max Vol"): a row each.
     col.prop(settings, "use_max_volume")

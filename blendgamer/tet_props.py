@@ -53,6 +53,11 @@ class GAMerTetSettings(PropertyGroup):
     optimization_level: IntProperty(
         name="Optimization Level", default=2, min=0, max=10,
         description="Mesh optimisation level after refinement, 0 = none (TetGen O<level>)")
+    optimization_max_dihedral: FloatProperty(
+        name="Optimize Above", default=165.0, min=90.5, max=179.5, precision=1,
+        description="TetGen's optimisation works on tetrahedra whose largest dihedral angle exceeds "
+        "this, in degrees (TetGen o/<angle>, default 165 as TetGen's own); 150 removes most "
+        "slivers, but its smoothing may then break the radius-edge and volume bounds")
     keep_input_surface: BoolProperty(
         name="Keep Input Surface", default=True,
         description="Add no points on the input surfaces, so the marked faces come back unchanged "

@@ -255,7 +255,8 @@ def _pipeline(args, pdb, stage, out):
                  "min_dihedral": float(quality["min_dihedral"]),
                  "max_dihedral": float(quality["max_dihedral"]),
                  "face_markers": {str(m): int(c) for m, c in zip(face_markers, face_counts)},
-                 "cell_markers": {str(m): int(c) for m, c in zip(cell_markers, cell_counts)}},
+                 "cell_markers": {str(m): int(c) for m, c in zip(cell_markers, cell_counts)},
+                 "bounds": result["stats"]["bounds"]},
         "seconds": {**steps.seconds, "total": round(time.perf_counter() - t0, 3)},
     }
     summary["files"] = sorted(p.name for p in stage.iterdir()) + ["summary.json"]

@@ -62,11 +62,14 @@ def tetrahedralize(surfaces, progress=None, **options):
     progress  optional callable(fraction, message) -> bool; returning False cancels
               (pygamer.Cancelled is raised).
     options   fields of pygamer._core.TetOptions: max_radius_edge_ratio=1.3,
-              min_dihedral_angle=10, optimization_level=2, keep_input_surface=True,
+              min_dihedral_angle=10, optimization_level=2, optimization_max_dihedral=165,
+              keep_input_surface=True,
               max_volume=None, second_order=False, time_limit=0 (none), quality=True,
               unmarked_boundary_vertex_marker=0, ...
 
-    stats is the core's stats dict (counts, switches, region points, timings) plus
+    stats is the core's stats dict (counts, switches, region points, timings; with quality,
+    stats["bounds"] says whether every tet meets the asked bounds: "met", and otherwise a
+    "message" naming how many tets miss which bound, the worst one's place and the cause) plus
     "unmarked_faces" (boundary/interface faces with marker 0, which the TetMesh does not keep)
     and, with second_order, "edge_nodes" ((c, 6) int32, mid-edge vertices per cell).
     Raises MeshError (invalid input, naming the domain and faces; TetGen errors and crashes),

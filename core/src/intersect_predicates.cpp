@@ -82,6 +82,35 @@ int sign(const Expansion& e) {
   return 0;
 }
 
+// Sign of t[0] + ... + t[k-1], exactly, without the heap (k <= 24): Shewchuk's grow-expansion with zero
+// elimination on the stack; the largest non-zero component of the expansion has the sign of the sum.
+int sign_of_sum(const double* t, int k) {
+  double h[32];
+  int n = 0;
+  for (int i = 0; i < k; ++i) {
+    double q = t[i];
+    int m = 0;
+    for (int j = 0; j < n; ++j) {
+      double s, e;
+      two_sum(q, h[j], s, e);
+      if (e != 0) h[m++] = e;
+      q = s;
+    }
+    h[m++] = q;
+    n = m;
+  }
+  for (int j = n - 1; j >= 0; --j)
+    if (h[j] != 0) return h[j] > 0 ? 1 : -1;
+  return 0;
+}
+
+// b - a when the subtraction is exact (its rounding error is zero), else false.
+inline bool exact_difference(double b, double a, double& d) {
+  double e;
+  two_sum(b, -a, d, e);
+  return e == 0;
+}
+
 int orient2d_exact(double ax, double ay, double bx, double by, double cx, double cy) {
   const Expansion ux = difference(bx, ax), uy = difference(by, ay);
   const Expansion vx = difference(cx, ax), vy = difference(cy, ay);
@@ -114,6 +143,16 @@ int orient2d(double ax, double ay, double bx, double by, double cx, double cy) {
   if (det > bound) return 1;
   if (-det > bound) return -1;
   if (l == 0 && r == 0) return 0;  // both products exactly zero only if a difference is exactly zero
+  // Exact differences (coordinates on a common grid, as on collinear box vertices): the determinant is
+  // ux vy - uy vx of doubles, four terms exactly, summed on the stack.
+  double ux, uy, vx, vy;
+  if (exact_difference(bx, ax, ux) && exact_difference(by, ay, uy) && exact_difference(cx, ax, vx) &&
+      exact_difference(cy, ay, vy)) {
+    double t[4];
+    two_product(ux, vy, t[0], t[1]);
+    two_product(-uy, vx, t[2], t[3]);
+    return sign_of_sum(t, 4);
+  }
   return orient2d_exact(ax, ay, bx, by, cx, cy);
 }
 
@@ -128,6 +167,34 @@ int orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double bound = kO3ErrA * perm;
   if (det > bound) return 1;
   if (-det > bound) return -1;
+  // Four points with one coordinate exactly equal lie in an axis-aligned plane (the faces of an enclosing
+  // box): the determinant is exactly zero (a difference of doubles is 0 only for equal doubles). The
+  // expansions would only confirm it, at a thousand times the cost, for every pair of neighbouring box faces.
+  if ((ux == 0 && vx == 0 && wx == 0) || (uy == 0 && vy == 0 && wy == 0) || (uz == 0 && vz == 0 && wz == 0))
+    return 0;
+  // Exact differences: the determinant is a sum of six triple products of doubles, each four terms
+  // exactly (two two_products), 24 terms summed on the stack instead of the heap expansions below.
+  double e[9];
+  const double* p[4] = {a.data(), b.data(), c.data(), d.data()};
+  bool exact = true;
+  for (int r = 0; r < 3 && exact; ++r)
+    for (int k = 0; k < 3 && exact; ++k) exact = exact_difference(p[r + 1][k], p[0][k], e[3 * r + k]);
+  if (exact) {
+    // det = sum over the permutations (i, j, k) of sign * u_i v_j w_k.
+    static constexpr int kPerm[6][4] = {{0, 1, 2, 1}, {1, 2, 0, 1}, {2, 0, 1, 1},
+                                        {0, 2, 1, -1}, {1, 0, 2, -1}, {2, 1, 0, -1}};
+    double t[24];
+    int n = 0;
+    for (const auto& q : kPerm) {
+      double hi, lo;
+      two_product(e[3 + q[1]], e[6 + q[2]], hi, lo);
+      const double u = q[3] * e[q[0]];
+      two_product(u, hi, t[n], t[n + 1]);
+      two_product(u, lo, t[n + 2], t[n + 3]);
+      n += 4;
+    }
+    return sign_of_sum(t, 24);
+  }
   return orient3d_exact(a, b, c, d);
 }
 

@@ -1,11 +1,10 @@
 // Tet quality report (see gamer/tet_quality.h).
-#include <Eigen/Geometry>
 #include <algorithm>
-#include <cmath>
 #include <string>
 
 #include "gamer/error.h"
 #include "gamer/tet_quality.h"
+#include "tet_cell_shape.h"
 
 namespace gamer {
 
@@ -16,7 +15,6 @@ TetQualityReport tet_quality(const TetArrays& m, const TetQualityOptions& opt) {
   if (opt.volume_bins < 1) throw MeshError("tet_quality: volume_bins must be >= 1");
   std::vector<double> vol(n), mind(n), maxd(n), re(n), rr(n);
   r.dihedral_histogram.assign(18, 0);
-  constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // face opposite corner i
   for (std::size_t c = 0; c < n; ++c) {
     Vec3 p[4];
     for (int k = 0; k < 4; ++k) {
@@ -26,42 +24,15 @@ TetQualityReport tet_quality(const TetArrays& m, const TetQualityOptions& opt) {
                         " of " + std::to_string(m.vertices.size()));
       p[k] = m.vertices[v];
     }
-    const Vec3 a = p[1] - p[0], b = p[2] - p[0], d = p[3] - p[0];
-    const double det = a.dot(b.cross(d));
-    vol[c] = det / 6.0;
-    // Face normals pointing out of the cell (for either orientation) and face areas.
-    Vec3 nrm[4];
-    double area_sum = 0;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3& q0 = p[kFaces[i][0]];
-      Vec3 nn = (p[kFaces[i][1]] - q0).cross(p[kFaces[i][2]] - q0);
-      if (nn.dot(q0 - p[i]) < 0) nn = -nn;
-      area_sum += 0.5 * nn.norm();
-      nrm[i] = nn.normalized();
-    }
-    double lo = 180, hi = 0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        // The dihedral angle at the edge shared by faces i and j is pi minus the angle of their normals.
-        const double cosang = std::clamp(-nrm[i].dot(nrm[j]), -1.0, 1.0);
-        const double ang = std::acos(cosang) * 180.0 / M_PI;
-        lo = std::min(lo, ang);
-        hi = std::max(hi, ang);
-        r.dihedral_histogram[std::min<std::size_t>(17, std::size_t(ang / 10.0))]++;
-      }
-    mind[c] = lo;
-    maxd[c] = hi;
-    // Circumradius: |a|^2 (b x d) + |b|^2 (d x a) + |d|^2 (a x b) over 2 det.
-    const Vec3 num = a.squaredNorm() * b.cross(d) + b.squaredNorm() * d.cross(a) + d.squaredNorm() * a.cross(b);
-    const double R = std::fabs(det) > 0 ? num.norm() / (2.0 * std::fabs(det)) : INFINITY;
-    double shortest = INFINITY;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) shortest = std::min(shortest, (p[i] - p[j]).norm());
-    re[c] = R / shortest;
-    const double inradius = area_sum > 0 ? 3.0 * std::fabs(vol[c]) / area_sum : 0.0;
-    rr[c] = std::isfinite(R) && R > 0 ? 3.0 * inradius / R : 0.0;
+    const detail::CellShape s = detail::cell_shape(p);
+    for (const double ang : s.dihedral) r.dihedral_histogram[std::min<std::size_t>(17, std::size_t(ang / 10.0))]++;
+    vol[c] = s.volume;
+    mind[c] = s.min_dihedral;
+    maxd[c] = s.max_dihedral;
+    re[c] = s.radius_edge;
+    rr[c] = s.radius_ratio;
     if (vol[c] <= 0) ++r.num_inverted;
-    if (lo < opt.sliver_min_dihedral && re[c] <= opt.sliver_max_radius_edge) ++r.num_slivers;
+    if (s.min_dihedral < opt.sliver_min_dihedral && re[c] <= opt.sliver_max_radius_edge) ++r.num_slivers;
   }
   if (n) {
     r.min_dihedral = *std::min_element(mind.begin(), mind.end());

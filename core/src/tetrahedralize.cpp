@@ -2,6 +2,7 @@
 // gamer/tetrahedralize.h).
 #include <Eigen/Geometry>
 #include <fcntl.h>
+#include <omp.h>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -717,6 +718,8 @@ std::string tetgen_switches(const TetOptions& o, bool regions, bool region_volum
     throw MeshError("TetOptions: max_radius_edge_ratio must be >= 0 and min_dihedral_angle in [0, 70.5) degrees");
   if (o.optimization_level < 0 || o.optimization_level > 10)
     throw MeshError("TetOptions: optimization_level must be in 0..10");
+  if (!(o.optimization_max_dihedral > 90 && o.optimization_max_dihedral < 180))
+    throw MeshError("TetOptions: optimization_max_dihedral must be in (90, 180) degrees");
   if (o.max_volume && !(*o.max_volume > 0)) throw MeshError("TetOptions: max_volume must be > 0");
   if (!(o.epsilon > 0)) throw MeshError("TetOptions: epsilon must be > 0");
   std::string s = "pz";
@@ -728,6 +731,7 @@ std::string tetgen_switches(const TetOptions& o, bool regions, bool region_volum
   if (o.max_volume) s += "a" + fmt_real(*o.max_volume);
   if (o.second_order) s += "o2";
   s += "T" + fmt_real(o.epsilon);
+  s += "o/" + fmt_real(o.optimization_max_dihedral);
   if (!o.isolate || o.quiet) s += "Q";
   s += o.extra_switches;
   return s;
@@ -788,7 +792,17 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
     if (options.check_input)
       deferred = [&] {
         const auto tc = Clock::now();
-        check_plc_geometry(plc, options.coincidence_tolerance);
+        // One thread: TetGen (one thread) runs in the child meanwhile, so on two cores each gets one; a
+        // second checking thread would only take TetGen's core from it.
+        const int threads = omp_get_max_threads();
+        omp_set_num_threads(1);
+        try {
+          check_plc_geometry(plc, options.coincidence_tolerance);
+        } catch (...) {
+          omp_set_num_threads(threads);
+          throw;
+        }
+        omp_set_num_threads(threads);
         r.stats.check_seconds = check_so_far + seconds_since(tc);
       };
     run_isolated(plc, r.stats.switches, options, progress, r, deferred);
@@ -814,6 +828,9 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
                     "): the domains may be open, or every region a hole");
   r.mesh.vertex_markers = boundary_vertex_markers(r.mesh.vertices.size(), r.mesh.faces, r.mesh.face_markers,
                                                   options.unmarked_boundary_vertex_marker, r.mesh.cells, r.edge_nodes);
+  if (options.quality)
+    r.stats.bounds = check_tet_bounds(r.mesh, options.min_dihedral_angle, options.max_radius_edge_ratio,
+                                      options.keep_input_surface);
   r.stats.num_vertices = r.mesh.vertices.size();
   r.stats.num_cells = r.mesh.cells.size();
   r.stats.num_faces = r.mesh.faces.size();

@@ -171,6 +171,21 @@ def test_operator_equals_pygamer_call_on_the_same_arrays(tmp_path):
         assert np.array_equal(getattr(mesh, key), getattr(op["mesh"], key)), key
 
 
+def test_missed_bounds_are_reported_as_a_warning(tmp_path):
+    # 18 degrees is beyond what TetGen reaches on a sphere in a 12-triangle box (docs/tetrahedralization.md,
+    # "Quality bounds"): the run finishes, the status line says which bound was missed and where, and the report is a
+    # WARNING; the optimisation setting reaches TetGen as o/<angle>.
+    nested_scene(tmp_path)
+    tet = bpy.context.scene.gamer.tet
+    tet.write_dolfin, tet.load_result = False, False
+    tet.min_dihedral_angle, tet.optimization_max_dihedral = 18.0, 140.0
+    assert bpy.ops.gamer.tetrahedralize() == {'FINISHED'}
+    bounds = tet_ops.last_result["stats"]["bounds"]
+    assert not bounds["met"] and not tet.status_error
+    assert "Warning: the mesh misses the asked quality bounds: min dihedral angle" in tet.status
+    assert bounds["message"] in tet.status and "o/140" in tet_ops.last_result["stats"]["switches"]
+
+
 def scene_state():
     objs = {o.name: snapshot(o) if o.type == 'MESH' else None for o in bpy.data.objects}
     return (sorted(objs), sorted(c.name for c in bpy.data.collections),
@@ -319,7 +334,7 @@ def test_panel_draws_every_setting_format_and_the_status(tmp_path, error):
     props = {c[1][1] for c in log if c[0] == "prop" and c[1][0] == tet}
     assert {p for p, _, _ in tet_props.FORMATS} <= props
     assert {"max_radius_edge_ratio", "min_dihedral_angle", "optimization_level",
-            "keep_input_surface", "use_max_volume", "max_volume", "second_order", "time_limit",
+            "optimization_max_dihedral", "keep_input_surface", "use_max_volume", "max_volume", "second_order", "time_limit",
             "output_dir", "file_name", "load_result"} <= props
     assert "gamer.tetrahedralize" in {c[1][0] for c in log if c[0] == "operator"}
     labels = [c for c in log if c[0] == "label"]

@@ -96,6 +96,34 @@ TEST(Predicates, Orient3dSignConvention) {
   EXPECT_EQ(predicates::orient2d(0, 0, 1, 0, 0, 1), 1);
 }
 
+// Points on an axis-aligned plane (the faces of an enclosing box) are exactly coplanar; one ulp off the
+// plane is not. The sign for the lifted point follows from geometry: orient2d of abc seen from +axis times
+// the side of the lift.
+TEST(Predicates, Orient3dOnAndNextToAxisPlanes) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-50.0, 50.0);
+  for (int t = 0; t < 2000; ++t)
+    for (int axis = 0; axis < 3; ++axis) {
+      const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+      const double c = u(rng);
+      Vec3 p[4];
+      for (Vec3& q : p) {
+        q[axis] = c;
+        q[i] = u(rng);
+        q[j] = u(rng);
+      }
+      ASSERT_EQ(predicates::orient3d(p[0], p[1], p[2], p[3]), 0);
+      const int o = predicates::orient2d(p[0][i], p[0][j], p[1][i], p[1][j], p[2][i], p[2][j]);
+      if (o == 0) continue;
+      for (const double dir : {1.0, -1.0}) {
+        Vec3 d = p[3];
+        d[axis] = std::nextafter(c, dir * 1e300);
+        // orient3d(a, b, c, d) = (b-a).((c-a)x(d-a)) = lift * orient2d(abc) with the sign of the axis order.
+        ASSERT_EQ(predicates::orient3d(p[0], p[1], p[2], d), int(dir) * o) << "axis " << axis;
+      }
+    }
+}
+
 TEST(TriangleTest, CrossingSeparatedTouchingCoplanar) {
   const std::array<Vec3, 3> t{Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 2, 0)};
   // Pierces t through its interior.

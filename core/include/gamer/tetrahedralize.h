@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "gamer/mesh_arrays.h"
+#include "gamer/tet_bounds.h"
 #include "gamer/types.h"
 
 namespace gamer {
@@ -35,6 +36,12 @@ struct TetOptions {
   double max_radius_edge_ratio = 1.3;    // TetGen q<ratio>: bound on circumradius / shortest edge
   double min_dihedral_angle = 10.0;      // TetGen q<ratio>/<angle>: minimum dihedral angle, degrees
   int optimization_level = 2;            // TetGen O<level>, 0..10 (0 = no optimisation)
+  double optimization_max_dihedral = 165.0;  // TetGen o/<angle>, degrees in (90, 180): TetGen's optimisation
+                                         // pass works on the tets whose largest dihedral angle exceeds it
+                                         // (165 = TetGen's own default). 150 reaches most slivers (they have
+                                         // both a tiny and a near-180 degree angle) and so the dihedral bound,
+                                         // but its smoothing breaks radius-edge and volume bounds
+                                         // (docs/tetrahedralization.md, "Quality bounds")
   bool keep_input_surface = true;        // TetGen Y: no Steiner points on the input faces
   std::optional<double> max_volume;      // TetGen a<volume>: global bound on tet volume
   bool second_order = false;             // TetGen o2: 10-node tets (TetResult::edge_nodes)
@@ -65,6 +72,8 @@ struct TetStats {
   long rss_at_fork_kb = 0;               // resident memory of the caller when it forked (shared with the
                                          // child at first, so part of child_max_rss_kb)
   std::string log;                       // TetGen's output when quiet == false (last 1 MB)
+  TetBoundsReport bounds;                // with quality: whether every cell meets the asked radius-edge and
+                                         // dihedral bounds, and if not where and why (gamer/tet_bounds.h)
 };
 
 // The cell edges (pairs of corners) of TetResult::edge_nodes, in order.
