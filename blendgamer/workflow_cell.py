@@ -195,7 +195,7 @@ def _mesh_part(obj, pygamer, cw, o, out):
     summary["tets"] = {"vertices": result["mesh"].n_vertices, "cells": result["mesh"].n_cells,
                        "face_markers": {int(m): int(c) for m, c in zip(markers, counts)},
                        "tetgen_seconds": result["stats"]["tetgen_seconds"],
-                       "bounds": result["stats"]["bounds"]}
+                       "bounds": result["stats"].get("bounds")}
     summary["files"] = sorted(result["files"])
     summary["xdmf"] = str(out / f"{stem}_cytosol.xdmf")
     print(f"GAMer batch cell-workflow: {bpy.context.scene.gamer.tet.status}")

@@ -256,7 +256,7 @@ def _pipeline(args, pdb, stage, out):
                  "max_dihedral": float(quality["max_dihedral"]),
                  "face_markers": {str(m): int(c) for m, c in zip(face_markers, face_counts)},
                  "cell_markers": {str(m): int(c) for m, c in zip(cell_markers, cell_counts)},
-                 "bounds": result["stats"]["bounds"]},
+                 "bounds": result["stats"].get("bounds")},
         "seconds": {**steps.seconds, "total": round(time.perf_counter() - t0, 3)},
     }
     summary["files"] = sorted(p.name for p in stage.iterdir()) + ["summary.json"]

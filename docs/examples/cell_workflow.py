@@ -255,7 +255,7 @@ def mesh_part(surface_path, out, log=print, **options):
     markers, counts = np.unique(tets.face_markers, return_counts=True)
     summary["tets"] = {"vertices": tets.n_vertices, "cells": tets.n_cells,
                        "face_markers": {int(m): int(c) for m, c in zip(markers, counts)},
-                       "tetgen_seconds": tstats["tetgen_seconds"], "bounds": tstats["bounds"]}
+                       "tetgen_seconds": tstats["tetgen_seconds"], "bounds": tstats.get("bounds")}
     summary["files"] = sorted(str(f) for f in files)
     summary["xdmf"] = str(out / f"{stem}_cytosol.xdmf")
     return summary

@@ -105,7 +105,7 @@ def run(pdb, output, spacing=1.0, smooth_iterations=10, coarsen_iterations=2, ma
     markers, counts = np.unique(tets.face_markers, return_counts=True)
     summary.update(
         surface={"vertices": protein.n_vertices, "faces": protein.n_faces, "min_angle": min_angle(protein)},
-        tets={"vertices": tets.n_vertices, "cells": tets.n_cells, "bounds": tstats["bounds"],
+        tets={"vertices": tets.n_vertices, "cells": tets.n_cells, "bounds": tstats.get("bounds"),
               "face_markers": {int(m): int(c) for m, c in zip(markers, counts)}},
         files=sorted(str(p) for p in _flatten(paths)),
         seconds=time.perf_counter() - t0)

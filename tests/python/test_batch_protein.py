@@ -293,7 +293,10 @@ def test_a_failure_after_files_were_written_leaves_no_result(tmp_path):
     r = run_protein(PDB, "--spacing", 3.0, "--margin", 0.1, "--box-edge-length", 5.0, "--output", out,
                   before=[inject])
     assert r.returncode != 0
-    assert "[6/9] tetrahedralize and export" in r.stdout and "Info: Tetrahedralize: " in r.stdout
+    # Tetrahedralize finished: an Info report, or a Warning when the tets miss the asked quality bounds (as
+    # at this coarse spacing; docs/tetrahedralization.md, "Quality bounds").
+    assert "[6/9] tetrahedralize and export" in r.stdout
+    assert "Info: Tetrahedralize: " in r.stdout or "Warning: Tetrahedralize: " in r.stdout
     assert "GAMer batch protein-workflow: error: no space left on device (injected)" in r.stderr
     assert "outputs in" not in r.stdout
     assert not out.exists() and not list(tmp_path.glob(".*partial"))

@@ -61,3 +61,11 @@ def test_reports_and_plots_are_written(run):
     assert list(out.glob("2jho_surface_report*.png")) and list(out.glob("2jho_tet_quality*.png"))
     tq = json.loads((out / "2jho_tet_quality.json").read_text())
     assert tq["num_inverted"] == 0 and tq["min_dihedral"] > 0
+
+
+def test_summary_says_whether_the_tets_meet_the_asked_bounds(run):
+    out, summary = run
+    bounds = json.loads((out / "summary.json").read_text())["tets"]["bounds"]
+    assert bounds["asked_min_dihedral"] == 10.0 and bounds["asked_max_radius_edge"] == 1.3
+    assert bounds["met"] == (bounds["message"] == "")
+    assert bounds["met"] == (bounds["cells_below_dihedral"] == 0 and bounds["cells_above_radius_edge"] == 0)
