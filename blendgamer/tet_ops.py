@@ -88,6 +88,7 @@ def tet_options(settings):
         "max_radius_edge_ratio": typed(settings.max_radius_edge_ratio),
         "min_dihedral_angle": typed(settings.min_dihedral_angle),
         "optimization_level": int(settings.optimization_level),
+        "optimization_max_dihedral": typed(settings.optimization_max_dihedral),
         "keep_input_surface": bool(settings.keep_input_surface),
         "max_volume": typed(settings.max_volume) if settings.use_max_volume else None,
         "second_order": bool(settings.second_order),
@@ -197,6 +198,9 @@ def status_text(stats, quality, files, stem):
             f"{quality['num_slivers']} slivers")
     if files:
         text += f"; {len(files)} files in {os.path.dirname(stem)}"
+    bounds = stats.get("bounds")
+    if bounds and not bounds["met"]:
+        text += f". Warning: {bounds['message']}"
     return text
 
 
@@ -273,7 +277,8 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
         if obj_name is not None:
             for hook in after_load_hooks:
                 hook(context)
-        self.report({'INFO'}, "Tetrahedralize: " + settings.status)
+        bounds_met = stats.get("bounds", {}).get("met", True)
+        self.report({'INFO'} if bounds_met else {'WARNING'}, "Tetrahedralize: " + settings.status)
         return {'FINISHED'}
 
 
