@@ -136,8 +136,10 @@ class TetCutaway:
         if color_by == "MIN_DIHEDRAL":
             counts = np.bincount(self.cell_bin, minlength=len(DIHEDRAL_BIN_EDGES) - 1)
             edges = DIHEDRAL_BIN_EDGES
-            return [(f"{edges[i]:g}–{edges[i + 1]:g}°", color, int(counts[i]))
-                    for i, color in enumerate(dihedral_bin_colors())]
+            labels = [f"{lo:g}–{hi:g}°" for lo, hi in zip(edges[:-2], edges[1:-1])]
+            labels.append(f"≥ {edges[-2]:g}°")      # up to the regular tet's 70.53°
+            return [(label, color, int(n)) for label, color, n in
+                    zip(labels, dihedral_bin_colors(), counts)]
         return [(f"region {int(m)}", color, int(n)) for m, color, n in
                 zip(self.regions, region_colors(self.regions), self.region_counts)]
 

@@ -102,9 +102,8 @@ def write_legend(settings, cut):
     settings.legend.clear()
     for label, color, count in cut.legend(settings.color_by):
         row = settings.legend.add()
-        row.label, row.color, row.count = label, tuple(float(c) for c in color), count
-    what = "min dihedral" if settings.color_by == 'MIN_DIHEDRAL' else "region"
-    settings.legend_title = f"Tets by {what} (all {len(cut.cells)})"
+        row.label, row.stored_color, row.count = label, tuple(float(c) for c in color), count
+    settings.legend_title = f"All {len(cut.cells)} tets:"
 
 
 def _write_cut(obj, cut, faces, cell, color_by):

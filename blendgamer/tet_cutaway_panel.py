@@ -6,28 +6,31 @@ from bpy.types import Panel
 from .panel_text import wrapped_labels
 from .panels import GAMerPanelMixin
 
-BAR_CHARACTERS = 10        # the longest bar of the legend, in characters
+def _choice(layout, settings, prop, label):
+    # Label on a row of its own: beside it, half a sidebar cuts the choices ("Min Dih...").
+    col = layout.column(align=True)
+    col.label(text=label)
+    col.row(align=True).prop(settings, prop, expand=True)
 
 
-def _choice_row(layout, settings, prop, label):
-    split = layout.split(factor=0.3)
-    split.label(text=label)
-    split.row(align=True).prop(settings, prop, expand=True)
-
-
-def draw_legend(layout, settings):
-    """One row per colour: swatch, meaning, a bar and the number of tets (the histogram)."""
+def draw_legend(layout, context, settings):
+    """The histogram with the colour key: one row per colour with its meaning, a bar of that
+    colour as long as its share of the tets, and the number of tets."""
     box = layout.box()
-    box.label(text=settings.legend_title, icon='COLOR')
+    wrapped_labels(box, context, settings.legend_title, 'COLOR')
     most = max((row.count for row in settings.legend), default=0) or 1
     col = box.column(align=True)
     for row in settings.legend:
-        split = col.split(factor=0.14, align=True)
-        split.prop(row, "color", text="")
-        split = split.split(factor=0.38)
+        split = col.split(factor=0.34)
         split.label(text=row.label)
-        bar = "█" * round(BAR_CHARACTERS * row.count / most) or ("▏" if row.count else "")
-        split.label(text=f"{bar} {row.count}")
+        split = split.split(factor=0.7)
+        if row.count:
+            bar = split.split(factor=max(row.count / most, 0.04), align=True)
+            bar.prop(row, "color", text="")
+            bar.label(text="")
+        else:
+            split.label(text="")
+        split.label(text=str(row.count))
 
 
 class GAMER_PT_tet_cutaway(GAMerPanelMixin, Panel):
@@ -40,17 +43,17 @@ class GAMER_PT_tet_cutaway(GAMerPanelMixin, Panel):
         settings = context.scene.gamer_cutaway
         layout.prop(settings, "after_run")
         layout.prop(settings, "plane", text="Plane")
-        _choice_row(layout, settings, "keep_rule", "Keep:")
-        _choice_row(layout, settings, "color_by", "Colour:")
+        _choice(layout, settings, "keep_rule", "Keep a tet if behind:")
+        _choice(layout, settings, "color_by", "Colour by:")
         layout.prop(settings, "live")
-        row = layout.row(align=True)
-        row.operator("gamer.tet_cutaway", icon='MOD_BOOLEAN')
-        row.operator("gamer.tet_cutaway_update", text="Update", icon='FILE_REFRESH')
+        col = layout.column(align=True)
+        col.operator("gamer.tet_cutaway", icon='MOD_BOOLEAN')
+        col.operator("gamer.tet_cutaway_update", icon='FILE_REFRESH')
         if settings.status:
             wrapped_labels(layout.box(), context, settings.status,
                            'ERROR' if settings.status_error else 'INFO', settings.status_error)
         if len(settings.legend):
-            draw_legend(layout, settings)
+            draw_legend(layout, context, settings)
 
 
 _classes = (GAMER_PT_tet_cutaway,)

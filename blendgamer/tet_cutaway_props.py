@@ -13,8 +13,8 @@ _INT_MAX = 2**31 - 1
 
 KEEP_ITEMS = (
     ('CENTROID', "Centroid", "Keep the tetrahedra whose centroid is behind the plane"),
-    ('ALL_VERTICES', "Whole Tet", "Keep only the tetrahedra with all four corners behind the plane "
-     "(the ones the plane crosses are cut away too)"),
+    ('ALL_VERTICES', "All Corners", "Keep only the tetrahedra with all four corners behind the "
+     "plane (the ones the plane crosses are cut away too)"),
 )
 COLOR_ITEMS = (
     ('MIN_DIHEDRAL', "Min Dihedral", "Colour each tetrahedron by its smallest dihedral angle "
@@ -37,12 +37,20 @@ def _recolor(self, context):
     tet_cutaway_ops.refresh(context.scene)
 
 
+def _stored_color(self):
+    return self.stored_color
+
+
 class GAMerCutawayLegendRow(PropertyGroup):
     """One colour of the cut-away: what it means and how many tetrahedra of the mesh have it."""
     label: StringProperty(name="Meaning", description="Dihedral range or region", default="")
+    stored_color: FloatVectorProperty(name="Stored Colour", description="The value of color",
+                                      subtype='COLOR', size=4, min=0.0, max=1.0,
+                                      default=(1.0, 1.0, 1.0, 1.0), options={'HIDDEN'})
+    # Read-only (a getter only), so the swatch in the legend cannot be edited to no effect.
     color: FloatVectorProperty(name="Colour", description="Colour of these tetrahedra in the "
                                "cut-away", subtype='COLOR', size=4, min=0.0, max=1.0,
-                               default=(1.0, 1.0, 1.0, 1.0))
+                               get=_stored_color)
     count: IntProperty(name="Tetrahedra", description="Tetrahedra of the whole mesh in this row",
                        default=0, min=0, max=_INT_MAX)
 

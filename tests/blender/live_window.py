@@ -5,9 +5,10 @@ Not collected by pytest inside Blender: tests/python/test_blender_live_window.py
     xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup -P live_window.py -- \
         SCENARIO OUT.json [SCREENSHOT.png]
 
-SCENARIO is smooth_cancel, tet_cancel, smooth_finish, smooth_redo_panel or smooth_file_load. The script builds the scene, invokes the
-operator with INVOKE_DEFAULT (as the panel button does) from a timer with a window / area / region
-override, waits until the worker thread reports progress, then (for *_cancel) presses Esc with
+SCENARIO is smooth_cancel, tet_cancel, smooth_finish, smooth_redo_panel, smooth_file_load or
+cutaway_drag (see its docstring). The script builds the scene, invokes the operator with
+INVOKE_DEFAULT (as the panel button does) from a timer with a window / area / region override,
+waits until the worker thread reports progress, then (for *_cancel) presses Esc with
 xdotool (XTEST: the key goes through X and Blender's GHOST like a user's), waits for the modal run
 to end and writes what it saw to OUT.json; the test asserts on that. With SCREENSHOT it also saves
 the window while the progress shows in the status bar.
@@ -49,7 +50,8 @@ def watchdog():
 bpy.app.timers.register(watchdog, first_interval=TIME_LIMIT + 20, persistent=True)
 try:
     shot.start_addon()
-    from blendgamer import _pygamer, mesh_io, smooth_ops, tet_ops  # noqa: E402
+    from blendgamer import (_pygamer, mesh_io, smooth_ops, tet_cutaway_live,  # noqa: E402
+                            tet_cutaway_ops, tet_ops)
     pygamer = _pygamer.load()
 except Exception as exc:  # noqa: B902 - e.g. pygamer not on PYTHONPATH: say so, quit
     result["errors"].append(f"start: {type(exc).__name__}: {exc}")
@@ -311,6 +313,63 @@ def smooth_finish(redo_panel=False):
 
 def smooth_redo_panel():
     smooth_finish(redo_panel=True)
+
+
+def cutaway_drag():
+    """The cut plane dragged in the viewport as a user does (pointer into the viewport, G, X, mouse
+    moves, click; real X events from xdotool, sent while Blender runs its event loop): the live
+    update re-cuts during and after the drag. Then Delete removes the plane in the viewport and
+    Update Cut says so, with Blender still running."""
+    sys.path.insert(0, os.path.join(shot.SOURCE, "tests", "python"))
+    from tet_meshes import cube_grid_tets
+    for o in list(bpy.data.objects):
+        bpy.data.objects.remove(o)
+    V, T = cube_grid_tets(6)
+    tet_ops.last_result = {"mesh": pygamer.TetMesh.from_arrays(V, T), "stats": {}, "quality": {},
+                           "files": [], "object": None}
+    settings = bpy.context.scene.gamer_cutaway
+    with override():
+        result["show"] = sorted(bpy.ops.gamer.tet_cutaway())
+        settings.plane.rotation_euler = (0.0, np.pi / 2, 0.0)     # its arrow along +X
+        bpy.ops.gamer.tet_cutaway_update()
+        bpy.ops.view3d.view_all()
+    result["kept_seen"] = [settings.kept_cells]
+    result["matrix_before"] = [list(row) for row in settings.plane.matrix_world]
+    win, area, _ = shot.view3d()
+    x, y = area.x + area.width // 2, win.height - (area.y + area.height // 2)
+    state["xdotool"] = subprocess.Popen(
+        ["xdotool", "mousemove", str(x), str(y), "sleep", "0.5", "key", "g", "sleep", "0.3",
+         "key", "x", "sleep", "0.3"] + ["mousemove_relative", "--", "25", "0", "sleep", "0.4"] * 6
+        + ["click", "1"])
+
+    def watch():                       # what the cut-away shows while the drag goes on
+        if settings.kept_cells != result["kept_seen"][-1]:
+            result["kept_seen"].append(settings.kept_cells)
+        return state["xdotool"].poll() is not None
+
+    def delete_plane():
+        result["matrix_after"] = [list(row) for row in settings.plane.matrix_world]
+        result["kept_after"], result["status_after"] = settings.kept_cells, settings.status
+        cells = np.empty(len(settings.cut_object.data.polygons), dtype=np.int32)
+        settings.cut_object.data.attributes["gamer_cell"].data.foreach_get("value", cells)
+        result["shown_cells"] = sorted(set(cells.tolist()))
+        subprocess.run(["xdotool", "mousemove", str(x), str(y), "sleep", "0.2", "key", "Delete"],
+                       check=True, timeout=10)
+        wait_then(lambda: True, after_delete, interval=2.0)    # the key press handled meanwhile
+
+    def after_delete():
+        result["plane_in_scene"] = settings.plane is not None and \
+            settings.plane.name in bpy.context.scene.objects
+        with override():
+            try:
+                bpy.ops.gamer.tet_cutaway_update()
+            except RuntimeError as exc:
+                result["update_error"] = str(exc)
+        finish()
+    def caught_up():                   # the live update has cut where the drag left the plane
+        return not (tet_cutaway_ops.plane_has_moved(settings.plane)
+                    or bpy.app.timers.is_registered(tet_cutaway_live._cut_now))
+    wait_then(watch, lambda: wait_then(caught_up, delete_plane, interval=0.5))
 
 
 def start():

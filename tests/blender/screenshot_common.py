@@ -50,11 +50,12 @@ def _simulate(win, events, then):
     return step
 
 
-def _click_gamer_tab(then):
+def _click_gamer_tab(then, scroll=0):
     """Selects the GAMer tab: Blender 3.4 has no Python API for the active sidebar tab. The tabs
     (Item, Tool, View, GAMer) stack down the sidebar's right edge with GAMer last, so clicking down
     that column every 8 px leaves GAMer active (clicks below the tabs do nothing). Window
-    coordinates count from the bottom left."""
+    coordinates count from the bottom left. Then `scroll` turns of the mouse wheel over the
+    sidebar scroll it down, as a user does to reach a panel at the bottom."""
     def drive():
         win, area, _ = view3d()
         area.spaces.active.show_region_ui = True
@@ -64,6 +65,9 @@ def _click_gamer_tab(then):
         for dy in range(60, 330, 8):
             events += [('MOUSEMOVE', 'NOTHING', x, top - dy), ('LEFTMOUSE', 'PRESS', x, top - dy),
                        ('LEFTMOUSE', 'RELEASE', x, top - dy)]
+        middle = (ui.x + ui.width // 2, ui.y + ui.height // 2)
+        events += [('MOUSEMOVE', 'NOTHING', *middle)]
+        events += [('WHEELDOWNMOUSE', 'PRESS', *middle)] * scroll
         events += [('MOUSEMOVE', 'NOTHING', 10, 10)]
         bpy.app.timers.register(_simulate(win, events, then), first_interval=0.2)
         return None
@@ -81,10 +85,11 @@ def _shoot(out):
     return shoot
 
 
-def run(setup, out, gamer_tab=True):
-    """Runs setup() once the window exists, opens the GAMer tab (unless gamer_tab is False), then
-    saves the screenshot to out and quits."""
+def run(setup, out, gamer_tab=True, sidebar_scroll=0):
+    """Runs setup() once the window exists, opens the GAMer tab (unless gamer_tab is False) and
+    scrolls the sidebar down by sidebar_scroll wheel turns, then saves the screenshot to out and
+    quits."""
     shoot = _shoot(os.path.abspath(out))
     bpy.app.timers.register(setup, first_interval=1.0)
-    bpy.app.timers.register(_click_gamer_tab(shoot) if gamer_tab else shoot,
+    bpy.app.timers.register(_click_gamer_tab(shoot, sidebar_scroll) if gamer_tab else shoot,
                             first_interval=2.5 if gamer_tab else 5.0)

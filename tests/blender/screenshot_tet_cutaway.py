@@ -8,29 +8,42 @@ MODE is MIN_DIHEDRAL or REGION (the colour mode). The script tetrahedralizes a c
 an organelle with Cut-Away After Run on, then turns and moves the cut plane as a user would and
 leaves the new cut to the live update (the depsgraph handler and its timer, in the real event
 loop). It prints `CUT <kept tets before> -> <after>` so the log shows the cut followed the plane.
-The Properties editor shows the tet quality histogram image (an Image Editor).
+An Image Editor split off the viewport shows the tet quality histogram image.
 """
 import os
 import sys
 import tempfile
 
 import bpy
+from mathutils import Euler
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screenshot_common as shot  # noqa: E402
 
 OUT, MODE = shot.arguments()[:2]
+# The panels above Tetrahedralization start collapsed (as a user would fold them), so the Cut-Away
+# sub-panel at its bottom is on screen.
+sys.path.insert(0, shot.SOURCE)
+from blendgamer import panels  # noqa: E402
+for cls in (panels.GAMER_PT_surface_conditioning, panels.GAMER_PT_mesh_quality,
+            panels.GAMER_PT_boundary_marking):
+    cls.bl_options = {'DEFAULT_CLOSED'}
 shot.start_addon()
 
 
-def image_editor(win, image_name):
-    """The Properties editor turned into an Image Editor showing the image, zoomed to fit."""
-    area = next(a for a in win.screen.areas if a.type == 'PROPERTIES')
-    area.type = 'IMAGE_EDITOR'
-    area.spaces.active.image = bpy.data.images[image_name]
-    region = next(r for r in area.regions if r.type == 'WINDOW')
-    with bpy.context.temp_override(window=win, area=area, region=region):
-        bpy.ops.image.view_all(fit_view=True)
+def image_editor(win, area, image_name):
+    """The lower third of the 3D viewport split off as an Image Editor showing the image."""
+    with bpy.context.temp_override(window=win, screen=win.screen, area=area):
+        bpy.ops.screen.area_split(direction='HORIZONTAL', factor=0.3)
+    lower = min((a for a in win.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.y)
+    lower.type = 'IMAGE_EDITOR'
+    lower.spaces.active.image = bpy.data.images[image_name]
+
+    def fit():
+        region = next(r for r in lower.regions if r.type == 'WINDOW')
+        with bpy.context.temp_override(window=win, area=lower, region=region):
+            bpy.ops.image.view_all(fit_view=True)
+    bpy.app.timers.register(fit, first_interval=0.5)   # once the new area has its size
 
 
 def setup():
@@ -38,37 +51,37 @@ def setup():
     area.spaces.active.show_region_ui = True
     with bpy.context.temp_override(window=win, area=area):
         bpy.data.objects.remove(bpy.data.objects["Cube"])
-        bpy.ops.mesh.primitive_cube_add(size=4.0)
-        box = bpy.context.active_object
-        box.name = "Cytosol"
-        bpy.ops.object.modifier_add(type='TRIANGULATE')
-        bpy.ops.object.modifier_apply(modifier="Triangulate")
-        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=1.2, location=(0.3, 0, 0))
+        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=2.0)
+        cell = bpy.context.active_object
+        cell.name = "Cytosol"
+        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=0.9, location=(0.5, 0.2, 0.1))
         ball = bpy.context.active_object
         ball.name = "Organelle"
-        for o in (box, ball):
+        for o in (cell, ball):
             o.select_set(True)
         bpy.ops.gamer.domain_add_selected()
         ball.gamer.domain.region_marker = 2
         ball.gamer.domain.use_volume_constraint = True
-        ball.gamer.domain.volume_constraint = 0.004
+        ball.gamer.domain.volume_constraint = 0.002
         tet = bpy.context.scene.gamer.tet
         tet.output_dir = tempfile.mkdtemp(prefix="cell_")
         tet.file_name = "cell"
-        tet.use_max_volume, tet.max_volume = True, 0.05
+        tet.use_max_volume, tet.max_volume = True, 0.01
         cutaway = bpy.context.scene.gamer_cutaway
         cutaway.after_run = True
         cutaway.color_by = MODE
         bpy.ops.gamer.tetrahedralize()
-        for o in (box, ball):
+        for o in (cell, ball):
             o.hide_set(True)
         before = cutaway.kept_cells
-        # What a user does with G and R: the arrow turned towards the viewer, the plane pushed back.
+        # What a user does with R and G: the arrow turned towards the viewer (a little to the side,
+        # to see into the depth), the plane pushed back into the organelle.
+        view = area.spaces.active.region_3d.view_rotation
         plane = cutaway.plane
-        plane.rotation_euler = (1.2, 0.0, 0.5)
-        plane.location = (0.45, 0.2, 0.1)
-        image_editor(win, "GAMer Tet Quality Histogram")
-        area.spaces.active.region_3d.view_distance = 10.0
+        plane.rotation_euler = (view @ Euler((0.0, 0.6, 0.0)).to_quaternion()).to_euler()
+        plane.location = (0.3, 0.3, 0.0)
+        area.spaces.active.region_3d.view_distance = 6.5
+        image_editor(win, area, "GAMer Tet Quality Histogram")
         area.spaces.active.overlay.show_floor = False
 
     def report():
@@ -78,4 +91,4 @@ def setup():
     return None
 
 
-shot.run(setup, OUT)
+shot.run(setup, OUT, sidebar_scroll=12)

@@ -142,7 +142,7 @@ def test_regions_colour_and_legend(cube_result):
     for region in (1, 2):
         faces = attrs["color"][attrs["gamer_region"] == region]
         assert len(faces) and np.allclose(faces, legend[f"region {region}"][0], atol=1e-6)
-    assert s.legend_title == f"Tets by region (all {len(T)})"
+    assert s.legend_title == f"All {len(T)} tets:"
 
 
 def test_moving_the_empty_updates_the_cut_through_the_live_handler(cube_result):
@@ -267,10 +267,12 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
         angles = np.array([min_dihedral(V, T[c]) for c in attrs["gamer_cell"]])
         assert angles.min() > 0
         assert np.allclose(attrs["gamer_min_dihedral"], angles, atol=1e-3)
-        # Each legend row "lo–hi°" has the colour of exactly the faces whose tet lies in it.
+        # Each legend row "lo–hi°" (the last "≥ 60°") has the colour of exactly the faces whose tet
+        # lies in it.
         edges = [0, 5, 10, 15, 20, 30, 40, 50, 60, 70.53]
         rows = list(s.legend)
-        assert [r.label for r in rows] == [f"{lo:g}–{hi:g}°" for lo, hi in zip(edges, edges[1:])]
+        assert [r.label for r in rows] == [f"{lo:g}–{hi:g}°" for lo, hi in zip(edges, edges[1:-1])] \
+            + ["≥ 60°"]
         assert len({tuple(r.color) for r in rows}) == len(rows)
         for r, lo, hi in zip(rows, edges, edges[1:]):
             inside = (attrs["gamer_min_dihedral"] >= lo) & (attrs["gamer_min_dihedral"] < hi)
@@ -278,7 +280,7 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
             assert np.all(np.abs(attrs["color"][~inside] - tuple(r.color)).max(axis=(1, 2)) > 1e-3)
         all_angles = np.array([min_dihedral(V, t) for t in T])
         assert [r.count for r in rows] == np.histogram(all_angles, bins=edges)[0].tolist()
-        assert s.legend_title == f"Tets by min dihedral (all {len(T)})"
+        assert s.legend_title == f"All {len(T)} tets:"
         image = bpy.data.images[tet_cutaway_ops.HISTOGRAM_IMAGE]
         assert image.size[0] > 100 and image.packed_file is not None
     finally:

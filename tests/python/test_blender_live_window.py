@@ -13,9 +13,11 @@ import shutil
 import signal
 import subprocess
 
+import numpy as np
 import pytest
 
 import blender_under_test
+from tet_meshes import cube_grid_tets
 
 SOURCE = pathlib.Path(os.environ.get("GAMER_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 SCRIPT = SOURCE / "tests" / "blender" / "live_window.py"
@@ -101,3 +103,21 @@ def test_loading_a_file_during_a_modal_run_stops_the_worker(tmp_path):
     assert res["status_bar_restored"]
     assert "sphere" not in res["objects_after"]        # the new file, nothing written into it
     assert res["modal_results"] == [] or res["modal_results"][-1] == ["RUNNING_MODAL"]
+
+
+def test_dragging_the_cut_plane_recuts_and_deleting_it_is_a_clear_message(tmp_path):
+    res, _ = live("cutaway_drag", tmp_path)
+    assert res["show"] == ["FINISHED"]
+    before, after = np.array(res["matrix_before"]), np.array(res["matrix_after"])
+    assert after[0, 3] - before[0, 3] > 0.05 and np.allclose(after[1:3, 3], before[1:3, 3])  # along X
+    # The cut followed: it changed while the drag went on, and once the plane stood still it holds
+    # the tets whose centroid is behind the plane (z <= 0 in its own coordinates), computed here.
+    V, T = cube_grid_tets(6)
+    local = (np.c_[V[T].mean(axis=1), np.ones(len(T))] @ np.linalg.inv(after).T)[:, 2]
+    kept = np.flatnonzero(local <= 1e-9)
+    assert len(res["kept_seen"]) >= 2 and res["kept_after"] == len(kept)
+    assert set(res["shown_cells"]) <= set(kept.tolist())
+    assert res["status_after"].startswith(f"{len(kept)} of {len(T)} tets behind the plane")
+    # Delete in the viewport: the plane leaves the scene, the next cut says so, Blender lives on.
+    assert not res["plane_in_scene"]
+    assert "the cut plane 'GAMer Cut Plane' is no longer in the scene" in res["update_error"]
