@@ -102,9 +102,17 @@ def test_the_cut_keeps_exactly_the_tets_behind_the_plane_and_shows_their_closed_
     # The new plane goes through the middle with its arrow to the front: about half is kept.
     kept = expected_kept(plane, V, T)
     assert 0 < len(kept) < len(T) and s.kept_cells == len(kept)
-    for location, rotation, rule in (((0.37, 0.2, 0.6), (0.3, 1.1, 0.2), "CENTROID"),
-                                     ((0.5, 0.5, 0.55), (0.0, 0.0, 0.0), "ALL_VERTICES"),
-                                     ((0.61, 0.4, 0.3), (2.0, 0.4, -0.7), "ALL_VERTICES")):
+    # The last under an unevenly scaled parent, which shears it: its XY plane still cuts, though
+    # its Z axis is no longer the plane's normal.
+    parent = bpy.data.objects.new("parent", None)
+    bpy.context.scene.collection.objects.link(parent)
+    parent.scale = (1.0, 4.0, 0.3)
+    for location, rotation, parented, rule in (
+            ((0.37, 0.2, 0.6), (0.3, 1.1, 0.2), False, "CENTROID"),
+            ((0.5, 0.5, 0.55), (0.0, 0.0, 0.0), False, "ALL_VERTICES"),
+            ((0.61, 0.4, 0.3), (2.0, 0.4, -0.7), False, "ALL_VERTICES"),
+            ((0.45, 0.12, 1.6), (0.7, 0.0, 0.6), True, "CENTROID")):
+        plane.parent = parent if parented else None
         plane.location, plane.rotation_euler = location, rotation
         s.keep_rule = rule
         bpy.context.view_layer.update()
