@@ -47,7 +47,7 @@ def main():
         bpy.ops.gamer.tet_cutaway()
         first = time.perf_counter() - t
         plane = scene.gamer_cutaway.plane
-        cut = tet_cutaway_ops.prepared_mesh()
+        cut = tet_cutaway_ops.prepared_mesh(scene)
         numpy_times, update_times, faces = [], [], []
         for x in (-0.5, -0.2, 0.1, 0.3, 0.6):
             plane.location.x = x

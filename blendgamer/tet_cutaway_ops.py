@@ -1,8 +1,8 @@
 """Cut-away operators: gamer.tet_cutaway ("Show Cut-Away") and gamer.tet_cutaway_update
 ("Update Cut").
 
-The tetrahedra of the last Tetrahedralize run (tet_ops.last_result, in memory only) behind the
-plane of an Empty are shown as the mesh object Scene.gamer_cutaway.cut_object, in world coordinates
+The tetrahedra of the last Tetrahedralize run (tet_ops.last_result, in memory; after the .blend
+was opened again, read back from the DOLFIN XML file the run wrote) behind the plane of an Empty are shown as the mesh object Scene.gamer_cutaway.cut_object, in world coordinates
 in the collection of the loaded result: the faces of the kept tetrahedra that no two kept ones
 share, so every cell behind the plane shows whole. Each face carries its cell's min dihedral angle
 (FLOAT gamer_min_dihedral), region (INT gamer_region) and index (INT gamer_cell) on the FACE domain,
@@ -24,9 +24,10 @@ PLANE_NAME = "GAMer Cut Plane"
 COLOR_ATTRIBUTE = "gamer_cutaway_color"
 HISTOGRAM_IMAGE = "GAMer Tet Quality Histogram"
 
-# The prepared mesh ({"mesh": the TetMesh it was built from, "cut": TetCutaway}) and the plane
-# matrix of the last cut, which tells the live update whether the plane has moved since.
-_cache = {"mesh": None, "cut": None}
+# The prepared mesh ({"key": what it was built from, "cut": TetCutaway, "file": the mesh file it was
+# read from or None}) and the plane matrix of the last cut, which tells the live update whether the
+# plane has moved since.
+_cache = {"key": None, "cut": None, "file": None}
 _last = {"matrix": None}
 
 
@@ -34,20 +35,39 @@ class CutawayError(ValueError):
     """The cut-away cannot be shown; the message says what to do."""
 
 
-def prepared_mesh():
-    """The TetCutaway of the last Tetrahedralize result (built on first use); raises CutawayError
-    when there is none."""
+def written_mesh_file(scene):
+    """The DOLFIN XML file the scene's last Tetrahedralize run wrote, if it is still there."""
+    for path in scene.gamer.tet.result_files.split("; "):
+        if path.endswith(".xml") and os.path.isfile(path):
+            return path
+    return None
+
+
+def prepared_mesh(scene):
+    """The TetCutaway of the last Tetrahedralize result (built on first use): the tets in memory,
+    or, after the .blend was opened again, the ones the run wrote as DOLFIN XML. Raises
+    CutawayError when there are neither."""
+    pygamer = _pygamer.load()
     result = tet_ops.last_result
-    if result is None:
-        raise CutawayError("no tetrahedral mesh in memory: run Tetrahedralize first (the "
-                           "tetrahedra of a run are kept until Blender closes, not in the .blend)")
-    mesh = result["mesh"]
-    if _cache["mesh"] is not mesh:
-        pygamer = _pygamer.load()
+    path = None
+    if result is not None:
+        key = result["mesh"]
+    else:
+        path = written_mesh_file(scene)
+        if path is None:
+            raise CutawayError("no tetrahedral mesh in memory: run Tetrahedralize first (the "
+                               "tetrahedra of a run are kept until Blender closes, not in the "
+                               ".blend; a run that wrote DOLFIN XML is read back from its file)")
+        key = (path, os.path.getmtime(path))
+    if _cache["key"] != key:
+        try:
+            mesh = result["mesh"] if path is None else pygamer.readDolfin(path).mesh
+        except pygamer.MeshError as exc:     # FileError included
+            raise CutawayError(f"the mesh file of the last run cannot be read back: {exc}") from exc
         V, T = np.asarray(mesh.vertices), np.asarray(mesh.cells)
         quality = pygamer.tet_report.quality_report({"vertices": V, "cells": T}, per_cell=True)
         _cache["cut"] = TetCutaway(V, T, quality["cell_min_dihedral"], mesh.cell_markers)
-        _cache["mesh"] = mesh
+        _cache["key"], _cache["file"] = key, path
     return _cache["cut"]
 
 
@@ -129,7 +149,7 @@ def update_cut(scene, make_missing=True):
     """Cuts the prepared mesh with the scene's plane into its cut-away object (made when missing
     and make_missing is set); returns (level, message). Raises CutawayError."""
     settings = scene.gamer_cutaway
-    cut = prepared_mesh()
+    cut = prepared_mesh(scene)
     plane = settings.plane
     if plane is None:
         raise CutawayError("no cut plane: press Show Cut-Away to add one, or choose an Empty")
@@ -161,6 +181,8 @@ def update_cut(scene, make_missing=True):
                                   "move it into the mesh")
     else:
         level, text = 'INFO', f"{kept} of {len(keep)} tets behind the plane, {len(faces)} faces"
+    if _cache["file"]:
+        text += f" (tets read back from {os.path.basename(_cache['file'])})"
     _set_status(settings, text)
     return level, text
 
@@ -197,7 +219,7 @@ def show(context):
     faces) and selects the plane, ready to move. Returns (level, message); raises CutawayError."""
     scene = context.scene
     settings = scene.gamer_cutaway
-    cut = prepared_mesh()
+    cut = prepared_mesh(scene)
     if not in_scene(settings.plane, scene):
         settings.plane = _new_plane(scene, cut)
     write_legend(settings, cut)

@@ -293,3 +293,32 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
         assert image.size[0] > 100 and image.packed_file is not None
     finally:
         tet_ops.last_result = None
+
+
+def test_after_reopening_the_file_the_tets_are_read_back_from_the_dolfin_file(tmp_path):
+    meshio = pytest.importorskip("meshio")
+    for name, d, marker in (("Box", box((-2, -2, -2), (2, 2, 2), 10), 1),
+                            ("Ball", icosphere((0.2, 0, 0), 1.0, 2, 20), 2)):
+        obj = mesh_io.new_object(name, d["V"], d["F"], d["markers"])
+        obj.gamer.domain.is_domain = True
+        obj.gamer.domain.region_marker = marker
+    tet = bpy.context.scene.gamer.tet
+    tet.output_dir, tet.file_name = str(tmp_path), "cell"          # DOLFIN XML is on by default
+    assert bpy.ops.gamer.tetrahedralize() == {'FINISHED'}
+    assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "cell.blend"))
+    tet_ops.last_result = None                    # a new Blender session: nothing in memory
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "cell.blend"))
+    s = settings()
+    s.plane.location.x -= 0.3
+    bpy.context.view_layer.update()
+    assert bpy.ops.gamer.tet_cutaway_update() == {'FINISHED'}
+    m = meshio.read(str(tmp_path / "cell.xml"))
+    V, T = m.points, m.cells_dict["tetra"]
+    kept = expected_kept(s.plane, V, T)
+    assert s.kept_cells == len(kept) and s.status.endswith("(tets read back from cell.xml)")
+    assert_closed_surface_of(*shown(s.cut_object)[:2], abs(tet_volumes(V, T[kept])).sum())
+    # The file gone too: the message says what to do.
+    os.remove(tmp_path / "cell.xml")
+    with pytest.raises(RuntimeError, match="no tetrahedral mesh in memory: run Tetrahedralize"):
+        bpy.ops.gamer.tet_cutaway_update()
