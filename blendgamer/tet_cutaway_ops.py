@@ -78,15 +78,16 @@ def in_scene(obj, scene):
 
 
 def plane_frame(plane):
-    """(origin, normal) in world coordinates of the Empty's XY plane; its normal maps through the
-    inverse transpose, so a non-uniformly scaled Empty still cuts along its XY plane."""
+    """(origin, normal) in world coordinates of the Empty's XY plane. The normal is the cross
+    product of its world X and Y axes, not its Z axis: a parent scaled unevenly shears the Empty,
+    and a Z scale of 0 still leaves a plane. Its sign follows the side of the Empty's +Z (the
+    determinant's sign, for a mirrored Empty)."""
     m = np.array(plane.matrix_world, dtype=np.float64)
-    try:
-        normal = np.linalg.inv(m[:3, :3])[2]
-    except np.linalg.LinAlgError:
-        raise CutawayError(f"the cut plane '{plane.name}' is scaled to zero: give it a non-zero "
-                           "scale") from None
-    return m[:3, 3], normal
+    normal = np.cross(m[:3, 0], m[:3, 1])
+    if not np.linalg.norm(normal) > 0:
+        raise CutawayError(f"the cut plane '{plane.name}' is scaled to 0 along its X or Y axis, so "
+                           "it spans no plane: give it a non-zero scale")
+    return m[:3, 3], normal * (-1.0 if np.linalg.det(m[:3, :3]) < 0 else 1.0)
 
 
 def matrix_key(plane):

@@ -318,8 +318,8 @@ def smooth_redo_panel():
 def cutaway_drag():
     """The cut plane dragged in the viewport as a user does (pointer into the viewport, G, X, mouse
     moves, click; real X events from xdotool, sent while Blender runs its event loop): the live
-    update re-cuts during and after the drag. Then Delete removes the plane in the viewport and
-    Update Cut says so, with Blender still running."""
+    update re-cuts during and after the drag. Ctrl+Z then puts the plane back and the cut follows
+    it; Delete removes the plane in the viewport and Update Cut says so, with Blender running on."""
     sys.path.insert(0, os.path.join(shot.SOURCE, "tests", "python"))
     from tet_meshes import cube_grid_tets
     for o in list(bpy.data.objects):
@@ -333,6 +333,7 @@ def cutaway_drag():
         settings.plane.rotation_euler = (0.0, np.pi / 2, 0.0)     # its arrow along +X
         bpy.ops.gamer.tet_cutaway_update()
         bpy.ops.view3d.view_all()
+        bpy.ops.ed.undo_push(message="cut-away")   # as the buttons do; a script's call does not
     result["kept_seen"] = [settings.kept_cells]
     result["matrix_before"] = [list(row) for row in settings.plane.matrix_world]
     win, area, _ = shot.view3d()
@@ -347,29 +348,43 @@ def cutaway_drag():
             result["kept_seen"].append(settings.kept_cells)
         return state["xdotool"].poll() is not None
 
+    def cut_now(key):
+        """What the cut-away shows now (the settings are looked up again: undo replaces them)."""
+        now = bpy.context.scene.gamer_cutaway
+        result[f"matrix_{key}"] = [list(row) for row in now.plane.matrix_world]
+        result[f"kept_{key}"], result[f"status_{key}"] = now.kept_cells, now.status
+        cells = np.empty(len(now.cut_object.data.polygons), dtype=np.int32)
+        now.cut_object.data.attributes["gamer_cell"].data.foreach_get("value", cells)
+        result[f"shown_cells_{key}"] = sorted(set(cells.tolist()))
+
+    def undo():
+        cut_now("after")
+        subprocess.run(["xdotool", "mousemove", str(x), str(y), "sleep", "0.2", "key", "ctrl+z"],
+                       check=True, timeout=10)
+        # Undo restores the file as it was before the drag; the live update cuts for it again.
+        wait_then(lambda: True, lambda: wait_then(caught_up, delete_plane, interval=0.5),
+                  interval=1.0)
+
     def delete_plane():
-        result["matrix_after"] = [list(row) for row in settings.plane.matrix_world]
-        result["kept_after"], result["status_after"] = settings.kept_cells, settings.status
-        cells = np.empty(len(settings.cut_object.data.polygons), dtype=np.int32)
-        settings.cut_object.data.attributes["gamer_cell"].data.foreach_get("value", cells)
-        result["shown_cells"] = sorted(set(cells.tolist()))
+        cut_now("undo")
         subprocess.run(["xdotool", "mousemove", str(x), str(y), "sleep", "0.2", "key", "Delete"],
                        check=True, timeout=10)
         wait_then(lambda: True, after_delete, interval=2.0)    # the key press handled meanwhile
 
     def after_delete():
-        result["plane_in_scene"] = settings.plane is not None and \
-            settings.plane.name in bpy.context.scene.objects
+        now = bpy.context.scene.gamer_cutaway
+        result["plane_in_scene"] = now.plane is not None and \
+            now.plane.name in bpy.context.scene.objects
         with override():
             try:
                 bpy.ops.gamer.tet_cutaway_update()
             except RuntimeError as exc:
                 result["update_error"] = str(exc)
         finish()
-    def caught_up():                   # the live update has cut where the drag left the plane
-        return not (tet_cutaway_ops.plane_has_moved(settings.plane)
+    def caught_up():                   # the live update has cut where the plane now is
+        return not (tet_cutaway_ops.plane_has_moved(bpy.context.scene.gamer_cutaway.plane)
                     or bpy.app.timers.is_registered(tet_cutaway_live._cut_now))
-    wait_then(watch, lambda: wait_then(caught_up, delete_plane, interval=0.5))
+    wait_then(watch, lambda: wait_then(caught_up, undo, interval=0.5))
 
 
 def start():

@@ -237,6 +237,24 @@ def test_deleted_plane_or_cut_object_gives_a_clear_message(cube_result):
     assert len(s.cut_object.data.polygons) == faces
 
 
+def test_a_flat_or_mirrored_plane_cuts_and_one_scaled_to_a_line_is_refused(cube_result):
+    V, T, _ = cube_result
+    assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}
+    s = settings()
+    s.plane.location, s.plane.rotation_euler = (0.4, 0.55, 0.3), (0.4, 0.9, 0.0)
+    bpy.context.view_layer.update()
+    kept = expected_kept(s.plane, V, T)
+    for scale in ((1, 1, 0), (-1, 1, 1)):      # Z scaled to 0; X mirrored (its +Z then flips)
+        s.plane.scale = scale
+        assert bpy.ops.gamer.tet_cutaway_update() == {'FINISHED'}
+        if scale[2]:
+            kept = expected_kept(s.plane, V, T)
+        assert s.kept_cells == len(kept)
+    s.plane.scale = (0, 1, 1)
+    with pytest.raises(RuntimeError, match="scaled to 0 along its X or Y axis"):
+        bpy.ops.gamer.tet_cutaway_update()
+
+
 def test_a_plane_that_misses_the_mesh_warns(cube_result):
     V, T, _ = cube_result
     assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}

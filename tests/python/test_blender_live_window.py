@@ -105,7 +105,7 @@ def test_loading_a_file_during_a_modal_run_stops_the_worker(tmp_path):
     assert res["modal_results"] == [] or res["modal_results"][-1] == ["RUNNING_MODAL"]
 
 
-def test_dragging_the_cut_plane_recuts_and_deleting_it_is_a_clear_message(tmp_path):
+def test_dragging_the_cut_plane_recuts_undo_follows_and_deleting_it_is_a_clear_message(tmp_path):
     res, _ = live("cutaway_drag", tmp_path)
     assert res["show"] == ["FINISHED"]
     before, after = np.array(res["matrix_before"]), np.array(res["matrix_after"])
@@ -113,11 +113,19 @@ def test_dragging_the_cut_plane_recuts_and_deleting_it_is_a_clear_message(tmp_pa
     # The cut followed: it changed while the drag went on, and once the plane stood still it holds
     # the tets whose centroid is behind the plane (z <= 0 in its own coordinates), computed here.
     V, T = cube_grid_tets(6)
-    local = (np.c_[V[T].mean(axis=1), np.ones(len(T))] @ np.linalg.inv(after).T)[:, 2]
-    kept = np.flatnonzero(local <= 1e-9)
+
+    def behind(matrix):
+        local = (np.c_[V[T].mean(axis=1), np.ones(len(T))] @ np.linalg.inv(matrix).T)[:, 2]
+        return np.flatnonzero(local <= 1e-9)
+    kept = behind(after)
     assert len(res["kept_seen"]) >= 2 and res["kept_after"] == len(kept)
-    assert set(res["shown_cells"]) <= set(kept.tolist())
+    assert set(res["shown_cells_after"]) <= set(kept.tolist())
     assert res["status_after"].startswith(f"{len(kept)} of {len(T)} tets behind the plane")
+    # Ctrl+Z: the plane is back where it was, and so is the cut.
+    undone = np.array(res["matrix_undo"])
+    assert np.allclose(undone, before)
+    assert res["kept_undo"] == len(behind(undone)) == res["kept_seen"][0]
+    assert set(res["shown_cells_undo"]) <= set(behind(undone).tolist())
     # Delete in the viewport: the plane leaves the scene, the next cut says so, Blender lives on.
     assert not res["plane_in_scene"]
     assert "the cut plane 'GAMer Cut Plane' is no longer in the scene" in res["update_error"]
