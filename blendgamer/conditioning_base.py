@@ -14,7 +14,6 @@ operators run modal (background_job: worker thread, progress in the status bar, 
 cancels); from scripts and the redo panel synchronously. On any failure or cancellation the mesh
 is left exactly as it was: nothing is written before pygamer succeeded.
 """
-import bpy
 import numpy as np
 from bpy.props import BoolProperty
 
@@ -34,15 +33,6 @@ def select_vertices(context, obj, vmask):
     fmask = np.logical_and.reduceat(vmask[loops], starts) if len(starts) else np.zeros(0, dtype=bool)
     context.tool_settings.mesh_select_mode = (True, False, False)
     mesh_io.write_selection(obj, vmask, emask, fmask)
-
-
-def panel_column(layout, context, title):
-    """A column of the Surface Mesh Conditioning panel headed "<title> (whole mesh)", or
-    "(selected vertices)" in Edit Mode: what the operators drawn into it work on."""
-    col = layout.column(align=True)
-    where = "selected vertices" if context.mode == 'EDIT_MESH' else "whole mesh"
-    col.label(text=f"{title} ({where})")
-    return col
 
 
 def min_angle_deg(V, F):
@@ -119,10 +109,7 @@ class _MeshOperator(BackgroundOperator):
         except _pygamer.PygamerUnavailable as exc:
             return self._fail(str(exc))
         try:
-            arrays = mesh_io.read_mesh(obj)
-            if len(arrays.faces) == 0:
-                raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
+            arrays, mesh = mesh_io.read_surface(obj, pygamer)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
             return self._fail(str(exc))
         mask = arrays.vertex_selection.copy() if obj.mode == 'EDIT' else None
@@ -148,16 +135,10 @@ class _MeshOperator(BackgroundOperator):
         V, F, M = mesh.vertices, mesh.faces, mesh.markers
         self._vertices_after = len(V)
         obj = context.scene.objects[self._object_name]
-        edit = obj.mode == 'EDIT'
-        if edit:
-            bpy.ops.object.mode_set(mode='OBJECT')
-        try:
+        with mesh_io.object_mode(obj) as edit:
             mesh_io.write_mesh(obj, V, F, M)
             if edit and select is not None:
                 select_vertices(context, obj, select)
-        finally:
-            if edit:
-                bpy.ops.object.mode_set(mode='EDIT')
         metadata.stamp(obj)
         if self.verbose:  # the details first, so the status bar ends on the summary
             for line in self.details(stats):

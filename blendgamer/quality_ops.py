@@ -6,51 +6,23 @@ attributes on the mesh), report. Failures report an error and leave the mesh as 
 import os
 import tempfile
 
-import bmesh
 import bpy
 import numpy as np
 from bpy.props import EnumProperty, IntProperty
 from bpy.types import Operator
 
 from . import _pygamer, colormap, mesh_io, viewport_display
+from .findings import select_finding
 from .quality_props import CHECK_ITEMS, SIGNED
 
-_DOMAIN_MODE = {'VERT': (True, False, False), 'EDGE': (False, True, False), 'FACE': (False, False, True)}
-
-
-def _indices(finding):
-    return np.array([int(x) for x in finding.indices.split()], dtype=np.int64)
-
-
-def select_finding(context, obj, finding):
-    """Selects exactly the finding's elements (and nothing else). In Edit Mode through bmesh; in
-    Object Mode through the mesh flags, which Edit Mode shows when entered."""
-    idx = _indices(finding)
-    context.tool_settings.mesh_select_mode = _DOMAIN_MODE[finding.domain]
-    me = obj.data
-    if obj.mode == 'EDIT':
-        bm = bmesh.from_edit_mesh(me)
-        bm.select_mode = {finding.domain}
-        for seq in (bm.verts, bm.edges, bm.faces):
-            for elem in seq:
-                elem.select = False
-        seq = {'VERT': bm.verts, 'EDGE': bm.edges, 'FACE': bm.faces}[finding.domain]
-        seq.ensure_lookup_table()
-        for i in idx:
-            if not seq[int(i)].hide:
-                seq[int(i)].select_set(True)
-        bm.select_flush_mode()
-        bmesh.update_edit_mesh(me)
-        return
-    masks = {d: np.zeros(n, dtype=bool) for d, n in
-             (('VERT', len(me.vertices)), ('EDGE', len(me.edges)), ('FACE', len(me.polygons)))}
-    masks[finding.domain][idx] = True
-    if finding.domain == 'EDGE':
-        masks['VERT'][mesh_io.edge_vertices(obj)[idx].ravel()] = True
-    elif finding.domain == 'FACE':
-        for p in idx:
-            masks['VERT'][list(me.polygons[int(p)].vertices)] = True
-    mesh_io.write_selection(obj, masks['VERT'], masks['EDGE'], masks['FACE'])
+def _histogram_png(pygamer, values, label, signed, user_path=""):
+    """Plots the histogram of values to a temporary PNG (shown, then deleted, by
+    viewport_display.show_histogram_image) and to user_path, a Blender path, when one is given."""
+    png = os.path.join(tempfile.gettempdir(), f"gamer_histogram_{os.getpid()}.png")
+    pygamer.plot_values_histogram(values, png, label=label, signed=signed)
+    if user_path:
+        pygamer.plot_values_histogram(values, bpy.path.abspath(user_path), label=label, signed=signed)
+    return png
 
 
 def _load(op):
@@ -59,14 +31,6 @@ def _load(op):
     except _pygamer.PygamerUnavailable as exc:
         op.report({'ERROR'}, str(exc))
         return None
-
-
-def _mesh(op, obj, pygamer):
-    arrays = mesh_io.read_mesh(obj, triangulate=True)
-    if len(arrays.faces) == 0:
-        raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-    mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces, arrays.markers)
-    return arrays, mesh
 
 
 def _add(findings, check, label, domain, indices):
@@ -145,7 +109,7 @@ class GAMER_OT_quality_check(Operator):
         if pygamer is None:
             return {'CANCELLED'}
         try:
-            arrays, mesh = _mesh(self, obj, pygamer)
+            arrays, mesh = mesh_io.read_surface(obj, pygamer)
             summary = run_checks(obj, arrays, mesh, pygamer, context.scene.gamer_quality, self.check)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
             self.report({'ERROR'}, f"Quality check: {exc}")
@@ -202,7 +166,7 @@ class GAMER_OT_mesh_report(Operator):
         if settings.report_path.startswith("//") and not bpy.data.filepath:
             stem = os.path.join(tempfile.gettempdir(), os.path.basename(settings.report_path[2:]) or "gamer_report")
         try:
-            _, mesh = _mesh(self, obj, pygamer)
+            _, mesh = mesh_io.read_surface(obj, pygamer)
             r = pygamer.report(mesh, quality={"min_angle_deg": settings.min_angle,
                                               "max_angle_deg": settings.max_angle,
                                               "wagon_wheel_valence": settings.wagon_wheel_valence,
@@ -236,47 +200,27 @@ class GAMER_OT_curvature(Operator):
         pygamer = _load(self)
         if pygamer is None:
             return {'CANCELLED'}
-        was_edit = obj.mode == 'EDIT'
+        signed = s.curvature_quantity in SIGNED
+        label = f"{s.curvature_quantity} curvature ({s.curvature_method})"
         try:
-            arrays = mesh_io.read_mesh(obj, world=True, triangulate=True)
-            if len(arrays.faces) == 0:
-                raise mesh_io.MeshIOError(f"mesh '{obj.data.name}' has no faces")
-            mesh = pygamer.SurfaceMesh.from_arrays(arrays.vertices, arrays.faces)
+            _arrays, mesh = mesh_io.read_surface(obj, pygamer, world=True)
             c = pygamer.curvature(mesh, method=s.curvature_method, smoothing_passes=s.smoothing_passes)
             values = np.asarray(c[s.curvature_quantity], dtype=np.float64)
-            signed = s.curvature_quantity in SIGNED
             lo, hi = colormap.value_range(values, s.range_mode, s.percentile_low, s.percentile_high,
                                           (s.fixed_min, s.fixed_max), signed)
-            rgba = colormap.colors(values, lo, hi, signed)
-            png = os.path.join(tempfile.gettempdir(), f"gamer_histogram_{os.getpid()}.png")
-            pygamer.plot_values_histogram(values, png, label=f"{s.curvature_quantity} curvature ({s.curvature_method})",
-                                          signed=signed)
-            if s.histogram_path:
-                pygamer.plot_values_histogram(values, bpy.path.abspath(s.histogram_path),
-                                              label=f"{s.curvature_quantity} curvature ({s.curvature_method})",
-                                              signed=signed)
+            png = _histogram_png(pygamer, values, label, signed, s.histogram_path)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError, OSError) as exc:
             self.report({'ERROR'}, f"Curvature: {exc}")
             return {'CANCELLED'}
-        if was_edit:
-            bpy.ops.object.mode_set(mode='OBJECT')
-        try:
-            me = obj.data
-            name = f"gamer_{s.curvature_method}_{s.curvature_quantity}"
-            attr = mesh_io.attribute(me, name, 'FLOAT', 'POINT')
-            attr.data.foreach_set("value", values.astype(np.float32))
-            col = mesh_io.color_attribute(me, "gamer_curvature_color", 'FLOAT_COLOR', 'POINT')
-            col.data.foreach_set("color", rgba.ravel())
-            if hasattr(me.color_attributes, "active_color"):
-                me.color_attributes.active_color = col
-            me.update()
-        finally:
-            if was_edit:
-                bpy.ops.object.mode_set(mode='EDIT')
+        name = f"gamer_{s.curvature_method}_{s.curvature_quantity}"
+        with mesh_io.object_mode(obj):
+            mesh_io.write_point_values(obj, name, values)
+            mesh_io.show_point_colors(obj, "gamer_curvature_color",
+                                      colormap.colors(values, lo, hi, signed))
         img = viewport_display.show_histogram_image(context, png, "GAMer Curvature Histogram")
         for space in viewport_display.view3d_spaces(context):
             if space.shading.type == 'SOLID':
-                space.shading.color_type = 'VERTEX'
+                space.shading.color_type = 'VERTEX'   # "Attribute"
         self.report({'INFO'}, f"{name}: {values.min():.4g} .. {values.max():.4g}, colours over "
                               f"[{lo:.4g}, {hi:.4g}]; histogram image '{img.name}'")
         return {'FINISHED'}

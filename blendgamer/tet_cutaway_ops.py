@@ -290,5 +290,20 @@ class GAMER_OT_tet_cutaway_update(_CutawayOperator, Operator):
 _classes = (GAMER_OT_tet_cutaway, GAMER_OT_tet_cutaway_update)
 
 
-# Registers in order, unregisters in reverse.
-register, unregister = bpy.utils.register_classes_factory(_classes)
+_register_classes, _unregister_classes = bpy.utils.register_classes_factory(_classes)
+
+
+def refresh_from_property(_settings, context):
+    """Update callback of the colour and keep options: redraws the cut (no-op without one)."""
+    refresh(context.scene)
+
+
+def register():
+    _register_classes()
+    tet_ops.after_load_hooks.append(after_run)
+
+
+def unregister():
+    while after_run in tet_ops.after_load_hooks:
+        tet_ops.after_load_hooks.remove(after_run)
+    _unregister_classes()

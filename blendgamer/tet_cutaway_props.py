@@ -9,6 +9,8 @@ from bpy.props import (BoolProperty, CollectionProperty, EnumProperty, FloatVect
                        IntProperty, PointerProperty, StringProperty)
 from bpy.types import PropertyGroup
 
+from .tet_cutaway_ops import refresh_from_property
+
 _INT_MAX = 2**31 - 1
 
 KEEP_ITEMS = (
@@ -29,12 +31,6 @@ def _is_empty(_self, obj):
 
 def _is_mesh(_self, obj):
     return obj.type == 'MESH'
-
-
-def _recolor(self, context):
-    # A new colour mode or keep rule redraws the cut at once (no-op without a cut or tets).
-    from . import tet_cutaway_ops
-    tet_cutaway_ops.refresh(context.scene)
 
 
 def _stored_color(self):
@@ -68,9 +64,9 @@ class GAMerCutawaySettings(PropertyGroup):
         type=bpy.types.Object, name="Cut-Away Object", poll=_is_mesh,
         description="Mesh object showing the tetrahedra behind the plane (made by Show Cut-Away)")
     keep_rule: EnumProperty(name="Keep", description="Which tetrahedra stay", items=KEEP_ITEMS,
-                            default='CENTROID', update=_recolor)
+                            default='CENTROID', update=refresh_from_property)
     color_by: EnumProperty(name="Colour By", description="What the colours show", items=COLOR_ITEMS,
-                           default='MIN_DIHEDRAL', update=_recolor)
+                           default='MIN_DIHEDRAL', update=refresh_from_property)
     live: BoolProperty(
         name="Follow Plane", default=True,
         description="Update the cut whenever the plane moves or turns in the viewport")

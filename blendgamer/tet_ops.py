@@ -30,6 +30,9 @@ RESULT_COLLECTION = "GAMer tetrahedralization"
 # {"mesh": pygamer.TetMesh, "stats": dict, "quality": dict, "files": [paths],
 #  "object": name of the loaded boundary object or None}
 last_result = None
+# Called as hook(context) after a run whose result was loaded into the scene: the cut-away
+# (tet_cutaway_ops) adds itself on register, so this module need not know it.
+after_load_hooks = []
 
 
 class TetPrepError(ValueError):
@@ -268,8 +271,8 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
         last_result = {"mesh": mesh, "stats": stats, "quality": quality, "files": files,
                        "object": obj_name}
         if obj_name is not None:
-            from . import tet_cutaway_ops     # (imports this module)
-            tet_cutaway_ops.after_run(context)
+            for hook in after_load_hooks:
+                hook(context)
         self.report({'INFO'}, "Tetrahedralize: " + settings.status)
         return {'FINISHED'}
 

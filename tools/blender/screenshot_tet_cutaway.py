@@ -4,8 +4,8 @@ Not a test; make_cutaway_screenshots.sh runs it in a virtual X server (Debian pa
 
     blender --factory-startup --enable-event-simulate -P screenshot_tet_cutaway.py -- OUT.png MODE
 
-MODE is MIN_DIHEDRAL or REGION (the colour mode). The script tetrahedralizes a cytosol box around
-an organelle with Cut-Away After Run on, then turns and moves the cut plane as a user would and
+MODE is MIN_DIHEDRAL or REGION (the colour mode). The script tetrahedralizes a cytosol sphere
+around an organelle with Cut-Away After Run on, then turns and moves the cut plane as a user would and
 leaves the new cut to the live update (the depsgraph handler and its timer, in the real event
 loop). It prints `CUT <kept tets before> -> <after>` so the log shows the cut followed the plane.
 An Image Editor split off the viewport shows the tet quality histogram image.

@@ -1,6 +1,6 @@
 """Timing of the boundary operators on a large mesh (not a test; run by hand):
 
-  PYTHONPATH=build/python blender -b --factory-startup -P tests/blender/bench_markers.py -- [N]
+  PYTHONPATH=build/python blender -b --factory-startup -P bench/bench_blender_markers.py -- [N]
 
 Builds an N x N grid of quads triangulated (2 N^2 faces; default N = 708: ~1M faces), then times
 assign (Edit Mode), select boundary, select unmarked, colour refresh, marker relabel (Object Mode)
@@ -13,9 +13,9 @@ import bpy
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(os.path.dirname(HERE)))
+sys.path.insert(0, os.path.dirname(HERE))
 import blendgamer  # noqa: E402
-from blendgamer import boundary_ops  # noqa: E402
+from blendgamer import markers  # noqa: E402
 
 args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 n = int(args[0]) if args else 708
@@ -53,7 +53,7 @@ sel = np.zeros(len(F), dtype=bool)
 sel[: len(F) // 2] = True
 bpy.context.tool_settings.mesh_select_mode = (False, False, True)
 timed("apply_face_selection (Object Mode)",
-      lambda: boundary_ops.apply_face_selection(obj, sel, 'SET'))
+      lambda: markers.apply_face_selection(obj, sel, 'SET'))
 timed("enter Edit Mode (Blender)", lambda: bpy.ops.object.mode_set(mode='EDIT'))
 timed("Assign (Edit Mode, bmesh)", lambda: bpy.ops.gamer.boundary_assign())
 timed("Select boundary faces", lambda: bpy.ops.gamer.boundary_select())
