@@ -102,9 +102,17 @@ def test_the_cut_keeps_exactly_the_tets_behind_the_plane_and_shows_their_closed_
     # The new plane goes through the middle with its arrow to the front: about half is kept.
     kept = expected_kept(plane, V, T)
     assert 0 < len(kept) < len(T) and s.kept_cells == len(kept)
-    for location, rotation, rule in (((0.37, 0.2, 0.6), (0.3, 1.1, 0.2), "CENTROID"),
-                                     ((0.5, 0.5, 0.55), (0.0, 0.0, 0.0), "ALL_VERTICES"),
-                                     ((0.61, 0.4, 0.3), (2.0, 0.4, -0.7), "ALL_VERTICES")):
+    # The last under an unevenly scaled parent, which shears it: its XY plane still cuts, though
+    # its Z axis is no longer the plane's normal.
+    parent = bpy.data.objects.new("parent", None)
+    bpy.context.scene.collection.objects.link(parent)
+    parent.scale = (1.0, 4.0, 0.3)
+    for location, rotation, parented, rule in (
+            ((0.37, 0.2, 0.6), (0.3, 1.1, 0.2), False, "CENTROID"),
+            ((0.5, 0.5, 0.55), (0.0, 0.0, 0.0), False, "ALL_VERTICES"),
+            ((0.61, 0.4, 0.3), (2.0, 0.4, -0.7), False, "ALL_VERTICES"),
+            ((0.45, 0.12, 1.6), (0.7, 0.0, 0.6), True, "CENTROID")):
+        plane.parent = parent if parented else None
         plane.location, plane.rotation_euler = location, rotation
         s.keep_rule = rule
         bpy.context.view_layer.update()
@@ -142,7 +150,7 @@ def test_regions_colour_and_legend(cube_result):
     for region in (1, 2):
         faces = attrs["color"][attrs["gamer_region"] == region]
         assert len(faces) and np.allclose(faces, legend[f"region {region}"][0], atol=1e-6)
-    assert s.legend_title == f"Tets by region (all {len(T)})"
+    assert s.legend_title == f"All {len(T)} tets:"
 
 
 def test_moving_the_empty_updates_the_cut_through_the_live_handler(cube_result):
@@ -229,6 +237,24 @@ def test_deleted_plane_or_cut_object_gives_a_clear_message(cube_result):
     assert len(s.cut_object.data.polygons) == faces
 
 
+def test_a_flat_or_mirrored_plane_cuts_and_one_scaled_to_a_line_is_refused(cube_result):
+    V, T, _ = cube_result
+    assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}
+    s = settings()
+    s.plane.location, s.plane.rotation_euler = (0.4, 0.55, 0.3), (0.4, 0.9, 0.0)
+    bpy.context.view_layer.update()
+    kept = expected_kept(s.plane, V, T)
+    for scale in ((1, 1, 0), (-1, 1, 1)):      # Z scaled to 0; X mirrored (its +Z then flips)
+        s.plane.scale = scale
+        assert bpy.ops.gamer.tet_cutaway_update() == {'FINISHED'}
+        if scale[2]:
+            kept = expected_kept(s.plane, V, T)
+        assert s.kept_cells == len(kept)
+    s.plane.scale = (0, 1, 1)
+    with pytest.raises(RuntimeError, match="scaled to 0 along its X or Y axis"):
+        bpy.ops.gamer.tet_cutaway_update()
+
+
 def test_a_plane_that_misses_the_mesh_warns(cube_result):
     V, T, _ = cube_result
     assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}
@@ -267,10 +293,12 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
         angles = np.array([min_dihedral(V, T[c]) for c in attrs["gamer_cell"]])
         assert angles.min() > 0
         assert np.allclose(attrs["gamer_min_dihedral"], angles, atol=1e-3)
-        # Each legend row "lo–hi°" has the colour of exactly the faces whose tet lies in it.
+        # Each legend row "lo–hi°" (the last "≥ 60°") has the colour of exactly the faces whose tet
+        # lies in it.
         edges = [0, 5, 10, 15, 20, 30, 40, 50, 60, 70.53]
         rows = list(s.legend)
-        assert [r.label for r in rows] == [f"{lo:g}–{hi:g}°" for lo, hi in zip(edges, edges[1:])]
+        assert [r.label for r in rows] == [f"{lo:g}–{hi:g}°" for lo, hi in zip(edges, edges[1:-1])] \
+            + ["≥ 60°"]
         assert len({tuple(r.color) for r in rows}) == len(rows)
         for r, lo, hi in zip(rows, edges, edges[1:]):
             inside = (attrs["gamer_min_dihedral"] >= lo) & (attrs["gamer_min_dihedral"] < hi)
@@ -278,8 +306,37 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
             assert np.all(np.abs(attrs["color"][~inside] - tuple(r.color)).max(axis=(1, 2)) > 1e-3)
         all_angles = np.array([min_dihedral(V, t) for t in T])
         assert [r.count for r in rows] == np.histogram(all_angles, bins=edges)[0].tolist()
-        assert s.legend_title == f"Tets by min dihedral (all {len(T)})"
+        assert s.legend_title == f"All {len(T)} tets:"
         image = bpy.data.images[tet_cutaway_ops.HISTOGRAM_IMAGE]
         assert image.size[0] > 100 and image.packed_file is not None
     finally:
         tet_ops.last_result = None
+
+
+def test_after_reopening_the_file_the_tets_are_read_back_from_the_dolfin_file(tmp_path):
+    meshio = pytest.importorskip("meshio")
+    for name, d, marker in (("Box", box((-2, -2, -2), (2, 2, 2), 10), 1),
+                            ("Ball", icosphere((0.2, 0, 0), 1.0, 2, 20), 2)):
+        obj = mesh_io.new_object(name, d["V"], d["F"], d["markers"])
+        obj.gamer.domain.is_domain = True
+        obj.gamer.domain.region_marker = marker
+    tet = bpy.context.scene.gamer.tet
+    tet.output_dir, tet.file_name = str(tmp_path), "cell"          # DOLFIN XML is on by default
+    assert bpy.ops.gamer.tetrahedralize() == {'FINISHED'}
+    assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}
+    bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "cell.blend"))
+    tet_ops.last_result = None                    # a new Blender session: nothing in memory
+    bpy.ops.wm.open_mainfile(filepath=str(tmp_path / "cell.blend"))
+    s = settings()
+    s.plane.location.x -= 0.3
+    bpy.context.view_layer.update()
+    assert bpy.ops.gamer.tet_cutaway_update() == {'FINISHED'}
+    m = meshio.read(str(tmp_path / "cell.xml"))
+    V, T = m.points, m.cells_dict["tetra"]
+    kept = expected_kept(s.plane, V, T)
+    assert s.kept_cells == len(kept) and s.status.endswith("(tets read back from cell.xml)")
+    assert_closed_surface_of(*shown(s.cut_object)[:2], abs(tet_volumes(V, T[kept])).sum())
+    # The file gone too: the message says what to do.
+    os.remove(tmp_path / "cell.xml")
+    with pytest.raises(RuntimeError, match="no tetrahedral mesh in memory: run Tetrahedralize"):
+        bpy.ops.gamer.tet_cutaway_update()
