@@ -4,13 +4,36 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB GAMER_CPP_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp")
-add_executable(gamer_tests ${GAMER_CPP_TESTS})
-target_include_directories(gamer_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp")
+# fuzz/checked_readers.cpp: the reader contract the fuzzers check, for the replay of their findings
+# (test_fuzz_regressions.cpp).
+add_executable(gamer_tests ${GAMER_CPP_TESTS} "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/checked_readers.cpp")
+target_include_directories(gamer_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp" "${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
 target_link_libraries(gamer_tests PRIVATE gamer::core GTest::gtest GTest::gtest_main)
-target_compile_definitions(gamer_tests PRIVATE GAMER_DATA_DIR="${GAMER_DATA_DIR}")
+target_compile_definitions(gamer_tests PRIVATE GAMER_DATA_DIR="${GAMER_DATA_DIR}"
+                           GAMER_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
 gamer_warnings(gamer_tests)
 gtest_discover_tests(gamer_tests TEST_PREFIX "cpp." DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "GAMER_DATA_DIR=${GAMER_DATA_DIR}")
+
+# tsan_kernels: the tests that run the OpenMP kernels with 1 and 2 threads, alone, for the
+# ThreadSanitizer build of tests/tsan/run.sh (clang-14 with LLVM's libomp; off by default).
+option(GAMER_TSAN_KERNELS "Build tsan_kernels, the OpenMP kernels' thread tests" OFF)
+if(GAMER_TSAN_KERNELS)
+  set(kernels smooth normal_smooth edge_flip coarsen_guard curvature quality intersections bvh contour
+              molecule_surface)
+  list(TRANSFORM kernels PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_")
+  list(TRANSFORM kernels APPEND ".cpp")
+  add_executable(tsan_kernels ${kernels})
+  target_include_directories(tsan_kernels PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp")
+  target_link_libraries(tsan_kernels PRIVATE gamer::core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(tsan_kernels PRIVATE GAMER_DATA_DIR="${GAMER_DATA_DIR}")
+endif()
+
+# A short fixed-seed run of the libFuzzer harnesses under ASan and UBSan over every reader
+# (tests/fuzz/ci.sh builds them with clang-14; skipped when it is missing). The build takes both cores.
+add_test(NAME fuzz.readers COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ci.sh" "${CMAKE_BINARY_DIR}/fuzz-ci")
+set_tests_properties(fuzz.readers PROPERTIES ENVIRONMENT "GAMER_DATA_DIR=${GAMER_DATA_DIR}"
+                     SKIP_RETURN_CODE 77 PROCESSORS 2 TIMEOUT 600)
 
 if(GAMER_BUILD_PYTHON)
   # The virtual environments .ci/setup makes from .ci/requirements.txt (bpy-X.Y: Blender as a module).

@@ -82,7 +82,11 @@ Molecule read_mmcif(const std::string& path, const MoleculeReadOptions& options)
     if (tags.empty() || tags[0].rfind("_atom_site.", 0) != 0) continue;
     found = true;
     std::map<std::string, int> col;
-    for (std::size_t k = 0; k < tags.size(); ++k) col[tags[k].substr(11)] = int(k);
+    for (std::size_t k = 0; k < tags.size(); ++k) {
+      if (tags[k].rfind("_atom_site.", 0) != 0)  // a loop holds one category
+        throw FileError(path, tok[i + 1 + k].line, "atom_site loop has the tag " + tags[k] + " of another category");
+      col[tags[k].substr(11)] = int(k);
+    }
     auto need = [&](const char* name) {
       auto it = col.find(name);
       if (it == col.end())
@@ -127,6 +131,7 @@ Molecule read_mmcif(const std::string& path, const MoleculeReadOptions& options)
       const std::string group = upper(val(cgroup));
       a.hetatm = group == "HETATM";
       a.name = val(cname);
+      if (a.name.empty()) throw FileError(path, tok[k + cname].line, "atom_site row has no atom name ('.' or '?')");
       a.resname = val(cres);
       a.chain = val(cchain);
       const std::string seq = val(cseq);

@@ -43,6 +43,17 @@ inline std::uint64_t get_uint(const std::vector<std::uint8_t>& b, std::uint64_t 
   return v;
 }
 
+// Samples of an nx x ny x nz volume. A corrupt header can give sizes whose product wraps around in
+// size_t (or dimensions that do not fit the grid's int): FileError names the dimensions instead.
+inline std::size_t sample_count(std::uint64_t nx, std::uint64_t ny, std::uint64_t nz, const std::string& path) {
+  const std::uint64_t limit = std::uint64_t(1) << 60;  // no volume has an exabyte of samples
+  const auto fits = [&](std::uint64_t d) { return d >= 1 && d <= std::uint64_t(INT32_MAX); };
+  if (!fits(nx) || !fits(ny) || !fits(nz) || nx * ny > limit || nx * ny > limit / nz)
+    throw FileError(path, 0, "bad volume size " + std::to_string(nx) + " x " + std::to_string(ny) + " x " +
+                                 std::to_string(nz) + " (each 1 to 2^31 - 1, at most 2^60 samples)");
+  return std::size_t(nx * ny * nz);
+}
+
 inline float half_to_float(std::uint16_t h) {
   const std::uint32_t s = (h >> 15) & 1, e = (h >> 10) & 0x1f, m = h & 0x3ff;
   float v;
@@ -64,10 +75,13 @@ inline void convert_samples(const std::vector<std::uint8_t>& b, std::uint64_t of
   else if (dtype == "uint32" || dtype == "int32" || dtype == "float32") size = 4;
   else if (dtype == "float64") size = 8;
   else throw FileError(path, 0, "unsupported sample type '" + dtype + "'");
-  const std::uint64_t need = off + std::uint64_t(n) * size;
-  if (need > b.size())
+  // Compared without computing off + n * size, which a corrupt header can make wrap around.
+  if (off > b.size() || std::uint64_t(n) > (b.size() - off) / size) {
+    const bool fits = std::uint64_t(n) <= (UINT64_MAX - off) / size;
     throw FileError(path, 0, "truncated data: " + std::to_string(n) + " samples of " + dtype + " need " +
-                                 std::to_string(need) + " bytes, file has " + std::to_string(b.size()));
+                                 (fits ? std::to_string(off + std::uint64_t(n) * size) : "more than 2^64") +
+                                 " bytes, file has " + std::to_string(b.size()));
+  }
   out.resize(n);
   const std::uint8_t* p = b.data() + off;
   for (std::size_t i = 0; i < n; ++i, p += size) {

@@ -42,11 +42,12 @@ Volume read_mrc(const std::string& path) {
   const double cell[3] = {f32(10), f32(11), f32(12)};
   int mapc = i32(16), mapr = i32(17), maps = i32(18);
   if (mapc == 0 && mapr == 0 && maps == 0) mapc = 1, mapr = 2, maps = 3;
-  const int axes[3] = {mapc - 1, mapr - 1, maps - 1};  // file axis (col,row,sec) -> x/y/z
-  if (axes[0] < 0 || axes[0] > 2 || axes[1] < 0 || axes[1] > 2 || axes[2] < 0 || axes[2] > 2 || axes[0] == axes[1] ||
-      axes[1] == axes[2] || axes[0] == axes[2])
+  // Checked before a - 1, which overflows for the most negative int.
+  const auto axis = [](int a) { return a >= 1 && a <= 3; };
+  if (!axis(mapc) || !axis(mapr) || !axis(maps) || mapc == mapr || mapr == maps || mapc == maps)
     throw FileError(path, 0, "bad MRC axis order MAPC/MAPR/MAPS " + std::to_string(mapc) + "/" + std::to_string(mapr) +
                                  "/" + std::to_string(maps));
+  const int axes[3] = {mapc - 1, mapr - 1, maps - 1};  // file axis (col,row,sec) -> x/y/z
   const std::int64_t nsymbt = i32(23);
   if (nsymbt < 0) throw FileError(path, 0, "bad MRC extended header size " + std::to_string(nsymbt));
   const int fsize[3] = {nc, nr, ns};
@@ -57,8 +58,9 @@ Volume read_mrc(const std::string& path) {
   v.dtype = dtype;
   for (int q = 0; q < 3; ++q) v.grid.dims[axes[q]] = fsize[q];
   for (int q = 0; q < 3; ++q) {
-    const double vox = (m[q] > 0 && cell[q] > 0) ? cell[q] / m[q] : 1.0;
-    v.grid.spacing[q] = vox;
+    // 1 when the header gives none; an infinite cell or one that underflows is none either
+    const double vox = m[q] > 0 ? cell[q] / m[q] : 0.0;
+    v.grid.spacing[q] = std::isfinite(vox) && vox > 0 ? vox : 1.0;
   }
   const double org[3] = {f32(49), f32(50), f32(51)};
   const bool has_origin = std::isfinite(org[0]) && std::isfinite(org[1]) && std::isfinite(org[2]) &&
@@ -67,7 +69,7 @@ Volume read_mrc(const std::string& path) {
   for (int q = 0; q < 3; ++q) v.grid.origin[axes[q]] = start[q] * v.grid.spacing[axes[q]];
   if (has_origin) v.grid.origin = Vec3(org[0], org[1], org[2]);
   std::vector<float> raw;
-  const std::size_t n = std::size_t(nc) * nr * ns;
+  const std::size_t n = sample_count(nc, nr, ns, path);
   convert_samples(b, 1024 + std::uint64_t(nsymbt), n, dtype, big, raw, path);
   if (axes[0] == 0 && axes[1] == 1 && axes[2] == 2) {
     v.grid.values.swap(raw);

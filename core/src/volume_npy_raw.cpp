@@ -24,10 +24,17 @@ Volume read_npy(const std::string& path) {
     throw FileError(path, 0, ".npy format version " + std::to_string(major) + " is not supported (1, 2, 3)");
   }
   if (hstart + hlen > b.size()) throw FileError(path, 0, "truncated .npy header");
+  // std::regex matches recursively, one stack frame per character: a long header would overflow the
+  // stack. numpy.load refuses headers over 10000 bytes too (max_header_size).
+  if (hlen > 10000)
+    throw FileError(path, 0, ".npy header of " + std::to_string(hlen) +
+                                 " bytes is longer than numpy's limit of 10000 (numpy.load refuses it too)");
   const std::string header(reinterpret_cast<const char*>(&b[hstart]), std::size_t(hlen));
+  // Compiled once: compiling them took most of the time of reading a small file.
+  static const std::regex descr_re(R"('descr'\s*:\s*'([<>|=])([a-z])(\d{1,2})')"),
+      fortran_re(R"('fortran_order'\s*:\s*True)"), shape_re(R"('shape'\s*:\s*\(([^)]*)\))"), number(R"(\d+)");
   std::smatch m;
-  if (!std::regex_search(header, m, std::regex(R"('descr'\s*:\s*'([<>|=])([a-z])(\d+)')")))
-    throw FileError(path, 0, ".npy header has no 'descr': " + header);
+  if (!std::regex_search(header, m, descr_re)) throw FileError(path, 0, ".npy header has no 'descr': " + header);
   const char order = m[1].str()[0];
   const std::string kind = m[2].str();
   const int size = std::stoi(m[3].str());
@@ -37,14 +44,15 @@ Volume read_npy(const std::string& path) {
   else if (kind == "i" && (size == 1 || size == 2 || size == 4)) dtype = "int" + std::to_string(8 * size);
   else if (kind == "f" && (size == 2 || size == 4 || size == 8)) dtype = "float" + std::to_string(8 * size);
   else throw FileError(path, 0, ".npy dtype '" + m[1].str() + kind + m[3].str() + "' is not supported");
-  const bool fortran = std::regex_search(header, std::regex(R"('fortran_order'\s*:\s*True)"));
-  if (!std::regex_search(header, m, std::regex(R"('shape'\s*:\s*\(([^)]*)\))")))
-    throw FileError(path, 0, ".npy header has no 'shape'");
-  std::vector<long> shape;
+  const bool fortran = std::regex_search(header, fortran_re);
+  if (!std::regex_search(header, m, shape_re)) throw FileError(path, 0, ".npy header has no 'shape'");
+  std::vector<std::uint64_t> shape;
   const std::string sh = m[1].str();
-  const std::regex number(R"(\d+)");
-  for (std::sregex_iterator it(sh.begin(), sh.end(), number), end; it != end; ++it)
-    shape.push_back(std::stol(it->str()));
+  for (std::sregex_iterator it(sh.begin(), sh.end(), number), end; it != end; ++it) {
+    // more digits than any size has would overflow the conversion; sample_count rejects the size
+    const std::string d = it->str();
+    shape.push_back(d.size() > 18 ? UINT64_MAX : std::stoull(d));
+  }
   if (shape.size() != 2 && shape.size() != 3)
     throw FileError(path, 0, ".npy array has " + std::to_string(shape.size()) + " dimensions; 2 or 3 expected");
   if (shape.size() == 2) shape.insert(shape.begin(), 1);
@@ -53,10 +61,11 @@ Volume read_npy(const std::string& path) {
   v.format = "npy";
   v.dtype = dtype;
   // C order a[k, j, i]: shape (nz, ny, nx). Fortran order stores a[k, j, i] with k fastest.
+  if (shape[0] == 0 || shape[1] == 0 || shape[2] == 0) throw FileError(path, 0, ".npy array is empty");
+  const std::size_t n = sample_count(shape[2], shape[1], shape[0], path);
   v.grid.dims = {int(shape[2]), int(shape[1]), int(shape[0])};
-  if (v.grid.dims[0] < 1 || v.grid.dims[1] < 1 || v.grid.dims[2] < 1) throw FileError(path, 0, ".npy array is empty");
   std::vector<float> raw;
-  convert_samples(b, hstart + hlen, v.grid.size(), dtype, order == '>', raw, path);
+  convert_samples(b, hstart + hlen, n, dtype, order == '>', raw, path);
   if (!fortran) {
     v.grid.values.swap(raw);
   } else {
@@ -80,7 +89,8 @@ Volume read_raw(const std::string& path, const RawOptions& o) {
   v.grid.dims = o.dims;
   v.grid.spacing = o.spacing;
   v.grid.origin = o.origin;
-  detail::convert_samples(b, o.header_bytes, v.grid.size(), o.dtype, o.big_endian, v.grid.values, path);
+  const std::size_t n = detail::sample_count(o.dims[0], o.dims[1], o.dims[2], path);
+  detail::convert_samples(b, o.header_bytes, n, o.dtype, o.big_endian, v.grid.values, path);
   return v;
 }
 

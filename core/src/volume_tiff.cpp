@@ -1,6 +1,7 @@
 // Baseline TIFF reader for multi-page stacks (uncompressed strips, one sample per pixel).
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "gamer/volume.h"
@@ -29,9 +30,12 @@ Volume read_tiff(const std::string& path) {
   if (magic != 42) throw FileError(path, 0, "not a TIFF file (magic " + std::to_string(magic) + ")");
   std::uint64_t off = get_uint(b, 4, 4, big, path);
   std::vector<Ifd> pages;
+  std::set<std::uint64_t> seen;  // IFD offsets: a chain that comes back to one would never end
   static const int type_size[] = {0, 1, 1, 2, 4, 8, 1, 1, 2, 4, 8, 4, 8};
   while (off != 0) {
-    if (pages.size() > 1000000) throw FileError(path, 0, "IFD chain does not end");
+    if (!seen.insert(off).second)
+      throw FileError(path, 0, "IFD chain does not end: page " + std::to_string(pages.size()) +
+                                   " points back to the IFD at offset " + std::to_string(off));
     const auto count = get_uint(b, off, 2, big, path);
     Ifd ifd;
     for (std::uint64_t e = 0; e < count; ++e) {
@@ -73,7 +77,9 @@ Volume read_tiff(const std::string& path) {
     return it->second[0];
   };
   const Ifd& p0 = pages[0];
-  const int width = int(one(p0, 256, std::uint64_t(-1), 0)), height = int(one(p0, 257, std::uint64_t(-1), 0));
+  const std::uint64_t width64 = one(p0, 256, std::uint64_t(-1), 0), height64 = one(p0, 257, std::uint64_t(-1), 0);
+  sample_count(width64, height64, pages.size(), path);  // sizes that fit the grid
+  const int width = int(width64), height = int(height64);
   if (one(p0, 259, 1, 0) != 1)
     throw FileError(path, 0, "page 0: TIFF compression " + std::to_string(one(p0, 259, 1, 0)) +
                                  " is not supported (only uncompressed, Compression = 1)");
@@ -95,8 +101,15 @@ Volume read_tiff(const std::string& path) {
   v.dtype = dtype;
   v.grid.dims = {width, height, int(pages.size())};
   const std::size_t plane = std::size_t(width) * height;
-  v.grid.values.resize(plane * pages.size());
   const int bytes_per = bits / 8;
+  // Uncompressed: the file holds every sample. Checked before the allocation, which a corrupt size
+  // would make huge.
+  if (plane * pages.size() > b.size() / bytes_per)
+    throw FileError(path, 0, std::to_string(width) + " x " + std::to_string(height) + " x " +
+                                 std::to_string(pages.size()) + " samples of " + dtype + " need " +
+                                 std::to_string(plane * pages.size() * bytes_per) + " bytes, file has " +
+                                 std::to_string(b.size()));
+  v.grid.values.resize(plane * pages.size());
   std::vector<float> tmp;
   for (std::size_t k = 0; k < pages.size(); ++k) {
     const Ifd& f = pages[k];
@@ -108,7 +121,7 @@ Volume read_tiff(const std::string& path) {
     if (one(f, 277, 1, k) != 1)
       throw FileError(path, 0, "page " + std::to_string(k) + ": " + std::to_string(one(f, 277, 1, k)) +
                                    " samples per pixel; only single-channel (grey) images are supported");
-    if (int(one(f, 256, std::uint64_t(-1), k)) != width || int(one(f, 257, std::uint64_t(-1), k)) != height ||
+    if (one(f, 256, std::uint64_t(-1), k) != width64 || one(f, 257, std::uint64_t(-1), k) != height64 ||
         int(one(f, 258, 1, k)) != bits)
       throw FileError(path, 0, "page " + std::to_string(k) + " differs in size or bit depth from page 0");
     auto so = f.ints.find(273), sc = f.ints.find(279);

@@ -194,6 +194,18 @@ TEST(MoleculeRead, MmcifMatchesPdb) {
   }
 }
 
+// Found by fuzzing (tests/fuzz/regressions/mmcif): a tag of another category inside the atom_site
+// loop, shorter than "_atom_site.", was cut at column 11 (std::out_of_range)...
+TEST(MoleculeRead, MmcifTagOfAnotherCategoryAndNamelessAtom) {
+  const std::string p = temp_file("mixed.cif", "data_X\nloop_\n_atom_site.id\n_x\n_atom_site.Cartn_x\n1 2 3\n");
+  EXPECT_EQ(error_of([&] { read_mmcif(p); }), p + ":4: atom_site loop has the tag _x of another category");
+  // ... and a row whose atom name is absent gave a nameless atom (PDB refuses an empty name too)
+  const std::string q = temp_file("noname.cif", "data_X\nloop_\n_atom_site.label_atom_id\n_atom_site.type_symbol\n"
+                                                "_atom_site.Cartn_x\n_atom_site.Cartn_y\n_atom_site.Cartn_z\n"
+                                                "CA C 1 2 3\n? C 1 2 3\n");
+  EXPECT_EQ(error_of([&] { read_mmcif(q); }), q + ":9: atom_site row has no atom name ('.' or '?')");
+}
+
 // A ligand-only file (HETATM records) and a file of waters are valid, but read with the default
 // options they would give no atom: the error names the option that reads them, in all three formats.
 TEST(MoleculeRead, OnlyHetatmOrWaterNamesTheOptionThatReadsThem) {

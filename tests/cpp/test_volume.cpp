@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -65,6 +66,32 @@ std::string npy_bytes(const std::string& descr, bool fortran, const std::string&
   out += char(h.size() & 0xff);
   out += char(h.size() >> 8);
   return out + h + data;
+}
+// Little-endian TIFF with one IFD at offset 8 holding LONG tags (tag, value); `next`: the next IFD.
+std::string tiff_bytes(const std::vector<std::pair<int, std::uint32_t>>& tags, std::uint32_t next = 0) {
+  std::string tif("II*\0\x08\0\0\0", 8);
+  auto le = [&](std::uint32_t v, int n) {
+    for (int k = 0; k < n; ++k) tif += char((v >> (8 * k)) & 0xff);
+  };
+  le(std::uint32_t(tags.size()), 2);
+  for (auto [tag, val] : tags) {
+    le(tag, 2);
+    le(4, 2);
+    le(1, 4);
+    le(val, 4);
+  }
+  le(next, 4);
+  return tif;
+}
+
+// Little-endian MRC header: size nc x nr x ns, the mode, no data.
+std::string mrc_header(std::int32_t nc, std::int32_t nr, std::int32_t ns, std::int32_t mode) {
+  std::string hdr(1024, '\0');
+  const std::int32_t words[4] = {nc, nr, ns, mode};
+  std::memcpy(&hdr[0], words, 16);
+  hdr[212] = 0x44;
+  hdr[213] = 0x44;
+  return hdr;
 }
 }  // namespace
 
@@ -240,29 +267,12 @@ TEST(VolumeRead, NpyCAndFortranOrderAndRaw) {
 TEST(VolumeRead, ErrorsNameTheFile) {
   const auto m = temp_bytes("short.mrc", std::string(100, '\0'));
   EXPECT_EQ(error_of([&] { read_mrc(m); }), m + ":0: not an MRC file: 100 bytes, header needs 1024");
-  std::string hdr(1024, '\0');
-  const std::int32_t words[4] = {2, 2, 2, 7};
-  std::memcpy(&hdr[0], words, 16);
-  hdr[212] = 0x44;
-  hdr[213] = 0x44;
-  const auto m2 = temp_bytes("mode7.mrc", hdr);
+  const auto m2 = temp_bytes("mode7.mrc", mrc_header(2, 2, 2, 7));
   EXPECT_NE(error_of([&] { read_mrc(m2); }).find("MRC mode 7 not supported"), std::string::npos);
   const auto t = temp_bytes("x.tif", "XX*\0");
   EXPECT_EQ(error_of([&] { read_tiff(t); }), t + ":0: not a TIFF file (too short)");
-  // Little-endian TIFF, one IFD: width 2, height 2, compression 5 (LZW).
-  std::string tif("II*\0\x08\0\0\0", 8);
-  auto le = [&](std::uint32_t v, int n) {
-    for (int k = 0; k < n; ++k) tif += char((v >> (8 * k)) & 0xff);
-  };
-  le(3, 2);
-  for (auto [tag, val] : std::vector<std::pair<int, int>>{{256, 2}, {257, 2}, {259, 5}}) {
-    le(tag, 2);
-    le(3, 2);
-    le(1, 4);
-    le(val, 4);
-  }
-  le(0, 4);
-  const auto t2 = temp_bytes("y.tif", tif);
+  // width 2, height 2, compression 5 (LZW)
+  const auto t2 = temp_bytes("y.tif", tiff_bytes({{256, 2}, {257, 2}, {259, 5}}));
   EXPECT_NE(error_of([&] { read_tiff(t2); }).find("TIFF compression 5 is not supported"), std::string::npos) << error_of([&] { read_tiff(t2); });
   const auto n = temp_bytes("bad.npy", npy_bytes("<c8", false, "2, 2", std::string(32, '\0')));
   EXPECT_NE(error_of([&] { read_npy(n); }).find(".npy dtype '<c8' is not supported"), std::string::npos);
@@ -270,4 +280,50 @@ TEST(VolumeRead, ErrorsNameTheFile) {
   EXPECT_NE(error_of([&] { read_npy(n2); }).find("4 dimensions"), std::string::npos);
   EXPECT_NE(error_of([&] { read_volume("a.vtk"); }).find("unknown volume file extension '.vtk'"), std::string::npos);
   EXPECT_EQ(error_of([&] { read_volume("/nonexistent.tif"); }), "/nonexistent.tif:0: cannot open file");
+}
+
+// Found by fuzzing (tests/fuzz/regressions): corrupt sizes and offsets are FileErrors that say what is
+// wrong, not overflows, huge allocations or endless loops.
+TEST(VolumeRead, CorruptSizesAndOffsetsAreFileErrors) {
+  const auto big = temp_bytes("huge.mrc", mrc_header(2147483647, 2147483647, 2147483647, 0));
+  EXPECT_EQ(error_of([&] { read_mrc(big); }),
+            big + ":0: bad volume size 2147483647 x 2147483647 x 2147483647 (each 1 to 2^31 - 1, at most 2^60 samples)");
+  std::string axes = mrc_header(2, 2, 2, 0);
+  const std::int32_t int_min[3] = {INT32_MIN, 2, 3};
+  std::memcpy(&axes[64], int_min, 12);
+  const auto a = temp_bytes("axes.mrc", axes);
+  EXPECT_EQ(error_of([&] { read_mrc(a); }), a + ":0: bad MRC axis order MAPC/MAPR/MAPS -2147483648/2/3");
+  // an infinite cell length gives no voxel size: 1, as when the cell is 0
+  std::string inf_cell = mrc_header(1, 1, 1, 0) + std::string(1, '\0');
+  const float inf = INFINITY;
+  std::memcpy(&inf_cell[40], &inf, 4);
+  const std::int32_t m = 1;
+  std::memcpy(&inf_cell[28], &m, 4);
+  EXPECT_EQ(read_mrc(temp_bytes("inf.mrc", inf_cell)).grid.spacing, Vec3(1, 1, 1));
+
+  RawOptions ro;
+  ro.dims = {2, 2, 2};
+  ro.header_bytes = UINT64_MAX - 3;  // header + samples wrap around 2^64
+  const auto r = temp_bytes("wrap.raw", std::string(16, '\0'));
+  EXPECT_EQ(error_of([&] { read_raw(r, ro); }),
+            r + ":0: truncated data: 8 samples of uint8 need more than 2^64 bytes, file has 16");
+  ro.dims = {2000000000, 2000000000, 2000000000};
+  ro.header_bytes = 0;
+  EXPECT_NE(error_of([&] { read_raw(r, ro); }).find(r + ":0: bad volume size 2000000000 x 2000000000 x 2000000000"),
+            std::string::npos);
+
+  const auto n = temp_bytes("huge.npy", npy_bytes("<f4", false, "99999999999999999999999, 2", std::string(16, '\0')));
+  EXPECT_NE(error_of([&] { read_npy(n); }).find(n + ":0: bad volume size 2 x 18446744073709551615 x 1"),
+            std::string::npos);
+
+  // a long header overflowed the stack of std::regex
+  const auto h = temp_bytes("long.npy", npy_bytes("<f4", false, "1, 1" + std::string(12000, ' '), std::string(4, '\0')));
+  EXPECT_NE(error_of([&] { read_npy(h); }).find(h + ":0: .npy header of 12086 bytes is longer than numpy's limit of 10000"),
+            std::string::npos);
+  const auto t = temp_bytes("huge.tif", tiff_bytes({{256, 65535}, {257, 65535}, {258, 8}}));
+  EXPECT_EQ(error_of([&] { read_tiff(t); }),
+            t + ":0: 65535 x 65535 x 1 samples of uint8 need 4294836225 bytes, file has 50");
+  const auto loop = temp_bytes("loop.tif", tiff_bytes({{256, 1}, {257, 1}}, 8));
+  EXPECT_EQ(error_of([&] { read_tiff(loop); }),
+            loop + ":0: IFD chain does not end: page 1 points back to the IFD at offset 8");
 }
