@@ -57,6 +57,7 @@ py::dict smooth_stats_dict(const SmoothStats& s) {
   py::dict d = smoothing_stats_dict(s);
   d["fixed_vertices"] = s.fixed_vertices;
   d["ridge_vertices"] = s.ridge_vertices;
+  d["ridge_sliding"] = s.ridge_sliding;
   d["flips"] = s.flips;
   d["flips_per_iteration"] = s.flips_per_iteration;
   d["moves_put_back"] = s.moves_put_back;
@@ -150,10 +151,6 @@ void bind_smoothing(py::module_& m) {
                      "A move may not shrink the smallest angle around its vertex nor grow its faces' area by over 1 percent (else halved or dropped).")
       .def_readwrite("guard_intersections", &NormalSmoothOptions::guard_intersections,
                      "Put back moves that would create a self-intersection.");
-
-  m.def("_check_smooth_options", [](const SmoothOptions& o) { check_options(o); });
-  m.def("_check_flip_options", [](const EdgeFlipOptions& o) { check_options(o); });
-  m.def("_check_normal_smooth_options", [](const NormalSmoothOptions& o) { check_options(o); });
 
   m.def(
       "_smooth_surface",

@@ -11,9 +11,19 @@ import numpy as np
 from bpy.props import EnumProperty, IntProperty
 from bpy.types import Operator
 
-from . import _pygamer, colormap, histogram_image, mesh_io
+from . import _pygamer, colormap, mesh_io, viewport_display
 from .findings import select_finding
 from .quality_props import CHECK_ITEMS, SIGNED
+
+def _histogram_png(pygamer, values, label, signed, user_path=""):
+    """Plots the histogram of values to a temporary PNG (shown, then deleted, by
+    viewport_display.show_histogram_image) and to user_path, a Blender path, when one is given."""
+    png = os.path.join(tempfile.gettempdir(), f"gamer_histogram_{os.getpid()}.png")
+    pygamer.plot_values_histogram(values, png, label=label, signed=signed)
+    if user_path:
+        pygamer.plot_values_histogram(values, bpy.path.abspath(user_path), label=label, signed=signed)
+    return png
+
 
 def _load(op):
     try:
@@ -198,7 +208,7 @@ class GAMER_OT_curvature(Operator):
             values = np.asarray(c[s.curvature_quantity], dtype=np.float64)
             lo, hi = colormap.value_range(values, s.range_mode, s.percentile_low, s.percentile_high,
                                           (s.fixed_min, s.fixed_max), signed)
-            png = histogram_image.plot(pygamer, values, label, signed, s.histogram_path)
+            png = _histogram_png(pygamer, values, label, signed, s.histogram_path)
         except (mesh_io.MeshIOError, pygamer.MeshError, ValueError, OSError) as exc:
             self.report({'ERROR'}, f"Curvature: {exc}")
             return {'CANCELLED'}
@@ -207,18 +217,13 @@ class GAMER_OT_curvature(Operator):
             mesh_io.write_point_values(obj, name, values)
             mesh_io.show_point_colors(obj, "gamer_curvature_color",
                                       colormap.colors(values, lo, hi, signed))
-        img = histogram_image.show(context, png, "GAMer Curvature Histogram")
-        _solid_views_show_attribute_colors(context)
+        img = viewport_display.show_histogram_image(context, png, "GAMer Curvature Histogram")
+        for space in viewport_display.view3d_spaces(context):
+            if space.shading.type == 'SOLID':
+                space.shading.color_type = 'VERTEX'   # "Attribute"
         self.report({'INFO'}, f"{name}: {values.min():.4g} .. {values.max():.4g}, colours over "
                               f"[{lo:.4g}, {hi:.4g}]; histogram image '{img.name}'")
         return {'FINISHED'}
-
-
-def _solid_views_show_attribute_colors(context):
-    for window in context.window_manager.windows:
-        for area in window.screen.areas:
-            if area.type == 'VIEW_3D' and area.spaces.active.shading.type == 'SOLID':
-                area.spaces.active.shading.color_type = 'VERTEX'   # "Attribute"
 
 
 _classes = (GAMER_OT_quality_check, GAMER_OT_select_finding, GAMER_OT_mesh_report, GAMER_OT_curvature)

@@ -9,6 +9,7 @@
 
 #include "gamer/error.h"
 #include "gamer/geometry.h"
+#include "parallel_schedule.h"
 
 namespace gamer {
 
@@ -61,11 +62,11 @@ void check(const SurfaceArrays& a, const CurvatureOptions& o) {
         throw MeshError("curvature: face " + std::to_string(f) + " uses vertex " + std::to_string(v) +
                         " but there are only " + std::to_string(a.vertices.size()) + " vertices");
   if (o.jet_degree < 2 || o.jet_degree > 4)
-    throw MeshError("curvature: jet_degree must be 2, 3 or 4 (got " + std::to_string(o.jet_degree) + ")");
+    throw InvalidArgument("curvature: jet_degree must be 2, 3 or 4 (got " + std::to_string(o.jet_degree) + ")");
   if (o.jet_rings < 1 || o.jet_rings > 8)
-    throw MeshError("curvature: jet_rings must be between 1 and 8 (got " + std::to_string(o.jet_rings) + ")");
+    throw InvalidArgument("curvature: jet_rings must be between 1 and 8 (got " + std::to_string(o.jet_rings) + ")");
   if (o.smoothing_passes < 0)
-    throw MeshError("curvature: smoothing_passes must be >= 0 (got " + std::to_string(o.smoothing_passes) + ")");
+    throw InvalidArgument("curvature: smoothing_passes must be >= 0 (got " + std::to_string(o.smoothing_passes) + ")");
 }
 
 // What corner k of a face contributes at its vertex: angle, unit-normal weight, and for MDSB the
@@ -296,7 +297,7 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
     for (int pass = 0; pass < 3; ++pass) {
       std::vector<std::uint8_t> now = filled;
       std::vector<double> H = r.mean, K = r.gaussian;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk)
       for (std::ptrdiff_t v = 0; v < snv; ++v) {
         if (filled[v]) continue;
         double h = 0, k = 0;
@@ -323,7 +324,7 @@ CurvatureField curvature(const SurfaceArrays& arrays, const CurvatureOptions& o)
   // Smoothing of k1, k2 (Jacobi over the 1-ring, the vertex included).
   for (int pass = 0; pass < o.smoothing_passes; ++pass) {
     std::vector<double> k1 = r.k1, k2 = r.k2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk)
     for (std::ptrdiff_t v = 0; v < snv; ++v) {
       if (rings[v].empty()) continue;
       double a = r.k1[v], b = r.k2[v];

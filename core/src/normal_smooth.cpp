@@ -15,6 +15,7 @@
 #include "gamer/smooth.h"
 #include "move_guard.h"
 #include "smooth_detail.h"
+#include "parallel_schedule.h"
 
 namespace gamer {
 
@@ -77,16 +78,16 @@ struct FaceData {
 
 void check_options(const NormalSmoothOptions& options) {
   if (!(options.anisotropy >= 0) || !std::isfinite(options.anisotropy))
-    throw MeshError("normal_smooth: anisotropy must be finite and >= 0, got " + std::to_string(options.anisotropy));
+    throw InvalidArgument("normal_smooth: anisotropy must be finite and >= 0, got " + std::to_string(options.anisotropy));
   if (options.iterations < 0)
-    throw MeshError("normal_smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
+    throw InvalidArgument("normal_smooth: iterations must be >= 0, got " + std::to_string(options.iterations));
 }
 
 NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& options, const std::vector<bool>* mask,
                                 const ProgressCallback& progress) {
   check_options(options);
   if (mask && mask->size() < mesh.capacity<0>())
-    throw MeshError("normal_smooth: mask has " + std::to_string(mask->size()) + " entries for " +
+    throw InvalidArgument("normal_smooth: mask has " + std::to_string(mask->size()) + " entries for " +
                     std::to_string(mesh.capacity<0>()) + " vertex handles");
   NormalSmoothStats stats;
   const AngleRange before = angle_range_degrees(mesh);
@@ -120,7 +121,7 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     LargeVector<Index> step_vertices;
     LargeVector<Vec3> step_old;
     for (int it = 0; it < options.iterations; ++it) {
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
         const FaceId f(static_cast<Index>(i));
         if (!cm.alive(f)) continue;
@@ -133,7 +134,7 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
       }
       // Averaged normal of every face over its edge neighbours (found in the faces of the edge's
       // first vertex; reversed across an inconsistent edge).
-#pragma omp parallel for schedule(static) if (nf > kParallelMin)
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
       for (std::int64_t i = 0; i < nf; ++i) {
         const FaceId f(static_cast<Index>(i));
         if (!cm.alive(f)) continue;

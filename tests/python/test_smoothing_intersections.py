@@ -38,7 +38,7 @@ def test_single_tt_stays_clean(iterations):
 
 
 def test_guard_must_be_a_bool():
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="^smooth_surface: option 'guard_intersections' must be True or False, got 'yes'$"):
         pygamer.smooth_surface(pygamer.read(SINGLE_TT), guard_intersections="yes")
 
 
@@ -57,9 +57,10 @@ def test_protein_pipeline_at_half_angstrom_ends_without_self_intersections():
 
 def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
     # 2JHO at 1 A after smoothing: unguarded coarsening re-triangulates holes through nearby
-    # folds of the surface (5 pairs); the guard keeps those vertices and names the reason.
+    # folds of the surface (5 pairs); the guard keeps those vertices and names the reason. The folds
+    # are those of the exact grid crossings (edge_margin=0); the default margin has none to show.
     smoothed, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.0,
-                                            keep_cavities=False)
+                                            keep_cavities=False, edge_margin=0.0)
     pygamer.smooth_surface(smoothed, iterations=10)
     assert len(pygamer.self_intersections(smoothed)) == 0
     unguarded, guarded = smoothed.copy(), smoothed.copy()
@@ -90,7 +91,7 @@ def test_cap_flips_lift_the_last_caps_of_single_tt_and_can_be_turned_off():
     # preserve_ridges never flips a sharp edge, so it makes no cap flip either.
     ridges = pygamer.smooth_surface(pygamer.read(SINGLE_TT), iterations=10, preserve_ridges=True)
     assert ridges["cap_flips"] == 0
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="option 'cap_flips' must be True or False"):
         pygamer.smooth_surface(pygamer.read(SINGLE_TT), cap_flips="yes")
 
 
@@ -103,5 +104,5 @@ def test_normal_smooth_guard_is_an_option_on_by_default_with_its_statistics():
     plain = pygamer.normal_smooth(unguarded, guard_intersections=False)
     assert stats["moves_put_back"] == 0 and plain["moves_put_back"] == 0 and stats["vertices_moved"] > 0
     assert np.array_equal(guarded.vertices, unguarded.vertices)
-    with pytest.raises(TypeError):
+    with pytest.raises(ValueError, match="^normal_smooth: option 'guard_intersections' must be True or False"):
         pygamer.normal_smooth(pygamer.read(SINGLE_TT), guard_intersections="yes")
