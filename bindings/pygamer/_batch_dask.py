@@ -4,8 +4,10 @@ fault tolerance; this module only submits one task per object and collects the r
 
 A worker process that dies while meshing an object (a segmentation fault or abort in compiled
 code, or the nanny stopping it at its memory limit) is replaced by its nanny, and the scheduler
-runs the object again on a fresh worker; after `crash_retries` more deaths the object is an error
-row saying so, and the run goes on.
+runs the object again on a fresh worker; an object whose worker died `crash_retries` + 1 times is
+meshed once more alone at the end (the scheduler also counts a death against the objects queued
+on that worker), and only when it kills its worker there too is it an error row saying so; the run
+goes on.
 """
 import importlib.util
 import logging
@@ -56,23 +58,43 @@ def dashboard_link(client):
 
 def run_dask(jobs, on_row, client, tries=None, memory_limit=None):
     """Submit one task per object to client's cluster and hand each row to on_row as it finishes.
-    tries / memory_limit (when known: the embedded cluster's) go into the message of a crash row."""
+    tries / memory_limit (when known: the embedded cluster's) go into the message of a crash row.
+
+    When a worker dies, the scheduler counts the death against every object that worker held,
+    queued ones too, so a healthy object can come back as KilledWorker because of its neighbour's
+    crash. Those objects are meshed again at the end one at a time, where only their own crashes
+    can count: an object is a crash row only when it killed its worker alone."""
     from distributed import as_completed
-    from distributed.scheduler import KilledWorker
     tag = uuid.uuid4().hex[:8]          # keys unique to this run on a shared scheduler
     futures = {client.submit(mesh_object, job, key=f"gamer-batch-{tag}-{job['name']}", pure=False): job
                for job in jobs}
+    suspects = []
     try:
         for future in as_completed(futures):
             job = futures.pop(future)
-            try:
-                row = future.result()
-            except KilledWorker as e:
-                row = _crash_row(job, e, tries, memory_limit)
-            except Exception as e:          # the task could not run (unpicklable, lost): its row says why
-                row = {"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
-                       "message": f"task failed: {type(e).__name__}: {e}"}
-                write_result(job["out"], row)
-            on_row(row)
+            row = _row(future, job, tries, memory_limit)
+            if row is None:
+                suspects.append(job)
+            else:
+                on_row(row)
+        for job in suspects:
+            future = client.submit(mesh_object, job, key=f"gamer-batch-{tag}-{job['name']}-alone", pure=False)
+            futures[future] = job
+            on_row(_row(future, job, tries, memory_limit, alone=True))
+            futures.pop(future)
     finally:
         client.cancel(list(futures))
+
+
+def _row(future, job, tries, memory_limit, alone=False):
+    """The object's row once its task ended; None for a KilledWorker not yet run alone."""
+    from distributed.scheduler import KilledWorker
+    try:
+        return future.result()
+    except KilledWorker as e:
+        return _crash_row(job, e, tries, memory_limit) if alone else None
+    except Exception as e:          # the task could not run (unpicklable, lost): its row says why
+        row = {"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
+               "message": f"task failed: {type(e).__name__}: {e}"}
+        write_result(job["out"], row)
+        return row
