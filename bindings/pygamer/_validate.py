@@ -83,7 +83,8 @@ def angle_below_60(value, name, where):
 OPTION_CHECKS = {"keep_volume": switch, "sliver_angle": angle_below_60}
 
 
-def _fields(options):
+def fields(options):
+    """The option names of an options struct (class or instance), sorted."""
     return sorted(k for k in dir(options) if not k.startswith("_"))
 
 
@@ -93,7 +94,7 @@ def options(cls, given, where, nested=None):
     checks run once, inside the call, and are ValueErrors too. nested maps an option whose value
     may be a dict to the struct of its fields (smooth_surface's flip)."""
     o = cls()
-    valid = _fields(o)
+    valid = fields(o)
     for name, value in given.items():
         if name not in valid:
             raise ValueError(f"{where}: unknown option {name!r} (valid: {', '.join(valid)})")

@@ -15,10 +15,6 @@ from ._core import EdgeFlipOptions, MeshError, NormalSmoothOptions, SmoothOption
 from ._core import orient_outward, split_components  # noqa: F401
 
 
-def _fields(cls):
-    return [k for k in dir(cls()) if not k.startswith("_")]
-
-
 def _progress(progress):
     if progress is not None and not callable(progress):
         raise TypeError(f"progress must be callable(fraction, message) or None, got {type(progress).__name__}")
@@ -33,7 +29,7 @@ def _mesh(mesh, where):
 
 def _defaults(cls):
     o = cls()
-    return ", ".join(f"{k}={getattr(o, k)!r}" for k in _fields(cls) if k != "flip")
+    return ", ".join(f"{k}={getattr(o, k)!r}" for k in _validate.fields(o) if k != "flip")
 
 
 def smooth_surface(mesh, mask=None, progress=None, **options):

@@ -1,12 +1,17 @@
 """What the Blender tests share (not a test): generated meshes with known topology as objects,
 snapshots of what an operator must not change, the checks of imported surfaces, a stand-in layout
 that records a panel's draw(), and the comparison of an operator with its pygamer call."""
+import os
+import sys
 import types
 
 import bpy
 import numpy as np
 
 from blendgamer import _pygamer, background_job, compat, mesh_io
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
+import tet_meshes  # noqa: E402
 
 
 # ---- generated meshes ------------------------------------------------------------------------
@@ -157,28 +162,9 @@ def drawn_redo_panel(cls, show_advanced):
 
 
 def icosphere(level):
-    t = (1 + 5 ** 0.5) / 2
-    V = [np.array(v, float) / np.linalg.norm(v) for v in
-         [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
-          (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]]
-    F = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
-         (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5), (2, 4, 11),
-         (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-    for _ in range(level):
-        mid, F2 = {}, []
-
-        def m(a, b):
-            k = (min(a, b), max(a, b))
-            if k not in mid:
-                p = V[a] + V[b]
-                V.append(p / np.linalg.norm(p))
-                mid[k] = len(V) - 1
-            return mid[k]
-        for a, b, c in F:
-            ab, bc, ca = m(a, b), m(b, c), m(c, a)
-            F2 += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
-        F = F2
-    return np.array(V), np.array(F)
+    """The unit icosphere subdivided level times, (V, F) (tests/python/tet_meshes.py builds it)."""
+    s = tet_meshes.icosphere((0.0, 0.0, 0.0), 1.0, level)
+    return s["V"], s["F"]
 
 
 def sphere_object(level=3, markers=True):
