@@ -13,12 +13,12 @@
 #include <functional>
 #include <string>
 
-#include "gamer/curvature.h"
-#include "gamer/distance.h"
-#include "gamer/intersections.h"
-#include "gamer/io.h"
-#include "gamer/primitives.h"
-#include "gamer/quality.h"
+#include "gamer/analysis/curvature.h"
+#include "gamer/analysis/distance.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/analysis/quality.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/primitives.h"
 
 using namespace gamer;
 

@@ -17,11 +17,11 @@
 #include <tuple>
 #include <utility>
 
-#include "gamer/coarsen.h"
-#include "gamer/fill_holes.h"
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
-#include "gamer/surface_mesh.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
+#include "gamer/mesh/surface_mesh.h"
+#include "gamer/repair/fill_holes.h"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "gamer/contour.h"
-#include "gamer/volume.h"
+#include "gamer/volumes/contour.h"
+#include "gamer/volumes/volume.h"
 
 using namespace gamer;
 

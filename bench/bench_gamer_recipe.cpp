@@ -10,11 +10,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "gamer/geometry.h"
-#include "gamer/intersections.h"
-#include "gamer/molecular_surface.h"
-#include "gamer/molecule.h"
-#include "gamer/smooth.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/molecules/molecular_surface.h"
+#include "gamer/molecules/molecule.h"
 
 #include "gamer_recipe.h"  // tests/cpp: the recipe test_gamer_recipe.cpp holds 2JHO to
 

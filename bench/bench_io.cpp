@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "gamer/io.h"
+#include "gamer/io/io.h"
 
 namespace {
 

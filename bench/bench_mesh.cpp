@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "gamer/primitives.h"
-#include "gamer/surface_mesh.h"
+#include "gamer/mesh/primitives.h"
+#include "gamer/mesh/surface_mesh.h"
 
 namespace {
 long resident_kib() {  // current RSS from /proc/self/statm

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <string>
 
-#include "gamer/molecular_surface.h"
-#include "gamer/molecule.h"
+#include "gamer/molecules/molecular_surface.h"
+#include "gamer/molecules/molecule.h"
 
 using namespace gamer;
 

@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "gamer/geometry.h"
-#include "gamer/io.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
 
 #include "cell_pipeline.h"  // tests/cpp: the recipe the pipeline tests hold the meshes to
 

@@ -10,10 +10,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "gamer/geometry.h"
-#include "gamer/intersections.h"
-#include "gamer/io.h"
-#include "gamer/repair_intersections.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/repair/repair_intersections.h"
 
 #include "cell_pipeline.h"  // tests/cpp: the recipe the pipeline tests hold the meshes to
 

@@ -20,9 +20,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "gamer/geometry.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/smooth.h"
+#include "gamer/conditioning/normal_smooth.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/mesh/geometry.h"
 
 using namespace gamer;
 

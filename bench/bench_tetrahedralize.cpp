@@ -21,7 +21,7 @@
 
 #include <tetgen.h>
 
-#include "gamer/tetrahedralize.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 
 using namespace gamer;
 

@@ -7,10 +7,10 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/curvature.h"
-#include "gamer/distance.h"
-#include "gamer/intersections.h"
-#include "gamer/quality.h"
+#include "gamer/analysis/curvature.h"
+#include "gamer/analysis/distance.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/analysis/quality.h"
 #include "without_gil.h"
 
 namespace py = pybind11;

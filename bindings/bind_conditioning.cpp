@@ -12,11 +12,11 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/edge_flip.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/refine.h"
-#include "gamer/smooth.h"
-#include "gamer/transform.h"
+#include "gamer/conditioning/edge_flip.h"
+#include "gamer/conditioning/normal_smooth.h"
+#include "gamer/conditioning/refine.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/mesh/transform.h"
 #include "python_progress.h"
 #include "without_gil.h"
 

@@ -10,8 +10,8 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/coarsen.h"
-#include "gamer/fill_holes.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/repair/fill_holes.h"
 #include "python_progress.h"
 #include "without_gil.h"
 

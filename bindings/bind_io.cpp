@@ -9,7 +9,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/io.h"
+#include "gamer/io/io.h"
 
 namespace py = pybind11;
 

@@ -9,8 +9,8 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/surface_mesh.h"
-#include "gamer/tet_mesh.h"
+#include "gamer/mesh/surface_mesh.h"
+#include "gamer/tetrahedralization/tet_mesh.h"
 
 namespace py = pybind11;
 

@@ -7,12 +7,12 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/contour.h"
-#include "gamer/enclosing_domain.h"
 #include "gamer/error.h"
-#include "gamer/molecular_surface.h"
-#include "gamer/molecule.h"
-#include "gamer/volume.h"
+#include "gamer/molecules/molecular_surface.h"
+#include "gamer/molecules/molecule.h"
+#include "gamer/tetrahedralization/enclosing_domain.h"
+#include "gamer/volumes/contour.h"
+#include "gamer/volumes/volume.h"
 
 namespace py = pybind11;
 

@@ -5,7 +5,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
-#include "gamer/repair_intersections.h"
+#include "gamer/repair/repair_intersections.h"
 #include "python_progress.h"
 #include "without_gil.h"
 

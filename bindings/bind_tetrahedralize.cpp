@@ -8,11 +8,11 @@
 #include "array_convert.h"
 #include "bind.h"
 #include "gamer/error.h"
-#include "gamer/region_point.h"
-#include "gamer/tet_bounds.h"
-#include "gamer/tet_export.h"
-#include "gamer/tet_quality.h"
-#include "gamer/tetrahedralize.h"
+#include "gamer/export/tet_export.h"
+#include "gamer/tetrahedralization/region_point.h"
+#include "gamer/tetrahedralization/tet_bounds.h"
+#include "gamer/tetrahedralization/tet_quality.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 
 namespace py = pybind11;
 
@@ -105,7 +105,7 @@ py::list vec3_list(const std::vector<Vec3>& v) {
 }  // namespace
 
 void bind_tetrahedralize(py::module_& m) {
-  py::class_<TetOptions>(m, "TetOptions", "Options of tetrahedralize; the defaults (in parentheses) are those of gamer/tetrahedralize.h.")
+  py::class_<TetOptions>(m, "TetOptions", "Options of tetrahedralize; the defaults (in parentheses) are those of gamer/tetrahedralization/tetrahedralize.h.")
       .def(py::init<>())
       .def_readwrite("quality", &TetOptions::quality,
                      "Refine for quality, TetGen q (True); False: only the constrained Delaunay tetrahedralization.")

@@ -3,7 +3,7 @@
 The per-domain settings (hole, marker, volume constraint, region point) live on each object
 (domain_props.GAMerDomain); this group holds what applies to the whole run: TetGen quality bounds
 and switches, the files to write and the status line of the last run. Defaults are the core's
-(gamer/tetrahedralize.h, docs/tetrahedralization.md). See docs/blender-tetrahedralization.md.
+(gamer/tetrahedralization/tetrahedralize.h, docs/tetrahedralization.md). See docs/blender-tetrahedralization.md.
 """
 import bpy
 from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty

@@ -7,7 +7,9 @@ file(GLOB GAMER_CPP_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cpp/tes
 # fuzz/checked_readers.cpp: the reader contract the fuzzers check, for the replay of their findings
 # (test_fuzz_regressions.cpp).
 add_executable(gamer_tests ${GAMER_CPP_TESTS} "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/checked_readers.cpp")
-target_include_directories(gamer_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp" "${CMAKE_CURRENT_SOURCE_DIR}/fuzz")
+# core/src: a few tests reach an area's internal header (conditioning/coarsen_guard.h).
+target_include_directories(gamer_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp" "${CMAKE_CURRENT_SOURCE_DIR}/fuzz"
+                           "${PROJECT_SOURCE_DIR}/core/src")
 target_link_libraries(gamer_tests PRIVATE gamer::core GTest::gtest GTest::gtest_main)
 target_compile_definitions(gamer_tests PRIVATE GAMER_DATA_DIR="${GAMER_DATA_DIR}"
                            GAMER_FUZZ_REGRESSIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions")
@@ -24,7 +26,7 @@ if(GAMER_TSAN_KERNELS)
   list(TRANSFORM kernels PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_")
   list(TRANSFORM kernels APPEND ".cpp")
   add_executable(tsan_kernels ${kernels})
-  target_include_directories(tsan_kernels PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp")
+  target_include_directories(tsan_kernels PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/cpp" "${PROJECT_SOURCE_DIR}/core/src")
   target_link_libraries(tsan_kernels PRIVATE gamer::core GTest::gtest GTest::gtest_main)
   target_compile_definitions(tsan_kernels PRIVATE GAMER_DATA_DIR="${GAMER_DATA_DIR}")
 endif()

@@ -3,9 +3,9 @@
 // coarsen dense x3, smooth 10, normal smooth. One copy for the tests (test_coarsen_pipeline.cpp,
 // test_repair_intersections.cpp) and the benchmarks that print their tables (bench_pipeline,
 // bench_repair), so that all of them measure the same recipe.
-#include "gamer/coarsen.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/smooth.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/conditioning/normal_smooth.h"
+#include "gamer/conditioning/smooth.h"
 
 namespace gamer::testing {
 

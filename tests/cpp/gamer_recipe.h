@@ -4,8 +4,8 @@
 // smooth 3; then smooth 10, every call with GAMer's other defaults. One copy for the test that holds
 // 2JHO to issue 21's targets (test_gamer_recipe.cpp) and the benchmark that prints its table
 // (bench_gamer_recipe).
-#include "gamer/coarsen.h"
-#include "gamer/smooth.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/conditioning/smooth.h"
 
 namespace gamer::testing {
 

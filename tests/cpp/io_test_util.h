@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "gamer/io.h"
+#include "gamer/io/io.h"
 #include "test_data.h"
 
 namespace gamer::io_test {

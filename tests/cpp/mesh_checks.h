@@ -10,9 +10,9 @@
 #include <set>
 #include <vector>
 
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
-#include "gamer/surface_mesh.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
+#include "gamer/mesh/surface_mesh.h"
 
 namespace gamer::testing {
 

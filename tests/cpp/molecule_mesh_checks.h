@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "gamer/mesh_arrays.h"
+#include "gamer/mesh/mesh_arrays.h"
 
 namespace gamer::testing {
 

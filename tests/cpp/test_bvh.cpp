@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "gamer/bvh.h"
+#include "gamer/analysis/bvh.h"
 
 using namespace gamer;
 

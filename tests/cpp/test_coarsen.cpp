@@ -6,9 +6,9 @@
 #include <random>
 #include <set>
 
-#include "gamer/coarsen.h"
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
 #include "mesh_checks.h"
 
 namespace gamer {

@@ -1,4 +1,4 @@
-// Coarsening's intersection guard (coarsen.h guard_intersections, core/src/coarsen_guard.h): no pass
+// Coarsening's intersection guard (coarsen.h guard_intersections, core/src/conditioning/coarsen_guard.h): no pass
 // makes two faces intersect that did not, counted after every pass with gamer's own intersection
 // finder (self_intersections). Two mechanisms it closes: holes re-triangulated in the same pass
 // crossing each other (single-TT recipe; the sliver rounds re-triangulate next to earlier holes of
@@ -19,13 +19,13 @@
 #include <string>
 #include <vector>
 
-#include "../../core/src/coarsen_guard.h"
-#include "gamer/coarsen.h"
-#include "gamer/geometry.h"
-#include "gamer/intersections.h"
-#include "gamer/io.h"
-#include "gamer/primitives.h"
-#include "gamer/smooth.h"
+#include "conditioning/coarsen_guard.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
 #include "test_data.h"
 
 namespace gamer {

@@ -21,11 +21,11 @@
 #include <filesystem>
 #include <ostream>
 
-#include "gamer/coarsen.h"
-#include "gamer/geometry.h"
-#include "gamer/intersections.h"
-#include "gamer/io.h"
 #include "cell_pipeline.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
 #include "mesh_checks.h"
 #include "test_data.h"
 

@@ -4,10 +4,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "gamer/coarsen.h"
-#include "gamer/fill_holes.h"
-#include "gamer/geometry.h"
-#include "gamer/io.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/repair/fill_holes.h"
 #include "mesh_checks.h"
 
 namespace gamer {

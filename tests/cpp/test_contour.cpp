@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "gamer/contour.h"
 #include "gamer/error.h"
+#include "gamer/volumes/contour.h"
 #include "molecule_mesh_checks.h"
 
 using namespace gamer;

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "gamer/curvature.h"
+#include "gamer/analysis/curvature.h"
 #include "gamer/error.h"
-#include "gamer/primitives.h"
+#include "gamer/mesh/primitives.h"
 
 using namespace gamer;
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "gamer/curvature.h"
-#include "gamer/io.h"
+#include "gamer/analysis/curvature.h"
+#include "gamer/io/io.h"
 
 using namespace gamer;
 

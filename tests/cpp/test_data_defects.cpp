@@ -32,7 +32,7 @@
 #include <optional>
 #include <unordered_map>
 
-#include "gamer/surface_mesh.h"
+#include "gamer/mesh/surface_mesh.h"
 #include "io_test_util.h"
 
 namespace gamer::io_test {

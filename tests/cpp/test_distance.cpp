@@ -3,9 +3,9 @@
 
 #include <random>
 
-#include "gamer/distance.h"
+#include "gamer/analysis/distance.h"
 #include "gamer/error.h"
-#include "gamer/primitives.h"
+#include "gamer/mesh/primitives.h"
 
 using namespace gamer;
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <set>
 
-#include "gamer/edge_flip.h"
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
-#include "gamer/smooth.h"
+#include "gamer/conditioning/edge_flip.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
 #include "mesh_checks.h"
 
 using namespace gamer;

@@ -12,8 +12,8 @@
 #include <unistd.h>
 
 #include "gamer/error.h"
-#include "gamer/tet_export.h"
-#include "gamer/tetrahedralize.h"
+#include "gamer/export/tet_export.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 #include "tet_test_meshes.h"
 
 using namespace gamer;

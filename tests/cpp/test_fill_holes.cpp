@@ -4,9 +4,9 @@
 #include <cmath>
 #include <set>
 
-#include "gamer/fill_holes.h"
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
+#include "gamer/repair/fill_holes.h"
 #include "mesh_checks.h"
 
 namespace gamer {

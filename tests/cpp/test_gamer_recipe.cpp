@@ -7,11 +7,11 @@
 
 #include <cmath>
 
-#include "gamer/geometry.h"
-#include "gamer/intersections.h"
-#include "gamer/molecular_surface.h"
-#include "gamer/molecule.h"
-#include "gamer/smooth.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/molecules/molecular_surface.h"
+#include "gamer/molecules/molecule.h"
 #include "gamer_recipe.h"
 #include "mesh_checks.h"
 #include "test_data.h"

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
 
 using namespace gamer;
 

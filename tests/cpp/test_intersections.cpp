@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "gamer/distance.h"
+#include "gamer/analysis/distance.h"
+#include "gamer/analysis/intersections.h"
 #include "gamer/error.h"
-#include "gamer/intersections.h"
-#include "gamer/primitives.h"
+#include "gamer/mesh/primitives.h"
 #include "tet_test_meshes.h"
 
 using namespace gamer;

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "gamer/intersections.h"
-#include "gamer/io.h"
-#include "gamer/quality.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/analysis/quality.h"
+#include "gamer/io/io.h"
 
 using namespace gamer;
 

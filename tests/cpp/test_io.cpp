@@ -1,4 +1,4 @@
-// Unit tests of the surface mesh readers and writers (core/include/gamer/io.h): every format feature
+// Unit tests of the surface mesh readers and writers (core/include/gamer/io/io.h): every format feature
 // the issue lists, and every error path with its message.
 #include <sys/stat.h>
 

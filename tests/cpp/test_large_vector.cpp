@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <numeric>
 
-#include "gamer/large_vector.h"
+#include "gamer/mesh/large_vector.h"
 
 using namespace gamer;
 

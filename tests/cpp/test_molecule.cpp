@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "gamer/error.h"
-#include "gamer/molecular_surface.h"
-#include "gamer/molecule.h"
+#include "gamer/molecules/molecular_surface.h"
+#include "gamer/molecules/molecule.h"
 #include "molecule_mesh_checks.h"
 
 using namespace gamer;

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <vector>
 
-#include "gamer/geometry.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/primitives.h"
+#include "gamer/conditioning/normal_smooth.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
 #include "mesh_checks.h"
 
 using namespace gamer;

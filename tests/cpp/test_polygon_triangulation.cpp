@@ -8,7 +8,7 @@
 #include <random>
 #include <set>
 
-#include "gamer/polygon_triangulation.h"
+#include "gamer/mesh/polygon_triangulation.h"
 
 namespace gamer {
 namespace {

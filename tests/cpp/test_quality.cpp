@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "gamer/analysis/quality.h"
 #include "gamer/error.h"
-#include "gamer/primitives.h"
-#include "gamer/quality.h"
+#include "gamer/mesh/primitives.h"
 
 using namespace gamer;
 

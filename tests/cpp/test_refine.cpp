@@ -5,9 +5,9 @@
 #include <map>
 #include <set>
 
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
-#include "gamer/refine.h"
+#include "gamer/conditioning/refine.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
 #include "mesh_checks.h"
 
 using namespace gamer;

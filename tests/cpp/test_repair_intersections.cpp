@@ -10,12 +10,12 @@
 #include <limits>
 #include <string>
 
-#include "gamer/geometry.h"
-#include "gamer/intersections.h"
-#include "gamer/io.h"
-#include "gamer/refine.h"
-#include "gamer/repair_intersections.h"
 #include "cell_pipeline.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/conditioning/refine.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/repair/repair_intersections.h"
 #include "mesh_checks.h"
 #include "test_data.h"
 

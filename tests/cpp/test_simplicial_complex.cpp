@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <set>
 
-#include "gamer/primitives.h"
-#include "gamer/surface_mesh.h"
-#include "gamer/tet_mesh.h"
+#include "gamer/mesh/primitives.h"
+#include "gamer/mesh/surface_mesh.h"
+#include "gamer/tetrahedralization/tet_mesh.h"
 #include "mesh_checks.h"
 
 using namespace gamer;

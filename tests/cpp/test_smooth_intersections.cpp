@@ -7,13 +7,13 @@
 #include <random>
 #include <string>
 
-#include "gamer/bvh.h"
-#include "gamer/coarsen.h"
+#include "gamer/analysis/bvh.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/conditioning/coarsen.h"
+#include "gamer/conditioning/smooth.h"
 #include "gamer/error.h"
-#include "gamer/intersections.h"
-#include "gamer/io.h"
-#include "gamer/primitives.h"
-#include "gamer/smooth.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/primitives.h"
 #include "test_data.h"
 
 using namespace gamer;

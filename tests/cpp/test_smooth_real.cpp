@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <string>
 
-#include "gamer/geometry.h"
-#include "gamer/io.h"
-#include "gamer/normal_smooth.h"
-#include "gamer/smooth.h"
+#include "gamer/conditioning/normal_smooth.h"
+#include "gamer/conditioning/smooth.h"
+#include "gamer/io/io.h"
+#include "gamer/mesh/geometry.h"
 #include "mesh_checks.h"
 #include "test_data.h"
 

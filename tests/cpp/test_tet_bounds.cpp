@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "gamer/error.h"
-#include "gamer/tet_bounds.h"
-#include "gamer/tetrahedralize.h"
+#include "gamer/tetrahedralization/tet_bounds.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 #include "tet_test_meshes.h"
 
 using namespace gamer;

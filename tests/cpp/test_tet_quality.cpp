@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "gamer/error.h"
-#include "gamer/tet_quality.h"
+#include "gamer/tetrahedralization/tet_quality.h"
 
 using namespace gamer;
 

@@ -9,8 +9,8 @@
 #include <set>
 
 #include "gamer/error.h"
-#include "gamer/tet_mesh.h"
-#include "gamer/tetrahedralize.h"
+#include "gamer/tetrahedralization/tet_mesh.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 #include "tet_test_meshes.h"
 
 using namespace gamer;

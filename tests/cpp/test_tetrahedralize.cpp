@@ -6,8 +6,8 @@
 #include <set>
 
 #include "gamer/error.h"
-#include "gamer/region_point.h"
-#include "gamer/tetrahedralize.h"
+#include "gamer/tetrahedralization/region_point.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 #include "tet_test_meshes.h"
 
 using namespace gamer;

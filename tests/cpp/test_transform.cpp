@@ -5,9 +5,9 @@
 
 #include <Eigen/Geometry>
 
-#include "gamer/geometry.h"
-#include "gamer/primitives.h"
-#include "gamer/transform.h"
+#include "gamer/mesh/geometry.h"
+#include "gamer/mesh/primitives.h"
+#include "gamer/mesh/transform.h"
 #include "mesh_checks.h"
 
 using namespace gamer;

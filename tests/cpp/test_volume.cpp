@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "gamer/error.h"
-#include "gamer/volume.h"
+#include "gamer/volumes/volume.h"
 #include "molecule_mesh_checks.h"
 
 using namespace gamer;

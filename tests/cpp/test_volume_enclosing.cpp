@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "gamer/contour.h"
-#include "gamer/enclosing_domain.h"
 #include "gamer/error.h"
+#include "gamer/tetrahedralization/enclosing_domain.h"
+#include "gamer/volumes/contour.h"
 #include "molecule_mesh_checks.h"
 
 using namespace gamer;

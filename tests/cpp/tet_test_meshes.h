@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "gamer/mesh_arrays.h"
-#include "gamer/tetrahedralize.h"
+#include "gamer/mesh/mesh_arrays.h"
+#include "gamer/tetrahedralization/tetrahedralize.h"
 
 namespace gamer::test {
 

@@ -8,10 +8,11 @@ root=$(cd "$here/../.." && pwd)
 out=$1
 mkdir -p "$out/obj"
 flags="-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-       -I $root/core/include -I /usr/include/eigen3 -I $here"
-sources="$(ls "$root"/core/src/io_*.cpp) $root/core/src/molecule_pdb.cpp $root/core/src/molecule_pqr.cpp
-         $root/core/src/molecule_mmcif.cpp $root/core/src/molecule_radii.cpp $root/core/src/volume_mrc.cpp
-         $root/core/src/volume_tiff.cpp $root/core/src/volume_npy_raw.cpp $here/checked_readers.cpp
+       -I $root/core/include -I $root/core/src -I /usr/include/eigen3 -I $here"
+src=$root/core/src
+sources="$(ls "$src"/io/*.cpp) $src/molecules/molecule_pdb.cpp $src/molecules/molecule_pqr.cpp
+         $src/molecules/molecule_mmcif.cpp $src/molecules/molecule_radii.cpp $src/volumes/volume_mrc.cpp
+         $src/volumes/volume_tiff.cpp $src/volumes/volume_npy_raw.cpp $here/checked_readers.cpp
          $here/fuzz_io.cpp $here/fuzz_readers.cpp"
 # two compilers at a time (the machines have 2 cores)
 echo $sources | tr ' ' '\n' | xargs -P 2 -I{} sh -c \

@@ -8,9 +8,9 @@
 #include <map>
 
 #include "gamer/error.h"
-#include "gamer/io.h"
-#include "gamer/molecule.h"
-#include "gamer/volume.h"
+#include "gamer/io/io.h"
+#include "gamer/molecules/molecule.h"
+#include "gamer/volumes/volume.h"
 
 namespace gamer::fuzz {
 

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "gamer/io.h"
+#include "gamer/io/io.h"
 
 using namespace gamer;
 

@@ -1,0 +1,316 @@
+// Intersection guard for vertex moves (see move_guard.h).
+#include "conditioning/move_guard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "conditioning/smooth_detail.h"
+#include "gamer/analysis/distance.h"
+#include "gamer/analysis/intersections.h"
+#include "gamer/mesh/geometry.h"
+#include "mesh/parallel_schedule.h"
+
+namespace gamer::smooth_detail {
+
+namespace {
+
+// Loops of tree queries (a microsecond or more each) pay for a parallel region from this many on.
+constexpr std::int64_t kParallelQueryMin = 256;
+
+Aabb face_box(const SurfaceMesh& m, Index f) {
+  Aabb b;
+  for (Index v : m.vertices(FaceId(f))) b.expand(position(m, v));
+  return b;
+}
+
+bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
+
+}  // namespace
+
+template <class Position>
+bool MoveGuard::meets_any(const SurfaceMesh& m, const Triangle& t, Position&& pos, Index skip_a, Index skip_b) const {
+  const std::array<Vec3, 3> pt{pos(t[0]), pos(t[1]), pos(t[2])};
+  Aabb box;
+  for (const Vec3& x : pt) box.expand(x);
+  for (Index v : t) box.expand(position(m, v));  // the index holds the current boxes
+  bool hit = false;
+  bvh_.for_each_overlap(box, [&](Index item) {
+    const FaceId g(faces_[item]);
+    if (hit || !m.alive(g)) return;
+    const Triangle& tg = m.vertices(g);
+    if (tg == t || (has_vertex(tg, skip_a) && has_vertex(tg, skip_b))) return;
+    hit = predicates::faces_intersect(pt, t, {pos(tg[0]), pos(tg[1]), pos(tg[2])}, tg);
+  });
+  return hit;
+}
+
+MoveGuard::MoveGuard(const SurfaceMesh& m) {
+  index_faces(m);
+  clearance_.assign(m.capacity<0>(), 0.0);
+  drift_.assign(m.capacity<0>(), 0.0);
+  thin_.assign(m.capacity<0>(), 0);
+}
+
+void MoveGuard::index_faces(const SurfaceMesh& m) {
+  faces_.clear();
+  faces_.reserve(m.size<2>());
+  item_of_.assign(m.capacity<2>(), kInvalidIndex);
+  m.for_each<2>([&](FaceId f) {
+    item_of_[f.index] = static_cast<Index>(faces_.size());
+    faces_.push_back(f.index);
+  });
+  LargeVector<Aabb> boxes(faces_.size());
+  const std::int64_t n = static_cast<std::int64_t>(faces_.size());
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (n > kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) boxes[i] = face_box(m, faces_[i]);
+  bvh_.build(std::move(boxes), 8);
+}
+
+void MoveGuard::refit(const SurfaceMesh& m) {
+  const std::int64_t n = static_cast<std::int64_t>(faces_.size());
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (n > kParallelMin)
+  for (std::int64_t i = 0; i < n; ++i) bvh_.set_box(static_cast<Index>(i), face_box(m, faces_[i]));
+  bvh_.refit();
+}
+
+template <class Position>
+double MoveGuard::clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach, bool& thin) const {
+  const Vec3& x = pos(v);
+  double longest2 = 0;
+  m.for_each_up(VertexId(v), [&](EdgeId e) {
+    longest2 = std::max(longest2, (pos(m.other_vertex(e, VertexId(v)).index) - x).squaredNorm());
+  });
+  const auto distance2 = [&](const Triangle& t) {
+    return (closest_point_on_triangle(x, pos(t[0]), pos(t[1]), pos(t[2])) - x).squaredNorm();
+  };
+  // Searched out to the thin-place distance at least, so that `thin` is exact.
+  const double thin2 = kThinFraction * kThinFraction * longest2;
+  const double best2 = std::min(longest2, std::max(reach * reach, thin2));
+  // Nearest face not incident to v (incident faces count as infinitely far), no further than that.
+  const auto nearest = bvh_.nearest(x, [&](Index item, double) {
+    const Triangle& t = m.vertices(FaceId(faces_[item]));
+    return has_vertex(t, v) ? std::numeric_limits<double>::infinity() : distance2(t);
+  }, best2);
+  thin = nearest.first != kInvalidIndex && nearest.second < thin2;
+  return std::sqrt(nearest.second);  // best2 when nothing is nearer
+}
+
+bool MoveGuard::flip_allowed(const SurfaceMesh& m, Index a, Index b, Index p, Index n, Index apex,
+                             const Vec3& target) const {
+  const Triangle old_faces[2] = {{a, b, p}, {b, a, n}}, new_faces[2] = {{a, n, p}, {n, b, p}};
+  if (apex != kInvalidIndex) {
+    // A cap flip: the new faces and the apex's others with the apex moved; the old pair is skipped.
+    auto moved = [&](Index v) -> const Vec3& { return v == apex ? target : position(m, v); };
+    for (const Triangle& t : new_faces)
+      if (meets_any(m, t, moved, a, b)) return false;
+    bool meets = false;
+    for_each_face_at(m, apex, [&](FaceId f, Index, Index) {
+      const Triangle& t = m.vertices(f);
+      meets = meets || (!(has_vertex(t, a) && has_vertex(t, b)) && meets_any(m, t, moved, a, b));
+    });
+    return !meets;
+  }
+  bool allowed = true;
+  for (const Triangle& t : new_faces) {
+    const std::array<Vec3, 3> pt{position(m, t[0]), position(m, t[1]), position(m, t[2])};
+    Aabb box;
+    for (const Vec3& x : pt) box.expand(x);
+    bvh_.for_each_overlap(box, [&](Index item) {
+      const FaceId g(faces_[item]);
+      if (!allowed || !m.alive(g)) return;
+      const Triangle& tg = m.vertices(g);
+      if (has_vertex(tg, a) && has_vertex(tg, b)) return;  // a face the flip removes
+      const auto pg = corners(m, g);
+      if (!predicates::faces_intersect(pt, t, pg, tg)) return;
+      allowed = false;
+    });
+  }
+  if (allowed) return true;
+  // A quad that was tangled already (an input that intersects itself) may be flipped.
+  auto now = [&](Index v) -> const Vec3& { return position(m, v); };
+  return meets_any(m, old_faces[0], now, a, b) || meets_any(m, old_faces[1], now, a, b);
+}
+
+void MoveGuard::flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId new1, FaceId new2, Index apex,
+                        const Vec3& from) {
+  const Index i1 = item_of_[old1.index], i2 = item_of_[old2.index];
+  item_of_[old1.index] = item_of_[old2.index] = kInvalidIndex;
+  const std::size_t need = std::max(new1.index, new2.index) + std::size_t(1);
+  if (item_of_.size() < need) item_of_.resize(need, kInvalidIndex);
+  faces_[i1] = new1.index;
+  faces_[i2] = new2.index;
+  item_of_[new1.index] = i1;
+  item_of_[new2.index] = i2;
+  Aabb quad = bvh_.box(i1);
+  quad.expand(bvh_.box(i2));
+  bvh_.grow(i1, quad);
+  bvh_.grow(i2, quad);
+  if (apex == kInvalidIndex) return;
+  // The apex moved onto the old edge, inside the quad's box; its other faces grow to where they are.
+  for_each_face_at(m, apex, [&](FaceId f, Index, Index) {
+    if (f != new1 && f != new2) bvh_.grow(item_of_[f.index], face_box(m, f.index));
+  });
+  drift_[apex] += (position(m, apex) - from).norm();
+}
+
+void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const {
+  for_each_face_at(m, v, [&](FaceId f, Index, Index) { out.push_back(f.index); });
+}
+
+std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old) {
+  const std::size_t nv = m.capacity<0>();
+  if (clearance_.size() < nv) {  // vertices added since the guard was made: measured when they move
+    clearance_.resize(nv, 0.0);
+    drift_.resize(nv, 0.0);
+    thin_.resize(nv, 0);
+  }
+  // Per-handle scratch kept between steps (sized once, reset below only where it was set).
+  LargeVector<Index>& slot = slot_;  // vertex handle -> row of `moved`
+  slot.resize(nv, kInvalidIndex);
+  // Per-step scratch lives in the guard: fresh memory costs a page fault per 4 KiB on first touch.
+  LargeVector<double>& step = step_;
+  step.resize(moved.size());
+  LargeVector<Index>& remeasure = remeasure_;  // rows of `moved`
+  remeasure.clear();
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    const Index v = moved[i];
+    slot[v] = static_cast<Index>(i);
+    step[i] = (position(m, v) - old[i]).norm();
+    if (drift_[v] + step[i] > kCheckFraction * clearance_[v]) remeasure.push_back(static_cast<Index>(i));
+  }
+  // Position of v before the step (reverted vertices are there already).
+  auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
+  // Clearances the moves would use up are measured again, at the positions before the step (the
+  // index still holds their boxes), out to what the move needs.
+  const std::int64_t nr = static_cast<std::int64_t>(remeasure.size());
+#pragma omp parallel for schedule(dynamic, 32) if (nr > kParallelQueryMin)
+  for (std::int64_t k = 0; k < nr; ++k) {
+    const Index i = remeasure[k], v = moved[i];
+    bool thin;
+    clearance_[v] = clearance(m, v, before, kMeasureReach * step[i] / kCheckFraction, thin);
+    thin_[v] = thin;
+    drift_[v] = 0;
+  }
+  refit(m);
+  LargeVector<Index>& tested = tested_;
+  LargeVector<Index>& check = check_;
+  tested.clear();
+  check.clear();
+  for (std::size_t i = 0; i < moved.size(); ++i) {
+    const Index v = moved[i];
+    drift_[v] += step[i];
+    if (drift_[v] > kCheckFraction * clearance_[v] || thin_[v]) {
+      tested.push_back(v);
+      incident_faces(m, v, check);
+    }
+  }
+  // Per row: how often the move was halved (kHalvings + 1: put back), and in which round last.
+  LargeVector<std::uint8_t>& shortened = shortened_;
+  LargeVector<std::uint32_t>& shortened_in = shortened_in_;
+  LargeVector<Vec3>& full = full_;
+  shortened.assign(moved.size(), 0);
+  shortened_in.assign(moved.size(), 0);
+  full.resize(moved.size());
+  for (std::size_t i = 0; i < moved.size(); ++i) full[i] = position(m, moved[i]);
+  LargeVector<char>& in_check = in_check_;
+  in_check.resize(m.capacity<2>(), 0);
+  // A vertex with a face that met another before the step (a tangled input) keeps its move: the
+  // guard keeps clean parts clean but does not freeze the smoothing of a tangle. Known lazily.
+  LargeVector<char>& tangle_state = tangle_state_;  // 0 unknown, 1 tangled, 2 not
+  tangle_state.resize(nv, 0);
+  LargeVector<Index> star, looked_at;
+  auto tangled = [&](Index v) {
+    if (tangle_state[v] == 0) {
+      looked_at.push_back(v);
+      star.clear();
+      incident_faces(m, v, star);
+      bool t = false;
+      for (Index f : star) t = t || meets_any(m, m.vertices(FaceId(f)), before, kInvalidIndex, kInvalidIndex);
+      tangle_state[v] = t ? 1 : 2;
+    }
+    return tangle_state[v] == 1;
+  };
+  std::uint32_t rounds = 0;
+  while (!check.empty()) {
+    ++rounds;
+    std::sort(check.begin(), check.end());
+    check.erase(std::unique(check.begin(), check.end()), check.end());
+    std::vector<std::pair<Index, Index>> fresh;
+    const std::int64_t nc = static_cast<std::int64_t>(check.size());
+    for (Index f : check) in_check[f] = 1;
+#pragma omp parallel if (nc > kParallelQueryMin)
+    {
+      std::vector<std::pair<Index, Index>> local;
+#pragma omp for schedule(dynamic, 64)
+      for (std::int64_t i = 0; i < nc; ++i) {
+        const Index f = check[i];
+        const Triangle& tf = m.vertices(FaceId(f));
+        const auto pf = corners(m, FaceId(f));
+        bvh_.for_each_overlap(bvh_.box(item_of_[f]), [&](Index item) {
+          const Index g = faces_[item];
+          if (g == f || (g < f && in_check[g])) return;  // a pair of two checked faces is tested once
+          const Triangle& tg = m.vertices(FaceId(g));
+          if (!predicates::faces_intersect(pf, tf, corners(m, FaceId(g)), tg)) return;
+          const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
+          const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
+          if (predicates::faces_intersect(bf, tf, bg, tg)) return;
+          // A face already tangled before the step (an input that intersects itself) may move on.
+          if (meets_any(m, tf, before, kInvalidIndex, kInvalidIndex) || meets_any(m, tg, before, kInvalidIndex, kInvalidIndex))
+            return;
+          local.emplace_back(std::min(f, g), std::max(f, g));
+        });
+      }
+#pragma omp critical
+      fresh.insert(fresh.end(), local.begin(), local.end());
+    }
+    std::sort(fresh.begin(), fresh.end());
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    for (Index f : check) in_check[f] = 0;
+    check.clear();
+    // The moved corners of both faces of a new pair go half of the way back (once per round), and
+    // after kHalvings halvings all of it: a short move keeps most of what smoothing gains.
+    for (const auto& [f, g] : fresh)
+      for (Index face : {f, g})
+        for (Index v : m.vertices(FaceId(face))) {
+          const Index i = slot[v];
+          if (i == kInvalidIndex || shortened[i] > kHalvings || shortened_in[i] == rounds || tangled(v)) continue;
+          shortened_in[i] = rounds;
+          double kept = ++shortened[i] > kHalvings ? 0.0 : std::ldexp(1.0, -shortened[i]);
+          if (kept > 0) {
+            // A shorter move must not make the smallest angle at v worse than where v was (the
+            // smoother checked only the whole move): else it is put back.
+            star.clear();
+            incident_faces(m, v, star);
+            if (local_angle_key(m, v, old[i] + kept * (full[i] - old[i]), star) > local_angle_key(m, v, old[i], star) + 1e-12) {
+              kept = 0;
+              shortened[i] = kHalvings + 1;
+            }
+          }
+          const Vec3 x = old[i] + kept * (full[i] - old[i]);
+          drift_[v] -= (position(m, v) - x).norm();
+          m.data(VertexId(v)).position = x;
+          incident_faces(m, v, check);
+        }
+    for (Index f : check) bvh_.grow(item_of_[f], face_box(m, f));
+  }
+  // The vertices tested that kept their move start again from where they are.
+  const auto now = [&](Index v) -> const Vec3& { return position(m, v); };
+  const std::int64_t nt = static_cast<std::int64_t>(tested.size());
+#pragma omp parallel for schedule(dynamic, 32) if (nt > kParallelQueryMin)
+  for (std::int64_t k = 0; k < nt; ++k) {
+    const Index v = tested[k], i = slot[v];
+    if (shortened[i] > kHalvings) continue;
+    bool thin;
+    clearance_[v] = clearance(m, v, now, kMeasureReach * step[i] / kCheckFraction, thin);
+    thin_[v] = thin;
+    drift_[v] = 0;
+  }
+  for (Index v : moved) slot[v] = kInvalidIndex;
+  for (Index v : looked_at) tangle_state[v] = 0;
+  return static_cast<std::size_t>(std::count_if(shortened.begin(), shortened.end(), [](std::uint8_t c) { return c > 0; }));
+}
+
+}  // namespace gamer::smooth_detail
