@@ -131,8 +131,9 @@ class TetCutaway:
             return region_colors(self.regions)[np.searchsorted(self.regions, self.cell_markers[cell])]
         raise ValueError(f"colour mode must be MIN_DIHEDRAL or REGION, got {color_by!r}")
 
-    def legend(self, color_by):
-        """[(label, RGBA, number of cells of the whole mesh)] in the order of the colour scale."""
+    def legend(self, color_by, region_names=None):
+        """[(label, RGBA, number of cells of the whole mesh)] in the order of the colour scale.
+        region_names {marker: name} labels the regions ("region 2: Cytosol")."""
         if color_by == "MIN_DIHEDRAL":
             counts = np.bincount(self.cell_bin, minlength=len(DIHEDRAL_BIN_EDGES) - 1)
             edges = DIHEDRAL_BIN_EDGES
@@ -140,8 +141,13 @@ class TetCutaway:
             labels.append(f"≥ {edges[-2]:g}°")      # up to the regular tet's 70.53°
             return [(label, color, int(n)) for label, color, n in
                     zip(labels, dihedral_bin_colors(), counts)]
-        return [(f"region {int(m)}", color, int(n)) for m, color, n in
+        names = region_names or {}
+        return [(region_label(int(m), names.get(int(m))), color, int(n)) for m, color, n in
                 zip(self.regions, region_colors(self.regions), self.region_counts)]
+
+
+def region_label(marker, name=None):
+    return f"region {marker}: {name}" if name else f"region {marker}"
 
 
 def compact(vertices, faces):

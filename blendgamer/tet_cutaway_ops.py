@@ -10,6 +10,7 @@ and its colour in the CORNER colour attribute gamer_cutaway_color. The numbers c
 tet_cutaway.TetCutaway, built once per mesh; tet_cutaway_live.py re-cuts when the plane moves.
 On failure the status line says why and the objects are left as they were.
 """
+import contextlib
 import os
 import tempfile
 
@@ -18,6 +19,7 @@ import numpy as np
 from bpy.types import Operator
 
 from . import _pygamer, metadata, mesh_io, tet_ops, viewport_display
+from .domain_props import domain_settings, scene_domains
 from .tet_cutaway import TetCutaway, compact
 
 PLANE_NAME = "GAMer Cut Plane"
@@ -43,10 +45,15 @@ def written_mesh_file(scene):
     return None
 
 
-def prepared_mesh(scene):
+def _no_progress(_fraction, _text):
+    pass
+
+
+def prepared_mesh(scene, progress=_no_progress):
     """The TetCutaway of the last Tetrahedralize result (built on first use): the tets in memory,
     or, after the .blend was opened again, the ones the run wrote as DOLFIN XML. Raises
-    CutawayError when there are neither."""
+    CutawayError when there are neither. progress(fraction, text) hears of each step of the
+    build, which takes seconds for a million tets."""
     pygamer = _pygamer.load()
     result = tet_ops.last_result
     path = None
@@ -60,12 +67,15 @@ def prepared_mesh(scene):
                                ".blend; a run that wrote DOLFIN XML is read back from its file)")
         key = (path, os.path.getmtime(path))
     if _cache["key"] != key:
+        progress(0.0, "reading the tetrahedra")
         try:
             mesh = result["mesh"] if path is None else pygamer.readDolfin(path).mesh
         except pygamer.MeshError as exc:     # FileError included
             raise CutawayError(f"the mesh file of the last run cannot be read back: {exc}") from exc
         V, T = np.asarray(mesh.vertices), np.asarray(mesh.cells)
+        progress(0.1, "measuring the dihedral angles of each tetrahedron")
         quality = pygamer.tet_report.quality_report({"vertices": V, "cells": T}, per_cell=True)
+        progress(0.5, "finding each tetrahedron's neighbours")
         _cache["cut"] = TetCutaway(V, T, quality["cell_min_dihedral"], mesh.cell_markers)
         _cache["key"], _cache["file"] = key, path
     return _cache["cut"]
@@ -119,9 +129,19 @@ def _new_cut_object(scene):
     return obj
 
 
-def write_legend(settings, cut):
+def legend_region_names(scene):
+    """{region marker: domain names} for the legend: those of the last run, or, when its tets were
+    read back from the file, those of the scene's domain list now."""
+    result = tet_ops.last_result
+    if result is not None and "region_names" in result:
+        return result["region_names"]
+    return tet_ops.region_names((obj.name, domain_settings(obj)) for obj in scene_domains(scene))
+
+
+def write_legend(scene, cut):
+    settings = scene.gamer_cutaway
     settings.legend.clear()
-    for label, color, count in cut.legend(settings.color_by):
+    for label, color, count in cut.legend(settings.color_by, legend_region_names(scene)):
         row = settings.legend.add()
         row.label, row.stored_color, row.count = label, tuple(float(c) for c in color), count
     settings.legend_title = f"All {len(cut.cells)} tets:"
@@ -199,7 +219,7 @@ def refresh(scene, make_missing=False):
         _last["matrix"] = matrix_key(settings.plane)
     try:
         if _cache["cut"] is not None:
-            write_legend(settings, _cache["cut"])
+            write_legend(scene, _cache["cut"])
         update_cut(scene, make_missing)
     except (CutawayError, _pygamer.PygamerUnavailable) as exc:
         _set_status(settings, str(exc), error=True)
@@ -214,17 +234,32 @@ def _histogram_image(context, cut):
     return viewport_display.show_histogram_image(context, png, HISTOGRAM_IMAGE)
 
 
-def show(context):
+@contextlib.contextmanager
+def cursor_progress(context):
+    """A progress(fraction, text) for show() that drives the window's cursor progress counter,
+    which a blocking operator can update (nothing shows in the background)."""
+    wm = context.window_manager
+    wm.progress_begin(0, 100)
+    try:
+        yield lambda fraction, _text: wm.progress_update(round(100 * fraction))
+    finally:
+        wm.progress_end()
+
+
+def show(context, progress=_no_progress):
     """Shows the cut-away (Show Cut-Away): prepares the mesh, adds a plane when none is set, cuts,
     writes the legend and the histogram image, hides the boundary object (the cut-away holds its
-    faces) and selects the plane, ready to move. Returns (level, message); raises CutawayError."""
+    faces) and selects the plane, ready to move. progress(fraction, text) hears of each step.
+    Returns (level, message); raises CutawayError."""
     scene = context.scene
     settings = scene.gamer_cutaway
-    cut = prepared_mesh(scene)
+    cut = prepared_mesh(scene, progress)
     if not in_scene(settings.plane, scene):
         settings.plane = _new_plane(scene, cut)
-    write_legend(settings, cut)
+    write_legend(scene, cut)
+    progress(0.8, "cutting")
     level, text = update_cut(scene)
+    progress(0.9, "drawing the quality histogram")
     _histogram_image(context, cut)
     viewport_display.show_attribute_colors(context)
     boundary = bpy.data.objects.get(tet_ops.last_result.get("object") or "")
@@ -237,6 +272,7 @@ def show(context):
         plane.select_set(True)
         context.view_layer.objects.active = plane
     metadata.stamp(None, scene)
+    progress(1.0, "done")
     return level, text
 
 
@@ -245,7 +281,8 @@ def after_run(context):
     if not context.scene.gamer_cutaway.after_run:
         return
     try:
-        show(context)
+        with cursor_progress(context) as progress:
+            show(context, progress)
     except (CutawayError, _pygamer.PygamerUnavailable) as exc:
         _set_status(context.scene.gamer_cutaway, str(exc), error=True)
 
@@ -275,7 +312,8 @@ class GAMER_OT_tet_cutaway(_CutawayOperator, Operator):
     bl_label = "Show Cut-Away"
 
     def run(self, context):
-        return show(context)
+        with cursor_progress(context) as progress:
+            return show(context, progress)
 
 
 class GAMER_OT_tet_cutaway_update(_CutawayOperator, Operator):

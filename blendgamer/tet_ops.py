@@ -68,6 +68,16 @@ def read_domains(scene):
     return out
 
 
+def region_names(named_settings):
+    """{region marker: "name, name"} of the regions (not holes) among [(object name,
+    domain_settings)], in the given order: what the cut-away's legend calls each region."""
+    names = {}
+    for name, settings in named_settings:
+        if not settings["is_hole"]:
+            names.setdefault(settings["marker"], []).append(name)
+    return {marker: ", ".join(objects) for marker, objects in names.items()}
+
+
 def build_surfaces(pygamer, domains):
     """pygamer.SurfaceMesh per domain with its domain settings (world coordinates)."""
     surfaces = []
@@ -273,7 +283,8 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
         settings.result_slivers = int(quality["num_slivers"])
         metadata.stamp(None, context.scene)
         last_result = {"mesh": mesh, "stats": stats, "quality": quality, "files": files,
-                       "object": obj_name}
+                       "object": obj_name,
+                       "region_names": region_names((d[0], d[2]) for d in domains)}
         if obj_name is not None:
             for hook in after_load_hooks:
                 hook(context)

@@ -153,6 +153,18 @@ def test_regions_colour_and_legend(cube_result):
     assert s.legend_title == f"All {len(T)} tets:"
 
 
+def test_show_reports_each_step_of_the_first_build_and_only_the_cut_after_it(cube_result):
+    steps = []
+    record = lambda fraction, text: steps.append((fraction, text))    # noqa: E731
+    tet_cutaway_ops.show(bpy.context, record)
+    fractions = [f for f, _ in steps]
+    assert fractions[0] == 0.0 and fractions[-1] == 1.0 and fractions == sorted(fractions)
+    assert "measuring the dihedral angles of each tetrahedron" in [text for _, text in steps]
+    steps.clear()
+    tet_cutaway_ops.show(bpy.context, record)         # the prepared mesh is kept: no build steps
+    assert [text for _, text in steps] == ["cutting", "drawing the quality histogram", "done"]
+
+
 def test_moving_the_empty_updates_the_cut_through_the_live_handler(cube_result):
     V, T, _ = cube_result
     assert bpy.ops.gamer.tet_cutaway() == {'FINISHED'}
@@ -309,6 +321,11 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
         assert s.legend_title == f"All {len(T)} tets:"
         image = bpy.data.images[tet_cutaway_ops.HISTOGRAM_IMAGE]
         assert image.size[0] > 100 and image.packed_file is not None
+        # By region, each row names the domain objects of its marker.
+        s.color_by = 'REGION'
+        markers = np.asarray(mesh.cell_markers)
+        assert [(r.label, r.count) for r in s.legend] == [("region 1: Box", int((markers == 1).sum())),
+                                                         ("region 2: Ball", int((markers == 2).sum()))]
     finally:
         tet_ops.last_result = None
 
@@ -336,6 +353,10 @@ def test_after_reopening_the_file_the_tets_are_read_back_from_the_dolfin_file(tm
     kept = expected_kept(s.plane, V, T)
     assert s.kept_cells == len(kept) and s.status.endswith("(tets read back from cell.xml)")
     assert_closed_surface_of(*shown(s.cut_object)[:2], abs(tet_volumes(V, T[kept])).sum())
+    # The legend names the regions after the scene's domains, the run's being gone from memory.
+    bpy.data.objects["Ball"].name = "Nucleus"
+    s.color_by = 'REGION'
+    assert [r.label for r in s.legend] == ["region 1: Box", "region 2: Nucleus"]
     # The file gone too: the message says what to do.
     os.remove(tmp_path / "cell.xml")
     with pytest.raises(RuntimeError, match="no tetrahedral mesh in memory: run Tetrahedralize"):
