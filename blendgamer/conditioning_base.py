@@ -17,7 +17,7 @@ is left exactly as it was: nothing is written before pygamer succeeded.
 import numpy as np
 from bpy.props import BoolProperty
 
-from . import _pygamer, mesh_io, metadata
+from . import _pygamer, fix_hints, mesh_io, metadata
 from .background_job import BackgroundOperator, Job
 
 
@@ -90,7 +90,7 @@ class _MeshOperator(BackgroundOperator):
         return metadata.poll_writable(cls)
 
     def _fail(self, message):
-        self.report({'ERROR'}, f"{self.bl_label}: {message}")
+        self.report({'ERROR'}, f"{self.bl_label}: {fix_hints.in_blender(message)}")
         return {'CANCELLED'}
 
     def work(self):

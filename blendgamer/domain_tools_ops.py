@@ -19,7 +19,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty
 from bpy.types import Operator
 import numpy as np
 
-from . import _pygamer, mesh_io, metadata
+from . import _pygamer, fix_hints, mesh_io, metadata
 from .typed_values import typed
 
 SHAPES = (
@@ -114,7 +114,7 @@ class GAMER_OT_add_enclosing_domain(Operator):
         row.prop(self, "marker")
 
     def _fail(self, message):
-        self.report({'ERROR'}, f"Add Enclosing Domain: {message}")
+        self.report({'ERROR'}, f"Add Enclosing Domain: {fix_hints.in_blender(message)}")
         return {'CANCELLED'}
 
     def execute(self, context):

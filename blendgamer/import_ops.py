@@ -25,7 +25,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProp
 from bpy.types import Operator
 from bpy_extras.io_utils import ImportHelper
 
-from . import _pygamer, markers, mesh_io, metadata
+from . import _pygamer, fix_hints, markers, mesh_io, metadata
 from .typed_values import typed, typed3
 
 MOLECULE_METHODS = (
@@ -138,7 +138,7 @@ class GamerImport(ImportHelper):
         return {'FINISHED'}
 
     def _fail(self, exc):
-        self.report({'ERROR'}, f"{self.report_name}: {exc}")
+        self.report({'ERROR'}, f"{self.report_name}: {fix_hints.in_blender(str(exc))}")
         return {'CANCELLED'}
 
     def dialog_box(self, title, icon):

@@ -31,12 +31,6 @@ class GAMER_OT_repair_self_intersections(_MeshOperator, Operator):
     max_iterations: IntProperty(name="Max Iterations", description="Find-cut-fill rounds; what is left "
                                 "after them is reported", default=8, min=1, max=100)
 
-    def _fail(self, message):
-        # pygamer's advice names its own function; in Blender the same fix is a menu entry.
-        return super()._fail(message.replace(
-            "run orient_outward first", "make the normals consistent first (Edit Mode: Mesh > Normals > "
-            "Recalculate Outside, or Smooth with Fix Orientation First)"))
-
     def work(self):
         kw = dict(rings=self.rings, pleat_angle=self.pleat_angle, max_iterations=self.max_iterations)
 

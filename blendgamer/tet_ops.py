@@ -19,7 +19,7 @@ import bpy
 import numpy as np
 from bpy.types import Operator
 
-from . import _pygamer, mesh_io, metadata
+from . import _pygamer, fix_hints, mesh_io, metadata
 from .background_job import BackgroundOperator, Job
 from .domain_props import domain_settings, scene_domains
 from .tet_props import FORMAT_KEYS
@@ -257,7 +257,7 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
             return self._fail(context, "cancelled; nothing was changed", 'WARNING')
         if job.error is not None:
             if isinstance(job.error, (pygamer.MeshError, ValueError, TypeError)):
-                return self._fail(context, name_domains(str(job.error), names))
+                return self._fail(context, fix_hints.in_blender(name_domains(str(job.error), names)))
             return self._fail(context, f"{type(job.error).__name__}: {job.error}")
         mesh, stats = job.result
         quality = pygamer.tet_report.quality_report({"vertices": mesh.vertices, "cells": mesh.cells},

@@ -89,7 +89,8 @@ def test_failure_reports_the_error_and_leaves_the_mesh_untouched():
     obj = pierced_sphere(remove_face=200)
     before = snapshot(obj)
     with pytest.raises(RuntimeError, match=r"Repair Self-Intersections: repair_self_intersections: the input is not "
-                                           r"closed: 3 boundary edges .*; fill its holes first"):
+                                           r"closed: 3 boundary edges .*; fill its holes first "
+                                           r"\(Surface Mesh Conditioning > Fill Holes\)$"):
         bpy.ops.gamer.repair_self_intersections()
     assert snapshot(obj) == before
 
@@ -100,7 +101,7 @@ def test_inconsistent_winding_is_refused_with_the_blender_way_to_fix_it():
     with pytest.raises(RuntimeError, match=r"Repair Self-Intersections: repair_self_intersections: the input is not "
                                            r"consistently oriented: 3 edges .*; make the normals consistent first "
                                            r"\(Edit Mode: Mesh > Normals > Recalculate Outside, or Smooth with Fix "
-                                           r"Orientation First\)"):
+                                           r"Orientation First\)$"):
         bpy.ops.gamer.repair_self_intersections()
     assert snapshot(obj) == before
 

@@ -8,6 +8,7 @@ wrong-Python case, whose message names Blender's version); messages
 that only Blender can show are matched against the string literals and f-strings of the add-on
 source that produces them (see addon_patterns)."""
 import ast
+import importlib.util
 import os
 import pathlib
 import re
@@ -33,6 +34,11 @@ def faq_messages(text):
     ids = [i for i, _ in blocks]
     assert len(ids) == len(set(ids)), f"duplicate FAQ ids: {ids}"
     return dict(blocks)
+
+
+def faq_blender_texts(text):
+    """{ID: the text the add-on adds to message ID in Blender} (`<!-- faq-blender: ID -->` blocks)."""
+    return dict(re.findall(r"<!-- faq-blender: (\S+) -->\n```text\n(.*?)\n```", text, re.S))
 
 
 def printed(fn):
@@ -258,6 +264,37 @@ def test_the_addon_matcher_rejects_changed_text():
     assert explained_by_addon(ok, ADDON / "conditioning_base.py")
     assert not explained_by_addon(ok.replace("no vertex", "no vertices"), ADDON / "conditioning_base.py")
     assert not explained_by_addon("Nonsense: " + ok.split(": ", 1)[1], ADDON / "conditioning_base.py")
+
+
+def fix_hints():
+    """blendgamer/fix_hints.py, which needs no bpy, loaded without the add-on's package."""
+    spec = importlib.util.spec_from_file_location("fix_hints", ADDON / "fix_hints.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_blender_text_follows_a_quoted_message():
+    text = FAQ.read_text(encoding="utf-8")
+    blender = faq_blender_texts(text)
+    assert blender and set(blender) <= set(PYGAMER)
+    for ident in blender:      # right after its message, where a reader looks for it
+        assert re.search(rf"<!-- faq-message: {ident} -->\n```text\n[^`]*```\n\n[^`<]*<!-- faq-blender: {ident} -->",
+                         text), ident
+
+
+@pytest.mark.parametrize("ident", sorted(PYGAMER))
+def test_blender_text_is_what_the_add_on_makes_of_the_message(ident):
+    """The FAQ quotes what the add-on adds in Blender exactly where it adds something; the Blender tests
+    (tests/blender/test_fix_hints.py) show that the operators report it."""
+    text = FAQ.read_text(encoding="utf-8")
+    message = faq_messages(text)[ident].split(": ", 1)[1]     # without "pygamer._core.MeshError"
+    in_blender = fix_hints().in_blender(message)
+    quoted = faq_blender_texts(text).get(ident)
+    if quoted is None:
+        assert in_blender == message, f"{ident}: the add-on changes the message but the FAQ does not say how"
+    else:
+        assert quoted not in message and quoted in in_blender
 
 
 def test_the_keep_reasons_table_lists_exactly_keep_reasons():
