@@ -17,6 +17,7 @@
 #include <tuple>
 #include <utility>
 
+#include "bench_timing.h"
 #include "gamer/conditioning/coarsen.h"
 #include "gamer/mesh/geometry.h"
 #include "gamer/mesh/primitives.h"
@@ -61,17 +62,6 @@ double thread_cpu_seconds() {  // robust against other processes on a shared mac
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
-template <class F>
-double best_of(int runs, F&& f) {
-  double best = 1e30;
-  for (int r = 0; r < runs; ++r) {
-    auto t0 = std::chrono::steady_clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return best;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,7 +70,7 @@ int main(int argc, char** argv) {
   std::printf("faces %zu vertices %zu\n", arrays.faces.size(), arrays.vertices.size());
 
   gamer::CoarsenStats stats;
-  const double t_dense = best_of(5, [&] {
+  const double t_dense = gamer_bench::best_of(5, [&] {
     gamer::SurfaceMesh mesh = gamer::surface_from_arrays(arrays);
     auto t0 = std::chrono::steady_clock::now();
     stats = gamer::coarsen_dense(mesh);  // rate 1.6, weight 10, one pass

@@ -2,13 +2,13 @@
 // <= 1.5 s). Generates a closed torus with exactly 1,000,000 triangles (1000 x 500 quads), writes it
 // in every format to /tmp and prints the best of 3 read and write times.
 // Usage: bench_io [faces_u=1000] [faces_v=500] [dir=/tmp]
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
+#include "bench_timing.h"
 #include "gamer/io/io.h"
 
 namespace {
@@ -33,17 +33,6 @@ gamer::SurfaceArrays torus(int nu, int nv) {
   return m;
 }
 
-template <class F>
-double best_of_3(F&& f) {
-  double best = 1e30;
-  for (int k = 0; k < 3; ++k) {
-    auto t0 = std::chrono::steady_clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return best;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -63,9 +52,9 @@ int main(int argc, char** argv) {
   std::printf("%-11s %10s %10s %10s\n", "format", "MB", "write s", "read s");
   for (const Case& c : cases) {
     const std::string path = dir + "/gamer_bench_io_" + (c.binary ? "bin." : "txt.") + c.ext;
-    double tw = best_of_3([&] { gamer::write_surface(path, mesh, gamer::WriteOptions{c.binary}); });
+    double tw = gamer_bench::best_of(3, [&] { gamer::write_surface(path, mesh, gamer::WriteOptions{c.binary}); });
     gamer::SurfaceArrays back;
-    double tr = best_of_3([&] { back = gamer::read_surface(path); });
+    double tr = gamer_bench::best_of(3, [&] { back = gamer::read_surface(path); });
     const double mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
     std::printf("%-11s %10.1f %10.3f %10.3f\n", c.name, mb, tw, tr);
     if (back.faces.size() != mesh.faces.size()) {

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "gamer/molecules/molecular_surface.h"
 #include "gamer/molecules/molecule.h"
@@ -36,17 +38,21 @@ static double run(const char* label, const std::vector<Vec3>& c, const std::vect
   return best;
 }
 
+// The atoms of m with their radii (assigned by element) as the centres and radii run() takes.
+static std::pair<std::vector<Vec3>, std::vector<double>> spheres(Molecule m) {
+  assign_radii(m);
+  std::pair<std::vector<Vec3>, std::vector<double>> out;
+  for (const auto& a : m.atoms) {
+    out.first.push_back(a.position);
+    out.second.push_back(a.radius);
+  }
+  return out;
+}
+
 int main(int argc, char** argv) {
   const std::string data = argc > 1 ? argv[1] : "../shared/data";
   const bool study = argc > 2 && std::strcmp(argv[2], "study") == 0;
-  Molecule m = read_pdb(data + "/proteins/2jho.pdb");
-  assign_radii(m);
-  std::vector<Vec3> c;
-  std::vector<double> r;
-  for (const auto& a : m.atoms) {
-    c.push_back(a.position);
-    r.push_back(a.radius);
-  }
+  const auto [c, r] = spheres(read_pdb(data + "/proteins/2jho.pdb"));
   MolecularSurfaceOptions ses;
   ses.spacing = 0.5;
   run("2JHO SES 0.5 A (target <= 1 s)", c, r, ses);
@@ -69,14 +75,7 @@ int main(int argc, char** argv) {
   gauss.spacing = 0.5;
   run("8.6k atoms Gaussian 0.5 A", big, br, gauss);
   if (study) {
-    Molecule l = read_pqr(data + "/proteins/lys1_charges.pqr");
-    assign_radii(l);
-    std::vector<Vec3> lc;
-    std::vector<double> lr;
-    for (const auto& a : l.atoms) {
-      lc.push_back(a.position);
-      lr.push_back(a.radius);
-    }
+    const auto [lc, lr] = spheres(read_pqr(data + "/proteins/lys1_charges.pqr"));
     for (double h : {0.8, 0.6, 0.5, 0.4, 0.3, 0.25, 0.2}) {
       MolecularSurfaceOptions o;
       o.spacing = h;

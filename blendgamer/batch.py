@@ -86,6 +86,19 @@ def _operator_result(result, what):
         raise SystemExit(f"{what} did not finish: {sorted(result)}")
 
 
+def _write_outputs(args, obj, summary, json_name, job):
+    """The job's outputs in args.output: the summary as json_name, the scene as <object>.blend;
+    the summary and where they are printed."""
+    import bpy
+    text = json.dumps(summary, indent=2, sort_keys=True)
+    out = pathlib.Path(args.output).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    (out / json_name).write_text(text + "\n")
+    bpy.ops.wm.save_as_mainfile(filepath=str(out / f"{obj.name}.blend"))
+    print(text)
+    print(f"GAMer batch {job}: outputs in {out}")
+
+
 def job_check_topology(args):
     import bpy
     package = _enable_addon()
@@ -93,12 +106,7 @@ def job_check_topology(args):
     _operator_result(bpy.ops.gamer.check_topology(), "Check Topology")
     report = obj.gamer.topology
     summary = {key: getattr(report, key) for key in report.__annotations__}
-    out = pathlib.Path(args.output).resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "topology.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    bpy.ops.wm.save_as_mainfile(filepath=str(out / f"{obj.name}.blend"))
-    print(json.dumps(summary, indent=2, sort_keys=True))
-    print(f"GAMer batch check-topology: outputs in {out}")
+    _write_outputs(args, obj, summary, "topology.json", "check-topology")
 
 
 def _summary(obj, package):
@@ -130,12 +138,7 @@ def job_import_molecule(args):
         _operator_result(bpy.ops.gamer.add_enclosing_domain(shape=args.enclose.upper()),
                          "Add Enclosing Domain")
         summary["domain"] = _summary(bpy.context.active_object, package)
-    out = pathlib.Path(args.output).resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "surface.json").write_text(json.dumps(summary, indent=2, sort_keys=True) + "\n")
-    bpy.ops.wm.save_as_mainfile(filepath=str(out / f"{obj.name}.blend"))
-    print(json.dumps(summary, indent=2, sort_keys=True))
-    print(f"GAMer batch import-molecule: outputs in {out}")
+    _write_outputs(args, obj, summary, "surface.json", "import-molecule")
 
 
 def _module_job(module):

@@ -11,37 +11,37 @@ import numpy as np
 from bpy.props import BoolProperty
 from bpy.types import Operator
 
-from . import metadata, viewport_display
+from . import metadata, polls, viewport_display
 from .markers import (COLOR_ATTRIBUTE, PALETTE, UNMARKED, active_boundary, apply_face_selection,
-                      face_flags, read_face_markers, update_marker_colors, write_face_markers)
+                      face_flags, read_face_markers, relabel_faces, update_marker_colors,
+                      write_face_markers)
 from .text import plural
 
 
-def _poll_mesh(cls, context, edit=False, boundary=False):
-    obj = context.active_object
-    if obj is None or obj.type != 'MESH':
-        cls.poll_message_set("Select a mesh object")
-        return False
-    if not metadata.poll_writable(cls):
-        return False
-    if edit and obj.mode != 'EDIT':
-        cls.poll_message_set("Needs Edit Mode (faces are picked by the Edit-Mode selection)")
-        return False
-    if boundary and active_boundary(obj) is None:
-        cls.poll_message_set("No boundary selected in the list: add one first")
-        return False
-    return True
-
-
-class GAMER_OT_boundary_add(Operator):
-    """Add a boundary with an unused marker value and a distinct colour"""
-    bl_idname = "gamer.boundary_add"
-    bl_label = "Add Boundary"
+class _MarkerOperator:
+    """What the operators here share: undo, and a poll on the active mesh of a writable file,
+    in Edit Mode (needs_edit_mode: faces are picked by the selection) and with a boundary
+    highlighted in the list (needs_boundary) when they need them."""
     bl_options = {'REGISTER', 'UNDO'}
+    needs_edit_mode = False
+    needs_boundary = False
 
     @classmethod
     def poll(cls, context):
-        return _poll_mesh(cls, context)
+        if not polls.active_mesh(cls, context, writable=True):
+            return False
+        obj = context.active_object
+        if cls.needs_edit_mode and obj.mode != 'EDIT':
+            cls.poll_message_set("Needs Edit Mode (faces are picked by the Edit-Mode selection)")
+            return False
+        return not cls.needs_boundary or polls.check(cls, active_boundary(obj) is not None,
+                                                     "No boundary selected in the list: add one first")
+
+
+class GAMER_OT_boundary_add(_MarkerOperator, Operator):
+    """Add a boundary with an unused marker value and a distinct colour"""
+    bl_idname = "gamer.boundary_add"
+    bl_label = "Add Boundary"
 
     def execute(self, context):
         obj = context.active_object
@@ -63,35 +63,18 @@ class GAMER_OT_boundary_add(Operator):
         return {'FINISHED'}
 
 
-def _unmark(obj, values):
-    """Sets the faces carrying any of `values` to UNMARKED; returns how many."""
-    if not values:
-        return 0
-    mk = read_face_markers(obj)
-    hit = np.isin(mk, np.array(sorted(values), dtype=np.int32))
-    n = int(np.count_nonzero(hit))
-    if n:
-        mk[hit] = UNMARKED
-        write_face_markers(obj, mk, hit)
-    return n
-
-
-class GAMER_OT_boundary_remove(Operator):
+class GAMER_OT_boundary_remove(_MarkerOperator, Operator):
     """Remove the selected boundary; its faces become unmarked (marker 0)"""
     bl_idname = "gamer.boundary_remove"
     bl_label = "Remove Boundary"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _poll_mesh(cls, context, boundary=True)
+    needs_boundary = True
 
     def execute(self, context):
         obj = context.active_object
         g = obj.gamer
         b = active_boundary(obj)
         name, value = b.name, b.applied_marker
-        n = _unmark(obj, {value})
+        n = relabel_faces(obj, value, UNMARKED)
         g.boundaries.remove(g.active_boundary_index)
         g.active_boundary_index = max(0, min(g.active_boundary_index, len(g.boundaries) - 1))
         update_marker_colors(obj)
@@ -100,20 +83,15 @@ class GAMER_OT_boundary_remove(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_boundary_remove_all(Operator):
+class GAMER_OT_boundary_remove_all(_MarkerOperator, Operator):
     """Remove every boundary of the active object; their faces become unmarked (marker 0)"""
     bl_idname = "gamer.boundary_remove_all"
     bl_label = "Remove All Boundaries"
-    bl_options = {'REGISTER', 'UNDO'}
 
     @classmethod
     def poll(cls, context):
-        if not _poll_mesh(cls, context):
-            return False
-        if not len(context.active_object.gamer.boundaries):
-            cls.poll_message_set("The object has no boundaries")
-            return False
-        return True
+        return super().poll(context) and polls.check(
+            cls, len(context.active_object.gamer.boundaries) > 0, "The object has no boundaries")
 
     def invoke(self, context, event):
         return context.window_manager.invoke_confirm(self, event)
@@ -122,7 +100,7 @@ class GAMER_OT_boundary_remove_all(Operator):
         obj = context.active_object
         g = obj.gamer
         k = len(g.boundaries)
-        n = _unmark(obj, {b.applied_marker for b in g.boundaries})
+        n = relabel_faces(obj, {b.applied_marker for b in g.boundaries}, UNMARKED)
         g.boundaries.clear()
         g.active_boundary_index = 0
         update_marker_colors(obj)
@@ -131,30 +109,34 @@ class GAMER_OT_boundary_remove_all(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_boundary_assign(Operator):
+def _selected_faces(obj):
+    """(the boundary highlighted in the list, the face selection mask, the face markers) of obj."""
+    return active_boundary(obj), face_flags(obj, "select"), read_face_markers(obj)
+
+
+def _write_markers(obj, mk, changed):
+    """Writes the markers mk of the faces `changed` (a mask), with their colours."""
+    write_face_markers(obj, mk, changed)
+    update_marker_colors(obj, changed, mk)
+
+
+class GAMER_OT_boundary_assign(_MarkerOperator, Operator):
     """Give the selected faces the marker of the selected boundary (Edit Mode)"""
     bl_idname = "gamer.boundary_assign"
     bl_label = "Assign"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _poll_mesh(cls, context, edit=True, boundary=True)
+    needs_edit_mode = needs_boundary = True
 
     def execute(self, context):
         obj = context.active_object
-        b = active_boundary(obj)
-        sel = face_flags(obj, "select")
+        b, sel, mk = _selected_faces(obj)
         n = int(np.count_nonzero(sel))
         if n == 0:
             self.report({'WARNING'}, "No faces selected: select faces in Edit Mode first")
             return {'CANCELLED'}
-        mk = read_face_markers(obj)
         moved = int(np.count_nonzero((mk[sel] != UNMARKED) & (mk[sel] != b.applied_marker)))
         changed = sel & (mk != b.applied_marker)
         mk[sel] = b.applied_marker
-        write_face_markers(obj, mk, changed)
-        update_marker_colors(obj, changed, mk)
+        _write_markers(obj, mk, changed)
         metadata.stamp(obj)
         msg = f"{obj.name}: {plural(n, 'face')} assigned to '{b.name}' (marker {b.applied_marker})"
         if moved:
@@ -163,27 +145,20 @@ class GAMER_OT_boundary_assign(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_boundary_unassign(Operator):
+class GAMER_OT_boundary_unassign(_MarkerOperator, Operator):
     """Unmark the selected faces that belong to the selected boundary (Edit Mode)"""
     bl_idname = "gamer.boundary_unassign"
     bl_label = "Remove"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _poll_mesh(cls, context, edit=True, boundary=True)
+    needs_edit_mode = needs_boundary = True
 
     def execute(self, context):
         obj = context.active_object
-        b = active_boundary(obj)
-        sel = face_flags(obj, "select")
-        mk = read_face_markers(obj)
+        b, sel, mk = _selected_faces(obj)
         hit = sel & (mk == b.applied_marker)
         n = int(np.count_nonzero(hit))
         if n:
             mk[hit] = UNMARKED
-            write_face_markers(obj, mk, hit)
-            update_marker_colors(obj, hit, mk)
+            _write_markers(obj, mk, hit)
         self.report({'INFO'}, f"{obj.name}: {plural(n, 'selected face')} removed from "
                     f"'{b.name}' (now unmarked)")
         return {'FINISHED'}
@@ -194,18 +169,14 @@ def _select_mode_faces(context):
     context.tool_settings.mesh_select_mode = (False, False, True)
 
 
-class GAMER_OT_boundary_select(Operator):
+class GAMER_OT_boundary_select(_MarkerOperator, Operator):
     """Select (or deselect) the faces of the selected boundary (Edit Mode)"""
     bl_idname = "gamer.boundary_select"
     bl_label = "Select Boundary Faces"
-    bl_options = {'REGISTER', 'UNDO'}
+    needs_edit_mode = needs_boundary = True
 
     deselect: BoolProperty(name="Deselect", description="Deselect the faces instead",
                            default=False)
-
-    @classmethod
-    def poll(cls, context):
-        return _poll_mesh(cls, context, edit=True, boundary=True)
 
     def execute(self, context):
         obj = context.active_object
@@ -220,20 +191,16 @@ class GAMER_OT_boundary_select(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_select_marked_faces(Operator):
+class GAMER_OT_select_marked_faces(_MarkerOperator, Operator):
     """Select every face that belongs to a boundary (marker not 0), or every unmarked face
     (Edit Mode)"""
     bl_idname = "gamer.select_marked_faces"
     bl_label = "Select Marked Faces"
-    bl_options = {'REGISTER', 'UNDO'}
+    needs_edit_mode = True
 
     unmarked: BoolProperty(name="Unmarked", description="Select the unmarked faces (marker 0) "
                            "instead of the marked ones", default=False)
     extend: BoolProperty(name="Extend", description="Keep the current selection", default=False)
-
-    @classmethod
-    def poll(cls, context):
-        return _poll_mesh(cls, context, edit=True)
 
     def execute(self, context):
         obj = context.active_object
@@ -246,16 +213,11 @@ class GAMER_OT_select_marked_faces(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_show_marker_colors(Operator):
+class GAMER_OT_show_marker_colors(_MarkerOperator, Operator):
     """Rewrite the gamer_marker_color attribute from the boundary colours, make it the active
     colour attribute and show it (Solid shading, Attribute colour); materials are not touched"""
     bl_idname = "gamer.show_marker_colors"
     bl_label = "Show Marker Colours"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _poll_mesh(cls, context)
 
     def execute(self, context):
         obj = context.active_object

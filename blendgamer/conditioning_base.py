@@ -17,7 +17,7 @@ is left exactly as it was: nothing is written before pygamer succeeded.
 import numpy as np
 from bpy.props import BoolProperty
 
-from . import _pygamer, fix_hints, mesh_io, metadata
+from . import _pygamer, fix_hints, mesh_io, metadata, polls
 from .background_job import BackgroundOperator, Job
 
 
@@ -83,11 +83,7 @@ class _MeshOperator(BackgroundOperator):
 
     @classmethod
     def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            cls.poll_message_set("Select a mesh object")
-            return False
-        return metadata.poll_writable(cls)
+        return polls.active_mesh(cls, context, writable=True)
 
     def _fail(self, message):
         self.report({'ERROR'}, f"{self.bl_label}: {fix_hints.in_blender(message)}")

@@ -5,16 +5,8 @@ Object.gamer.domain.is_domain; the settings themselves are edited on the object
 import bpy
 from bpy.types import Operator
 
-from . import metadata
+from . import metadata, polls
 from .domain_props import scene_domains
-
-
-def _poll(cls, context):
-    reason = metadata.read_only_reason()
-    if reason:
-        cls.poll_message_set(reason)
-        return False
-    return True
 
 
 def active_domain_object(context):
@@ -38,12 +30,8 @@ class GAMER_OT_domain_add_selected(Operator):
 
     @classmethod
     def poll(cls, context):
-        if not _poll(cls, context):
-            return False
-        if not any(o.type == 'MESH' for o in context.selected_objects):
-            cls.poll_message_set("Select one or more mesh objects")
-            return False
-        return True
+        return metadata.poll_writable(cls) and polls.check(
+            cls, any(o.type == 'MESH' for o in context.selected_objects), "Select one or more mesh objects")
 
     def execute(self, context):
         used = {o.gamer.domain.region_marker for o in scene_domains(context.scene)}
@@ -79,12 +67,8 @@ class GAMER_OT_domain_remove(Operator):
 
     @classmethod
     def poll(cls, context):
-        if not _poll(cls, context):
-            return False
-        if active_domain_object(context) is None:
-            cls.poll_message_set("No domain highlighted in the list")
-            return False
-        return True
+        return metadata.poll_writable(cls) and polls.check(
+            cls, active_domain_object(context) is not None, "No domain highlighted in the list")
 
     def execute(self, context):
         obj = active_domain_object(context)
@@ -101,12 +85,8 @@ class GAMER_OT_domain_remove_all(Operator):
 
     @classmethod
     def poll(cls, context):
-        if not _poll(cls, context):
-            return False
-        if not scene_domains(context.scene):
-            cls.poll_message_set("The scene has no domains")
-            return False
-        return True
+        return metadata.poll_writable(cls) and polls.check(
+            cls, bool(scene_domains(context.scene)), "The scene has no domains")
 
     def execute(self, context):
         objs = scene_domains(context.scene)

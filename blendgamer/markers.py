@@ -86,13 +86,15 @@ def write_face_markers(obj, values, changed=None):
 
 
 def relabel_faces(obj, old, new):
-    """Faces carrying marker `old` get `new`; returns how many. Object or Edit Mode."""
-    if obj.type != 'MESH':
+    """Faces carrying marker `old` (or any of the markers of an iterable `old`) get `new`; returns
+    how many. Object or Edit Mode."""
+    old = sorted(old) if hasattr(old, "__iter__") else [old]
+    if obj.type != 'MESH' or not old:
         return 0
     if not obj.data.is_editmode and obj.data.attributes.get(MARKER_ATTRIBUTE) is None:
         return 0
     mk = read_face_markers(obj)
-    hit = mk == old
+    hit = np.isin(mk, np.array(old, dtype=np.int32))
     n = int(np.count_nonzero(hit))
     if n:
         mk[hit] = new

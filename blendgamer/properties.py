@@ -26,6 +26,12 @@ NGON_ITEMS = (
 )
 
 
+def ngon_property():
+    """The N-gons setting, of the scene and of Check Topology (which the panel passes it to)."""
+    return EnumProperty(name="N-gons", description="What to do with polygons that have more than 3 "
+                        "corners", items=NGON_ITEMS, default='TRIANGULATE')
+
+
 def _count(name, description):
     return IntProperty(name=name, description=description, default=0, min=0, max=_INT_MAX)
 
@@ -90,9 +96,7 @@ class GAMerObjectProperties(PropertyGroup):
 
 class GAMerSceneSettings(PropertyGroup):
     """Options shared by the GAMer operators (Scene.gamer)."""
-    ngon_handling: EnumProperty(
-        name="N-gons", description="What to do with polygons that have more than 3 corners",
-        items=NGON_ITEMS, default='TRIANGULATE')
+    ngon_handling: ngon_property()
     select_offenders: BoolProperty(
         name="Select Problems",
         description="In Edit Mode, Check Topology selects the vertices and edges it reports "

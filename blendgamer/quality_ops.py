@@ -11,7 +11,7 @@ import numpy as np
 from bpy.props import EnumProperty, IntProperty
 from bpy.types import Operator
 
-from . import _pygamer, colormap, mesh_io, viewport_display
+from . import _pygamer, colormap, mesh_io, polls, viewport_display
 from .findings import select_finding
 from .quality_props import CHECK_ITEMS, SIGNED
 
@@ -23,14 +23,6 @@ def _histogram_png(pygamer, values, label, signed, user_path=""):
     if user_path:
         pygamer.plot_values_histogram(values, bpy.path.abspath(user_path), label=label, signed=signed)
     return png
-
-
-def _load(op):
-    try:
-        return _pygamer.load()
-    except _pygamer.PygamerUnavailable as exc:
-        op.report({'ERROR'}, str(exc))
-        return None
 
 
 def _add(findings, check, label, domain, indices):
@@ -86,34 +78,46 @@ def run_checks(obj, arrays, mesh, pygamer, settings, which):
     return findings.summary
 
 
-class GAMER_OT_quality_check(Operator):
+class _OnActiveMesh:
+    """What the operators on the active mesh share: the poll, pygamer loaded, and a failure of
+    run(context, obj, pygamer) (which returns the operator's result) reported as
+    "<error_name>: <what>" with nothing changed."""
+    error_name = ""
+
+    @classmethod
+    def poll(cls, context):
+        return polls.active_mesh(cls, context)
+
+    def execute(self, context):
+        try:
+            pygamer = _pygamer.load()
+        except _pygamer.PygamerUnavailable as exc:
+            self.report({'ERROR'}, str(exc))
+            return {'CANCELLED'}
+        try:
+            return self.run(context, context.active_object, pygamer)
+        except (mesh_io.MeshIOError, pygamer.MeshError, ValueError, OSError) as exc:
+            self.report({'ERROR'}, f"{self.error_name}: {exc}")
+            return {'CANCELLED'}
+
+    def run(self, context, obj, pygamer):
+        raise NotImplementedError
+
+
+class GAMER_OT_quality_check(_OnActiveMesh, Operator):
     """Run a mesh quality check on the active mesh and list what it finds (click a finding to
     select its elements in Edit Mode)"""
     bl_idname = "gamer.quality_check"
     bl_label = "Quality Check"
     bl_options = {'REGISTER', 'UNDO'}
 
+    error_name = "Quality check"
+
     check: EnumProperty(name="Check", description="Which check to run", items=CHECK_ITEMS, default='ALL')
 
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            cls.poll_message_set("Select a mesh object")
-            return False
-        return True
-
-    def execute(self, context):
-        obj = context.active_object
-        pygamer = _load(self)
-        if pygamer is None:
-            return {'CANCELLED'}
-        try:
-            arrays, mesh = mesh_io.read_surface(obj, pygamer)
-            summary = run_checks(obj, arrays, mesh, pygamer, context.scene.gamer_quality, self.check)
-        except (mesh_io.MeshIOError, pygamer.MeshError, ValueError) as exc:
-            self.report({'ERROR'}, f"Quality check: {exc}")
-            return {'CANCELLED'}
+    def run(self, context, obj, pygamer):
+        arrays, mesh = mesh_io.read_surface(obj, pygamer)
+        summary = run_checks(obj, arrays, mesh, pygamer, context.scene.gamer_quality, self.check)
         self.report({'INFO'}, summary)
         return {'FINISHED'}
 
@@ -144,74 +148,51 @@ class GAMER_OT_select_finding(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_mesh_report(Operator):
+class GAMER_OT_mesh_report(_OnActiveMesh, Operator):
     """Write the full mesh report of the active mesh (JSON, text and PNG plots) next to the
     path stem in the panel"""
     bl_idname = "gamer.mesh_report"
     bl_label = "Generate Mesh Report"
     bl_options = {'REGISTER'}
+    error_name = "Mesh report"
 
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == 'MESH'
-
-    def execute(self, context):
-        obj = context.active_object
+    def run(self, context, obj, pygamer):
         settings = context.scene.gamer_quality
-        pygamer = _load(self)
-        if pygamer is None:
-            return {'CANCELLED'}
         stem = bpy.path.abspath(settings.report_path)
         if settings.report_path.startswith("//") and not bpy.data.filepath:
             stem = os.path.join(tempfile.gettempdir(), os.path.basename(settings.report_path[2:]) or "gamer_report")
-        try:
-            _, mesh = mesh_io.read_surface(obj, pygamer)
-            r = pygamer.report(mesh, quality={"min_angle_deg": settings.min_angle,
-                                              "max_angle_deg": settings.max_angle,
-                                              "wagon_wheel_valence": settings.wagon_wheel_valence,
-                                              "degeneracy_tolerance": settings.degeneracy_tolerance},
-                               curvature_methods=(settings.curvature_method,))
-            os.makedirs(os.path.dirname(os.path.abspath(stem)), exist_ok=True)
-            paths = list(pygamer.write_report(r, stem)) + pygamer.plot_report(r, stem)
-        except (mesh_io.MeshIOError, pygamer.MeshError, ValueError, OSError) as exc:
-            self.report({'ERROR'}, f"Mesh report: {exc}")
-            return {'CANCELLED'}
+        _, mesh = mesh_io.read_surface(obj, pygamer)
+        r = pygamer.report(mesh, quality={"min_angle_deg": settings.min_angle,
+                                          "max_angle_deg": settings.max_angle,
+                                          "wagon_wheel_valence": settings.wagon_wheel_valence,
+                                          "degeneracy_tolerance": settings.degeneracy_tolerance},
+                           curvature_methods=(settings.curvature_method,))
+        os.makedirs(os.path.dirname(os.path.abspath(stem)), exist_ok=True)
+        paths = list(pygamer.write_report(r, stem)) + pygamer.plot_report(r, stem)
         obj.gamer_findings.summary = f"report written: {paths[0]}"
         self.report({'INFO'}, f"Mesh report of '{obj.name}' written to {', '.join(paths)}")
         return {'FINISHED'}
 
 
-class GAMER_OT_curvature(Operator):
+class GAMER_OT_curvature(_OnActiveMesh, Operator):
     """Compute curvature of the active mesh, store it as a float POINT attribute, show it as a
     colour attribute and its histogram as an image"""
     bl_idname = "gamer.curvature"
     bl_label = "Compute Curvature"
     bl_options = {'REGISTER', 'UNDO'}
+    error_name = "Curvature"
 
-    @classmethod
-    def poll(cls, context):
-        obj = context.active_object
-        return obj is not None and obj.type == 'MESH'
-
-    def execute(self, context):
-        obj = context.active_object
+    def run(self, context, obj, pygamer):
         s = context.scene.gamer_quality
-        pygamer = _load(self)
-        if pygamer is None:
-            return {'CANCELLED'}
         signed = s.curvature_quantity in SIGNED
         label = f"{s.curvature_quantity} curvature ({s.curvature_method})"
-        try:
-            _arrays, mesh = mesh_io.read_surface(obj, pygamer, world=True)
-            c = pygamer.curvature(mesh, method=s.curvature_method, smoothing_passes=s.smoothing_passes)
-            values = np.asarray(c[s.curvature_quantity], dtype=np.float64)
-            lo, hi = colormap.value_range(values, s.range_mode, s.percentile_low, s.percentile_high,
-                                          (s.fixed_min, s.fixed_max), signed)
-            png = _histogram_png(pygamer, values, label, signed, s.histogram_path)
-        except (mesh_io.MeshIOError, pygamer.MeshError, ValueError, OSError) as exc:
-            self.report({'ERROR'}, f"Curvature: {exc}")
-            return {'CANCELLED'}
+        _arrays, mesh = mesh_io.read_surface(obj, pygamer, world=True)
+        c = pygamer.curvature(mesh, method=s.curvature_method, smoothing_passes=s.smoothing_passes)
+        values = np.asarray(c[s.curvature_quantity], dtype=np.float64)
+        lo, hi = colormap.value_range(values, s.range_mode, s.percentile_low, s.percentile_high,
+                                      (s.fixed_min, s.fixed_max), signed)
+        png = _histogram_png(pygamer, values, label, signed, s.histogram_path)
+        # Everything that can fail has run: write the attributes.
         name = f"gamer_{s.curvature_method}_{s.curvature_quantity}"
         with mesh_io.object_mode(obj):
             mesh_io.write_point_values(obj, name, values)

@@ -1,10 +1,10 @@
 """Layout only: the Cut-Away sub-panel of the Tetrahedralization panel (plane, what to keep and
 colour, the buttons, the status of the last cut and the legend with the tet counts per colour)."""
 import bpy
-from bpy.types import Panel
 
 from .panel_text import wrapped_labels
-from .panels import GAMerPanelMixin
+from .panels import panel
+
 
 def _choice(layout, settings, prop, label):
     # Label on a row of its own: beside it, half a sidebar cuts the choices ("Min Dih...").
@@ -33,28 +33,25 @@ def draw_legend(layout, context, settings):
         split.label(text=str(row.count))
 
 
-class GAMER_PT_tet_cutaway(GAMerPanelMixin, Panel):
-    bl_label = "Cut-Away"
-    bl_idname = "GAMER_PT_tet_cutaway"
-    bl_parent_id = "GAMER_PT_tetrahedralization"
+def draw_cutaway(layout, context):
+    settings = context.scene.gamer_cutaway
+    layout.prop(settings, "after_run")
+    layout.prop(settings, "plane", text="Plane")
+    _choice(layout, settings, "keep_rule", "Keep a tet if behind:")
+    _choice(layout, settings, "color_by", "Colour by:")
+    layout.prop(settings, "live")
+    col = layout.column(align=True)
+    col.operator("gamer.tet_cutaway", icon='MOD_BOOLEAN')
+    col.operator("gamer.tet_cutaway_update", icon='FILE_REFRESH')
+    if settings.status:
+        wrapped_labels(layout.box(), context, settings.status,
+                       'ERROR' if settings.status_error else 'INFO', settings.status_error)
+    if len(settings.legend):
+        draw_legend(layout, context, settings)
 
-    def draw(self, context):
-        layout = self.layout
-        settings = context.scene.gamer_cutaway
-        layout.prop(settings, "after_run")
-        layout.prop(settings, "plane", text="Plane")
-        _choice(layout, settings, "keep_rule", "Keep a tet if behind:")
-        _choice(layout, settings, "color_by", "Colour by:")
-        layout.prop(settings, "live")
-        col = layout.column(align=True)
-        col.operator("gamer.tet_cutaway", icon='MOD_BOOLEAN')
-        col.operator("gamer.tet_cutaway_update", icon='FILE_REFRESH')
-        if settings.status:
-            wrapped_labels(layout.box(), context, settings.status,
-                           'ERROR' if settings.status_error else 'INFO', settings.status_error)
-        if len(settings.legend):
-            draw_legend(layout, context, settings)
 
+GAMER_PT_tet_cutaway = panel("GAMER_PT_tet_cutaway", "Cut-Away", draw_cutaway,
+                             parent="GAMER_PT_tetrahedralization")
 
 _classes = (GAMER_PT_tet_cutaway,)
 

@@ -1,8 +1,17 @@
-"""Layout of the Tetrahedralization panel below the domain list (no computation here):
-TetGen settings, formats, output, the Tetrahedralize button and the status of the last run."""
+"""Layout of the Tetrahedralization panel (no computation here): the domain list (domain_panel.py),
+then the TetGen settings, formats, output, the Tetrahedralize button and the status of the last
+run."""
 from . import metadata
+from .domain_panel import draw_domains
 from .panel_text import wrapped_labels
 from .tet_props import FORMATS
+
+
+def draw_tetrahedralization(layout, context):
+    """The whole panel: the domain list, Add Enclosing Domain, then the settings below."""
+    draw_domains(layout, context)
+    layout.operator("gamer.add_enclosing_domain", icon='CUBE')
+    draw_tet_settings(layout, context)
 
 
 def draw_tet_settings(layout, context):

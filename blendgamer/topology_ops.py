@@ -6,12 +6,12 @@ the offending vertices and edges. On any failure the mesh is left exactly as it 
 """
 import bpy
 import numpy as np
-from bpy.props import BoolProperty, EnumProperty
+from bpy.props import BoolProperty
 from bpy.types import Operator
 
 from . import _pygamer, mesh_io, metadata
 from .text import plural
-from .properties import NGON_ITEMS
+from .properties import ngon_property
 
 
 def summary_text(name, topo, n_triangulated=0, duplicates=0):
@@ -96,9 +96,7 @@ class GAMER_OT_check_topology(Operator):
     bl_label = "Check Topology"
     bl_options = {'REGISTER', 'UNDO'}
 
-    ngon_handling: EnumProperty(
-        name="N-gons", description="What to do with polygons that have more than 3 corners",
-        items=NGON_ITEMS, default='TRIANGULATE')
+    ngon_handling: ngon_property()
     select_offenders: BoolProperty(
         name="Select Problems",
         description="In Edit Mode, select the boundary, non-manifold, isolated and "

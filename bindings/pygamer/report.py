@@ -244,45 +244,61 @@ def _pyplot():
     return plt
 
 
+def _figure():
+    """(figure, axes) of one plot, the size every plot here has."""
+    return _pyplot().subplots(figsize=(6, 3.5), dpi=100)
+
+
+def _bars(ax, h, color):
+    """The bars of the histogram h ({"counts", "lo", "hi"}: equal bins over lo..hi) on ax."""
+    counts = np.asarray(h["counts"])
+    edges = np.linspace(h["lo"], h["hi"], counts.size + 1)
+    ax.bar(edges[:-1], counts, width=np.diff(edges), align="edge", color=color, edgecolor="white")
+
+
+def _distribution_bars(ax, d, signed):
+    """The histogram of distribution d (_distribution) on ax, with a line at 0 when signed values
+    span it; nothing for an empty one."""
+    if d.get("count", 0):
+        h = d["histogram"]
+        _bars(ax, h, "#2a9d8f")
+        if signed and h["lo"] < 0 < h["hi"]:
+            ax.axvline(0, color="black", lw=0.8)
+
+
+def _save(fig, ax, path, xlabel, ylabel, title):
+    """Labels the plot, writes it as a PNG to path and returns path."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(path)
+    _pyplot().close(fig)
+    return path
+
+
 def plot_angle_histogram(report_dict, path):
     """Bar chart of the face-angle histogram (degrees) with the min/max thresholds marked, written as
     a PNG to path (returned). report_dict is a report() dict."""
-    plt = _pyplot()
-    h = report_dict["quality"]["angle_histogram"]
     o = report_dict["quality"]["options"]
-    counts = np.asarray(h["counts"])
-    edges = np.linspace(h["lo"], h["hi"], counts.size + 1)
-    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
-    ax.bar(edges[:-1], counts, width=np.diff(edges), align="edge", color="#3b75af", edgecolor="white")
+    fig, ax = _figure()
+    _bars(ax, report_dict["quality"]["angle_histogram"], "#3b75af")
     ax.axvline(o["min_angle_deg"], color="#c03030", ls="--", label=f"min {o['min_angle_deg']:g}°")
     ax.axvline(o["max_angle_deg"], color="#c08030", ls="--", label=f"max {o['max_angle_deg']:g}°")
-    ax.set_xlabel("face angle (degrees)")
-    ax.set_ylabel("angles")
-    ax.set_title("Angle distribution")
     ax.set_xlim(0, 180)
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(fig, ax, path, "face angle (degrees)", "angles", "Angle distribution")
 
 
 def plot_valence(report_dict, path):
     """Bar chart of the vertex valence distribution, wagon wheels highlighted, written as a PNG to
     path (returned). report_dict is a report() dict."""
-    plt = _pyplot()
     counts = np.asarray(report_dict["quality"]["valence_counts"])
     n = report_dict["quality"]["options"]["wagon_wheel_valence"]
     k = np.arange(counts.size)
-    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
+    fig, ax = _figure()
     ax.bar(k, counts, color=np.where(k >= n, "#c03030", "#3b75af"))
-    ax.set_xlabel(f"valence (red: wagon wheels, >= {n})")
-    ax.set_ylabel("vertices")
-    ax.set_title("Valence distribution")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(fig, ax, path, f"valence (red: wagon wheels, >= {n})", "vertices", "Valence distribution")
 
 
 def plot_curvature(report_dict, path, method=None, quantity="mean"):
@@ -291,7 +307,6 @@ def plot_curvature(report_dict, path, method=None, quantity="mean"):
     method: a key of report_dict["curvature"] (default: the first); quantity: one of mean,
     gaussian, k1, k2, deviatoric. Raises ValueError when the report has no curvature, or not by
     method, or for an unknown quantity."""
-    plt = _pyplot()
     curv = report_dict.get("curvature", {})
     if not curv:
         raise ValueError("the report has no curvature (curvature_methods was empty)")
@@ -300,22 +315,10 @@ def plot_curvature(report_dict, path, method=None, quantity="mean"):
         raise ValueError(f"the report has no curvature by {method!r} (has {sorted(curv)})")
     if quantity not in CURVATURE_QUANTITIES:
         raise ValueError(f"quantity must be one of {CURVATURE_QUANTITIES}, got {quantity!r}")
-    d = curv[method][quantity]
-    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
-    if d.get("count", 0):
-        h = d["histogram"]
-        counts = np.asarray(h["counts"])
-        edges = np.linspace(h["lo"], h["hi"], counts.size + 1)
-        ax.bar(edges[:-1], counts, width=np.diff(edges), align="edge", color="#2a9d8f", edgecolor="white")
-        if quantity in SIGNED_QUANTITIES and h["lo"] < 0 < h["hi"]:
-            ax.axvline(0, color="black", lw=0.8)
-    ax.set_xlabel(f"{quantity} curvature ({method})")
-    ax.set_ylabel("vertices")
-    ax.set_title(f"Curvature distribution: {quantity}")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    fig, ax = _figure()
+    _distribution_bars(ax, curv[method][quantity], quantity in SIGNED_QUANTITIES)
+    return _save(fig, ax, path, f"{quantity} curvature ({method})", "vertices",
+                 f"Curvature distribution: {quantity}")
 
 
 def plot_report(report_dict, path_stem):
@@ -332,20 +335,6 @@ def plot_values_histogram(values, path, label="value", title=None, bins=40, lo_p
                           signed=False):
     """Histogram PNG of any per-element values (e.g. one curvature quantity) over the lo_pct..hi_pct
     percentile range (values outside are clipped into the end bins); a line marks 0 when signed."""
-    plt = _pyplot()
-    d = _distribution(values, bins=bins, lo_pct=lo_pct, hi_pct=hi_pct)
-    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
-    if d.get("count", 0):
-        h = d["histogram"]
-        counts = np.asarray(h["counts"])
-        edges = np.linspace(h["lo"], h["hi"], counts.size + 1)
-        ax.bar(edges[:-1], counts, width=np.diff(edges), align="edge", color="#2a9d8f", edgecolor="white")
-        if signed and h["lo"] < 0 < h["hi"]:
-            ax.axvline(0, color="black", lw=0.8)
-    ax.set_xlabel(label)
-    ax.set_ylabel("count")
-    ax.set_title(title or f"Distribution: {label}")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    fig, ax = _figure()
+    _distribution_bars(ax, _distribution(values, bins=bins, lo_pct=lo_pct, hi_pct=hi_pct), signed)
+    return _save(fig, ax, path, label, "count", title or f"Distribution: {label}")

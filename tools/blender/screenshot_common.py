@@ -9,6 +9,7 @@ A script imports it from its own folder, registers its scene set-up and calls ru
 """
 import os
 import sys
+import tempfile
 
 import bpy
 
@@ -36,6 +37,41 @@ def view3d():
     win = bpy.context.window_manager.windows[0]
     area = max((a for a in win.screen.areas if a.type == 'VIEW_3D'), key=lambda a: a.width * a.height)
     return win, area, next(r for r in area.regions if r.type == 'WINDOW')
+
+
+def sidebar_view():
+    """(window, the main 3D viewport) with the viewport's sidebar shown, where a set-up works."""
+    win, area, _ = view3d()
+    area.spaces.active.show_region_ui = True
+    return win, area
+
+
+def sphere_for_cube(name, subdivisions, radius, location=(0.0, 0.0, 0.0)):
+    """Removes the factory-startup cube and adds an ico sphere named `name` (then active);
+    returns the sphere. Call it inside a temp_override of the viewport."""
+    bpy.data.objects.remove(bpy.data.objects["Cube"])
+    return ico_sphere(name, subdivisions, radius, location)
+
+
+def ico_sphere(name, subdivisions, radius, location=(0.0, 0.0, 0.0)):
+    """An ico sphere named `name`, the active object."""
+    bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=subdivisions, radius=radius, location=location)
+    obj = bpy.context.active_object
+    obj.name = name
+    return obj
+
+
+def cell_with_organelle(cell, organelle, organelle_volume):
+    """cell and organelle as the two domains of a cell (the organelle region 2 with the volume
+    constraint organelle_volume), written to a temporary folder as 'cell'; returns Scene.gamer.tet."""
+    for o in (cell, organelle):
+        o.select_set(True)
+    bpy.ops.gamer.domain_add_selected()
+    d = organelle.gamer.domain
+    d.region_marker, d.use_volume_constraint, d.volume_constraint = 2, True, organelle_volume
+    tet = bpy.context.scene.gamer.tet
+    tet.output_dir, tet.file_name = tempfile.mkdtemp(prefix="cell_"), "cell"
+    return tet
 
 
 def _simulate(win, events, then):

@@ -20,15 +20,10 @@ from blendgamer import markers  # noqa: E402
 
 
 def setup():
-    win, area, _ = shot.view3d()
-    area.spaces.active.show_region_ui = True
+    win, area = shot.sidebar_view()
     with bpy.context.temp_override(window=win, area=area):
-        bpy.data.objects.remove(bpy.data.objects["Cube"])
-        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=4, radius=1.5)
-        obj = bpy.context.active_object
-        obj.name = "Cell"
-        me = obj.data
-        centers = np.array([p.center for p in me.polygons])
+        obj = shot.sphere_for_cube("Cell", 4, 1.5)
+        centers = np.array([p.center for p in obj.data.polygons])
         for name, mask, colour in (("membrane_top", centers[:, 2] > 0.6, (0.8, 0.1, 0.1, 1)),
                                    ("membrane_side", np.abs(centers[:, 2]) <= 0.6,
                                     (0.1, 0.7, 0.2, 1)),

@@ -17,8 +17,7 @@ shot.start_addon()
 
 
 def setup():
-    win, area, _ = shot.view3d()
-    area.spaces.active.show_region_ui = True
+    win, area = shot.sidebar_view()
     obj = bpy.data.objects["Cube"]          # the factory-startup cube: 6 quads
     with bpy.context.temp_override(window=win, area=area, active_object=obj, object=obj):
         bpy.ops.gamer.check_topology()

@@ -12,7 +12,6 @@ An Image Editor split off the viewport shows the tet quality histogram image.
 """
 import os
 import sys
-import tempfile
 
 import bpy
 from mathutils import Euler
@@ -47,25 +46,11 @@ def image_editor(win, area, image_name):
 
 
 def setup():
-    win, area, _ = shot.view3d()
-    area.spaces.active.show_region_ui = True
+    win, area = shot.sidebar_view()
     with bpy.context.temp_override(window=win, area=area):
-        bpy.data.objects.remove(bpy.data.objects["Cube"])
-        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=2.0)
-        cell = bpy.context.active_object
-        cell.name = "Cytosol"
-        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=0.9, location=(0.5, 0.2, 0.1))
-        ball = bpy.context.active_object
-        ball.name = "Organelle"
-        for o in (cell, ball):
-            o.select_set(True)
-        bpy.ops.gamer.domain_add_selected()
-        ball.gamer.domain.region_marker = 2
-        ball.gamer.domain.use_volume_constraint = True
-        ball.gamer.domain.volume_constraint = 0.002
-        tet = bpy.context.scene.gamer.tet
-        tet.output_dir = tempfile.mkdtemp(prefix="cell_")
-        tet.file_name = "cell"
+        cell = shot.sphere_for_cube("Cytosol", 3, 2.0)
+        ball = shot.ico_sphere("Organelle", 3, 0.9, location=(0.5, 0.2, 0.1))
+        tet = shot.cell_with_organelle(cell, ball, 0.002)
         tet.use_max_volume, tet.max_volume = True, 0.01
         cutaway = bpy.context.scene.gamer_cutaway
         cutaway.after_run = True

@@ -12,7 +12,6 @@ a minute or more (software OpenGL).
 """
 import os
 import sys
-import tempfile
 
 import bpy
 import numpy as np
@@ -37,8 +36,7 @@ def mark(obj, name, marker, colour, mask=None):
 
 
 def setup():
-    win, area, _ = shot.view3d()
-    area.spaces.active.show_region_ui = True
+    win, area = shot.sidebar_view()
     with bpy.context.temp_override(window=win, area=area):
         bpy.data.objects.remove(bpy.data.objects["Cube"])
         bpy.ops.mesh.primitive_cube_add(size=4.0, location=(0, 0, 0))
@@ -47,21 +45,11 @@ def setup():
         bpy.ops.object.modifier_add(type='TRIANGULATE')
         bpy.ops.object.modifier_apply(modifier="Triangulate")
         mark(box, "outer_membrane", 10, (0.2, 0.5, 0.9, 1))
-        bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=3, radius=1.0, location=(0.3, 0, 0))
-        ball = bpy.context.active_object
-        ball.name = "Organelle"
+        ball = shot.ico_sphere("Organelle", 3, 1.0, location=(0.3, 0, 0))
         centers = np.array([p.center for p in ball.data.polygons])
         mark(ball, "organelle_membrane", 20, (0.9, 0.3, 0.1, 1))
         mark(ball, "contact_site", 21, (0.1, 0.8, 0.2, 1), centers[:, 0] > 0.7)
-        for o in (box, ball):
-            o.select_set(True)
-        bpy.ops.gamer.domain_add_selected()
-        ball.gamer.domain.region_marker = 2
-        ball.gamer.domain.use_volume_constraint = True
-        ball.gamer.domain.volume_constraint = 0.01
-        tet = bpy.context.scene.gamer.tet
-        tet.output_dir = tempfile.mkdtemp(prefix="cell_")
-        tet.file_name = "cell"
+        tet = shot.cell_with_organelle(box, ball, 0.01)
         tet.write_xdmf = tet.write_vtu = tet.write_gmsh = True
         bpy.ops.gamer.tetrahedralize()
         bpy.context.scene.gamer.active_domain_index = bpy.data.objects.find("Organelle")

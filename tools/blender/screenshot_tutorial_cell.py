@@ -13,17 +13,13 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import screenshot_common as shot  # noqa: E402
 import screenshot_tutorial_steps as steps  # noqa: E402
-from screenshot_tutorial_steps import (MARKING, QUALITY, TETRAHEDRALIZATION,  # noqa: E402
+from screenshot_tutorial_steps import (BOX_COLOUR, MARKING, QUALITY,  # noqa: E402
+                                       SURFACE_COLOUR as MEMBRANE_COLOUR, TETRAHEDRALIZATION,
                                        frame, select_only)
 
-OUT, OFF, TET_DIR = shot.arguments()[:3]
-shot.start_addon()
-
+tour, OFF, TET_DIR = steps.start_tutorial()
 MEMBRANE_MARKER, BOX_MARKER = 30, 10
-MEMBRANE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
-tour = steps.Tour(OUT)
 objects = {}
 
 

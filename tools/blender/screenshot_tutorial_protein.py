@@ -15,17 +15,13 @@ import sys
 import bpy
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import screenshot_common as shot  # noqa: E402
 import screenshot_tutorial_steps as steps  # noqa: E402
-from screenshot_tutorial_steps import (CONDITIONING, MARKING, QUALITY,  # noqa: E402
-                                       TETRAHEDRALIZATION, frame, select_only)
+from screenshot_tutorial_steps import (BOX_COLOUR, CONDITIONING, MARKING, QUALITY,  # noqa: E402
+                                       SURFACE_COLOUR as PROTEIN_COLOUR, TETRAHEDRALIZATION,
+                                       frame, select_only)
 
-OUT, PDB, TET_DIR = shot.arguments()[:3]
-shot.start_addon()
-
+tour, PDB, TET_DIR = steps.start_tutorial()
 PROTEIN_MARKER, BOX_MARKER = 23, 50
-PROTEIN_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
-tour = steps.Tour(OUT)
 objects = {}
 
 

@@ -33,6 +33,8 @@ import screenshot_common as shot  # noqa: E402
 PANEL_PITCH = 29
 FIRST_HEADER = 14
 TIMEOUT = 1800            # s: a hung step must not leave Blender running
+# The colours of the tutorials' two boundaries: the surface's and the enclosing box's.
+SURFACE_COLOUR, BOX_COLOUR = (0.9, 0.35, 0.1, 1.0), (0.15, 0.45, 0.9, 1.0)
 # The GAMer panels in their sidebar order (the index Tour.panel takes).
 CONDITIONING, QUALITY, MARKING, TETRAHEDRALIZATION = range(4)
 
@@ -208,6 +210,14 @@ class Tour:
                 bpy.ops.wm.quit_blender()
                 return None
         bpy.app.timers.register(tick, first_interval=1.5)
+
+
+def start_tutorial():
+    """(the Tour into OUT_DIR, INPUT, TET_DIR) of a tutorial script run with the arguments
+    OUT_DIR INPUT TET_DIR, the add-on registered."""
+    out, source, tet_dir = shot.arguments()[:3]
+    shot.start_addon()
+    return Tour(out), source, tet_dir
 
 
 def select_only(*objs, active=None):
