@@ -4,9 +4,11 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <tuple>
 
 #include "array_convert.h"
 #include "bind.h"
+#include "python_progress.h"
 #include "gamer/error.h"
 #include "gamer/molecules/molecular_surface.h"
 #include "gamer/molecules/molecule.h"
@@ -83,13 +85,79 @@ py::dict volume_dict(Volume&& v) {
   return d;
 }
 
-ProgressCallback wrap_progress(const py::object& cb) {
-  if (cb.is_none()) return {};
-  return [cb](double f, const std::string& msg) {
-    py::gil_scoped_acquire gil;
-    py::object r = cb(f, msg);
-    return r.is_none() ? true : r.cast<bool>();
-  };
+const char* method_name(SurfaceMethod m) {
+  switch (m) {
+    case SurfaceMethod::kGaussian: return "gaussian";
+    case SurfaceMethod::kSAS: return "sas";
+    case SurfaceMethod::kSES: break;
+  }
+  return "ses";
+}
+
+// The modes volume_surface takes (labels have volume_label_surfaces).
+VolumeMode parse_volume_mode(const std::string& mode) {
+  if (mode == "isovalue") return VolumeMode::kIsovalue;
+  if (mode == "mask") return VolumeMode::kMask;
+  throw py::value_error("mode must be 'isovalue' or 'mask' (labels: volume_label_surfaces), got '" + mode + "'");
+}
+
+// The option structs, bound once: their defaults are the C++ ones (pygamer.molecules builds them).
+void bind_options(py::module_& m) {
+  py::class_<MoleculeReadOptions>(m, "MoleculeReadOptions", "Options of read_molecule (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("hetatm", &MoleculeReadOptions::hetatm, "Also read HETATM records (ligands, ions, water).")
+      .def_readwrite("water", &MoleculeReadOptions::water, "With hetatm: also keep HOH/WAT/DOD/TIP3 waters.")
+      .def_readwrite("all_altlocs", &MoleculeReadOptions::all_altlocs,
+                     "False: keep the first alternate location of each atom only.")
+      .def_readwrite("model", &MoleculeReadOptions::model, "Model number to read (1 = first); 0 = all models.")
+      .def_readwrite("chains", &MoleculeReadOptions::chains, "Keep only these chain ids (empty = all).")
+      .def_readwrite("hydrogens", &MoleculeReadOptions::hydrogens, "False: drop H (and D) atoms.");
+  py::class_<RadiusOptions>(m, "RadiusOptions", "Options of the atomic radii (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("keep_file_radii", &RadiusOptions::keep_file_radii,
+                     "Keep radii read from a PQR (> 0); False: always use the table.")
+      .def_readwrite("default_radius", &RadiusOptions::default_radius,
+                     "Radius (A) of an element not in the table (and without an override).")
+      .def_readwrite("overrides", &RadiusOptions::overrides,
+                     "Tried first: [(key, radius)], key an element ('FE') or 'RES:NAME' (docs/molecules-and-volumes.md).");
+  py::class_<MolecularSurfaceOptions>(m, "MolecularSurfaceOptions", "Options of molecular_surface (defaults in C++).")
+      .def(py::init<>())
+      .def_property(
+          "method", [](const MolecularSurfaceOptions& o) { return std::string(method_name(o.method)); },
+          [](MolecularSurfaceOptions& o, const std::string& name) { o.method = parse_surface_method(name); },
+          "'ses' (solvent excluded), 'sas' (solvent accessible) or 'gaussian'.")
+      .def_readwrite("spacing", &MolecularSurfaceOptions::spacing, "Grid spacing in A, used exactly.")
+      .def_readwrite("probe_radius", &MolecularSurfaceOptions::probe_radius, "SAS/SES probe radius in A.")
+      .def_readwrite("blobbyness", &MolecularSurfaceOptions::blobbyness, "Gaussian decay B (< 0).")
+      .def_readwrite("isovalue", &MolecularSurfaceOptions::isovalue, "Gaussian contour level (> 0).")
+      .def_readwrite("keep_cavities", &MolecularSurfaceOptions::keep_cavities,
+                     "Keep internal cavity surfaces (False: fill the cavities).")
+      .def_readwrite("edge_margin", &MolecularSurfaceOptions::edge_margin,
+                     "No vertex nearer than this fraction of the spacing to a grid sample, in [0, 0.5).")
+      .def_readwrite("marker", &MolecularSurfaceOptions::marker, "Marker written on every face.");
+  py::class_<VolumeSurfaceOptions>(m, "VolumeSurfaceOptions", "Options of volume_surface (defaults in C++).")
+      .def(py::init<>())
+      .def_property(
+          "mode", [](const VolumeSurfaceOptions& o) { return std::string(o.mode == VolumeMode::kMask ? "mask" : "isovalue"); },
+          [](VolumeSurfaceOptions& o, const std::string& mode) { o.mode = parse_volume_mode(mode); },
+          "'isovalue' (grey level) or 'mask' (inside where the value is not 0).")
+      .def_readwrite("isovalue", &VolumeSurfaceOptions::isovalue, "Grey level of the surface (isovalue mode).")
+      .def_readwrite("inside_above", &VolumeSurfaceOptions::inside_above,
+                     "The inside is at or above the isovalue (False: at or below).")
+      .def_readwrite("smooth_sigma", &VolumeSurfaceOptions::smooth_sigma,
+                     "Gaussian pre-smoothing, standard deviation in the volume's length unit (0 = none).")
+      .def_readwrite("keep_cavities", &VolumeSurfaceOptions::keep_cavities,
+                     "Keep internal cavity surfaces (False: fill them).")
+      .def_readwrite("marker", &VolumeSurfaceOptions::marker, "Marker written on every face.");
+  py::class_<EnclosingDomainOptions>(m, "EnclosingDomainOptions",
+                                     "Options of enclosing_box and enclosing_sphere (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("margin", &EnclosingDomainOptions::margin, "Gap between the surfaces and the domain.")
+      .def_readwrite("relative", &EnclosingDomainOptions::relative,
+                     "The margin is a fraction of the largest bounding-box side (False: a length).")
+      .def_readwrite("edge_length", &EnclosingDomainOptions::edge_length,
+                     "Target edge length (0 = the mean edge length of the enclosed surfaces).")
+      .def_readwrite("marker", &EnclosingDomainOptions::marker, "Marker of every face of the domain.");
 }
 
 py::tuple surface_tuple(const SurfaceArrays& s) {
@@ -99,30 +167,16 @@ py::tuple surface_tuple(const SurfaceArrays& s) {
 }  // namespace
 
 void bind_molecule(py::module_& m) {
+  bind_options(m);
   m.def(
       "read_molecule",
-      [](const std::string& path, bool hetatm, bool water, bool all_altlocs, int model, std::vector<std::string> chains,
-         bool hydrogens, bool assign, bool keep_file_radii, double default_radius,
-         std::vector<std::pair<std::string, double>> radius_overrides) {
-        MoleculeReadOptions o;
-        o.hetatm = hetatm;
-        o.water = water;
-        o.all_altlocs = all_altlocs;
-        o.model = model;
-        o.chains = std::move(chains);
-        o.hydrogens = hydrogens;
+      [](const std::string& path, const MoleculeReadOptions& o, bool assign, const RadiusOptions& ro) {
         Molecule mol;
         std::size_t fallback = 0;
         {
           py::gil_scoped_release release;
           mol = read_molecule(path, o);
-          if (assign) {
-            RadiusOptions ro;
-            ro.keep_file_radii = keep_file_radii;
-            ro.default_radius = default_radius;
-            ro.overrides = radius_overrides;
-            fallback = assign_radii(mol, ro);
-          }
+          if (assign) fallback = assign_radii(mol, ro);
         }
         const std::size_t n = mol.atoms.size();
         py::array_t<double> xyz({py::ssize_t(n), py::ssize_t(3)}), radius(n), charge(n), occupancy(n);
@@ -163,36 +217,26 @@ void bind_molecule(py::module_& m) {
         d["default_radius_atoms"] = fallback;
         return d;
       },
-      py::arg("path"), py::arg("hetatm") = false, py::arg("water") = false, py::arg("all_altlocs") = false,
-      py::arg("model") = 1, py::arg("chains") = std::vector<std::string>{}, py::arg("hydrogens") = true,
-      py::arg("assign_radii") = true, py::arg("keep_file_radii") = true, py::arg("default_radius") = 1.8,
-      py::arg("radius_overrides") = std::vector<std::pair<std::string, double>>{},
-      "Read a PDB/PQR/mmCIF file. Returns a dict of arrays: xyz (n,3), radius, charge, occupancy, resseq, "
-      "serial, line, hetatm, and lists element, name, resname, chain.");
+      py::arg("path"), py::arg("options") = MoleculeReadOptions{}, py::arg("assign_radii") = true,
+      py::arg("radius_options") = RadiusOptions{},
+      "Read a PDB/PQR/mmCIF file; with assign_radii, atoms without a radius get one (radius_options). "
+      "Returns a dict of arrays: xyz (n,3), radius, charge, occupancy, resseq, serial, line, hetatm, and lists "
+      "element, name, resname, chain.");
 
-  m.def("element_radius", &element_radius, py::arg("element"), py::arg("default_radius") = 1.8,
+  m.def("element_radius", &element_radius, py::arg("element"),
+        py::arg("default_radius") = RadiusOptions{}.default_radius,
         "van der Waals radius (A) of an element from GAMer's table (Bondi 1964, Mantina 2009).");
 
   m.def(
       "molecular_surface",
       [](const py::array_t<double, py::array::c_style | py::array::forcecast>& xyz,
-         const py::array_t<double, py::array::c_style | py::array::forcecast>& radius, const std::string& method,
-         double spacing, double probe_radius, double blobbyness, double isovalue, bool keep_cavities, int marker,
-         double edge_margin, const py::object& progress) {
+         const py::array_t<double, py::array::c_style | py::array::forcecast>& radius, MolecularSurfaceOptions o,
+         const ProgressArg& progress) {
         auto c = vec3_arg(xyz, "xyz");
         if (radius.ndim() != 1 || std::size_t(radius.shape(0)) != c.size())
           throw py::value_error("radius must have shape (n,) with n = " + std::to_string(c.size()));
         std::vector<double> r(radius.data(), radius.data() + radius.shape(0));
-        MolecularSurfaceOptions o;
-        o.method = parse_surface_method(method);
-        o.spacing = spacing;
-        o.probe_radius = probe_radius;
-        o.blobbyness = blobbyness;
-        o.isovalue = isovalue;
-        o.keep_cavities = keep_cavities;
-        o.marker = marker;
-        o.edge_margin = edge_margin;
-        o.progress = wrap_progress(progress);
+        o.progress = python_progress(progress);
         MolecularSurfaceStats st;
         SurfaceArrays s;
         {
@@ -201,11 +245,9 @@ void bind_molecule(py::module_& m) {
         }
         return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), molecular_stats(st));
       },
-      py::arg("xyz"), py::arg("radius"), py::arg("method") = "ses", py::arg("spacing") = 0.5,
-      py::arg("probe_radius") = 1.4, py::arg("blobbyness") = -0.2, py::arg("isovalue") = 1.0,
-      py::arg("keep_cavities") = false, py::arg("marker") = 0,
-      py::arg("edge_margin") = MolecularSurfaceOptions{}.edge_margin, py::arg("progress") = py::none(),
-      "Closed, oriented molecular surface (method 'ses', 'sas' or 'gaussian'). Returns (V, F, stats).");
+      py::arg("xyz"), py::arg("radius"), py::arg("options") = MolecularSurfaceOptions{},
+      py::arg("progress") = py::none(),
+      "Closed, oriented molecular surface (options.method 'ses', 'sas' or 'gaussian'). Returns (V, F, stats).");
 
   m.def(
       "read_volume",
@@ -240,26 +282,17 @@ void bind_molecule(py::module_& m) {
         }
         return volume_dict(std::move(v));
       },
-      py::arg("path"), py::arg("dims"), py::arg("dtype") = "uint8", py::arg("big_endian") = false,
-      py::arg("header_bytes") = 0, py::arg("spacing") = std::vector<double>{1, 1, 1},
-      py::arg("origin") = std::vector<double>{0, 0, 0}, "Read raw samples; dims = (nx, ny, nz).");
+      py::arg("path"), py::arg("dims"), py::arg("dtype") = RawOptions{}.dtype,
+      py::arg("big_endian") = RawOptions{}.big_endian, py::arg("header_bytes") = RawOptions{}.header_bytes,
+      py::arg("spacing") = std::vector<double>{1, 1, 1}, py::arg("origin") = std::vector<double>{0, 0, 0},
+      "Read raw samples; dims = (nx, ny, nz).");
 
   m.def(
       "volume_surface",
       [](const py::array_t<float, py::array::c_style | py::array::forcecast>& data, std::vector<double> spacing,
-         std::vector<double> origin, const std::string& mode, double isovalue, bool inside_above, double smooth_sigma,
-         bool keep_cavities, int marker, const py::object& progress) {
+         std::vector<double> origin, VolumeSurfaceOptions o, const ProgressArg& progress) {
         ScalarGrid g = to_grid(data, spacing, origin);
-        VolumeSurfaceOptions o;
-        if (mode == "isovalue") o.mode = VolumeMode::kIsovalue;
-        else if (mode == "mask") o.mode = VolumeMode::kMask;
-        else throw py::value_error("mode must be 'isovalue' or 'mask' (labels: volume_label_surfaces), got '" + mode + "'");
-        o.isovalue = isovalue;
-        o.inside_above = inside_above;
-        o.smooth_sigma = smooth_sigma;
-        o.keep_cavities = keep_cavities;
-        o.marker = marker;
-        o.progress = wrap_progress(progress);
+        o.progress = python_progress(progress);
         VolumeSurfaceStats st;
         SurfaceArrays s;
         {
@@ -269,9 +302,7 @@ void bind_molecule(py::module_& m) {
         return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), volume_stats(st));
       },
       py::arg("data"), py::arg("spacing") = std::vector<double>{1, 1, 1}, py::arg("origin") = std::vector<double>{0, 0, 0},
-      py::arg("mode") = "isovalue", py::arg("isovalue") = 0.5, py::arg("inside_above") = true,
-      py::arg("smooth_sigma") = 0.0, py::arg("keep_cavities") = true, py::arg("marker") = 0,
-      py::arg("progress") = py::none(),
+      py::arg("options") = VolumeSurfaceOptions{}, py::arg("progress") = py::none(),
       "Closed, oriented surface of a volume indexed [z, y, x]: grey level at isovalue or binary mask. "
       "Returns (V, F, stats).");
 
@@ -330,12 +361,11 @@ void bind_molecule(py::module_& m) {
         }
         return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces));
       },
-      py::arg("data"), py::arg("isovalue") = 0.0, py::arg("spacing") = std::vector<double>{1, 1, 1},
-      py::arg("origin") = std::vector<double>{0, 0, 0}, py::arg("inside_above") = true,
+      py::arg("data"), py::arg("isovalue") = ContourOptions{}.isovalue, py::arg("spacing") = std::vector<double>{1, 1, 1},
+      py::arg("origin") = std::vector<double>{0, 0, 0}, py::arg("inside_above") = ContourOptions{}.inside_above,
       "Marching-tetrahedra isosurface of a [z, y, x] array: (V, F), closed and outward.");
 
-  auto enclosing = [](const py::list& surfaces, EnclosingShape shape, double margin, bool relative, double edge_length,
-                      int marker) {
+  auto enclosing = [](const py::list& surfaces, EnclosingShape shape, EnclosingDomainOptions o) {
     std::vector<SurfaceArrays> in;
     for (const auto& item : surfaces) {
       auto t = item.cast<py::tuple>();
@@ -345,12 +375,7 @@ void bind_molecule(py::module_& m) {
       s.faces = index_rows_arg<3>(t[1], s.vertices.size(), "F");
       in.push_back(std::move(s));
     }
-    EnclosingDomainOptions o;
     o.shape = shape;
-    o.margin = margin;
-    o.relative = relative;
-    o.edge_length = edge_length;
-    o.marker = marker;
     EnclosingDomainStats st;
     SurfaceArrays s;
     {
@@ -367,20 +392,17 @@ void bind_molecule(py::module_& m) {
     d["mean_edge"] = st.mean_edge;
     return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), int_array(s.markers), d);
   };
-  m.def(
-      "enclosing_box",
-      [enclosing](const py::list& surfaces, double margin, bool relative, double edge_length, int marker) {
-        return enclosing(surfaces, EnclosingShape::kBox, margin, relative, edge_length, marker);
-      },
-      py::arg("surfaces"), py::arg("margin") = 0.5, py::arg("relative") = true, py::arg("edge_length") = 0.0,
-      py::arg("marker") = 1, "Box around a list of (V, F) surfaces: (V, F, markers, stats).");
-  m.def(
-      "enclosing_sphere",
-      [enclosing](const py::list& surfaces, double margin, bool relative, double edge_length, int marker) {
-        return enclosing(surfaces, EnclosingShape::kSphere, margin, relative, edge_length, marker);
-      },
-      py::arg("surfaces"), py::arg("margin") = 0.5, py::arg("relative") = true, py::arg("edge_length") = 0.0,
-      py::arg("marker") = 1, "Geodesic sphere around a list of (V, F) surfaces: (V, F, markers, stats).");
+  const std::tuple<const char*, EnclosingShape, const char*> shapes[] = {
+      {"enclosing_box", EnclosingShape::kBox, "Box around a list of (V, F) surfaces: (V, F, markers, stats)."},
+      {"enclosing_sphere", EnclosingShape::kSphere,
+       "Geodesic sphere around a list of (V, F) surfaces: (V, F, markers, stats)."}};
+  for (const auto& [name, shape, doc] : shapes)
+    m.def(
+        name,
+        [enclosing, shape = shape](const py::list& surfaces, const EnclosingDomainOptions& o) {
+          return enclosing(surfaces, shape, o);
+        },
+        py::arg("surfaces"), py::arg("options") = EnclosingDomainOptions{}, doc);
 }
 
 }  // namespace gamer::bindings

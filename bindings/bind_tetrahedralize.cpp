@@ -255,18 +255,20 @@ void bind_tetrahedralize(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("points"), "Generalized winding number of (V, F) at each point.");
 
+  py::class_<TetQualityOptions>(m, "TetQualityOptions", "Options of tet_quality (defaults in C++).")
+      .def(py::init<>())
+      .def_readwrite("volume_bins", &TetQualityOptions::volume_bins, "Bins of the volume histogram.")
+      .def_readwrite("sliver_min_dihedral", &TetQualityOptions::sliver_min_dihedral,
+                     "Degrees: a sliver's minimum dihedral angle is below it ...")
+      .def_readwrite("sliver_max_radius_edge", &TetQualityOptions::sliver_max_radius_edge,
+                     "... although its radius-edge ratio is at most this.")
+      .def_readwrite("per_cell", &TetQualityOptions::per_cell, "Also return the per-cell values.");
   m.def(
       "tet_quality",
-      [](const py::handle& V, const py::handle& cells, int volume_bins, double sliver_min_dihedral,
-         double sliver_max_radius_edge, bool per_cell) {
+      [](const py::handle& V, const py::handle& cells, const TetQualityOptions& o) {
         TetArrays mesh;
         mesh.vertices = vec3_arg(V, "vertices");
         mesh.cells = index_rows_arg<4>(cells, mesh.vertices.size(), "cells");
-        TetQualityOptions o;
-        o.volume_bins = volume_bins;
-        o.sliver_min_dihedral = sliver_min_dihedral;
-        o.sliver_max_radius_edge = sliver_max_radius_edge;
-        o.per_cell = per_cell;
         TetQualityReport r;
         {
           py::gil_scoped_release release;
@@ -292,7 +294,7 @@ void bind_tetrahedralize(py::module_& m) {
             py::array_t<std::size_t>(py::ssize_t(r.dihedral_histogram.size()), r.dihedral_histogram.data());
         d["sliver_min_dihedral"] = o.sliver_min_dihedral;
         d["sliver_max_radius_edge"] = o.sliver_max_radius_edge;
-        if (per_cell) {
+        if (o.per_cell) {
           const auto arr = [](const std::vector<double>& v) { return py::array_t<double>(py::ssize_t(v.size()), v.data()); };
           d["cell_min_dihedral"] = arr(r.cell_min_dihedral);
           d["cell_max_dihedral"] = arr(r.cell_max_dihedral);
@@ -302,8 +304,7 @@ void bind_tetrahedralize(py::module_& m) {
         }
         return d;
       },
-      py::arg("vertices"), py::arg("cells"), py::arg("volume_bins") = 20, py::arg("sliver_min_dihedral") = 5.0,
-      py::arg("sliver_max_radius_edge") = 2.0, py::arg("per_cell") = false,
+      py::arg("vertices"), py::arg("cells"), py::arg("options") = TetQualityOptions{},
       "Quality report of a tet mesh (see docs/tetrahedralization.md for the definitions).");
 
   // Writers: (path, vertices, cells, cell_markers=None, faces=None, face_markers=None, vertex_markers=None)

@@ -2,14 +2,15 @@
 
 Thin wrappers over the array functions of pygamer._core (bindings/bind_molecule.cpp, documented in
 docs/molecules-and-volumes.md): they read files, call C++, and wrap (V, F, markers) into
-SurfaceMesh objects. Options left at None are not passed on, so every default lives in C++ (the
-values quoted in the docstrings are those defaults).
+SurfaceMesh objects. Options left at None are not passed on: each call fills the C++ options
+struct (MoleculeReadOptions, RadiusOptions, MolecularSurfaceOptions, VolumeSurfaceOptions,
+EnclosingDomainOptions), so every default lives in C++; the docstrings quote them from there.
 """
 import os
 
 import numpy as np
 
-from . import _core
+from . import _core, _validate
 from .mesh import SurfaceMesh
 
 __all__ = ["read_molecule", "molecular_surface", "read_volume", "volume_surface",
@@ -25,6 +26,17 @@ def _given(**kwargs):
     return {k: v for k, v in kwargs.items() if v is not None}
 
 
+def _options(cls, where, **kwargs):
+    """cls (a C++ options struct) with its defaults and the keyword arguments that are not None."""
+    return _validate.options(cls, _given(**kwargs), where)
+
+
+def _quote_defaults(fn, *classes):
+    """Fills the {option} fields of fn's docstring with the C++ defaults of the options structs."""
+    defaults = {k: repr(getattr(o, k)) for o in (cls() for cls in classes) for k in _validate.fields(o)}
+    fn.__doc__ = fn.__doc__.format(**defaults)
+
+
 def _mesh(V, F, markers):
     return SurfaceMesh.from_arrays(V, F, np.asarray(markers, dtype=np.int32))
 
@@ -34,11 +46,12 @@ def read_molecule(path, *, hetatm=None, water=None, all_altlocs=None, model=None
                   radius_overrides=None):
     """Read a PDB (.pdb .ent), PQR (.pqr) or mmCIF (.cif .mmcif) file.
 
-    hetatm (False) also HETATM records; water (False) with hetatm also waters; all_altlocs (False:
-    first alternate location only); model (1; 0 = all models); chains (all; an iterable of chain
-    ids, or a string such as "AB" or "A,B"); hydrogens (True); assign_radii (True: PQR radii, else
-    the element/residue table); keep_file_radii (True); default_radius (1.8 A, for unknown
-    elements); radius_overrides ([("HEM:FE", 1.5), ("S", 1.9)]).
+    hetatm ({hetatm}) also HETATM records; water ({water}) with hetatm also waters; all_altlocs
+    ({all_altlocs}: first alternate location only); model ({model}; 0 = all models); chains (all; an
+    iterable of chain ids, or a string such as "AB" or "A,B"); hydrogens ({hydrogens}); assign_radii
+    (True: PQR radii, else the element/residue table); keep_file_radii ({keep_file_radii});
+    default_radius ({default_radius} A, for unknown elements); radius_overrides ([("HEM:FE", 1.5),
+    ("S", 1.9)]).
     Returns a dict: xyz (n,3) float64 A, radius, charge, occupancy, resseq, serial, line, hetatm
     arrays; element, name, resname, chain lists; format, path, has_radii, default_radius_atoms.
     Raises FileError "path:line: what" for a malformed record, and for a file whose atoms hetatm
@@ -54,10 +67,14 @@ def read_molecule(path, *, hetatm=None, water=None, all_altlocs=None, model=None
         radius_overrides = [(str(k), float(v)) for k, v in
                             (radius_overrides.items() if isinstance(radius_overrides, dict)
                              else radius_overrides)]
-    return _core.read_molecule(os.fspath(path), **_given(
-        hetatm=hetatm, water=water, all_altlocs=all_altlocs, model=model, chains=chains,
-        hydrogens=hydrogens, assign_radii=assign_radii, keep_file_radii=keep_file_radii,
-        default_radius=default_radius, radius_overrides=radius_overrides))
+    read = _options(_core.MoleculeReadOptions, "read_molecule", hetatm=hetatm, water=water,
+                    all_altlocs=all_altlocs, model=model, chains=chains, hydrogens=hydrogens)
+    radii = _options(_core.RadiusOptions, "read_molecule", keep_file_radii=keep_file_radii,
+                     default_radius=default_radius, overrides=radius_overrides)
+    return _core.read_molecule(os.fspath(path), read, radius_options=radii, **_given(assign_radii=assign_radii))
+
+
+_quote_defaults(read_molecule, _core.MoleculeReadOptions, _core.RadiusOptions)
 
 
 def _atoms(molecule, read_options):
@@ -86,15 +103,15 @@ def molecular_surface(molecule, method=None, *, spacing=None, probe_radius=None,
 
         molecule       a file path (read with read_molecule(path, **read_options)), a read_molecule()
                        dict, or an (xyz (n,3), radius (n,)) pair
-        method         "ses" (default; solvent excluded), "sas" (solvent accessible), "gaussian"
-        spacing        grid spacing in A (0.5), used exactly
-        probe_radius   SAS/SES probe radius in A (1.4)
-        blobbyness     Gaussian decay, < 0 (-0.2)
-        isovalue       Gaussian level, > 0 (1.0)
-        keep_cavities  keep internal cavity surfaces (False: fill them)
-        marker         marker of every face (0)
+        method         "ses" (solvent excluded), "sas" (solvent accessible), "gaussian" ({method})
+        spacing        grid spacing in A ({spacing}), used exactly
+        probe_radius   SAS/SES probe radius in A ({probe_radius})
+        blobbyness     Gaussian decay, < 0 ({blobbyness})
+        isovalue       Gaussian level, > 0 ({isovalue})
+        keep_cavities  keep internal cavity surfaces ({keep_cavities}; False: fill them)
+        marker         marker of every face ({marker})
         edge_margin    no vertex nearer than this fraction of the spacing to a grid sample, in
-                       [0, 0.5) (0.25; 0 = the exact interpolated crossings, with their slivers)
+                       [0, 0.5) ({edge_margin}; 0 = the exact interpolated crossings, with their slivers)
         progress       callable(fraction, message); returning False cancels (pygamer.Cancelled)
 
     Returns (mesh, stats); stats as _core.molecular_surface (grid_dims, spacing, atoms, vertices,
@@ -105,12 +122,15 @@ def molecular_surface(molecule, method=None, *, spacing=None, probe_radius=None,
     (an unknown method, no atoms), Cancelled when progress returned False.
     """
     xyz, radius, mol = _atoms(molecule, read_options)
-    V, F, stats = _core.molecular_surface(xyz, radius, **_given(
-        method=method, spacing=spacing, probe_radius=probe_radius, blobbyness=blobbyness,
-        isovalue=isovalue, keep_cavities=keep_cavities, marker=marker, edge_margin=edge_margin,
-        progress=progress))
+    o = _options(_core.MolecularSurfaceOptions, "molecular_surface", method=method, spacing=spacing,
+                 probe_radius=probe_radius, blobbyness=blobbyness, isovalue=isovalue,
+                 keep_cavities=keep_cavities, marker=marker, edge_margin=edge_margin)
+    V, F, stats = _core.molecular_surface(xyz, radius, o, progress)
     stats["molecule"] = mol
-    return _mesh(V, F, np.full(len(F), marker or 0, dtype=np.int32)), stats
+    return _mesh(V, F, np.full(len(F), o.marker, dtype=np.int32)), stats
+
+
+_quote_defaults(molecular_surface, _core.MolecularSurfaceOptions)
 
 
 def read_volume(path, *, dims=None, dtype=None, big_endian=None, header_bytes=None,
@@ -171,15 +191,15 @@ def volume_surface(volume, mode=None, *, isovalue=None, inside_above=None, smoot
 
         volume         a file path (read_volume(path, **read_options)), a read_volume() dict, or a
                        3D array indexed [z, y, x]
-        mode           "isovalue" (default): grey levels, inside where value >= isovalue;
+        mode           ({mode} by default) "isovalue": grey levels, inside where value >= isovalue;
                        "threshold": the binary mask value >= isovalue (<= with inside_above=False),
                        contoured as a mask, so the volume equals the voxel count x voxel volume;
                        "mask": inside where value != 0
-        isovalue       level / threshold (0.5)
-        inside_above   inside is at or above the isovalue (True)
-        smooth_sigma   Gaussian pre-smoothing, standard deviation in length units (0 = none)
-        keep_cavities  keep internal cavity surfaces (True)
-        marker         marker of every face (0)
+        isovalue       level / threshold ({isovalue})
+        inside_above   inside is at or above the isovalue ({inside_above})
+        smooth_sigma   Gaussian pre-smoothing, standard deviation in length units ({smooth_sigma}; 0 = none)
+        keep_cavities  keep internal cavity surfaces ({keep_cavities})
+        marker         marker of every face ({marker})
         spacing/origin (x, y, z) voxel size and origin, replacing the file's (or (1,1,1) / (0,0,0)
                        for an array)
 
@@ -193,17 +213,22 @@ def volume_surface(volume, mode=None, *, isovalue=None, inside_above=None, smoot
     data, spacing, origin, v = _volume(volume, spacing, origin, read_options)
     core_mode = mode
     if mode == "threshold":
-        level = 0.5 if isovalue is None else float(isovalue)
-        above = True if inside_above is None else bool(inside_above)
+        defaults = _core.VolumeSurfaceOptions()
+        level = defaults.isovalue if isovalue is None else float(isovalue)
+        above = defaults.inside_above if inside_above is None else bool(inside_above)
         data = (data >= level) if above else (data <= level)
         core_mode, isovalue, inside_above = "mask", None, None
-    V, F, stats = _core.volume_surface(data, list(spacing), list(origin), **_given(
-        mode=core_mode, isovalue=isovalue, inside_above=inside_above, smooth_sigma=smooth_sigma,
-        keep_cavities=keep_cavities, marker=marker, progress=progress))
+    o = _options(_core.VolumeSurfaceOptions, "volume_surface", mode=core_mode, isovalue=isovalue,
+                 inside_above=inside_above, smooth_sigma=smooth_sigma, keep_cavities=keep_cavities,
+                 marker=marker)
+    V, F, stats = _core.volume_surface(data, list(spacing), list(origin), o, progress)
     stats["origin"] = tuple(origin)
     stats["unit"] = v["unit"] if v else None
     stats["path"] = v["path"] if v else None
-    return _mesh(V, F, np.full(len(F), marker or 0, dtype=np.int32)), stats
+    return _mesh(V, F, np.full(len(F), o.marker, dtype=np.int32)), stats
+
+
+_quote_defaults(volume_surface, _core.VolumeSurfaceOptions)
 
 
 def label_surfaces(volume, labels=None, *, spacing=None, origin=None, **read_options):
@@ -258,8 +283,9 @@ def _surfaces(meshes):
 
 
 def _enclosing(fn, meshes, margin, relative, edge_length, marker, return_stats):
-    V, F, M, stats = fn(_surfaces(meshes), **_given(
-        margin=margin, relative=relative, edge_length=edge_length, marker=marker))
+    V, F, M, stats = fn(_surfaces(meshes), _options(
+        _core.EnclosingDomainOptions, fn.__name__, margin=margin, relative=relative, edge_length=edge_length,
+        marker=marker))
     mesh = _mesh(V, F, M)
     return (mesh, stats) if return_stats else mesh
 
@@ -270,10 +296,11 @@ def enclosing_box(meshes, margin=None, *, relative=None, edge_length=None, marke
 
     Parameters::
 
-        margin       gap between the surfaces' bounding box and the box (0.5)
-        relative     margin is a fraction of the largest bounding-box side (True) or a length (False)
-        edge_length  target edge length (0 = the enclosed surfaces' mean edge length)
-        marker       marker of every face of the box (1)
+        margin       gap between the surfaces' bounding box and the box ({margin})
+        relative     margin is a fraction of the largest bounding-box side (True) or a length (False);
+                     {relative} by default
+        edge_length  target edge length ({edge_length}; 0 = the enclosed surfaces' mean edge length)
+        marker       marker of every face of the box ({marker})
 
     With return_stats=True returns (mesh, stats): lo, hi, centre, radius, margin (absolute),
     edge_length, mean_edge.
@@ -282,6 +309,9 @@ def enclosing_box(meshes, margin=None, *, relative=None, edge_length=None, marke
     """
     return _enclosing(_core.enclosing_box, meshes, margin, relative, edge_length, marker,
                       return_stats)
+
+
+_quote_defaults(enclosing_box, _core.EnclosingDomainOptions)
 
 
 def enclosing_sphere(meshes, margin=None, *, relative=None, edge_length=None, marker=None,

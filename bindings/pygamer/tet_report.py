@@ -7,17 +7,20 @@
 
 Definitions (see docs/tetrahedralization.md): dihedral angles in degrees; radius-edge ratio =
 circumradius / shortest edge (0.612 for the regular tet); radius ratio = 3 inradius / circumradius (1 for
-the regular tet); a sliver has min dihedral < sliver_min_dihedral (5 deg) and radius-edge ratio <=
-sliver_max_radius_edge (2).
+the regular tet); a sliver has min dihedral < sliver_min_dihedral and radius-edge ratio <=
+sliver_max_radius_edge (quality_report's defaults are the C++ ones, TetQualityOptions in tet_quality.h).
 """
 import os
 
 import numpy as np
 
-from . import _core
+from . import _core, _validate
+
+_DEFAULTS = _core.TetQualityOptions()
 
 
-def quality_report(mesh, volume_bins=20, sliver_min_dihedral=5.0, sliver_max_radius_edge=2.0, per_cell=True):
+def quality_report(mesh, volume_bins=_DEFAULTS.volume_bins, sliver_min_dihedral=_DEFAULTS.sliver_min_dihedral,
+                   sliver_max_radius_edge=_DEFAULTS.sliver_max_radius_edge, per_cell=True):
     """Quality report of ``mesh`` (a dict with 'vertices' (n,3) and 'cells' (m,4), as tetrahedralize returns).
 
     Returns a dict: num_cells, num_inverted, num_slivers, min/max_dihedral, min/max/mean_radius_edge,
@@ -27,9 +30,10 @@ def quality_report(mesh, volume_bins=20, sliver_min_dihedral=5.0, sliver_max_rad
     """
     if "vertices" not in mesh or "cells" not in mesh:
         raise ValueError("quality_report: mesh must be a dict with 'vertices' (n,3) and 'cells' (m,4)")
-    report = _core.tet_quality(mesh["vertices"], mesh["cells"], volume_bins=volume_bins,
-                               sliver_min_dihedral=sliver_min_dihedral,
-                               sliver_max_radius_edge=sliver_max_radius_edge, per_cell=per_cell)
+    options = _validate.options(_core.TetQualityOptions, dict(
+        volume_bins=volume_bins, sliver_min_dihedral=sliver_min_dihedral,
+        sliver_max_radius_edge=sliver_max_radius_edge, per_cell=per_cell), "quality_report")
+    report = _core.tet_quality(mesh["vertices"], mesh["cells"], options)
     markers = mesh.get("cell_markers")
     if per_cell and markers is not None and len(markers) == len(report["cell_volume"]):
         markers = np.asarray(markers)

@@ -1,6 +1,5 @@
 """File > Import > Molecule as GAMer surface (import_scene.gamer_molecule) in headless Blender."""
 import os
-import re
 
 import bpy
 import numpy as np
@@ -61,14 +60,12 @@ def test_dialog_options_reach_pygamer(data_dir):
 def test_property_defaults_equal_the_library_defaults():
     """The dialog repeats pygamer's C++ defaults; they must not drift apart."""
     pygamer = _pygamer.load()
-    doc = pygamer._core.molecular_surface.__doc__.splitlines()[0]
+    defaults = pygamer._core.MolecularSurfaceOptions()
     props = import_ops.GAMER_OT_import_molecule.__annotations__
     for name in ("spacing", "probe_radius", "blobbyness", "isovalue"):
-        value = float(re.search(rf"{name}: float = ([-0-9.e]+)", doc).group(1))
-        assert props[name].keywords["default"] == pytest.approx(value), name
-    assert ("keep_cavities: bool = False" in doc) == \
-        (props["keep_cavities"].keywords["default"] is False)
-    assert "method: str = 'ses'" in doc and props["method"].keywords["default"] == 'SES'
+        assert props[name].keywords["default"] == pytest.approx(getattr(defaults, name)), name
+    assert props["keep_cavities"].keywords["default"] is defaults.keep_cavities
+    assert props["method"].keywords["default"] == defaults.method.upper()
 
 
 def test_float_properties_reach_pygamer_as_typed():

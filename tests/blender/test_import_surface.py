@@ -145,10 +145,9 @@ def test_keep_cavities_defaults_equal_pygamer_and_the_option_reads_the_same_in_b
     pygamer = _pygamer.load()
     rna = {op: getattr(bpy.ops.import_scene, op).get_rna_type().properties["keep_cavities"]
            for op in ("gamer_molecule", "gamer_volume")}
-    for op, fn in (("gamer_molecule", pygamer._core.molecular_surface),
-                   ("gamer_volume", pygamer._core.volume_surface)):
-        doc = fn.__doc__.splitlines()[0]
-        assert f"keep_cavities: bool = {rna[op].default}" in doc, op
+    for op, defaults in (("gamer_molecule", pygamer._core.MolecularSurfaceOptions()),
+                         ("gamer_volume", pygamer._core.VolumeSurfaceOptions())):
+        assert defaults.keep_cavities == rna[op].default, op
     assert rna["gamer_molecule"].default != rna["gamer_volume"].default
     assert rna["gamer_molecule"].name == rna["gamer_volume"].name == "Keep Cavities"
     assert rna["gamer_molecule"].description == rna["gamer_volume"].description

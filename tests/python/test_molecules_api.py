@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import pygamer
-from pygamer import _core
+from pygamer import _core, _validate
 
 DATA = os.environ.get("GAMER_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..",
                                                      "shared", "data"))
@@ -43,7 +43,9 @@ def test_molecular_surface_from_path_equals_array_call():
     mesh, stats = pygamer.molecular_surface(PDB, "ses", spacing=1.0)
     check_surface(mesh)
     m = _core.read_molecule(PDB)
-    V, F, st = _core.molecular_surface(m["xyz"], m["radius"], method="ses", spacing=1.0)
+    o = _core.MolecularSurfaceOptions()
+    o.method, o.spacing = "ses", 1.0
+    V, F, st = _core.molecular_surface(m["xyz"], m["radius"], o)
     # Same vertices and triangles as the array function (from_arrays keeps the vertex rows).
     assert np.array_equal(mesh.vertices, V)
     assert np.array_equal(mesh.faces, F)
@@ -230,3 +232,22 @@ def test_enclosing_errors():
     with pytest.raises(TypeError, match=r"meshes\[1\] must be"):
         a, _ = _two_balls()
         pygamer.enclosing_box([a, 3])
+
+
+def test_option_defaults_live_in_the_cxx_structs_only():
+    """The array functions take the C++ options structs instead of keyword defaults of their own
+    (one default per fact), and the wrappers' docstrings quote the structs' defaults."""
+    for fn, cls in ((_core.read_molecule, _core.MoleculeReadOptions),
+                    (_core.molecular_surface, _core.MolecularSurfaceOptions),
+                    (_core.volume_surface, _core.VolumeSurfaceOptions),
+                    (_core.enclosing_box, _core.EnclosingDomainOptions),
+                    (_core.enclosing_sphere, _core.EnclosingDomainOptions),
+                    (_core.tet_quality, _core.TetQualityOptions)):
+        signature = fn.__doc__.splitlines()[0]
+        assert cls.__name__ in signature, signature
+        assert [f for f in _validate.fields(cls) if f"{f}:" in signature] == [], signature
+    surface = _core.MolecularSurfaceOptions()
+    for name in ("spacing", "probe_radius", "blobbyness", "isovalue", "edge_margin", "marker"):
+        assert f"({getattr(surface, name)!r}" in pygamer.molecular_surface.__doc__, name
+    assert f"default_radius ({_core.RadiusOptions().default_radius!r} A" in pygamer.read_molecule.__doc__
+    assert f"the box ({_core.EnclosingDomainOptions().margin!r})" in pygamer.enclosing_box.__doc__

@@ -10,7 +10,7 @@ from pygamer import _core
 DATA = os.environ.get("GAMER_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data"))
 MITO = os.path.join(DATA, "volumes", "mitograph")
 
-from test_molecule import check_closed_oriented  # noqa: E402
+from test_molecule import check_closed_oriented, options  # noqa: E402
 
 
 def ball(n=24, r=8.0):
@@ -33,7 +33,7 @@ def test_mrc_voxel_size_origin_and_axes(tmp_path):
     assert np.array_equal(v["data"], data)
     assert v["spacing"] == pytest.approx((0.5, 0.75, 2.0))
     assert v["origin"] == pytest.approx((10.0, -5.0, 3.0))
-    V, F, st = _core.volume_surface(v["data"], v["spacing"], v["origin"], mode="mask")
+    V, F, st = _core.volume_surface(v["data"], v["spacing"], v["origin"], options(_core.VolumeSurfaceOptions, mode="mask"))
     check_closed_oriented(V, F)
     # Vertices at half-voxel offsets from the box's samples, in physical coordinates.
     assert V[:, 0].min() == pytest.approx(10.0 + 0.5 * 3.5)
@@ -69,7 +69,7 @@ def test_mitochondria_tiff_grey_level():
     v = _core.read_volume(path)
     assert np.array_equal(v["data"], tifffile.imread(path).astype(np.float32))
     iso = 90.0
-    V, F, st = _core.volume_surface(v["data"], v["spacing"], mode="isovalue", isovalue=iso)
+    V, F, st = _core.volume_surface(v["data"], v["spacing"], options=options(_core.VolumeSurfaceOptions, mode="isovalue", isovalue=iso))
     vol = check_closed_oriented(V, F)
     assert st["inside_voxels"] == int((v["data"] >= iso).sum())
     assert vol == pytest.approx(st["voxel_volume"], rel=0.08)
@@ -77,15 +77,15 @@ def test_mitochondria_tiff_grey_level():
 
 def test_mask_volume_equals_voxel_count_and_smoothing():
     m = ball().astype(np.float32)
-    V, F, st = _core.volume_surface(m, (0.5, 0.5, 0.5), mode="mask")
+    V, F, st = _core.volume_surface(m, (0.5, 0.5, 0.5), options=options(_core.VolumeSurfaceOptions, mode="mask"))
     vol = check_closed_oriented(V, F)
     assert vol == pytest.approx(m.sum() * 0.125, rel=0.03)
-    V2, F2, _ = _core.volume_surface(m, (0.5, 0.5, 0.5), mode="mask", smooth_sigma=0.5)
+    V2, F2, _ = _core.volume_surface(m, (0.5, 0.5, 0.5), options=options(_core.VolumeSurfaceOptions, mode="mask", smooth_sigma=0.5))
     # Smoothing shrinks a ball of radius R by about sigma^2 / R (0.06 here): 3 x 0.06 / 4 = 5 % volume.
     v2 = check_closed_oriented(V2, F2)
     assert 0.90 * vol < v2 < vol
     with pytest.raises(ValueError, match="mode must be"):
-        _core.volume_surface(m, mode="labels")
+        options(_core.VolumeSurfaceOptions, mode="labels")
     with pytest.raises(ValueError, match=r"3D array indexed \[z, y, x\]"):
         _core.volume_surface(m[0])
 
