@@ -90,7 +90,6 @@ class GAMER_OT_coarsen_dense(_Coarsen, Operator):
     rate (Object Mode: whole mesh; Edit Mode: selected vertices)"""
     bl_idname = "gamer.coarsen_dense"
     bl_label = "Coarse Dense"
-    bl_options = {'REGISTER', 'UNDO'}
     function = "coarsen_dense"
 
     rate: FloatProperty(name="Rate", description="Remove a vertex when (longest incident edge / "
@@ -111,7 +110,6 @@ class GAMER_OT_coarsen_flat(_Coarsen, Operator):
     is below the rate (Object Mode: whole mesh; Edit Mode: selected vertices)"""
     bl_idname = "gamer.coarsen_flat"
     bl_label = "Coarse Flat"
-    bl_options = {'REGISTER', 'UNDO'}
     function = "coarsen_flat"
 
     rate: FloatProperty(name="Rate", description="Remove a vertex when (lambda2/lambda1)^weight is "
@@ -134,7 +132,6 @@ class GAMER_OT_fill_holes(_MeshOperator, Operator):
     length; loops through a non-manifold vertex or above the size limit are reported and left open"""
     bl_idname = "gamer.fill_holes"
     bl_label = "Fill Holes"
-    bl_options = {'REGISTER', 'UNDO'}
     needs_selection = False
 
     max_hole_edges: IntProperty(name="Max Hole Edges", description="Holes with more boundary edges "

@@ -20,7 +20,6 @@ class GAMER_OT_repair_self_intersections(_MeshOperator, Operator):
     re-fill the holes, until no intersection is left (whole mesh; a closed surface)"""
     bl_idname = "gamer.repair_self_intersections"
     bl_label = "Repair Self-Intersections"
-    bl_options = {'REGISTER', 'UNDO'}
     needs_selection = False
 
     rings: IntProperty(name="Rings", description="Vertex rings cut around each intersecting face "

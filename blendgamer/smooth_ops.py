@@ -27,7 +27,6 @@ class GAMER_OT_smooth_surface(_RedoPanel, _MeshOperator, Operator):
     flips (Object Mode: whole mesh; Edit Mode: selected vertices)"""
     bl_idname = "gamer.smooth_surface"
     bl_label = "Smooth"
-    bl_options = {'REGISTER', 'UNDO'}
 
     iterations: IntProperty(name="Iterations", description="Smoothing iterations (a vertex pass and "
                             "an edge-flip pass each)", default=6, min=1, soft_max=50, max=1000)
@@ -83,7 +82,6 @@ class GAMER_OT_normal_smooth(_MeshOperator, Operator):
     rotated towards them (Object Mode: whole mesh; Edit Mode: selected vertices)"""
     bl_idname = "gamer.normal_smooth"
     bl_label = "Normal Smooth"
-    bl_options = {'REGISTER', 'UNDO'}
 
     anisotropy: FloatProperty(name="Anisotropy k", description="k in the weight exp(k n_i.n_j): 0 "
                               "averages plainly, larger keeps features sharper", default=1.0,
@@ -110,7 +108,6 @@ class GAMER_OT_refine(_MeshOperator, Operator):
     the selected vertices, neighbours split just enough to stay conforming)"""
     bl_idname = "gamer.refine"
     bl_label = "Refine"
-    bl_options = {'REGISTER', 'UNDO'}
 
     iterations: IntProperty(name="Iterations", description="Subdivision rounds (each multiplies "
                             "the refined faces by 4)", default=1, min=1, max=6)
