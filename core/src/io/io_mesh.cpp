@@ -32,9 +32,7 @@ struct PendingFace {
 SurfaceArrays read_mesh_buffer(const char* data, std::size_t size, const std::string& name,
                                ReadReport* report_out) {
   ReadReport local;
-  ReadReport& report = report_out ? *report_out : local;
-  report = ReadReport{};
-  report.format = "mesh";
+  ReadReport& report = start_report(report_out, local, "mesh");
   report.encoding = "ascii";
   require_text(data, size, name, ".mesh");
 
@@ -127,11 +125,7 @@ void write_mesh(std::ostream& out, const SurfaceArrays& mesh, const std::string&
     buf += "Vertex ";
     append_uint(buf, i + 1);
     buf += ' ';
-    append_double(buf, p.x());
-    buf += ' ';
-    append_double(buf, p.y());
-    buf += ' ';
-    append_double(buf, p.z());
+    append_xyz(buf, p);
     buf += '\n';
   }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {

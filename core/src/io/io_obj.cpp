@@ -50,9 +50,7 @@ struct ForwardRef {
 SurfaceArrays read_obj_buffer(const char* data, std::size_t size, const std::string& name,
                               const ReadOptions& options, ReadReport* report_out) {
   ReadReport local;
-  ReadReport& report = report_out ? *report_out : local;
-  report = ReadReport{};
-  report.format = "obj";
+  ReadReport& report = start_report(report_out, local, "obj");
   report.encoding = "ascii";
   require_text(data, size, name, "OBJ");
 
@@ -188,11 +186,7 @@ void write_obj(std::ostream& out, const SurfaceArrays& mesh, const std::string& 
   buf += '\n';
   for (const Vec3& p : mesh.vertices) {
     buf += "v ";
-    append_double(buf, p.x());
-    buf += ' ';
-    append_double(buf, p.y());
-    buf += ' ';
-    append_double(buf, p.z());
+    append_xyz(buf, p);
     buf += '\n';
   }
   bool have_group = false;

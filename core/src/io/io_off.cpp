@@ -26,9 +26,7 @@ bool all_digits(std::string_view s) {
 SurfaceArrays read_off_buffer(const char* data, std::size_t size, const std::string& name,
                               ReadReport* report_out) {
   ReadReport local;
-  ReadReport& report = report_out ? *report_out : local;
-  report = ReadReport{};
-  report.format = "off";
+  ReadReport& report = start_report(report_out, local, "off");
   report.encoding = "ascii";
   require_text(data, size, name, "OFF");
 
@@ -158,20 +156,12 @@ void write_off(std::ostream& out, const SurfaceArrays& mesh, const std::string& 
   append_uint(buf, mesh.faces.size());
   buf += " 0\n";
   for (const Vec3& p : mesh.vertices) {
-    append_double(buf, p.x());
-    buf += ' ';
-    append_double(buf, p.y());
-    buf += ' ';
-    append_double(buf, p.z());
+    append_xyz(buf, p);
     buf += '\n';
   }
   for (const Triangle& t : mesh.faces) {
     buf += "3 ";
-    append_uint(buf, t[0]);
-    buf += ' ';
-    append_uint(buf, t[1]);
-    buf += ' ';
-    append_uint(buf, t[2]);
+    append_triangle(buf, t);
     buf += '\n';
   }
   write_all(out, buf, name);

@@ -511,11 +511,7 @@ void write_ply(std::ostream& out, const SurfaceArrays& mesh, const std::string& 
     }
   } else {
     for (const Vec3& p : mesh.vertices) {
-      append_double(buf, p.x());
-      buf += ' ';
-      append_double(buf, p.y());
-      buf += ' ';
-      append_double(buf, p.z());
+      append_xyz(buf, p);
       buf += '\n';
     }
     for (std::size_t f = 0; f < mesh.faces.size(); ++f) {

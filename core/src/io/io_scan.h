@@ -317,6 +317,31 @@ inline void append_uint(std::string& out, std::uint64_t v) {
   auto r = std::to_chars(buf, buf + sizeof(buf), v);
   out.append(buf, static_cast<std::size_t>(r.ptr - buf));
 }
+// The report a reader fills: *out when the caller asked for one, else `local`; reset, with the
+// reader's format.
+inline ReadReport& start_report(ReadReport* out, ReadReport& local, const char* format) {
+  ReadReport& report = out ? *out : local;
+  report = ReadReport{};
+  report.format = format;
+  return report;
+}
+
+// "x y z": a point's coordinates, space-separated (the vertex row of every text writer).
+inline void append_xyz(std::string& out, const Vec3& p) {
+  append_double(out, p.x());
+  out += ' ';
+  append_double(out, p.y());
+  out += ' ';
+  append_double(out, p.z());
+}
+// "a b c": a triangle's vertex indices, space-separated.
+inline void append_triangle(std::string& out, const Triangle& t) {
+  append_uint(out, t[0]);
+  out += ' ';
+  append_uint(out, t[1]);
+  out += ' ';
+  append_uint(out, t[2]);
+}
 inline void append_int(std::string& out, std::int64_t v) {
   char buf[24];
   auto r = std::to_chars(buf, buf + sizeof(buf), v);

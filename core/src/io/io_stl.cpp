@@ -155,9 +155,7 @@ SurfaceArrays read_ascii_stl(const char* data, std::size_t size, const std::stri
 
 SurfaceArrays read_stl_buffer(const char* data, std::size_t size, const std::string& name, ReadReport* report_out) {
   ReadReport local;
-  ReadReport& report = report_out ? *report_out : local;
-  report = ReadReport{};
-  report.format = "stl";
+  ReadReport& report = start_report(report_out, local, "stl");
   const bool text_like = starts_with_solid(data, size) && std::memchr(data, '\0', size) == nullptr;
   if (size >= 84) {
     const std::uint64_t n = load_scalar<std::uint32_t>(data + 80, !host_is_little_endian());

@@ -196,9 +196,7 @@ const char* const kSectionName[4] = {"VERTICES", "LINES", "POLYGONS", "TRIANGLE_
 
 SurfaceArrays read_vtk_buffer(const char* data, std::size_t size, const std::string& name, ReadReport* report_out) {
   ReadReport local;
-  ReadReport& report = report_out ? *report_out : local;
-  report = ReadReport{};
-  report.format = "vtk";
+  ReadReport& report = start_report(report_out, local, "vtk");
   Cursor c(data, size, name);
 
   // header: version line, title line, ASCII|BINARY, DATASET POLYDATA
@@ -529,11 +527,7 @@ void write_vtk(std::ostream& out, const SurfaceArrays& mesh, const std::string& 
     if (binary) {
       for (int k = 0; k < 3; ++k) store_scalar<double>(buf, p[k], swap);
     } else {
-      append_double(buf, p.x());
-      buf += ' ';
-      append_double(buf, p.y());
-      buf += ' ';
-      append_double(buf, p.z());
+      append_xyz(buf, p);
       buf += '\n';
     }
   }
@@ -549,11 +543,7 @@ void write_vtk(std::ostream& out, const SurfaceArrays& mesh, const std::string& 
       for (int k = 0; k < 3; ++k) store_scalar<std::int32_t>(buf, static_cast<std::int32_t>(t[k]), swap);
     } else {
       buf += "3 ";
-      append_uint(buf, t[0]);
-      buf += ' ';
-      append_uint(buf, t[1]);
-      buf += ' ';
-      append_uint(buf, t[2]);
+      append_triangle(buf, t);
       buf += '\n';
     }
   }

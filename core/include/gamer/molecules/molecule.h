@@ -68,12 +68,6 @@ Molecule read_molecule(const std::string& path, const MoleculeReadOptions& optio
 // mmCIF) only a residue named like the element (ZN, CL, NA, ...) gives a two-letter element.
 std::string element_from_atom_name(const std::string& name, const std::string& resname, bool aligned = false);
 
-// Radius table: Bondi (J. Phys. Chem. 68, 441, 1964) van der Waals radii for H C N O F P S Cl Se Br I
-// and noble gases; Mantina et al. (J. Phys. Chem. A 113, 5806, 2009) for the main-group metals
-// Li Na K Mg Ca; Bondi's values for Ni Cu Zn; 2.0 A for Fe and Mn (no standard vdW value). Unknown
-// elements get RadiusOptions::default_radius.
-double element_radius(const std::string& element, double default_radius = 1.8);
-
 struct RadiusOptions {
   bool keep_file_radii = true;  // keep radii read from a PQR (> 0); false: always use the table
   double default_radius = 1.8;  // element not in the table (and no override)
@@ -81,6 +75,13 @@ struct RadiusOptions {
   std::vector<std::pair<std::string, double>> overrides;
   double scale = 1.0;  // multiply every radius (e.g. to use a fraction of vdW)
 };
+
+// Radius table: Bondi (J. Phys. Chem. 68, 441, 1964) van der Waals radii for H C N O F P S Cl Se Br I
+// and noble gases; Mantina et al. (J. Phys. Chem. A 113, 5806, 2009) for the main-group metals
+// Li Na K Mg Ca; Bondi's values for Ni Cu Zn; 2.0 A for Fe and Mn (no standard vdW value). Unknown
+// elements get RadiusOptions::default_radius.
+double element_radius(const std::string& element, double default_radius = RadiusOptions{}.default_radius);
+
 // Fills atom.radius for every atom whose radius is 0 (all atoms if !keep_file_radii). Returns the number
 // of atoms that fell back to default_radius. Throws MeshError for a non-positive override or scale.
 std::size_t assign_radii(Molecule& molecule, const RadiusOptions& options = {});

@@ -6,8 +6,8 @@
 // * radius-edge ratio: circumradius / shortest edge (TetGen's q bound; sqrt(6)/4 = 0.612 for the regular
 //   tetrahedron, unbounded for needles, caps and slivers alike);
 // * radius ratio: 3 * inradius / circumradius (1 for the regular tetrahedron, 0 for a flat one);
-// * sliver: a cell whose minimum dihedral angle is below `sliver_min_dihedral` (default 5 degrees) although
-//   its radius-edge ratio is at most `sliver_max_radius_edge` (default 2): four well-spread vertices near a
+// * sliver: a cell whose minimum dihedral angle is below `sliver_min_dihedral` (degrees; defaults below) although
+//   its radius-edge ratio is at most `sliver_max_radius_edge`: four well-spread vertices near a
 //   common circle, the kind a radius-edge bound does not remove (S.-W. Cheng, T. K. Dey, H. Edelsbrunner,
 //   M. A. Facello, S.-H. Teng, "Sliver exudation", J. ACM 47(5), 2000).
 // Formulas: circumcentre and inradius as in J. R. Shewchuk, "What is a good linear finite element?" (2002).
