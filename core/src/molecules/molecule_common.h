@@ -60,6 +60,15 @@ inline std::ifstream open_text(const std::string& path) {
   return in;
 }
 
+// Reads the next line of a text file into `line` without a Windows '\r' and counts it in `lineno`
+// (1 = the first line); false at the end of the file.
+inline bool next_line(std::istream& in, std::string& line, std::size_t& lineno) {
+  if (!std::getline(in, line)) return false;
+  ++lineno;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
+}
+
 inline bool is_water(const std::string& resname) {
   return resname == "HOH" || resname == "WAT" || resname == "DOD" || resname == "H2O" || resname == "TIP3" ||
          resname == "TIP" || resname == "SOL";

@@ -19,9 +19,7 @@ std::vector<Token> tokenize(std::istream& in, const std::string& path) {
   std::vector<Token> out;
   std::string line;
   std::size_t lineno = 0;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (detail::next_line(in, line, lineno)) {
     if (!line.empty() && line[0] == ';') {  // text field up to a line starting with ';'
       const std::size_t start = lineno;
       std::string text = line.substr(1);

@@ -24,9 +24,7 @@ Molecule read_pdb(const std::string& path, const MoleculeReadOptions& options) {
   std::string line;
   std::size_t lineno = 0;
   bool any_record = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (next_line(in, line, lineno)) {
     const std::string rec = column(line, 1, 6);
     if (rec == "MODEL " || rec == "MODEL") {
       filter.model_start();

@@ -18,9 +18,7 @@ Molecule read_pqr(const std::string& path, const MoleculeReadOptions& options) {
   std::string line;
   std::size_t lineno = 0;
   bool any_record = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (next_line(in, line, lineno)) {
     std::istringstream ss(line);
     std::vector<std::string> tok;
     for (std::string t; ss >> t;) tok.push_back(t);

@@ -19,13 +19,17 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // Lower envelope of parabolas (q - v)^2 + f(v) over one line (Felzenszwalb & Huttenlocher, Alg. 1).
 void dt_line(int n, const float* f, const std::int64_t* src, float* d, std::int64_t* out, int* v, double* z) {
   int k = -1;
+  // The envelope restarts with parabola q alone (the first finite one, or one below all kept).
+  const auto start_at = [&](int q) {
+    k = 0;
+    v[0] = q;
+    z[0] = -std::numeric_limits<double>::infinity();
+    z[1] = std::numeric_limits<double>::infinity();
+  };
   for (int q = 0; q < n; ++q) {
     if (f[q] == kInf) continue;
     if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -std::numeric_limits<double>::infinity();
-      z[1] = std::numeric_limits<double>::infinity();
+      start_at(q);
       continue;
     }
     double s;
@@ -39,10 +43,7 @@ void dt_line(int n, const float* f, const std::int64_t* src, float* d, std::int6
       }
     }
     if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -std::numeric_limits<double>::infinity();
-      z[1] = std::numeric_limits<double>::infinity();
+      start_at(q);
       continue;
     }
     ++k;
