@@ -1,19 +1,21 @@
 """Where pygamer.batch runs its objects: in this process (workers=0), on an embedded Dask
 LocalCluster, or on any Dask scheduler given by address. Dask does the scheduling and the
-fault tolerance; this module only submits one task per object and collects the rows.
+fault tolerance; this module only submits the tasks (one object each, or several small ones:
+_batch_tasks) and collects the rows.
 
 A worker process that dies while meshing an object (a segmentation fault or abort in compiled
 code, or the nanny stopping it at its memory limit) is replaced by its nanny, and the scheduler
-runs the object again on a fresh worker; an object whose worker died `crash_retries` + 1 times is
-meshed once more alone at the end (the scheduler also counts a death against the objects queued
-on that worker), and only when it kills its worker there too is it an error row saying so; the run
-goes on.
+runs its task again on a fresh worker; the objects of a task whose worker died `crash_retries` + 1
+times are meshed once more at the end, each alone (the scheduler also counts a death against the
+tasks queued on that worker), and only an object that kills its worker there too is an error row,
+saying why when the nanny said so (its memory limit); the run goes on.
 """
 import importlib.util
 import logging
 import uuid
 
 from ._batch_object import mesh_object, write_result
+from ._batch_tasks import mesh_task, pack
 
 
 def run_serial(jobs, on_row):
@@ -22,15 +24,38 @@ def run_serial(jobs, on_row):
         on_row(mesh_object(job))
 
 
-def _crash_row(job, error, tries, memory_limit):
-    limit = f" or its memory limit of {memory_limit}" if memory_limit else ""
-    times = f"{tries} times" if tries else "on every try the scheduler allows"
+def _crash_row(job, error, tries, memory_limit, client):
+    limit = f" of {memory_limit}" if memory_limit else ""
+    times = "once" if tries == 1 else f"{tries} times" if tries else "on every try the scheduler allows"
+    restart = _memory_restart(client, getattr(getattr(error, "last_worker", None), "address", None))
+    if restart:
+        why = (f"its nanny restarted it for going over its memory limit{limit}: {restart}; give the workers "
+               "more memory (--memory-limit) or refuse objects this large (--max-crop-voxels)")
+    else:
+        why = f"a crash in compiled code, such as a segmentation fault or abort, or its memory limit{limit}"
     row = {"label": job["label"], "name": job["name"], "status": "error", "attempts": tries, **job.get("box", {}),
-           "message": f"the worker process died {times} while meshing this object "
-                      f"(a crash in compiled code, such as a segmentation fault or abort{limit}): "
+           "message": f"the worker process died {times} while meshing this object ({why}): "
                       f"{type(error).__name__}: {error}"}
     write_result(job["out"], row)
     return row
+
+
+def _memory_restart(client, address):
+    """The nanny's words when it restarted the worker at `address` for its memory ("Worker tcp://...
+    (pid=...) exceeded 95% memory budget. Restarting..."), or None. The nannies keep their log
+    lines (get_worker_logs); a cluster without nannies has none, which tells nothing either way."""
+    if address is None:
+        return None
+    try:
+        logs = client.get_worker_logs(nanny=True)
+    except Exception:      # no logs to be had is no evidence: the message stays the general one
+        return None
+    needle = f"Worker {address} "
+    for entries in logs.values():
+        for _level, line in entries:
+            if needle in line and "memory budget" in line:
+                return line[line.index(needle):]
+    return None
 
 
 def local_cluster(workers, memory_limit, crash_retries):
@@ -57,44 +82,53 @@ def dashboard_link(client):
 
 
 def run_dask(jobs, on_row, client, tries=None, memory_limit=None):
-    """Submit one task per object to client's cluster and hand each row to on_row as it finishes.
-    tries / memory_limit (when known: the embedded cluster's) go into the message of a crash row.
+    """Submit the objects to client's cluster, small ones several to a task (_batch_tasks.pack),
+    and hand each object's row to on_row as its task finishes. tries / memory_limit (when known:
+    the embedded cluster's) go into the message of a crash row.
 
-    When a worker dies, the scheduler counts the death against every object that worker held,
-    queued ones too, so a healthy object can come back as KilledWorker because of its neighbour's
-    crash. Those objects are meshed again at the end one at a time, where only their own crashes
+    When a worker dies, every object of its task is a suspect, and so is every object of the
+    tasks queued on that worker (the scheduler counts the death against them too, so a healthy
+    object can come back as KilledWorker because of a neighbour's crash). Suspects are meshed
+    again at the end, one object per task and one task at a time, where only their own crashes
     can count: an object is a crash row only when it killed its worker alone."""
     from distributed import as_completed
     tag = uuid.uuid4().hex[:8]          # keys unique to this run on a shared scheduler
-    futures = {client.submit(mesh_object, job, key=f"gamer-batch-{tag}-{job['name']}", pure=False): job
-               for job in jobs}
+    futures = {client.submit(mesh_task, task, key=_key(tag, task), pure=False): task for task in pack(jobs)}
     suspects = []
     try:
         for future in as_completed(futures):
-            job = futures.pop(future)
-            row = _row(future, job, tries, memory_limit)
-            if row is None:
-                suspects.append(job)
+            task = futures.pop(future)
+            rows = _rows(future, task)
+            if rows is None:
+                suspects.extend(task)
             else:
-                on_row(row)
+                for row in rows:
+                    on_row(row)
         for job in suspects:
-            future = client.submit(mesh_object, job, key=f"gamer-batch-{tag}-{job['name']}-alone", pure=False)
-            futures[future] = job
-            on_row(_row(future, job, tries, memory_limit, alone=True))
+            future = client.submit(mesh_task, [job], key=_key(tag, [job]) + "-alone", pure=False)
+            futures[future] = [job]
+            rows = _rows(future, [job])
+            on_row(rows[0] if rows else _crash_row(job, future.exception(), tries, memory_limit, client))
             futures.pop(future)
     finally:
         client.cancel(list(futures))
 
 
-def _row(future, job, tries, memory_limit, alone=False):
-    """The object's row once its task ended; None for a KilledWorker not yet run alone."""
+def _key(tag, task):
+    more = f"+{len(task) - 1}" if len(task) > 1 else ""
+    return f"gamer-batch-{tag}-{task[0]['name']}{more}"
+
+
+def _rows(future, task):
+    """The rows of a task's objects once it ended; None when its worker died (KilledWorker)."""
     from distributed.scheduler import KilledWorker
     try:
         return future.result()
-    except KilledWorker as e:
-        return _crash_row(job, e, tries, memory_limit) if alone else None
-    except Exception as e:          # the task could not run (unpicklable, lost): its row says why
-        row = {"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
-               "message": f"task failed: {type(e).__name__}: {e}"}
-        write_result(job["out"], row)
-        return row
+    except KilledWorker:
+        return None
+    except Exception as e:          # the task could not run (unpicklable, lost): its rows say why
+        rows = [{"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
+                 "message": f"task failed: {type(e).__name__}: {e}"} for job in task]
+        for job, row in zip(task, rows):
+            write_result(job["out"], row)
+        return rows

@@ -119,3 +119,22 @@ def test_failed_objects_are_meshed_again_only_when_asked(volume, tmp_path):
     assert (again["meshed"], again["resumed"], again["error"]) == (0, len(truth), 2)
     retried = batch.run(path, tmp_path / "out", recipe=recipe, workers=0, retry_failed=True)
     assert (retried["meshed"], retried["resumed"], retried["error"]) == (2, len(truth) - 2, 2)
+
+
+def test_an_object_over_the_memory_limit_is_an_error_naming_memory_and_the_rest_finish(volume, tmp_path):
+    path, truth = volume
+    recipe = [{"step": "python", "function": "batch_steps:eat_memory_on_tori"}] + RECIPE
+    # No retry: the nanny's first restart of a torus's worker ends the torus.
+    summary = batch.run(path, tmp_path / "out", recipe=recipe, workers=2, memory_limit="1GiB", crash_retries=0)
+    rows = {r["label"]: r for r in batch.read_manifest(summary["manifest"])}
+    tori = {k for k, t in truth.items() if t["kind"] == "torus"}
+    assert len(tori) == 2 and sorted(rows) == sorted(truth)
+    for label, r in rows.items():
+        if label in tori:
+            assert r["status"] == "error" and r["attempts"] == 1, r
+            assert r["message"].startswith("the worker process died once while meshing this object (its nanny "
+                                           "restarted it for going over its memory limit of 1GiB: Worker tcp://"), r
+            assert "exceeded 95% memory budget" in r["message"] and "--memory-limit" in r["message"], r
+        else:
+            assert r["status"] == "ok", r
+    assert summary["error"] == 2 and summary["ok"] == len(truth) - 2

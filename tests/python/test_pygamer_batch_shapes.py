@@ -1,6 +1,7 @@
-"""pygamer.batch on a generated OME-Zarr of shapes with analytic answers (batch_shapes.py): volumes,
-genera, shared interfaces, the voxel size and origin from the metadata, and a 2-worker LocalCluster
-giving the serial run's results object by object."""
+"""pygamer.batch on a small generated OME-Zarr of shapes (batch_shapes.py): shared interfaces as
+label_surfaces gives them on the whole volume, the voxel size and origin from the metadata, and a
+2-worker LocalCluster giving the serial run's results object by object, with small objects sharing
+tasks. (The analytic volumes and genera, on 300 objects, are test_pygamer_batch_known_answers'.)"""
 import numpy as np
 import pytest
 
@@ -12,6 +13,9 @@ import batch_shapes
 # A light conditioning, so the test stays quick; the GAMer recipe is the benchmark's.
 RECIPE = [{"step": "smooth_surface", "iterations": 3}, {"step": "coarsen_dense", "iterations": 1},
           {"step": "normal_smooth"}]
+# Coarse voxels: objects of ~1,000 voxels, two to a task (_batch_tasks), so the cluster run's tasks
+# hold several objects each.
+COARSE = (10.0, 10.0, 12.0)
 # Columns that say when and where an object was meshed, not what came out.
 CIRCUMSTANCES = ("seconds", "worker_pid", "surface", "report", "attempts")
 
@@ -21,8 +25,8 @@ def shapes(tmp_path_factory):
     """Two cells of each kind (8 labels), chunked (16, 32, 32) so objects straddle chunks, meshed
     serially and on a 2-worker LocalCluster."""
     root = tmp_path_factory.mktemp("shapes")
-    labels, truth = batch_shapes.make_volume((1, 2, 3), seed=3)
-    batch_shapes.write_ome_zarr(root / "cell.zarr", labels)
+    labels, truth = batch_shapes.make_volume((1, 2, 3), seed=3, voxel_size=COARSE)
+    batch_shapes.write_ome_zarr(root / "cell.zarr", labels, voxel_size=COARSE)
     serial = batch.run(root / "cell.zarr", root / "serial", recipe=RECIPE, workers=0)
     messages = []
     cluster = batch.run(root / "cell.zarr", root / "cluster", recipe=RECIPE, workers=2, log=messages.append)
@@ -31,18 +35,6 @@ def shapes(tmp_path_factory):
 
 def _rows(summary):
     return {r["label"]: r for r in batch.read_manifest(summary["manifest"])}
-
-
-def test_every_object_has_its_analytic_volume_and_genus(shapes):
-    truth, labels, serial, _, _ = shapes
-    rows = _rows(serial)
-    assert sorted(rows) == sorted(truth) == list(range(1, 9))
-    assert (serial["ok"], serial["error"], serial["skipped"]) == (8, 0, 0)
-    for label, t in truth.items():
-        r = rows[label]
-        assert r["voxels"] == np.count_nonzero(labels == label)
-        assert r["volume"] == pytest.approx(t["volume"], rel=0.02), (label, t["kind"])
-        assert (r["genus"], r["components"], r["solid"]) == (t["genus"], 1, True), (label, t["kind"])
 
 
 def _corners(V, F):
@@ -55,7 +47,7 @@ def test_touching_pairs_share_their_interface(shapes):
     rows = _rows(serial)
     pairs = [(a, t["partner"]) for a, t in truth.items() if t.get("partner") and a < t["partner"]]
     assert len(pairs) == 2
-    whole, _ = pygamer.label_surfaces(labels, spacing=batch_shapes.VOXEL_SIZE, origin=batch_shapes.ORIGIN)
+    whole, _ = pygamer.label_surfaces(labels, spacing=COARSE, origin=batch_shapes.ORIGIN)
     for a, b in pairs:
         assert (rows[a]["neighbours"], rows[b]["neighbours"]) == (str(b), str(a))
         ma, mb = pygamer.read(rows[a]["surface"]), pygamer.read(rows[b]["surface"])
@@ -66,19 +58,15 @@ def test_touching_pairs_share_their_interface(shapes):
         w = whole[a]
         assert np.array_equal(_corners(ma.vertices, fa), _corners(mb.vertices, fb))
         assert np.array_equal(_corners(ma.vertices, fa), _corners(w.vertices, w.faces[w.markers == b]))
-        V = ma.vertices
-        area = 0.5 * np.linalg.norm(np.cross(V[fa[:, 1]] - V[fa[:, 0]], V[fa[:, 2]] - V[fa[:, 0]]), axis=1).sum()
-        # The voxelised ellipse is a staircase disc: its area is the analytic one within a few percent.
-        assert area == pytest.approx(truth[a]["interface_area"], rel=0.05)
 
 
 def test_voxel_size_and_origin_come_from_the_ome_zarr_metadata(shapes):
     truth, labels, serial, _, _ = shapes
-    assert serial["source"]["voxel_size_xyz"] == list(batch_shapes.VOXEL_SIZE)
+    assert serial["source"]["voxel_size_xyz"] == list(COARSE)
     assert serial["source"]["origin_xyz"] == list(batch_shapes.ORIGIN)
     assert serial["source"]["unit"] == "nanometer"
     rows = _rows(serial)
-    size, origin = np.array(batch_shapes.VOXEL_SIZE), np.array(batch_shapes.ORIGIN)
+    size, origin = np.array(COARSE), np.array(batch_shapes.ORIGIN)
     for label in truth:
         z, y, x = np.nonzero(labels == label)
         lo = origin + np.array([x.min(), y.min(), z.min()]) * size
