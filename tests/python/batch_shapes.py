@@ -1,16 +1,15 @@
 """A label volume of shapes with analytic answers, for the pygamer.batch tests and benchmark.
 
 Cells of a regular grid hold one shape each, in turn: an ellipsoid (genus 0, volume 4/3 pi a b c), a
-torus around z (genus 1, volume 2 pi^2 R r^2) and an ellipsoid cut in two by a plane x = p near its
+torus around an axis tilted from z (genus 1, volume 2 pi^2 R r^2) and an ellipsoid cut in two by a plane x = p near its
 centre into two labels that touch (each genus 0; the part x < p has volume pi b c (s + a - (s^3 +
 a^3) / 3a^2) with s = p - centre, the other the rest; their interface is the ellipse of area
 pi b c (1 - s^2/a^2)). The plane lies midway between voxel centres, where the voxels' faces put
 the interface. Sizes and centres are drawn from a seeded generator; a voxel belongs to a shape
 when its centre does (origin + index x voxel size). Arrays are [z, y, x], as OME-Zarr stores them.
 
-The surfaces of tori this thin (tube radius 7 voxels) scatter by about 1.5 % around their analytic
-volume at the default voxel size (5, 5, 6) nm (30 random tori: -1.6 % .. +0.9 %), and by 2-4 % at
-twice that: tests of the volumes use the default.
+The labelled voxels' volume scatters around the analytic one by about 0.4 % at the default voxel
+size (5, 5, 6) nm and 1.5 % at (8, 8, 9.6) nm, for every kind (225 cells, three seeds).
 """
 import json
 
@@ -44,7 +43,14 @@ def make_volume(cells_zyx, seed=0, voxel_size=VOXEL_SIZE):
         kind = ("ellipsoid", "torus", "pair")[k % 3]
         if kind == "torus":
             R, r = rng.uniform(54, 58), rng.uniform(37, 39)
-            inside = (np.hypot(dx, dy) - R) ** 2 + dz ** 2 <= r * r
+            # Its axis tilted 25-45 degrees from z: about an axis of the grid, every azimuth would
+            # see the tube's cross-section sampled by the same voxel layers, and the voxels' volume
+            # would scatter by 2 % around the analytic one (0.4 % tilted, at 5 nm).
+            theta, phi = np.radians(rng.uniform(25, 45)), rng.uniform(0, 2 * np.pi)
+            n = (np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi), np.cos(theta))
+            along = dx * n[0] + dy * n[1] + dz * n[2]
+            across = np.sqrt(np.maximum(dx * dx + dy * dy + dz * dz - along * along, 0))
+            inside = (across - R) ** 2 + along ** 2 <= r * r
             label += 1
             box[inside] = label
             truth[label] = {"kind": kind, "volume": 2 * np.pi ** 2 * R * r * r, "genus": 1}
