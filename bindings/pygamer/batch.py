@@ -89,7 +89,9 @@ def _job(label, obj, source, objects_dir, steps, tet, max_crop_voxels):
     if crop > max_crop_voxels:
         row = {"label": label, "name": job["name"], "status": "skipped", **box,
                "message": f"too large: its crop of {crop:,} voxels is above max_crop_voxels {max_crop_voxels:,} "
-                          "(the per-object memory bound); mesh it at a coarser scale or raise the bound"}
+                          "(the per-object memory bound); mesh it from a coarser level of the volume (dataset=) "
+                          "or raise the bound (max_crop_voxels=, with more memory_limit=): docs/batch.md says why "
+                          "such objects are not split"}
         return None, row
     return {**job, "lo": lo, "hi": hi, "box": box}, None
 

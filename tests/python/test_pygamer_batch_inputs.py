@@ -98,7 +98,9 @@ def test_labels_subset_and_objects_too_large_to_mesh(small, tmp_path):
     z, y, x = np.nonzero(labels == 1)
     crop = (z.max() - z.min() + 3) * (y.max() - y.min() + 3) * (x.max() - x.min() + 3)
     assert rows[0]["message"] == (f"too large: its crop of {crop:,} voxels is above max_crop_voxels 1,000 "
-                                  "(the per-object memory bound); mesh it at a coarser scale or raise the bound")
+                                  "(the per-object memory bound); mesh it from a coarser level of the volume "
+                                  "(dataset=) or raise the bound (max_crop_voxels=, with more memory_limit=): "
+                                  "docs/batch.md says why such objects are not split")
 
 
 def test_tetrahedralized_objects_keep_their_labels_as_markers(small, tmp_path):
