@@ -61,22 +61,25 @@ def test_killing_a_worker_mid_run_loses_no_object(volume, tmp_path):
     assert summary["ok"] == len(truth)
 
 
+def _tori_rows(summary, truth):
+    """The rows of the two tori, once every other object is found ok."""
+    rows = {r["label"]: r for r in batch.read_manifest(summary["manifest"])}
+    tori = sorted(k for k, t in truth.items() if t["kind"] == "torus")
+    assert len(tori) == 2 and sorted(rows) == sorted(truth)
+    assert [r["status"] for k, r in rows.items() if k not in tori] == ["ok"] * (len(truth) - 2)
+    assert summary["error"] == 2 and summary["ok"] == len(truth) - 2
+    return [rows[k] for k in tori]
+
+
 def test_a_segfault_in_some_objects_is_their_error_row_and_the_rest_finish(volume, tmp_path):
     path, truth = volume
     recipe = [{"step": "python", "function": "batch_steps:segfault_on_tori"}] + RECIPE
     summary = batch.run(path, tmp_path / "out", recipe=recipe, workers=2, crash_retries=1)
-    rows = {r["label"]: r for r in batch.read_manifest(summary["manifest"])}
-    tori = {k for k, t in truth.items() if t["kind"] == "torus"}
-    assert len(tori) == 2 and sorted(rows) == sorted(truth)
-    for label, r in rows.items():
-        if label in tori:
-            assert r["status"] == "error" and r["attempts"] == 2, r
-            assert r["message"].startswith("the worker process died 2 times while meshing this object "
-                                           "(a crash in compiled code, such as a segmentation fault"), r
-            assert "KilledWorker" in r["message"]
-        else:
-            assert r["status"] == "ok", r
-    assert summary["error"] == 2 and summary["ok"] == len(truth) - 2
+    for r in _tori_rows(summary, truth):
+        assert r["status"] == "error" and r["attempts"] == 2, r
+        assert r["message"].startswith("the worker process died 2 times while meshing this object "
+                                       "(a crash in compiled code, such as a segmentation fault"), r
+        assert "KilledWorker" in r["message"]
 
 
 def _cli(*args):
@@ -126,15 +129,8 @@ def test_an_object_over_the_memory_limit_is_an_error_naming_memory_and_the_rest_
     recipe = [{"step": "python", "function": "batch_steps:eat_memory_on_tori"}] + RECIPE
     # No retry: the nanny's first restart of a torus's worker ends the torus.
     summary = batch.run(path, tmp_path / "out", recipe=recipe, workers=2, memory_limit="1GiB", crash_retries=0)
-    rows = {r["label"]: r for r in batch.read_manifest(summary["manifest"])}
-    tori = {k for k, t in truth.items() if t["kind"] == "torus"}
-    assert len(tori) == 2 and sorted(rows) == sorted(truth)
-    for label, r in rows.items():
-        if label in tori:
-            assert r["status"] == "error" and r["attempts"] == 1, r
-            assert r["message"].startswith("the worker process died once while meshing this object (its nanny "
-                                           "restarted it for going over its memory limit of 1GiB: Worker tcp://"), r
-            assert "exceeded 95% memory budget" in r["message"] and "--memory-limit" in r["message"], r
-        else:
-            assert r["status"] == "ok", r
-    assert summary["error"] == 2 and summary["ok"] == len(truth) - 2
+    for r in _tori_rows(summary, truth):
+        assert r["status"] == "error" and r["attempts"] == 1, r
+        assert r["message"].startswith("the worker process died once while meshing this object (its nanny "
+                                       "restarted it for going over its memory limit of 1GiB: Worker tcp://"), r
+        assert "exceeded 95% memory budget" in r["message"] and "--memory-limit" in r["message"], r

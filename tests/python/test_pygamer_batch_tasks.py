@@ -5,7 +5,7 @@ results object by object is test_pygamer_batch_shapes'; crashes in shared tasks 
 test_pygamer_batch_faults'.)"""
 import pytest
 
-from pygamer._batch_tasks import TASK_FACES, estimated_faces, pack
+from pygamer._batch_tasks import estimated_faces, pack
 
 
 def _job(name, voxels=None):
