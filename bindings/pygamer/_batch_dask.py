@@ -24,10 +24,10 @@ def run_serial(jobs, on_row):
         on_row(mesh_object(job))
 
 
-def _crash_row(job, error, tries, memory_limit, client):
+def _crash_row(job, error, tries, memory_limit, nanny_logs):
     limit = f" of {memory_limit}" if memory_limit else ""
     times = "once" if tries == 1 else f"{tries} times" if tries else "on every try the scheduler allows"
-    restart = _memory_restart(client, getattr(getattr(error, "last_worker", None), "address", None))
+    restart = _memory_restart(nanny_logs, getattr(getattr(error, "last_worker", None), "address", None))
     if restart:
         why = (f"its nanny restarted it for going over its memory limit{limit}: {restart}; give the workers "
                "more memory (--memory-limit) or refuse objects this large (--max-crop-voxels)")
@@ -40,22 +40,34 @@ def _crash_row(job, error, tries, memory_limit, client):
     return row
 
 
-def _memory_restart(client, address):
+def _memory_restart(nanny_logs, address):
     """The nanny's words when it restarted the worker at `address` for its memory ("Worker tcp://...
-    (pid=...) exceeded 95% memory budget. Restarting..."), or None. The nannies keep their log
-    lines (get_worker_logs); a cluster without nannies has none, which tells nothing either way."""
-    if address is None:
-        return None
-    try:
-        logs = client.get_worker_logs(nanny=True)
-    except Exception:      # no logs to be had is no evidence: the message stays the general one
+    (pid=...) exceeded 95% memory budget. Restarting..."), or None. nanny_logs() gives the nannies'
+    log lines; a cluster without nannies has none, which tells nothing either way."""
+    if address is None or nanny_logs is None:
         return None
     needle = f"Worker {address} "
-    for entries in logs.values():
-        for _level, line in entries:
-            if needle in line and "memory budget" in line:
-                return line[line.index(needle):]
+    for line in nanny_logs():
+        if needle in line and "memory budget" in line:
+            return line[line.index(needle):]
     return None
+
+
+def local_nanny_logs(cluster):
+    """nanny_logs of the embedded cluster: its nannies' log lines, read in this process (the
+    scheduler reaches only the nannies of live workers, and just after a death there may be none)."""
+    return lambda: [line for nanny in list(cluster.workers.values()) for _level, line in nanny.get_logs()]
+
+
+def scheduler_nanny_logs(client):
+    """nanny_logs of a cluster given by address: the lines the scheduler can fetch from the nannies."""
+    def lines():
+        try:
+            logs = client.get_worker_logs(nanny=True)
+        except Exception:      # no logs to be had is no evidence: the message stays the general one
+            return []
+        return [line for entries in logs.values() for _level, line in entries]
+    return lines
 
 
 def local_cluster(workers, memory_limit, crash_retries):
@@ -81,10 +93,12 @@ def dashboard_link(client):
     return client.dashboard_link if "dashboard" in services and client.run_on_scheduler(_has_bokeh) else None
 
 
-def run_dask(jobs, on_row, client, tries=None, memory_limit=None):
+def run_dask(jobs, on_row, client, tries=None, memory_limit=None, nanny_logs=None):
     """Submit the objects to client's cluster, small ones several to a task (_batch_tasks.pack),
     and hand each object's row to on_row as its task finishes. tries / memory_limit (when known:
-    the embedded cluster's) go into the message of a crash row.
+    the embedded cluster's) go into the message of a crash row, and so does the nanny's word that it
+    restarted the worker for its memory, when nanny_logs (local_nanny_logs, scheduler_nanny_logs)
+    finds it.
 
     When a worker dies, every object of its task is a suspect, and so is every object of the
     tasks queued on that worker (the scheduler counts the death against them too, so a healthy
@@ -108,7 +122,7 @@ def run_dask(jobs, on_row, client, tries=None, memory_limit=None):
             future = client.submit(mesh_task, [job], key=_key(tag, [job]) + "-alone", pure=False)
             futures[future] = [job]
             rows = _rows(future, [job])
-            on_row(rows[0] if rows else _crash_row(job, future.exception(), tries, memory_limit, client))
+            on_row(rows[0] if rows else _crash_row(job, future.exception(), tries, memory_limit, nanny_logs))
             futures.pop(future)
     finally:
         client.cancel(list(futures))

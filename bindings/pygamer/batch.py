@@ -212,13 +212,14 @@ def _on_cluster(jobs, on_row, scheduler, workers, memory_limit, crash_retries, l
     from distributed import Client
     if scheduler:
         with Client(scheduler) as client:
-            _batch_dask.run_dask(jobs, on_row, client)
+            _batch_dask.run_dask(jobs, on_row, client, nanny_logs=_batch_dask.scheduler_nanny_logs(client))
         return
     with _batch_dask.local_cluster(workers, memory_limit, crash_retries) as cluster, Client(cluster) as client:
         link = _batch_dask.dashboard_link(client)
         if link:
             log(f"Dask dashboard: {link}")
-        _batch_dask.run_dask(jobs, on_row, client, tries=crash_retries + 1, memory_limit=memory_limit)
+        _batch_dask.run_dask(jobs, on_row, client, tries=crash_retries + 1, memory_limit=memory_limit,
+                             nanny_logs=_batch_dask.local_nanny_logs(cluster))
 
 
 def _parser():
