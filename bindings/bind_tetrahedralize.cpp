@@ -3,12 +3,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <optional>
 
 #include "array_convert.h"
 #include "bind.h"
 #include "gamer/error.h"
 #include "gamer/export/tet_export.h"
+#include "gamer/mesh/surface_mesh.h"
 #include "gamer/tetrahedralization/region_point.h"
 #include "gamer/tetrahedralization/tet_bounds.h"
 #include "gamer/tetrahedralization/tet_quality.h"
@@ -28,7 +30,15 @@ std::vector<Domain> to_domains(const py::list& list) {
   std::vector<Domain> ds;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string what = "domains[" + std::to_string(i) + "]";
-    if (!py::isinstance<py::dict>(list[i])) throw py::type_error(what + " must be a dict with keys V, F, ...");
+    if (py::isinstance<SurfaceMesh>(list[i])) {
+      // A SurfaceMesh carries its own domain settings: no copy into numpy arrays and back.
+      const SurfaceMesh& mesh = list[i].cast<const SurfaceMesh&>();
+      const DomainSettings& g = mesh.global();
+      ds.push_back(Domain{to_arrays(mesh), g.marker, g.is_hole, g.max_volume, g.region_point});
+      continue;
+    }
+    if (!py::isinstance<py::dict>(list[i]))
+      throw py::type_error(what + " must be a SurfaceMesh or a dict with keys V, F, ...");
     py::dict d = list[i].cast<py::dict>();
     for (auto item : d) {
       const std::string key = py::str(item.first);
@@ -105,6 +115,23 @@ py::list vec3_list(const std::vector<Vec3>& v) {
 }  // namespace
 
 void bind_tetrahedralize(py::module_& m) {
+  py::class_<SizeField>(m, "SizeField",
+                        "Size field of tetrahedralize (TetOptions.size_field): tetrahedron edge lengths that grow with "
+                        "the distance from the marked faces; the defaults are those of gamer/tetrahedralization/tetrahedralize.h.")
+      .def(py::init<>())
+      .def_readwrite("surface_size", &SizeField::surface_size,
+                     "Edge length at the marked faces, > 0 (None: each vertex's mean boundary edge length).")
+      .def_readwrite("gradation", &SizeField::gradation,
+                     "Size ratio of neighbouring tetrahedra (1.3), >= 1: the edge length grows by (gradation - 1) "
+                     "times the distance from the marked faces; 1 = the surface size everywhere.")
+      .def_readwrite("max_size", &SizeField::max_size,
+                     "Largest edge length the field grows to, > 0 and >= surface_size (None = no cap).");
+
+  py::dict bounds;
+  for (const TetOptionBounds& b : kTetOptionBounds)
+    bounds[b.name] = py::make_tuple(b.lo, std::isinf(b.hi) ? py::object(py::none()) : py::object(py::float_(b.hi)));
+  m.attr("TET_OPTION_BOUNDS") = bounds;
+
   py::class_<TetOptions>(m, "TetOptions", "Options of tetrahedralize; the defaults (in parentheses) are those of gamer/tetrahedralization/tetrahedralize.h.")
       .def(py::init<>())
       .def_readwrite("quality", &TetOptions::quality,
@@ -142,7 +169,13 @@ void bind_tetrahedralize(py::module_& m) {
       .def_readwrite("extra_switches", &TetOptions::extra_switches,
                      "Appended verbatim to the generated TetGen switches ('').")
       .def_readwrite("unmarked_boundary_vertex_marker", &TetOptions::unmarked_boundary_vertex_marker,
-                     "Vertex marker of a boundary vertex whose faces are all unmarked (0); interior vertices get 0.");
+                     "Vertex marker of a boundary vertex whose faces are all unmarked (0); interior vertices get 0.")
+      .def_readwrite("size_field", &TetOptions::size_field,
+                     "A SizeField: tetrahedra grow with the distance from the marked faces, TetGen m on a background "
+                     "mesh (None = no size field; needs quality).");
+
+  m.def("check_tet_options", &check_tet_options, py::arg("options"),
+        "The option checks tetrahedralize makes first; raises ValueError naming the option and its value.");
 
   m.def(
       "tetrahedralize",
@@ -152,7 +185,7 @@ void bind_tetrahedralize(py::module_& m) {
         for (auto item : kwargs) {
           const std::string key = py::str(item.first);
           if (!py::hasattr(opt_obj, key.c_str()))
-            throw py::type_error("tetrahedralize: unknown option '" + key + "' (see pygamer.TetOptions)");
+            throw py::value_error("tetrahedralize: unknown option '" + key + "' (see pygamer.TetOptions)");
           opt_obj.attr(key.c_str()) = item.second;
         }
         const TetOptions opt = opt_obj.cast<TetOptions>();
@@ -210,7 +243,8 @@ void bind_tetrahedralize(py::module_& m) {
         return out;
       },
       py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
-      "Tetrahedralize closed surfaces (list of dicts {V, F, markers, marker, is_hole, max_volume, region_point}).\n"
+      "Tetrahedralize closed surfaces (list of SurfaceMesh, with their domain settings, or of dicts\n"
+      "{V, F, markers, marker, is_hole, max_volume, region_point}).\n"
       "Options: a TetOptions and/or its fields as keywords. progress(fraction, message) -> bool (False cancels).\n"
       "Returns {vertices, cells, cell_markers, faces, face_markers, vertex_markers, [edge_nodes], stats}; with\n"
       "quality, stats['bounds'] says whether the asked bounds were met (met, message, ...).");

@@ -105,12 +105,15 @@ def options(cls, given, where, nested=None):
         try:
             setattr(o, name, value)
         except TypeError:
-            raise ValueError(f"{where}: option {name!r} must be {_kind(getattr(o, name))}, "
-                             f"got {value!r}") from None
+            kind = (f"a dict of {', '.join(fields(nested[name]))}, or None" if nested and name in nested
+                    else _kind(getattr(o, name)))
+            raise ValueError(f"{where}: option {name!r} must be {kind}, got {value!r}") from None
     return o
 
 
 def _kind(default):
+    if default is None:
+        return "a number, or None"
     if isinstance(default, bool):
         return "True or False"
     if isinstance(default, int):

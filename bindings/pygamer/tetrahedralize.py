@@ -14,7 +14,7 @@ import os
 
 import numpy as np
 
-from . import _core
+from . import _core, _validate
 from ._core import SurfaceMesh, TetMesh
 
 # Format key -> (writer, the file name it is given from the stem, whether the format stores vertex markers).
@@ -50,6 +50,16 @@ def tet_mesh_from_result(result):
                                faces[keep], markers[keep], result["vertex_markers"])
 
 
+def _options(options):
+    return _validate.options(_core.TetOptions, options, "tetrahedralize", nested={"size_field": _core.SizeField})
+
+
+def check_options(**options):
+    """The checks tetrahedralize makes of its options, alone (for a batch run that must stop before
+    its first object): ValueError naming the unknown option or the bad value."""
+    _core.check_tet_options(_options(options))
+
+
 def tetrahedralize(surfaces, progress=None, **options):
     """Tetrahedralize closed surfaces; returns (TetMesh, stats).
 
@@ -65,22 +75,31 @@ def tetrahedralize(surfaces, progress=None, **options):
               min_dihedral_angle=10, optimization_level=2, optimization_max_dihedral=165,
               keep_input_surface=True,
               max_volume=None, second_order=False, time_limit=0 (none), quality=True,
-              unmarked_boundary_vertex_marker=0, ...
+              unmarked_boundary_vertex_marker=0, size_field=None, ...
+              size_field: a dict with the fields of pygamer._core.SizeField (surface_size=None,
+              the local boundary edge lengths; gradation; max_size=None, no cap): tetrahedra
+              grow with the distance from the marked faces (docs/tetrahedralization.md,
+              "Size field").
 
     stats is the core's stats dict (counts, switches, region points, timings; with quality,
     stats["bounds"] says whether every tet meets the asked bounds: "met", and otherwise a
     "message" naming how many tets miss which bound, the worst one's place and the cause) plus
     "unmarked_faces" (boundary/interface faces with marker 0, which the TetMesh does not keep)
     and, with second_order, "edge_nodes" ((c, 6) int32, mid-edge vertices per cell).
-    Raises MeshError (invalid input, naming the domain and faces; TetGen errors and crashes),
-    Cancelled, TypeError for unknown options or non-SurfaceMesh domains.
+    Raises ValueError for an unknown option or a bad option value (naming it; checked before any
+    work), MeshError (invalid input, naming the domain and faces; TetGen errors and crashes),
+    Cancelled, TypeError for domains that are not SurfaceMeshes.
     """
+    opts = _options(options)
     if isinstance(surfaces, SurfaceMesh):
         surfaces = [surfaces]
-    domains = [domain_dict(s) for s in surfaces]
-    if not domains:
+    surfaces = list(surfaces)
+    for s in surfaces:
+        if not isinstance(s, SurfaceMesh):
+            raise TypeError(f"tetrahedralize: expected a pygamer.SurfaceMesh, got {type(s).__name__}")
+    if not surfaces:
         raise ValueError("tetrahedralize: no surfaces given")
-    result = _core.tetrahedralize(domains, progress=progress, **options)
+    result = _core.tetrahedralize(surfaces, opts, progress=progress)
     stats = dict(result["stats"])
     stats["unmarked_faces"] = int(np.count_nonzero(np.asarray(result["face_markers"]) == 0))
     if "edge_nodes" in result:

@@ -56,7 +56,11 @@ MESH_DEFAULTS = {
     "box_edge_factor": 2.0,       # box edge length / mean edge length of the surface
     "max_radius_edge_ratio": 1.3,  # TetGen quality bound
     "min_dihedral_angle": 10.0,   # TetGen quality bound, degrees
+    "size_gradation": None,       # size field: tets grow away from the surfaces at this gradation (None = off)
+    "max_size": None,             # size field: largest tet edge length, nm (None = no cap)
 }
+# The command line's types of the options whose default is None.
+_NONE_DEFAULT_TYPES = {"tubule_component": int, "size_gradation": float, "max_size": float}
 #: Solver parameters (nm, us), the GAMer tutorial's values (cru_diffusion notebook).
 SOLVE_DEFAULTS = {
     "D": 30.0,                    # diffusion coefficient, nm^2/us
@@ -202,6 +206,27 @@ def signed_volume(V, F):
     return float(np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6)
 
 
+def size_field(o):
+    """pygamer.tetrahedralize's size_field for the options o: None without size_gradation, else the
+    local boundary edge lengths at the surfaces, growing at size_gradation up to max_size."""
+    if o["size_gradation"] is None:
+        return None
+    return {"surface_size": None, "gradation": o["size_gradation"], "max_size": o["max_size"]}
+
+
+def cytosol_box(mesh, margin, box_edge_factor):
+    """The enclosing box of the cytosol (region CYTOSOL_REGION, faces BOX_MARKER, edges box_edge_factor times
+    the surface's mean edge) around the marked organelle surface, which becomes a hole; returns (box, the
+    box's stats)."""
+    V, F = mesh.vertices, mesh.faces
+    mean_edge = float(np.linalg.norm(V[F[:, 1]] - V[F[:, 0]], axis=1).mean())
+    box, bstats = pygamer.enclosing_box([mesh], margin=margin, relative=True, marker=BOX_MARKER,
+                                        edge_length=box_edge_factor * mean_edge, return_stats=True)
+    box.domain_marker = CYTOSOL_REGION
+    mesh.is_hole = True
+    return box, bstats
+
+
 def mesh_part(surface_path, out, log=print, **options):
     """Steps 1-7: read, repair, condition, box, markers, tetrahedralize, export. options: the keys of
     MESH_DEFAULTS. Returns a summary dict (the XDMF path under "xdmf")."""
@@ -236,17 +261,13 @@ def mesh_part(surface_path, out, log=print, **options):
         f"{summary['conditioning']['min_angle_after']:.1f} deg; t-tubule = component {k} "
         f"({int(np.count_nonzero(mesh.markers == TUBULE_MARKER))} faces, marker {TUBULE_MARKER})")
 
-    mean_edge = float(np.linalg.norm(V[F[:, 1]] - V[F[:, 0]], axis=1).mean())
-    box, bstats = pygamer.enclosing_box([mesh], margin=o["margin"], relative=True, marker=BOX_MARKER,
-                                        edge_length=o["box_edge_factor"] * mean_edge, return_stats=True)
-    box.domain_marker = CYTOSOL_REGION
-    mesh.is_hole = True
+    box, bstats = cytosol_box(mesh, o["margin"], o["box_edge_factor"])
     lo, hi = np.asarray(bstats["lo"]), np.asarray(bstats["hi"])
     summary["box"] = {"lo": lo.tolist(), "hi": hi.tolist(), "faces": box.n_faces, "volume": float(np.prod(hi - lo))}
     log(f"enclosing box: {' x '.join(f'{x:.0f}' for x in hi - lo)} nm, {box.n_faces} faces (marker {BOX_MARKER})")
 
     tets, tstats = pygamer.tetrahedralize([box, mesh], max_radius_edge_ratio=o["max_radius_edge_ratio"],
-                                          min_dihedral_angle=o["min_dihedral_angle"])
+                                          min_dihedral_angle=o["min_dihedral_angle"], size_field=size_field(o))
     log(f"tetrahedralized the cytosol: {tets.n_vertices} vertices, {tets.n_cells} tetrahedra "
         f"(TetGen {tstats['tetgen_seconds']:.1f} s)")
     files = pygamer.write_tet(tets, out / f"{stem}_cytosol", formats=FORMATS,
@@ -373,7 +394,7 @@ def main():
     p.add_argument("surface", help="closed organelle surface(s) in nm (.obj .off .ply .stl ...)")
     p.add_argument("--output", default="cell-output", help="output folder")
     for key, value in {**MESH_DEFAULTS, **SOLVE_DEFAULTS}.items():
-        p.add_argument(f"--{key.replace('_', '-')}", type=int if value is None else type(value), default=value,
+        p.add_argument(f"--{key.replace('_', '-')}", type=_NONE_DEFAULT_TYPES.get(key, type(value)), default=value,
                        dest=key, help=f"default {value} (MESH_DEFAULTS / SOLVE_DEFAULTS say what it is)")
     a = p.parse_args()
     run(a.surface, a.output, solve={key: getattr(a, key) for key in SOLVE_DEFAULTS},

@@ -40,7 +40,8 @@ def read_mesh(path, mesh_name="mesh", facet_tags_name="facet_tags"):
 
 def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05, steps=10,
           out_dir=None, snapshot_every=None, on_snapshot=None):
-    """Run the problem; returns a dict with times, total amounts, balance residuals, membrane area.
+    """Run the problem; returns a dict with times, total amounts, balance residuals, membrane area and the
+    mean concentration on the membrane at the last step (membrane_mean).
 
     Snapshot steps: every snapshot_every-th step (default steps // 4) and the last one.
     out_dir: when given, the solution at t = 0 and at every snapshot step is written to
@@ -102,7 +103,11 @@ def solve(domain, facet_tags, membrane_marker, D=1.0, tau=1.0, J_in=1.0, dt=0.05
                 on_snapshot(n * dt, u_new)
     if writer is not None:
         writer.close()
-    result = {"membrane_area": area, "times": times, "amounts": amounts,
+    # The mean concentration on the membrane at the end: the answer that depends on the mesh (the total amount
+    # does not: the balance above fixes it by the membrane area).
+    membrane_mean = domain.comm.allreduce(fem.assemble_scalar(fem.form(u_new * ds(membrane_marker))),
+                                          op=MPI.SUM) / area
+    result = {"membrane_area": area, "membrane_mean": membrane_mean, "times": times, "amounts": amounts,
               "balance_residuals": residuals, "max_balance_residual": max(residuals),
               "D": D, "tau": tau, "J_in": J_in, "dt": dt, "steps": steps,
               "membrane_marker": int(membrane_marker)}

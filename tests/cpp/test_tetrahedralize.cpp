@@ -403,18 +403,6 @@ TEST(TetrahedralizeErrors, DegenerateAndBadIndices) {
   s.markers.pop_back();
   EXPECT_NE(error_of({make_domain(s, 1)}).find("11 face markers for 12 faces"), std::string::npos);
   EXPECT_NE(error_of({}).find("no domains"), std::string::npos);
-  TetOptions opt;
-  opt.min_dihedral_angle = 80;
-  EXPECT_NE(error_of({make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)}, opt).find("min_dihedral_angle"),
-            std::string::npos);
-  opt = TetOptions();
-  opt.optimization_level = 11;
-  EXPECT_NE(error_of({make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)}, opt).find("optimization_level"),
-            std::string::npos);
-  opt = TetOptions();
-  opt.max_volume = 0.0;
-  EXPECT_NE(error_of({make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)}, opt).find("max_volume must be > 0"),
-            std::string::npos);
   std::vector<Domain> ds{make_domain(box_surface({0, 0, 0}, {1, 1, 1}), 1)};
   ds[0].max_volume = -1.0;
   EXPECT_NE(error_of(ds).find("domain 0: max_volume must be > 0"), std::string::npos);
@@ -517,4 +505,83 @@ TEST_F(TetCrash, RealMemoryLimit) {
   opt.memory_limit = std::size_t(64) << 20;
   const std::string msg = error_of(ds, opt);
   EXPECT_TRUE(msg.find("out of memory") != std::string::npos || msg.find("crashed") != std::string::npos) << msg;
+}
+
+// Options are checked before anything is built, against the one table of bounds, with the value in the message.
+namespace {
+std::string option_error(void (*set)(TetOptions&)) {
+  TetOptions opt;
+  set(opt);
+  SurfaceArrays open = box_surface({0, 0, 0}, {1, 1, 1});
+  open.faces.pop_back();  // a surface the checks after the options would refuse
+  open.markers.pop_back();
+  try {
+    tetrahedralize({make_domain(open, 1)}, opt);
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(TetrahedralizeOptions, BadValuesAreInvalidArgumentsNamingOptionAndValue) {
+  EXPECT_EQ(option_error([](TetOptions& o) { o.min_dihedral_angle = 80; }),
+            "tetrahedralize: min_dihedral_angle must be in [0, 70.5] degrees, got 80");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.optimization_level = 11; }),
+            "tetrahedralize: optimization_level must be in [0, 10], got 11");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.optimization_max_dihedral = 80; }),
+            "tetrahedralize: optimization_max_dihedral must be in [90, 180] degrees, got 80");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.max_radius_edge_ratio = -1; }),
+            "tetrahedralize: max_radius_edge_ratio must be a number >= 0, got -1");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.max_volume = 0.0; }), "tetrahedralize: max_volume must be > 0, got 0");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.epsilon = -1e-8; }), "tetrahedralize: epsilon must be > 0, got -1e-08");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.size_field = SizeField{std::nullopt, 0.9, std::nullopt}; }),
+            "tetrahedralize: size_field.gradation must be a number >= 1, got 0.9");
+  EXPECT_EQ(option_error([](TetOptions& o) { o.size_field = SizeField{2.0, 1.2, 1.0}; }),
+            "tetrahedralize: size_field.max_size (1) must be >= size_field.surface_size (2)");
+  EXPECT_EQ(option_error([](TetOptions& o) {
+              o.size_field = SizeField{};
+              o.quality = false;
+            }),
+            "tetrahedralize: size_field needs quality=True (TetGen refines to the sizes only with q)");
+  // The limits of the table are allowed.
+  TetOptions edge;
+  edge.min_dihedral_angle = 70.5;
+  edge.optimization_max_dihedral = 180;
+  EXPECT_NO_THROW(check_tet_options(edge));
+}
+
+// The size field: cells near the marked sphere have about its edge length, cells far away are larger, by no
+// more than the gradation allows; the in-process run (isolate off) gives the same mesh as the child.
+TEST(TetrahedralizeSizeField, CellsGrowAwayFromTheMarkedSurface) {
+  SurfaceArrays ball = sphere_surface({0, 0, 0}, 1.0, 2, 5);
+  SurfaceArrays box = box_surface({-5, -5, -5}, {5, 5, 5}, kUnmarked);
+  double h0 = 0;
+  for (const auto& f : ball.faces) h0 += (ball.vertices[f[0]] - ball.vertices[f[1]]).norm();
+  h0 /= double(ball.faces.size());
+  std::vector<Domain> ds{make_domain(box, 1), make_domain(ball, 2)};
+  ds[1].is_hole = true;
+  TetOptions opt;
+  opt.size_field = SizeField{std::nullopt, 1.3, std::nullopt};
+  const TetResult r = tetrahedralize(ds, opt);
+  expect_valid(r.mesh);
+  EXPECT_NE(r.stats.switches.find('m'), std::string::npos);
+  double near_sum = 0, far_sum = 0;
+  int near_n = 0, far_n = 0;
+  for (const auto& c : r.mesh.cells) {
+    Vec3 centroid = Vec3::Zero();
+    for (Index v : c) centroid += r.mesh.vertices[v] / 4.0;
+    const double d = centroid.norm() - 1.0;
+    const double edge = (r.mesh.vertices[c[0]] - r.mesh.vertices[c[1]]).norm();
+    if (d < 2 * h0) near_sum += edge, ++near_n;
+    if (d > 2.5 && d < 3.5) far_sum += edge, ++far_n;
+  }
+  ASSERT_GT(near_n, 100);
+  ASSERT_GT(far_n, 20);
+  EXPECT_LT(near_sum / near_n, 1.6 * h0);
+  EXPECT_GT(far_sum / far_n, 2.5 * h0);
+  EXPECT_LT(far_sum / far_n, 1.6 * (h0 + 0.3 * 3.5));  // size(3.5) = h0 + (1.3 - 1) 3.5 on the straight path
+  opt.isolate = false;
+  const TetResult same = tetrahedralize(ds, opt);
+  EXPECT_EQ(same.mesh.cells, r.mesh.cells);
 }

@@ -129,6 +129,9 @@ PYGAMER = {
         [pygamer.SurfaceMesh.from_arrays(0 * V, F)])),
     "arrays-index-out-of-range": lambda d: printed(lambda: pygamer.SurfaceMesh.from_arrays(V, F + 1)),
     "unknown-option": lambda d: printed(lambda: pygamer.smooth_surface(tet(), iteration=3)),
+    "tet-option-out-of-range": lambda d: printed(lambda: pygamer.tetrahedralize(tet(), min_dihedral_angle=80)),
+    "tet-size-field-without-quality": lambda d: printed(lambda: pygamer.tetrahedralize(
+        tet(), quality=False, size_field={"gradation": 1.3})),
     "tet-not-closed": lambda d: printed(lambda: pygamer.tetrahedralize(pygamer.SurfaceMesh.from_arrays(V, F[:3]))),
     "tet-not-manifold": lambda d: printed(lambda: pygamer.tetrahedralize(two_tets_on_one_edge())),
     "tet-not-oriented": lambda d: printed(lambda: pygamer.tetrahedralize(one_face_flipped())),

@@ -78,5 +78,5 @@ def test_no_bounds_without_quality():
 def test_optimization_max_dihedral_reaches_tetgen_and_is_checked():
     mesh = _core.tetrahedralize(cell_in_box(), optimization_max_dihedral=140.0)
     assert "o/140" in mesh["stats"]["switches"]
-    with pytest.raises(pygamer.MeshError, match=r"optimization_max_dihedral must be in \(90, 180\) degrees"):
-        _core.tetrahedralize(cell_in_box(), optimization_max_dihedral=180.0)
+    with pytest.raises(ValueError, match=r"optimization_max_dihedral must be in \[90, 180\] degrees, got 185"):
+        _core.tetrahedralize(cell_in_box(), optimization_max_dihedral=185.0)

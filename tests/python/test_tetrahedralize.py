@@ -108,7 +108,7 @@ def test_options_keywords_and_object():
     opt.second_order = True
     mesh = _core.tetrahedralize([b], opt)
     assert mesh["edge_nodes"].shape == (len(mesh["cells"]), 6)
-    with pytest.raises(TypeError, match="unknown option 'max_volumen'"):
+    with pytest.raises(ValueError, match="unknown option 'max_volumen'"):
         _core.tetrahedralize([b], max_volumen=1)
 
 

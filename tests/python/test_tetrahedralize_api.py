@@ -133,10 +133,40 @@ def test_errors_name_faces_and_arguments(inputs):
         pygamer.tetrahedralize([b])
     with pytest.raises(ValueError, match="no surfaces"):
         pygamer.tetrahedralize([])
-    with pytest.raises(TypeError, match="unknown option 'radius'"):
+    with pytest.raises(ValueError, match=r"tetrahedralize: unknown option 'radius' \(valid: .*min_dihedral_angle"):
         pygamer.tetrahedralize(surface(s), radius=2)
     with pytest.raises(pygamer.Cancelled):
         pygamer.tetrahedralize(surface(s), progress=lambda f, m: False)
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"min_dihedral_angle": 80}, r"tetrahedralize: min_dihedral_angle must be in \[0, 70.5\] degrees, got 80"),
+    ({"optimization_level": 11}, r"tetrahedralize: optimization_level must be in \[0, 10\], got 11"),
+    ({"time_limit": -1.0}, r"tetrahedralize: time_limit must be a number >= 0, got -1"),
+    ({"max_volume": 0.0}, r"tetrahedralize: max_volume must be > 0, got 0"),
+    ({"min_dihedral_angle": "ten"}, r"tetrahedralize: option 'min_dihedral_angle' must be a number, got 'ten'"),
+    ({"max_volume": "big"}, r"tetrahedralize: option 'max_volume' must be a number, or None, got 'big'"),
+])
+def test_options_are_checked_first_and_a_bad_value_is_named(options, message):
+    # An open surface: the options' error comes first, before the surface is welded and checked.
+    d = icosphere((0, 0, 0), 1.0, 1, 1)
+    open_surface = pygamer.SurfaceMesh.from_arrays(d["V"], d["F"][1:], d["markers"][1:])
+    with pytest.raises(ValueError, match=message):
+        pygamer.tetrahedralize(open_surface, **options)
+    with pytest.raises(pygamer.MeshError, match="is not closed"):
+        pygamer.tetrahedralize(open_surface)
+
+
+def test_bounds_table_is_what_the_checks_use():
+    lo, hi = pygamer.TET_OPTION_BOUNDS["min_dihedral_angle"]
+    assert (lo, hi) == (0.0, 70.5)
+    assert pygamer.TET_OPTION_BOUNDS["max_radius_edge_ratio"] == (0.0, None)
+    o = pygamer.TetOptions()
+    o.min_dihedral_angle = hi                    # the bound itself is allowed (TetGen could not reach it)
+    _core.check_tet_options(o)
+    o.min_dihedral_angle = np.nextafter(hi, 80.0)
+    with pytest.raises(ValueError, match="min_dihedral_angle"):
+        _core.check_tet_options(o)
 
 
 def test_write_tet_every_format_read_back(inputs, tmp_path):

@@ -19,6 +19,8 @@
 
 #include "gamer/error.h"
 #include "tetrahedralization/tetgen_child.h"
+
+#include "tetrahedralization/size_field.h"
 #include "tetrahedralization/tetgen_io.h"
 
 namespace gamer {
@@ -143,7 +145,7 @@ void send_failure(int fd, int status, int code, const std::string& msg) {
     sw.push_back('\0');
     if (!b.parse_commandline(sw.data())) throw 10;
     const auto t0 = Clock::now();
-    ::tetrahedralize(&b, &in, &out);
+    run_tetgen(b, in, out, opt, size_field_sources(plc, opt));
     const double secs = seconds_since(t0);
     std::fflush(stdout);
     send_result(result_fd, out, secs);

@@ -3,28 +3,68 @@
 // TetGen in a child process (tetgen_child.cpp) or in process (tetgen_io.cpp) and checks the bounds.
 #include <omp.h>
 
+#include <cmath>
 #include <functional>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "gamer/error.h"
 #include "gamer/tetrahedralization/region_point.h"
 #include "gamer/tetrahedralization/tetrahedralize.h"
+#include "tetrahedralization/size_field.h"
 #include "tetrahedralization/tet_plc.h"
 #include "tetrahedralization/tetgen_child.h"
 #include "tetrahedralization/tetgen_io.h"
 
 namespace gamer {
 
+namespace {
+
+const TetOptionBounds& bounds_of(const std::string& name) {
+  for (const TetOptionBounds& b : kTetOptionBounds)
+    if (name == b.name) return b;
+  throw std::logic_error("no bounds for " + name);
+}
+
+// `name` as the message gives it (size_field.gradation); its bounds by the part after the dot.
+void check_in_bounds(const std::string& name, double value, const char* unit = "") {
+  const TetOptionBounds& b = bounds_of(name.substr(name.rfind('.') + 1));
+  if (value >= b.lo && value <= b.hi) return;  // false for NaN
+  const std::string range = std::isinf(b.hi) ? "a number >= " + round_trip_real(b.lo)
+                                             : "in [" + round_trip_real(b.lo) + ", " + round_trip_real(b.hi) + "]" + unit;
+  throw InvalidArgument("tetrahedralize: " + name + " must be " + range + ", got " + round_trip_real(value));
+}
+
+void check_positive(const std::string& name, const std::optional<double>& value) {
+  if (value && !(*value > 0 && std::isfinite(*value)))
+    throw InvalidArgument("tetrahedralize: " + name + " must be > 0, got " + round_trip_real(*value));
+}
+
+}  // namespace
+
+void check_tet_options(const TetOptions& o) {
+  check_in_bounds("max_radius_edge_ratio", o.max_radius_edge_ratio);
+  check_in_bounds("min_dihedral_angle", o.min_dihedral_angle, " degrees");
+  check_in_bounds("optimization_level", o.optimization_level);
+  check_in_bounds("optimization_max_dihedral", o.optimization_max_dihedral, " degrees");
+  check_in_bounds("time_limit", o.time_limit);
+  check_positive("max_volume", o.max_volume);
+  check_positive("epsilon", o.epsilon);
+  if (!o.size_field) return;
+  const SizeField& f = *o.size_field;
+  if (!o.quality)
+    throw InvalidArgument("tetrahedralize: size_field needs quality=True (TetGen refines to the sizes only with q)");
+  check_in_bounds("size_field.gradation", f.gradation);
+  check_positive("size_field.surface_size", f.surface_size);
+  check_positive("size_field.max_size", f.max_size);
+  if (f.surface_size && f.max_size && *f.max_size < *f.surface_size)
+    throw InvalidArgument("tetrahedralize: size_field.max_size (" + round_trip_real(*f.max_size) +
+                          ") must be >= size_field.surface_size (" + round_trip_real(*f.surface_size) + ")");
+}
+
 std::string tetgen_switches(const TetOptions& o, bool regions, bool region_volumes) {
-  if (o.max_radius_edge_ratio < 0 || o.min_dihedral_angle < 0 || o.min_dihedral_angle >= 70.5)
-    throw MeshError("TetOptions: max_radius_edge_ratio must be >= 0 and min_dihedral_angle in [0, 70.5) degrees");
-  if (o.optimization_level < 0 || o.optimization_level > 10)
-    throw MeshError("TetOptions: optimization_level must be in 0..10");
-  if (!(o.optimization_max_dihedral > 90 && o.optimization_max_dihedral < 180))
-    throw MeshError("TetOptions: optimization_max_dihedral must be in (90, 180) degrees");
-  if (o.max_volume && !(*o.max_volume > 0)) throw MeshError("TetOptions: max_volume must be > 0");
-  if (!(o.epsilon > 0)) throw MeshError("TetOptions: epsilon must be > 0");
   std::string s = "pz";
   if (o.quality) s += "q" + round_trip_real(o.max_radius_edge_ratio) + "/" + round_trip_real(o.min_dihedral_angle);
   s += "O" + std::to_string(o.optimization_level);
@@ -33,6 +73,7 @@ std::string tetgen_switches(const TetOptions& o, bool regions, bool region_volum
   if (region_volumes) s += "a";
   if (o.max_volume) s += "a" + round_trip_real(*o.max_volume);
   if (o.second_order) s += "o2";
+  if (o.size_field) s += "m";
   s += "T" + round_trip_real(o.epsilon);
   s += "o/" + round_trip_real(o.optimization_max_dihedral);
   if (!o.isolate || o.quiet) s += "Q";
@@ -50,6 +91,7 @@ void check_tet_domains(const std::vector<Domain>& domains, double coincidence_to
 TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& options,
                          const ProgressCallback& progress) {
   const auto t0 = Clock::now();
+  check_tet_options(options);
   if (domains.empty()) throw MeshError("tetrahedralize: no domains given");
   if (progress && !progress(0.0, "checking the input")) throw Cancelled();
   TetResult r;
@@ -112,6 +154,7 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
   } else {
     tetgenio in, out;
     fill_tetgenio(plc, in);
+    const std::vector<double> sources = size_field_sources(plc, options);
     plc = Plc();
     tetgenbehavior b;
     std::vector<char> sw(r.stats.switches.begin(), r.stats.switches.end());
@@ -119,7 +162,7 @@ TetResult tetrahedralize(const std::vector<Domain>& domains, const TetOptions& o
     if (!b.parse_commandline(sw.data())) throw MeshError("TetGen rejected the switches " + r.stats.switches);
     const auto t1 = Clock::now();
     try {
-      ::tetrahedralize(&b, &in, &out);
+      run_tetgen(b, in, out, options, sources);
     } catch (int code) {
       throw MeshError(tetgen_error_message(code));
     }

@@ -13,6 +13,7 @@
 // result comes back through a pipe. Cancellation (progress callback returns false) and the time limit
 // kill the child.
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,16 @@ struct Domain {
   bool is_hole = false;                // true: no tets inside this surface
   std::optional<double> max_volume;    // per-region volume bound (TetGen regionlist + switch a)
   std::optional<Vec3> region_point;    // a point of the region; found automatically when empty
+};
+
+// Target edge lengths that grow with the distance from the marked faces (TetOptions::size_field; TetGen -m
+// on a background mesh, docs/tetrahedralization.md "Size field"). The sources are the vertices of the faces
+// whose marker is not kUnmarked (of all faces when none is marked); the size at x is
+// min(max_size, min over the sources s of size(s) + (gradation - 1) d(s, x)).
+struct SizeField {
+  std::optional<double> surface_size;  // edge length at the sources, > 0; empty: each source's mean edge length
+  double gradation = 1.3;              // size ratio of neighbouring tets, >= 1 (1 = the surface size everywhere)
+  std::optional<double> max_size;      // largest edge length, > 0 and >= surface_size; empty = no cap
 };
 
 struct TetOptions {
@@ -55,7 +66,31 @@ struct TetOptions {
   std::string extra_switches;            // appended verbatim to the generated TetGen switches
   int unmarked_boundary_vertex_marker = kUnmarked;  // vertex marker of the vertices that lie on unmarked
                                                     // boundary/interface faces only (see boundary_vertex_markers)
+  std::optional<SizeField> size_field;   // TetGen m: tets grow away from the marked faces (needs quality)
 };
+
+// The closed range of a numeric option (check_tet_options); hi = infinity when there is no upper bound.
+struct TetOptionBounds {
+  const char* name;
+  double lo, hi;
+};
+// The one table of those ranges; the Blender add-on's properties take theirs from it too (through
+// pygamer.TET_OPTION_BOUNDS, tests/blender/test_tetrahedralize.py). min_dihedral_angle stops at the regular
+// tetrahedron's 70.53 degrees; optimization_max_dihedral is an angle of TetGen's o/.
+inline constexpr TetOptionBounds kTetOptionBounds[] = {
+    {"max_radius_edge_ratio", 0.0, std::numeric_limits<double>::infinity()},
+    {"min_dihedral_angle", 0.0, 70.5},
+    {"optimization_level", 0.0, 10.0},
+    {"optimization_max_dihedral", 90.0, 180.0},
+    {"time_limit", 0.0, std::numeric_limits<double>::infinity()},
+    {"gradation", 1.0, std::numeric_limits<double>::infinity()},
+};
+
+// Checks the option values against kTetOptionBounds and the rules above (max_volume, epsilon and the size
+// field's lengths > 0, a size field only with quality); throws InvalidArgument naming the option and the
+// value ("tetrahedralize: min_dihedral_angle must be in [0, 70.5] degrees, got 80"). tetrahedralize calls it
+// first, before it builds anything.
+void check_tet_options(const TetOptions& options);
 
 struct TetStats {
   std::size_t num_vertices = 0, num_cells = 0, num_faces = 0;
@@ -108,7 +143,7 @@ std::vector<int> boundary_vertex_markers(std::size_t num_vertices, const std::ve
                                          const std::vector<Tetrahedron>& cells = {},
                                          const std::vector<std::array<Index, 6>>& edge_nodes = {});
 
-// The TetGen switch string the options give (without the region/volume switches chosen from domains).
+// The TetGen switch string the (checked) options give (without the region/volume switches chosen from domains).
 std::string tetgen_switches(const TetOptions& options, bool regions, bool region_volumes);
 
 // Message for an int thrown by TetGen (its terminatetetgen codes 1..5, 10).
