@@ -22,7 +22,7 @@ from bpy.types import Operator
 from . import _pygamer, fix_hints, mesh_io, metadata
 from .background_job import BackgroundOperator, Job
 from .domain_props import domain_settings, scene_domains
-from .tet_props import FORMAT_KEYS
+from .tet_props import FORMAT_KEYS, OPTION_NAMES, options_mixin
 from .typed_values import typed
 
 RESULT_COLLECTION = "GAMer tetrahedralization"
@@ -92,8 +92,9 @@ def build_surfaces(pygamer, domains):
 
 
 def tet_options(settings):
-    """The pygamer.tetrahedralize keywords of Scene.gamer.tet."""
-    return {
+    """The pygamer.tetrahedralize keywords of the option properties of `settings` (Scene.gamer.tet or
+    the operator: both have tet_props.OPTION_NAMES)."""
+    options = {
         "quality": bool(settings.quality),
         "max_radius_edge_ratio": typed(settings.max_radius_edge_ratio),
         "min_dihedral_angle": typed(settings.min_dihedral_angle),
@@ -104,6 +105,12 @@ def tet_options(settings):
         "second_order": bool(settings.second_order),
         "time_limit": typed(settings.time_limit),
     }
+    if settings.use_size_field:
+        options["size_field"] = {
+            "surface_size": typed(settings.surface_size) if settings.use_surface_size else None,
+            "gradation": typed(settings.gradation),
+            "max_size": typed(settings.max_size) if settings.use_max_size else None}
+    return options
 
 
 def chosen_formats(settings):
@@ -185,9 +192,10 @@ def load_boundary_object(name, mesh):
                               collection=coll)
 
 
-def prepare(context):
+def prepare(context, options_from=None):
     """(job, domains, stem): the tetrahedralization of the scene as a background_job.Job, read in
-    the main thread; raises TetPrepError or PygamerUnavailable."""
+    the main thread, with the options of options_from (the operator; default Scene.gamer.tet);
+    raises TetPrepError or PygamerUnavailable."""
     pygamer = _pygamer.load()
     settings = context.scene.gamer.tet
     stem = output_stem(settings)
@@ -196,7 +204,7 @@ def prepare(context):
         surfaces = build_surfaces(pygamer, domains)
     except (pygamer.MeshError, ValueError) as exc:
         raise TetPrepError(str(exc)) from exc
-    options = tet_options(settings)
+    options = tet_options(options_from or settings)
     job = Job("Tetrahedralize", lambda progress: pygamer.tetrahedralize(surfaces, progress=progress,
                                                                         **options))
     return job, domains, stem
@@ -214,7 +222,7 @@ def status_text(stats, quality, files, stem):
     return text
 
 
-class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
+class GAMER_OT_tetrahedralize(options_mixin({'SKIP_SAVE'}), BackgroundOperator, Operator):
     """Tetrahedralize the domains of the scene with TetGen and write the chosen mesh files
     (Esc cancels)"""
     bl_idname = "gamer.tetrahedralize"
@@ -239,9 +247,17 @@ class GAMER_OT_tetrahedralize(BackgroundOperator, Operator):
         self.report({level}, f"Tetrahedralize: {message}")
         return {'CANCELLED'}
 
+    def take_panel_settings(self, context):
+        """The panel's value (Scene.gamer.tet) for every option the caller did not give."""
+        settings = context.scene.gamer.tet
+        for name in OPTION_NAMES:
+            if not self.properties.is_property_set(name):
+                setattr(self, name, getattr(settings, name))
+
     def start_job(self, context):
+        self.take_panel_settings(context)
         try:
-            job, domains, stem = prepare(context)
+            job, domains, stem = prepare(context, self)
         except (TetPrepError, _pygamer.PygamerUnavailable) as exc:
             return self._fail(context, str(exc))
         self._pygamer, self._prep = _pygamer.load(), (domains, stem)

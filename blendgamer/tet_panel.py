@@ -42,6 +42,21 @@ def draw_tet_settings(layout, context):
 
     box = layout.box()
     box.enabled = editable
+    box.prop(settings, "use_size_field")
+    col = box.column(align=True)
+    col.active = settings.use_size_field
+    col.prop(settings, "use_surface_size")
+    sub = col.row()
+    sub.active = settings.use_size_field and settings.use_surface_size
+    sub.prop(settings, "surface_size", text="Size")
+    col.prop(settings, "gradation")
+    col.prop(settings, "use_max_size", text="Cap Size")
+    sub = col.row()
+    sub.active = settings.use_size_field and settings.use_max_size
+    sub.prop(settings, "max_size", text="Size")
+
+    box = layout.box()
+    box.enabled = editable
     box.label(text="Export", icon='EXPORT')
     grid = box.grid_flow(row_major=True, columns=0, even_columns=True, align=True)
     for prop, _, _ in FORMATS:

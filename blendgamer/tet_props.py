@@ -38,47 +38,113 @@ def _fmt(name, label, description, default=False):
     return BoolProperty(name=label, description=description, default=default)
 
 
-class GAMerTetSettings(PropertyGroup):
+# The core's bounds of the TetGen options (check_tet_options in gamer/tetrahedralize.h), the one table
+# both property sets below take them from; tests/blender/test_tetrahedralize.py compares it with
+# pygamer.TET_OPTION_BOUNDS, so the add-on cannot drift from the core. (The add-on reads it without
+# pygamer, which loads lazily.) None = no bound.
+BOUNDS = {
+    "max_radius_edge_ratio": (0.0, None),
+    "min_dihedral_angle": (0.0, 70.5),
+    "optimization_level": (0, 10),
+    "optimization_max_dihedral": (90.0, 180.0),
+    "time_limit": (0.0, None),
+    "gradation": (1.0, None),
+}
+
+
+def _bounded(prop, option, **kw):
+    """A property of the option with its bounds from BOUNDS."""
+    lo, hi = BOUNDS[option]
+    if hi is not None:
+        kw["max"] = hi
+    return prop(min=lo, **kw)
+
+
+def _option_properties(options):
+    """The option properties, each with the given Blender property options."""
+    return {
+        "quality": BoolProperty(
+            name="Quality Refinement", default=True, options=options,
+            description="Refine the mesh until the radius-edge ratio and minimum dihedral angle "
+            "bounds hold (TetGen q); off: constrained Delaunay tetrahedralization only"),
+        "max_radius_edge_ratio": _bounded(
+            FloatProperty, "max_radius_edge_ratio", name="Max Radius-Edge Ratio", default=1.3, soft_min=1.0,
+            soft_max=3.0, precision=3, options=options,
+            description="Bound on circumradius / shortest edge of every tetrahedron (TetGen q<ratio>)"),
+        "min_dihedral_angle": _bounded(
+            FloatProperty, "min_dihedral_angle", name="Min Dihedral Angle", default=10.0, precision=1,
+            options=options,
+            description="Smallest dihedral angle TetGen aims for, in degrees (TetGen q<ratio>/<angle>)"),
+        "optimization_level": _bounded(
+            IntProperty, "optimization_level", name="Optimization Level", default=2, options=options,
+            description="Mesh optimisation level after refinement, 0 = none (TetGen O<level>)"),
+        "optimization_max_dihedral": _bounded(
+            FloatProperty, "optimization_max_dihedral", name="Optimize Above", default=165.0, precision=1,
+            options=options,
+            description="TetGen's optimisation works on tetrahedra whose largest dihedral angle exceeds "
+            "this, in degrees (TetGen o/<angle>, default 165 as TetGen's own); 150 removes most "
+            "slivers, but its smoothing may then break the radius-edge and volume bounds"),
+        "keep_input_surface": BoolProperty(
+            name="Keep Input Surface", default=True, options=options,
+            description="Add no points on the input surfaces, so the marked faces come back unchanged "
+            "(TetGen Y)"),
+        "use_max_volume": BoolProperty(
+            name="Global Max Volume", default=False, options=options,
+            description="Limit the volume of every tetrahedron (TetGen a<volume>); the per-domain "
+            "constraints apply as well"),
+        "max_volume": FloatProperty(
+            name="Max Volume", default=1.0, min=0.0, soft_min=1e-6, options=options,
+            description="Largest tetrahedron volume anywhere (mesh units cubed; must be > 0)"),
+        "second_order": BoolProperty(
+            name="Second Order", default=False, options=options,
+            description="10-node tetrahedra (TetGen o2); the mid-edge nodes are added to the mesh"),
+        "time_limit": _bounded(
+            FloatProperty, "time_limit", name="Time Limit", default=0.0, soft_max=3600.0,
+            unit='TIME_ABSOLUTE', options=options,
+            description="Stop TetGen after this many seconds (0 = no limit)"),
+        "use_size_field": BoolProperty(
+            name="Size Field", default=False, options=options,
+            description="Let tetrahedra grow with the distance from the marked faces (TetGen m), from "
+            "the surface size at the faces by the gradation, up to the max size"),
+        "use_surface_size": BoolProperty(
+            name="Fixed Surface Size", default=False, options=options,
+            description="Use one edge length at the marked faces; off: each vertex's own boundary edge "
+            "lengths"),
+        "surface_size": FloatProperty(
+            name="Surface Size", default=1.0, min=0.0, soft_min=1e-6, options=options,
+            description="Tetrahedron edge length at the marked faces (mesh units; must be > 0)"),
+        "gradation": _bounded(
+            FloatProperty, "gradation", name="Gradation", default=1.3, soft_max=2.0, precision=2,
+            options=options,
+            description="Size ratio of neighbouring tetrahedra: the edge length grows by (gradation - 1) "
+            "times the distance from the marked faces; 1 = the surface size everywhere"),
+        "use_max_size": BoolProperty(
+            name="Max Size", default=False, options=options,
+            description="Cap the edge length the size field grows to"),
+        "max_size": FloatProperty(
+            name="Max Size", default=10.0, min=0.0, soft_min=1e-6, options=options,
+            description="Largest tetrahedron edge length of the size field (mesh units; must be > 0)"),
+    }
+
+
+def options_mixin(options):
+    """A class whose annotations are the options of Tetrahedralize. Scene.gamer.tet holds them for the
+    panel (options {'ANIMATABLE'}, Blender's default); the operator has them as its properties
+    (bpy.ops.gamer.tetrahedralize(min_dihedral_angle=15)) with {'SKIP_SAVE'}, so one a script does not
+    give comes from the panel, never from the previous run."""
+    return type("TetOptionProperties", (), {"__annotations__": _option_properties(options)})
+
+
+#: The names of the option properties, in panel order.
+OPTION_NAMES = tuple(_option_properties(set()))
+
+
+class GAMerTetSettings(options_mixin({'ANIMATABLE'}), PropertyGroup):
     """Scene.gamer.tet: options of gamer.tetrahedralize and its last result."""
-    quality: BoolProperty(
-        name="Quality Refinement", default=True,
-        description="Refine the mesh until the radius-edge ratio and minimum dihedral angle "
-        "bounds hold (TetGen q); off: constrained Delaunay tetrahedralization only")
-    max_radius_edge_ratio: FloatProperty(
-        name="Max Radius-Edge Ratio", default=1.3, min=1.0, soft_max=3.0, precision=3,
-        description="Bound on circumradius / shortest edge of every tetrahedron (TetGen q<ratio>)")
-    min_dihedral_angle: FloatProperty(
-        name="Min Dihedral Angle", default=10.0, min=0.0, max=70.0, precision=1,
-        description="Smallest dihedral angle TetGen aims for, in degrees (TetGen q<ratio>/<angle>)")
-    optimization_level: IntProperty(
-        name="Optimization Level", default=2, min=0, max=10,
-        description="Mesh optimisation level after refinement, 0 = none (TetGen O<level>)")
-    optimization_max_dihedral: FloatProperty(
-        name="Optimize Above", default=165.0, min=90.5, max=179.5, precision=1,
-        description="TetGen's optimisation works on tetrahedra whose largest dihedral angle exceeds "
-        "this, in degrees (TetGen o/<angle>, default 165 as TetGen's own); 150 removes most "
-        "slivers, but its smoothing may then break the radius-edge and volume bounds")
-    keep_input_surface: BoolProperty(
-        name="Keep Input Surface", default=True,
-        description="Add no points on the input surfaces, so the marked faces come back unchanged "
-        "(TetGen Y)")
-    use_max_volume: BoolProperty(
-        name="Global Max Volume", default=False,
-        description="Limit the volume of every tetrahedron (TetGen a<volume>); the per-domain "
-        "constraints apply as well")
-    max_volume: FloatProperty(
-        name="Max Volume", default=1.0, min=0.0, soft_min=1e-6,
-        description="Largest tetrahedron volume anywhere (mesh units cubed)")
-    second_order: BoolProperty(
-        name="Second Order", default=False,
-        description="10-node tetrahedra (TetGen o2); the mid-edge nodes are added to the mesh")
-    time_limit: FloatProperty(
-        name="Time Limit", default=0.0, min=0.0, soft_max=3600.0, unit='TIME_ABSOLUTE',
-        description="Stop TetGen after this many seconds (0 = no limit)")
     load_result: BoolProperty(
         name="Load Result", default=True,
         description="Add the marked boundary faces of the result as an object (with gamer_marker "
-        "set) in the collection 'GAMer tetrahedralization', for inspection")
+            "set) in the collection 'GAMer tetrahedralization', for inspection")
 
     write_dolfin: _fmt(*FORMATS[0], default=True)
     write_xdmf: _fmt(*FORMATS[1])
@@ -108,10 +174,10 @@ class GAMerTetSettings(PropertyGroup):
                               description="Tetrahedra of the last tetrahedral mesh")
     result_min_dihedral: FloatProperty(
         name="Min Dihedral", default=0.0, description="Smallest dihedral angle of the last mesh "
-        "(degrees)")
+            "(degrees)")
     result_max_dihedral: FloatProperty(
         name="Max Dihedral", default=0.0, description="Largest dihedral angle of the last mesh "
-        "(degrees)")
+            "(degrees)")
     result_slivers: IntProperty(name="Slivers", default=0, min=0, max=_INT_MAX,
                                 description="Slivers in the last mesh (see the quality report)")
 
