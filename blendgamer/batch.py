@@ -99,6 +99,15 @@ def _write_outputs(args, obj, summary, json_name, job):
     print(f"GAMer batch {job}: outputs in {out}")
 
 
+def size_field_properties(gradation, max_size=None):
+    """The keywords of bpy.ops.gamer.tetrahedralize for a size field at `gradation` from the local
+    boundary edge lengths, capped at max_size (None: none); no size field when gradation is None."""
+    if gradation is None:
+        return {"use_size_field": False}
+    return {"use_size_field": True, "use_surface_size": False, "gradation": gradation,
+            "use_max_size": max_size is not None, **({"max_size": max_size} if max_size is not None else {})}
+
+
 def job_check_topology(args):
     import bpy
     package = _enable_addon()

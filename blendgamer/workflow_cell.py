@@ -37,6 +37,9 @@ OPTIONS = (
     ("coarsen_iterations", int, "Coarse Dense passes"),
     ("margin", float, "box margin, a fraction of the surfaces' largest side"),
     ("box_edge_factor", float, "box edge length / mean edge length of the surface"),
+    ("size_gradation", float, "size field: tetrahedra grow away from the surfaces at this gradation "
+     "(default: no size field)"),
+    ("max_size", float, "size field: largest tetrahedron edge length, nm (default: no cap)"),
     ("D", float, "diffusion coefficient, nm^2/us"),
     ("tau", float, "decay time, us"),
     ("J_in", float, "influx on the t-tubule membrane, per nm^2 per us"),
@@ -171,7 +174,9 @@ def _tetrahedralize(scene, box, organelles, cw, o, out, stem):
     tet.write_xdmf = tet.write_vtu = tet.write_dolfin = tet.write_gmsh = True
     tet.output_dir = str(out)
     tet.file_name = f"{stem}_cytosol"
-    _run(bpy.ops.gamer.tetrahedralize, "Tetrahedralize")
+    # The size field as cell_workflow.size_field gives it, as operator properties.
+    _run(bpy.ops.gamer.tetrahedralize, "Tetrahedralize",
+         **batch.size_field_properties(o["size_gradation"], o["max_size"]))
     return tet_ops.last_result
 
 

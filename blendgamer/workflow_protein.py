@@ -23,7 +23,7 @@ import time
 import bpy
 import numpy as np
 
-from . import _pygamer, mesh_io, tet_ops
+from . import _pygamer, batch, mesh_io, tet_ops
 
 PROTEIN_MARKER = 23      # face marker of the protein surface ("protein")
 BOX_MARKER = 50          # face marker of the enclosing box ("box")
@@ -47,6 +47,11 @@ def add_arguments(parser):
     parser.add_argument("--box-edge-length", type=float, default=0.0,
                         help="edge length of the box's triangles in A (default 0: automatic, "
                         "the box's longest side / 20)")
+    parser.add_argument("--size-gradation", type=float, default=None,
+                        help="size field: tetrahedra grow away from the protein and box surfaces at this "
+                        "gradation (default: no size field)")
+    parser.add_argument("--max-size", type=float, default=None,
+                        help="size field: largest tetrahedron edge length in A (default: no cap)")
     parser.add_argument("--output", default="protein-output",
                         help="output folder (default: protein-output)")
 
@@ -212,7 +217,8 @@ def _pipeline(args, pdb, stage, out):
     for switch in FORMATS:
         setattr(tet, switch, True)
     tet.output_dir, tet.file_name = str(stage), stem
-    _click(bpy.ops.gamer.tetrahedralize(), "Tetrahedralize")
+    _click(bpy.ops.gamer.tetrahedralize(**batch.size_field_properties(args.size_gradation, args.max_size)),
+           "Tetrahedralize")
     result = tet_ops.last_result
     mesh = result["mesh"]
 
@@ -246,7 +252,8 @@ def _pipeline(args, pdb, stage, out):
         "job": "protein-workflow", "input": str(pdb), "output": str(out),
         "options": {"spacing": args.spacing, "smooth_iterations": args.smooth_iterations,
                     "coarsen_iterations": args.coarsen_iterations, "margin": args.margin,
-                    "box_edge_length": args.box_edge_length},
+                    "box_edge_length": args.box_edge_length, "size_gradation": args.size_gradation,
+                    "max_size": args.max_size},
         "markers": {PROTEIN_BOUNDARY: PROTEIN_MARKER, BOX_BOUNDARY: BOX_MARKER,
                     SOLVENT_NAME: SOLVENT_REGION},
         "surface_raw": raw, "surface": _surface_facts(protein), "box": _surface_facts(box),

@@ -22,6 +22,7 @@ from . import _batch_dask, _batch_manifest, _batch_recipe, _batch_scan
 from ._batch_recipe import RecipeError
 from ._batch_source import MeshFolderSource, SourceError, open_source
 from ._core import FileError
+from .tetrahedralize import check_options as check_tet_options
 
 __all__ = ["run", "read_manifest", "select_rows", "main", "BatchError", "RecipeError", "SourceError", "DEFAULT_MAX_CROP_VOXELS"]
 
@@ -157,6 +158,8 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
         raise BatchError(f"workers must be >= 1 with a scheduler, or >= 0 without; got {workers}")
     source = open_source(input, dataset=dataset, voxel_size=voxel_size, origin=origin, unit=unit)
     steps = _batch_recipe.load(recipe)
+    if tetrahedralize:
+        check_tet_options(**(tet_options or {}))  # a bad option stops the run here, not in every object
     tet = {"options": dict(tet_options or {}), "formats": list(tet_formats)} if tetrahedralize else None
     output = os.fspath(output)
     objects_dir = _output(output, {"source": source.describe(), "recipe": steps, "tetrahedralize": tet})
@@ -238,12 +241,26 @@ def _parser():
     p.add_argument("--crash-retries", type=int, default=2, help="tries on a fresh worker after a crash")
     p.add_argument("--tetrahedralize", action="store_true", help="also tetrahedralize every surface")
     p.add_argument("--tet-formats", nargs="+", default=["xdmf"], help="write_tet formats (default xdmf)")
+    p.add_argument("--size-gradation", type=float, help="size field of --tetrahedralize: tetrahedra grow away "
+                   "from the surface at this gradation (default: no size field)")
+    p.add_argument("--surface-size", type=float, help="size field: edge length at the surface (default: the "
+                   "local boundary edge lengths)")
+    p.add_argument("--max-size", type=float, help="size field: largest edge length (default: no cap)")
     p.add_argument("--labels", nargs="+", type=int, help="mesh only these labels")
     p.add_argument("--retry-failed", action="store_true", help="mesh again the objects recorded as errors")
     p.add_argument("--max-crop-voxels", type=int, default=DEFAULT_MAX_CROP_VOXELS,
                    help="skip objects whose crop is larger (default 512^3)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
+
+
+def _tet_options(a):
+    """The pygamer.tetrahedralize keywords of the command line: the size field when asked for."""
+    if a.size_gradation is None:
+        if a.surface_size is not None or a.max_size is not None:
+            raise ValueError("--surface-size and --max-size belong to the size field: give --size-gradation too")
+        return None
+    return {"size_field": {"surface_size": a.surface_size, "gradation": a.size_gradation, "max_size": a.max_size}}
 
 
 def main(argv=None):
@@ -254,8 +271,8 @@ def main(argv=None):
         s = run(a.input, a.output, dataset=a.dataset, voxel_size=a.voxel_size, origin=a.origin, unit=a.unit,
                 recipe=a.recipe, workers=a.workers, scheduler=a.scheduler, memory_limit=a.memory_limit,
                 crash_retries=a.crash_retries, tetrahedralize=a.tetrahedralize, tet_formats=a.tet_formats,
-                labels=a.labels, retry_failed=a.retry_failed, max_crop_voxels=a.max_crop_voxels,
-                progress=False if a.no_progress else None)
+                tet_options=_tet_options(a), labels=a.labels, retry_failed=a.retry_failed,
+                max_crop_voxels=a.max_crop_voxels, progress=False if a.no_progress else None)
     except (ValueError, FileError) as e:
         print(f"pygamer.batch: error: {e}", file=sys.stderr)
         return 2

@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 import pytest
 
-from blendgamer import _pygamer, mesh_io, tet_ops
+from blendgamer import _pygamer, batch, mesh_io, tet_ops, tet_props
 from helpers import LayoutRecorder, snapshot
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
@@ -169,6 +169,61 @@ def test_operator_equals_pygamer_call_on_the_same_arrays(tmp_path):
     assert "q1.6/12" in stats["switches"] and stats["switches"] == op["stats"]["switches"]
     for key in ("vertices", "cells", "cell_markers", "faces", "face_markers"):
         assert np.array_equal(getattr(mesh, key), getattr(op["mesh"], key)), key
+
+
+def test_options_are_operator_properties_with_the_panel_settings_as_defaults(tmp_path):
+    nested_scene(tmp_path)
+    tet = bpy.context.scene.gamer.tet
+    tet.write_dolfin, tet.load_result = False, False
+    tet.optimization_level = 3                               # from the panel: the script does not give it
+    assert bpy.ops.gamer.tetrahedralize(min_dihedral_angle=15, max_radius_edge_ratio=1.8) == {'FINISHED'}
+    assert "q1.8/15O3" in tet_ops.last_result["stats"]["switches"]
+    assert tet.min_dihedral_angle == 10.0                    # the panel's setting is not changed
+    # A property the script gave is not remembered for the next call (SKIP_SAVE): the panel's again.
+    assert bpy.ops.gamer.tetrahedralize() == {'FINISHED'}
+    assert "q1.3/10O3" in tet_ops.last_result["stats"]["switches"]
+
+
+def test_operator_bounds_are_the_cores():
+    assert tet_props.BOUNDS == pygamer.TET_OPTION_BOUNDS
+    rna = bpy.ops.gamer.tetrahedralize.get_rna_type().properties
+    settings = bpy.context.scene.gamer.tet.bl_rna.properties
+    for name, (lo, hi) in pygamer.TET_OPTION_BOUNDS.items():
+        for props in (rna, settings):
+            assert props[name].hard_min == lo, name
+            assert props[name].hard_max == (hi if hi is not None else props[name].hard_max), name
+            if hi is None:
+                assert props[name].hard_max > 1e30, name
+    assert rna["min_dihedral_angle"].hard_max == 70.5
+
+
+def test_size_field_from_the_panel_equals_the_pygamer_call(tmp_path):
+    cube, ball = nested_scene(tmp_path)
+    tet = bpy.context.scene.gamer.tet
+    tet.write_dolfin, tet.load_result = False, False
+    assert bpy.ops.gamer.tetrahedralize() == {'FINISHED'}
+    plain = tet_ops.last_result["stats"]
+    tet.use_size_field, tet.gradation, tet.use_max_size, tet.max_size = True, 1.4, True, 0.5
+    assert bpy.ops.gamer.tetrahedralize() == {'FINISHED'}
+    op = tet_ops.last_result
+    assert "m" in op["stats"]["switches"] and "m" not in plain["switches"]
+    assert op["stats"]["num_cells"] > plain["num_cells"]     # the cap of 0.5 refines the box
+    surfaces = []
+    for obj, marker in ((cube, 1), (ball, 2)):
+        V, F, M = world(obj)
+        s = pygamer.SurfaceMesh.from_arrays(V, F, M)
+        s.domain_marker = marker
+        surfaces.append(s)
+    mesh, _ = pygamer.tetrahedralize(surfaces, size_field={"gradation": 1.4, "max_size": 0.5})
+    assert np.array_equal(mesh.cells, op["mesh"].cells)
+    # The batch jobs give the size field as operator properties: the same mesh with the panel's field off.
+    tet.use_size_field = False
+    assert bpy.ops.gamer.tetrahedralize(**batch.size_field_properties(1.4, 0.5)) == {'FINISHED'}
+    assert np.array_equal(tet_ops.last_result["mesh"].cells, op["mesh"].cells)
+    # A bad size field from a script is the core's ValueError, reported with the scene unchanged.
+    with pytest.raises(RuntimeError, match=r"size_field.surface_size must be > 0, got 0"):
+        bpy.ops.gamer.tetrahedralize(use_size_field=True, use_surface_size=True, surface_size=0.0)
+    assert tet.status_error and "surface_size" in tet.status
 
 
 def test_missed_bounds_are_reported_as_a_warning(tmp_path):
@@ -335,6 +390,7 @@ def test_panel_draws_every_setting_format_and_the_status(tmp_path, error):
     assert {"max_radius_edge_ratio", "min_dihedral_angle", "optimization_level",
             "optimization_max_dihedral", "keep_input_surface", "use_max_volume", "max_volume", "second_order", "time_limit",
             "output_dir", "file_name", "load_result"} <= props
+    assert set(tet_props.OPTION_NAMES) <= props                # the size field's settings too
     assert "gamer.tetrahedralize" in {c[1][0] for c in log if c[0] == "operator"}
     labels = [c for c in log if c[0] == "label"]
     assert any("self-intersecting" in c[2]["text"] for c in labels)

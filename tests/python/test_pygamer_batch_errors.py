@@ -116,6 +116,19 @@ def test_the_command_exits_2_with_the_message_and_no_traceback(tmp_path, npy):
     assert ok.stdout.startswith("pygamer.batch: 1 ok, 0 errors, 0 skipped of 1 objects (1 meshed now in ")
 
 
+def test_a_bad_tetrahedralize_option_stops_the_run_before_the_first_object(tmp_path, npy):
+    with pytest.raises(ValueError, match=r"tetrahedralize: size_field.gradation must be a number >= 1, got 0.5"):
+        batch.run(npy, tmp_path / "out", voxel_size=(1, 1, 1), recipe=LIGHT, workers=0, tetrahedralize=True,
+                  tet_options={"size_field": {"gradation": 0.5}})
+    assert not (tmp_path / "out").exists()
+    r = subprocess.run([sys.executable, "-m", "pygamer.batch", str(npy), str(tmp_path / "out"), "--voxel-size",
+                        "1", "1", "1", "--workers", "0", "--tetrahedralize", "--max-size", "2"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2
+    assert r.stderr.strip() == ("pygamer.batch: error: --surface-size and --max-size belong to the size field: "
+                                "give --size-gradation too")
+
+
 def test_selecting_rows_refuses_an_empty_range_and_a_negative_count():
     rows = [{"label": 1, "status": "ok", "volume": 2.0}, {"label": 2, "status": "error", "volume": None},
             {"label": 3, "status": "ok", "volume": 5.0}]

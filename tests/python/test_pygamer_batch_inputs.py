@@ -1,5 +1,7 @@
 """pygamer.batch's other inputs: the MitoGraph segmentations as a label TIFF, the CRU organelles as a
 folder of meshes, N5 and NPY giving the OME-Zarr's objects, label subsets and too-large objects."""
+import json
+
 import numpy as np
 import pytest
 
@@ -114,3 +116,27 @@ def test_tetrahedralized_objects_keep_their_labels_as_markers(small, tmp_path):
         m = meshio.read(r["tet_files"].split()[0])
         cells = np.concatenate([d for d in m.cell_data[next(iter(m.cell_data))]])
         assert set(np.unique(cells)) == {r["label"]}
+
+
+def test_the_command_line_size_field_refines_the_tetrahedra(tmp_path):
+    # A 6-voxel cube of side 6: the field's cap of 0.5 refines it beyond TetGen's own mesh.
+    labels = np.zeros((10, 10, 10), dtype=np.uint8)
+    labels[2:8, 2:8, 2:8] = 1
+    np.save(tmp_path / "cube.npy", labels)
+    common = [str(tmp_path / "cube.npy"), "--voxel-size", "1", "1", "1", "--workers", "0", "--tetrahedralize",
+              "--no-progress", "--recipe", str(_recipe(tmp_path))]
+    assert batch.main(common[:1] + [str(tmp_path / "plain")] + common[1:]) == 0
+    assert batch.main(common[:1] + [str(tmp_path / "field")] + common[1:] +
+                      ["--size-gradation", "1.3", "--max-size", "0.5"]) == 0
+    plain, = batch.read_manifest(tmp_path / "plain" / "manifest.csv")
+    field, = batch.read_manifest(tmp_path / "field" / "manifest.csv")
+    assert plain["status"] == field["status"] == "ok"
+    assert field["tets"] > 2 * plain["tets"]
+    tet = json.loads((tmp_path / "field" / "run.json").read_text())["tetrahedralize"]
+    assert tet["options"] == {"size_field": {"surface_size": None, "gradation": 1.3, "max_size": 0.5}}
+
+
+def _recipe(tmp_path):
+    path = tmp_path / "recipe.json"
+    path.write_text(json.dumps(LIGHT))
+    return path
