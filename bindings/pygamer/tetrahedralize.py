@@ -28,6 +28,10 @@ _WRITERS = {
 }
 #: The format keys write_tet accepts (exported as pygamer.TET_FORMATS).
 FORMATS = tuple(_WRITERS)
+#: {option: (lowest, highest)}: the closed ranges tetrahedralize checks its numeric options against
+#: first (highest None = no upper bound; gradation is size_field's); the Blender add-on's bounds are
+#: these (exported as pygamer.TET_OPTION_BOUNDS).
+OPTION_BOUNDS = _core.TET_OPTION_BOUNDS
 
 
 def domain_dict(surface):

@@ -126,5 +126,5 @@ def test_api_reference_builds_without_warnings_and_documents_every_public_name(t
         documented.update(entries(page.read_text(encoding="utf-8")))
     ids = expected_ids()
     assert "pygamer.smooth_surface" in ids and "pygamer.SurfaceMesh.n_faces" in ids
-    assert "pygamer._core.TetOptions.max_volume" in ids and "pygamer._core.SurfaceMesh" not in ids
+    assert "pygamer.TetOptions.max_volume" in ids and "pygamer._core.TetOptions" not in ids
     assert undocumented(ids, documented) == []
