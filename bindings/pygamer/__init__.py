@@ -22,7 +22,7 @@ from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  #
 from . import tet_report  # noqa: F401,E402  (quality_report, plot_quality)
 from ._core import write_mcell_mdl  # noqa: F401,E402  (a surface format, apart from write_tet's)
 from .vertex_curvature import (boundary_vertex_curvature, write_dolfin_vertex_function,  # noqa: F401,E402
-                               write_vtu_point_data)
+                               write_vtu_point_data, write_xdmf_point_data)
 # GAMer 2's module-level API (pygamer.gamer2, docs/gamer2-migration.md), so its scripts run unchanged;
 # __version__ is our version string, also callable as GAMer 2's was.
 from . import gamer2  # noqa: F401,E402

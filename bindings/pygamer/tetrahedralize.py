@@ -16,6 +16,8 @@ import numpy as np
 
 from . import _core
 from ._core import SurfaceMesh, TetMesh
+from .vertex_curvature import (check_point_data, write_dolfin_vertex_function, write_vtu_point_data,
+                               write_xdmf_point_data)
 
 # Format key -> (writer, the file name it is given from the stem, whether the format stores vertex markers).
 _WRITERS = {
@@ -28,6 +30,9 @@ _WRITERS = {
 }
 #: The format keys write_tet accepts (exported as pygamer.TET_FORMATS).
 FORMATS = tuple(_WRITERS)
+#: The formats that carry per-vertex values (write_tet's point_data); the others get none.
+POINT_DATA_FORMATS = ("dolfin_xml", "xdmf", "vtu")
+_POINT_DATA_WRITERS = {"xdmf": write_xdmf_point_data, "vtu": write_vtu_point_data}
 
 
 def domain_dict(surface):
@@ -88,14 +93,18 @@ def tetrahedralize(surfaces, progress=None, **options):
     return tet_mesh_from_result(result), stats
 
 
-def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_names=None):
+def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_names=None, point_data=None):
     """Write a TetMesh in each of `formats` (keys of pygamer.TET_FORMATS: dolfin_xml, xdmf, vtu,
     gmsh, tetgen, comsol) to path_stem + the format's extension (.xml, .xdmf + .h5, .vtu +
     _faces.vtu, .msh, .node/.ele/.face, .mphtxt). cell_names / face_names ({marker: name}) name the
     Gmsh physical groups. The vertex markers go to the formats that have a place for them (all but
-    gmsh and comsol, see docs/exports.md). Returns the list of files written. The folder of
-    path_stem must exist. Raises ValueError for an unknown format, TypeError for a mesh that is not
-    a TetMesh and FileError when a file cannot be written."""
+    gmsh and comsol, see docs/exports.md). point_data ({name: (n,) values per vertex}, such as
+    {"curvature": boundary_vertex_curvature(...)}) goes next to the mesh in the formats of
+    POINT_DATA_FORMATS: <stem>_<name>.xml (a DOLFIN vertex MeshFunction), <stem>_<name>.xdmf (legacy
+    dolfin's vertex MeshFunction layout, meshio's point data) and point arrays in both VTU files; gmsh,
+    tetgen and comsol files carry none. Returns the list of files written. The folder of path_stem
+    must exist. Raises ValueError for an unknown format or bad point data, TypeError for a mesh that is
+    not a TetMesh and FileError when a file cannot be written."""
     if isinstance(formats, str):
         formats = (formats,)
     unknown = [f for f in formats if f not in _WRITERS]
@@ -105,13 +114,21 @@ def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_na
     if not isinstance(mesh, TetMesh):
         raise TypeError(f"write_tet: expected a pygamer.TetMesh, got {type(mesh).__name__}")
     stem = os.fspath(path_stem)
+    if point_data:
+        point_data = check_point_data(mesh, point_data, "write_tet")   # before any file is written
     arrays = (mesh.vertices, mesh.cells, mesh.cell_markers, mesh.faces, mesh.face_markers)
     vertex_markers = mesh.vertex_markers
     written = []
     for key in formats:
         writer, ext, stores_vertex_markers = _WRITERS[key]
+        if point_data and key in _POINT_DATA_WRITERS:   # these write the mesh with the values
+            written += _POINT_DATA_WRITERS[key](stem + ext, mesh, point_data)
+            continue
         extra = {"vertex_markers": vertex_markers} if stores_vertex_markers else {}
         if key == "gmsh":
             extra.update(cell_names=cell_names, face_names=face_names)
         written += writer(stem + ext, *arrays, **extra)
+        if point_data and key == "dolfin_xml":           # DOLFIN reads each value set from a file of its own
+            for name, values in point_data.items():
+                written += write_dolfin_vertex_function(f"{stem}_{name}.xml", mesh, values, name)
     return written

@@ -4,6 +4,8 @@
     kh = pygamer.boundary_vertex_curvature(tets, [box, sphere])          # (n,) float64, interior 0
     pygamer.write_dolfin_vertex_function("cell_curvature.xml", tets, kh)  # MeshFunction("double", mesh, path)
     pygamer.write_vtu_point_data("cell.vtu", tets, {"curvature": kh})
+    pygamer.write_xdmf_point_data("cell.xdmf", tets, {"curvature": kh})  # + cell_curvature.xdmf
+    pygamer.write_tet(tets, "cell", formats=("dolfin_xml", "xdmf", "vtu"), point_data={"curvature": kh})
 
 SMART (and GAMer 2's curvatureMDSBtoDolfin before it) reads the mean curvature of the membranes as a
 vertex function of the volume mesh. A tet vertex is matched to a surface vertex by its coordinates,
@@ -19,9 +21,11 @@ import numpy as np
 from . import _core
 from .report import curvature
 
-__all__ = ["boundary_vertex_curvature", "write_dolfin_vertex_function", "write_vtu_point_data"]
+__all__ = ["boundary_vertex_curvature", "write_dolfin_vertex_function", "write_vtu_point_data",
+           "write_xdmf_point_data"]
 
 QUANTITIES = ("mean", "gaussian", "k1", "k2", "deviatoric")
+_NAME = re.compile(r"[A-Za-z_][\w-]*")   # an XML attribute and part of a file name
 
 
 def _require_tets(tets, where):
@@ -114,7 +118,7 @@ def write_dolfin_vertex_function(path, tets, values, name="curvature"):
     when the file cannot be written."""
     _require_tets(tets, "write_dolfin_vertex_function")
     values = _vertex_values(tets, values, "write_dolfin_vertex_function")
-    if not re.fullmatch(r"[A-Za-z_][\w.-]*", name):
+    if not _NAME.fullmatch(name):
         raise ValueError(f"name must be a plain identifier (it is an XML attribute), got {name!r}")
     cell, local = _vertex_cells(tets)
     rows = "".join(f'      <value cell_index="{c}" local_entity="{e}" value="{v!r}" />\n'
@@ -123,12 +127,28 @@ def write_dolfin_vertex_function(path, tets, values, name="curvature"):
             f'    <mesh_value_collection name="{name}" type="double" dim="0" size="{values.size}">\n'
             f'{rows}    </mesh_value_collection>\n  </mesh_function>\n</dolfin>\n')
     path = os.fspath(path)
+    _write_text(path, text)
+    return [path]
+
+
+def check_point_data(tets, point_data, where):
+    """{name: (n,) float64} from a point_data dict, each name a plain identifier (it becomes an XML
+    attribute and a file name) other than vertex_markers, which the mesh writers use."""
+    arrays = {}
+    for key, values in point_data.items():
+        if not isinstance(key, str) or not _NAME.fullmatch(key) or key == "vertex_markers":
+            raise ValueError(f"{where}: point data name {key!r}: must be a plain identifier other than "
+                             "vertex_markers")
+        arrays[key] = _vertex_values(tets, values, f"{where}[{key!r}]")
+    return arrays
+
+
+def _write_text(path, text):
     try:
         with open(path, "w") as f:
             f.write(text)
     except OSError as e:
         raise _core.FileError(f"{path}: cannot be written ({e.strerror})") from None
-    return [path]
 
 
 def write_vtu_point_data(path, tets, point_data):
@@ -138,11 +158,7 @@ def write_vtu_point_data(path, tets, point_data):
     values of the wrong shape or not finite, or a name already used, FileError when a file cannot be
     written."""
     _require_tets(tets, "write_vtu_point_data")
-    arrays = {}
-    for key, values in point_data.items():
-        if not re.fullmatch(r"[A-Za-z_][\w.-]*", key) or key == "vertex_markers":
-            raise ValueError(f"point data name {key!r}: must be a plain identifier other than vertex_markers")
-        arrays[key] = _vertex_values(tets, values, f"write_vtu_point_data[{key!r}]")
+    arrays = check_point_data(tets, point_data, "write_vtu_point_data")
     # The core writer is reused for the mesh; it opens <PointData> for the vertex markers, which a
     # TetMesh always has, so the arrays go in right after that opening tag.
     paths = _core.write_vtu(os.fspath(path), tets.vertices, tets.cells, tets.cell_markers, tets.faces,
@@ -155,6 +171,41 @@ def write_vtu_point_data(path, tets, point_data):
         tag = re.search(r"<PointData[^>]*>\n", text)
         if tag is None:  # the core writer changed its layout: fail loudly rather than write no data
             raise _core.FileError(f"{p}: no <PointData> element to add point data to")
-        with open(p, "w") as f:
-            f.write(text[:tag.end()] + blocks + text[tag.end():])
+        _write_text(p, text[:tag.end()] + blocks + text[tag.end():])
+    return paths
+
+
+def write_xdmf_point_data(path, tets, point_data):
+    """Write the TetMesh as pygamer.write_tet's XDMF (path and <stem>.h5, dolfinx's layout with the
+    markers as meshtags) and, for each {name: (n,) values} of point_data, <stem>_<name>.xdmf: one
+    Polyvertex grid of every vertex (in the mesh's order, coordinates from <stem>.h5) with the values as
+    a Float64 node attribute, inline at full precision. That is the layout of legacy dolfin's vertex
+    MeshFunction, so SMART's ParentMesh(..., curvature="<stem>_curvature.xdmf") and
+    dolfin.XDMFFile.read(MeshFunction("double", mesh, 0)) read it, and meshio reads it as point data.
+    dolfinx 0.5 reads no real-valued field back from XDMF (meshtags are int32): read the mesh from
+    path and the values with meshio, and place them with mesh.geometry.input_global_indices
+    (docs/exports.md). Returns the files written. Raises as write_vtu_point_data."""
+    _require_tets(tets, "write_xdmf_point_data")
+    arrays = check_point_data(tets, point_data, "write_xdmf_point_data")
+    path = os.fspath(path)
+    paths = _core.write_xdmf(path, tets.vertices, tets.cells, tets.cell_markers, tets.faces,
+                             tets.face_markers, vertex_markers=tets.vertex_markers)
+    stem, h5 = os.path.splitext(path)[0], os.path.basename(paths[1])
+    n = tets.n_vertices
+    for key, v in arrays.items():
+        # "Polyvertex" as the XDMF model spells it: meshio knows no other spelling, dolfin reads both.
+        text = ('<?xml version="1.0"?>\n<Xdmf Version="3.0">\n  <Domain>\n'
+                f'    <Grid Name="{key}" GridType="Uniform">\n'
+                f'      <Topology TopologyType="Polyvertex" NumberOfElements="{n}" NodesPerElement="1">\n'
+                f'        <DataItem Dimensions="{n} 1" NumberType="Int" Format="XML">'
+                + " ".join(map(str, range(n))) + '</DataItem>\n      </Topology>\n'
+                '      <Geometry GeometryType="XYZ">\n'
+                f'        <DataItem Dimensions="{n} 3" NumberType="Float" Precision="8" Format="HDF">'
+                f'{h5}:/Mesh/mesh/geometry</DataItem>\n      </Geometry>\n'
+                f'      <Attribute Name="{key}" AttributeType="Scalar" Center="Node">\n'
+                f'        <DataItem Dimensions="{n}" NumberType="Float" Precision="8" Format="XML">\n'
+                + "\n".join(map(repr, v.tolist())) + '\n        </DataItem>\n      </Attribute>\n'
+                '    </Grid>\n  </Domain>\n</Xdmf>\n')
+        _write_text(f"{stem}_{key}.xdmf", text)
+        paths.append(f"{stem}_{key}.xdmf")
     return paths

@@ -1,14 +1,12 @@
 """SMART's inputs (issue 18 §2): a sphere (a cell's membrane) tetrahedralized inside a box, its mean
 curvature carried onto the tet vertices, and the files read the way SMART's ParentMesh reads them
-(legacy dolfin, in a child process: dolfin and dolfinx are never imported into one process)."""
-import json
-import subprocess
-import sys
-
+(legacy dolfin, in a child process: dolfin and dolfinx are never imported into one process), and the
+XDMF form read back by dolfinx and meshio."""
 import numpy as np
 import pytest
 
 import pygamer
+from smart_loading import face_areas, read_like_smart, rows_of, tet_volumes
 
 R = 2.0                     # sphere radius: its mean curvature is 1/R with outward faces
 CYTOSOL, ORGANELLE = 1, 2   # cell markers; the same numbers mark the box's and the sphere's faces
@@ -31,14 +29,6 @@ def cell():
 def kh(cell):
     tets, box, sphere = cell
     return pygamer.boundary_vertex_curvature(tets, [box, sphere])
-
-
-def rows_of(points, V):
-    """Row of V holding each point (coordinates compared exactly); asserts that every point is there."""
-    order = {tuple(p): i for i, p in enumerate(V.tolist())}
-    rows = np.array([order.get(tuple(p), -1) for p in points.tolist()])
-    assert (rows >= 0).all(), "a point is not a vertex"
-    return rows
 
 
 def test_surface_vertices_get_their_curvature_and_interior_zero(cell, kh):
@@ -96,68 +86,29 @@ def test_vtu_point_data(cell, kh, tmp_path):
         np.testing.assert_array_equal(m.point_data["vertex_markers"], tets.vertex_markers)
 
 
-# SMART's ParentMesh: dolfin.Mesh(xml), MeshFunction("size_t", mesh, d, mesh.domains()) for d = 3, 2;
-# curvature as MeshFunction("double", mesh, file). Volumes and areas by assemble, as SMART measures them.
-SMART_READER = """
-import json, sys
-import numpy as np
-import dolfin as d
-mesh = d.Mesh(sys.argv[1])
-cells = d.MeshFunction("size_t", mesh, 3, mesh.domains())
-facets = d.MeshFunction("size_t", mesh, 2, mesh.domains())
-one = d.Constant(1.0)
-dx = d.Measure("dx", domain=mesh, subdomain_data=cells)
-ds = d.Measure("ds", domain=mesh, subdomain_data=facets)
-dS = d.Measure("dS", domain=mesh, subdomain_data=facets)
-out = {"volumes": {int(m): d.assemble(one * dx(int(m))) for m in np.unique(cells.array())},
-       "areas": {int(m): d.assemble(one * ds(int(m))) + d.assemble(one * dS(int(m)))
-                 for m in np.unique(facets.array()) if 0 < m < 2 ** 63},   # unmarked: 0 or size_t max
-       "points": mesh.coordinates().tolist()}
-mesh.init(2, 0)
-f2v = mesh.topology()(2, 0)
-out["membrane"] = sorted({int(v) for f in np.flatnonzero(facets.array() == int(sys.argv[2])) for v in f2v(f)})
-for path in sys.argv[3:]:
-    out[path] = d.MeshFunction("double", mesh, path).array().tolist()
-print(json.dumps(out))
-"""
-
-
-def tet_volumes(V, T, markers):
-    a, b, c, e = (V[T[:, i]] for i in range(4))
-    vol = abs(np.einsum("ij,ij->i", b - a, np.cross(c - a, e - a))) / 6
-    return {int(m): vol[markers == m].sum() for m in np.unique(markers)}
-
-
-def face_areas(V, F, markers):
-    a, b, c = (V[F[:, i]] for i in range(3))
-    area = np.linalg.norm(np.cross(b - a, c - a), axis=1) / 2
-    return {int(m): area[markers == m].sum() for m in np.unique(markers)}
-
-
 def test_smart_parent_mesh_reads_mesh_markers_and_curvature(cell, kh, tmp_path):
     pytest.importorskip("dolfin")
     tets, box, sphere = cell
     stem = str(tmp_path / "cell")
-    [xml] = pygamer.write_tet(tets, stem, formats=("dolfin_xml",))
-    [curv] = pygamer.write_dolfin_vertex_function(stem + "_curvature.xml", tets, kh)
+    xml, curv = pygamer.write_tet(tets, stem, formats=("dolfin_xml",), point_data={"curvature": kh})
+    assert curv == stem + "_curvature.xml"
+    xdmf_curv = pygamer.write_xdmf_point_data(stem + ".xdmf", tets, {"curvature": kh})[-1]
     pygamer.curvatureMDSBtoDolfin(stem + "_", sphere, tets)      # GAMer 2's: writes <filename>kh.xml
-    r = subprocess.run([sys.executable, "-c", SMART_READER, xml, str(MEMBRANE), curv, stem + "_kh.xml"],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 0, r.stderr
-    got = json.loads(r.stdout.strip().splitlines()[-1])
+    got = read_like_smart(xml, MEMBRANE, [curv, xdmf_curv, stem + "_kh.xml"])
 
     volumes = tet_volumes(tets.vertices, tets.cells, tets.cell_markers)
     assert set(volumes) == {CYTOSOL, ORGANELLE}
-    assert {int(k): v for k, v in got["volumes"].items()} == pytest.approx(volumes, rel=1e-10)
+    assert got["volumes"] == pytest.approx(volumes, rel=1e-10)
     assert volumes[ORGANELLE] == pytest.approx(4 / 3 * np.pi * R ** 3, rel=0.02)   # a sanity bound only
     areas = face_areas(tets.vertices, tets.faces, tets.face_markers)
     assert set(areas) == {BOX_FACES, MEMBRANE}
-    assert {int(k): v for k, v in got["areas"].items()} == pytest.approx(areas, rel=1e-10)
+    assert got["areas"] == pytest.approx(areas, rel=1e-10)
 
     # dolfin's vertex numbering: find each of its points among ours, and compare the whole function.
     rows = rows_of(np.array(got["points"]), tets.vertices)
     curvature = np.array(got[curv])
     np.testing.assert_array_equal(curvature, kh[rows])
+    np.testing.assert_array_equal(np.array(got[xdmf_curv]), kh[rows])     # SMART's .xdmf path, the same
     membrane = np.array(got["membrane"])
     assert len(membrane) == sphere.n_vertices
     assert np.allclose(np.linalg.norm(np.array(got["points"])[membrane], axis=1), R)
@@ -166,3 +117,62 @@ def test_smart_parent_mesh_reads_mesh_markers_and_curvature(cell, kh, tmp_path):
     assert abs(gamer2_kh[membrane] * R + 1).max() < 0.02          # -1/R: GAMer 2's sign
     off = np.setdiff1d(np.arange(len(rows)), membrane)
     assert (gamer2_kh[off] == 0).all()                             # only the sphere was given
+
+
+def p1_from_point_data(mesh, values):
+    """The dolfinx P1 function whose value at each vertex is values[the vertex's row in the file]:
+    dolfinx renumbers vertices on reading and keeps each one's file row in input_global_indices."""
+    from dolfinx import fem
+    V = fem.FunctionSpace(mesh, ("CG", 1))
+    u = fem.Function(V)
+    n_cells = mesh.topology.index_map(3).size_local
+    geometry_nodes = mesh.geometry.dofmap.array.reshape(-1, 4)[:n_cells]
+    dofs = V.dofmap.list.array.reshape(-1, 4)[:n_cells]       # P1 on linear tets: the same local order
+    file_row = np.asarray(mesh.geometry.input_global_indices)
+    u.x.array[dofs.ravel()] = values[file_row[geometry_nodes.ravel()]]
+    return u, file_row
+
+
+def test_xdmf_curvature_read_by_dolfinx_and_meshio(cell, kh, tmp_path):
+    pytest.importorskip("dolfinx")
+    meshio = pytest.importorskip("meshio")
+    import ufl
+    from dolfinx import fem, io
+    from mpi4py import MPI
+    tets, _, _ = cell
+    stem = str(tmp_path / "cell")
+    files = pygamer.write_tet(tets, stem, formats=("xdmf", "gmsh"), point_data={"curvature": kh})
+    assert files == [stem + ".xdmf", stem + ".h5", stem + "_curvature.xdmf", stem + ".msh"]  # no gmsh values
+
+    m = meshio.read(stem + "_curvature.xdmf")                 # every vertex, in our order, with its value
+    np.testing.assert_array_equal(m.points, tets.vertices)
+    np.testing.assert_array_equal(m.point_data["curvature"], kh)
+
+    with io.XDMFFile(MPI.COMM_WORLD, stem + ".xdmf", "r") as f:
+        mesh = f.read_mesh(name="mesh")
+        mesh.topology.create_connectivity(2, 3)
+        facets = f.read_meshtags(mesh, name="facet_tags")
+    values = m.point_data["curvature"]
+    u, file_row = p1_from_point_data(mesh, values)
+    assert (file_row != np.arange(file_row.size)).any()      # dolfinx did renumber: the mapping matters
+    dS = ufl.Measure("dS", domain=mesh, subdomain_data=facets)     # the membrane is an interface
+    area = fem.assemble_scalar(fem.form(fem.Constant(mesh, 1.0) * dS(MEMBRANE)))
+    mean = fem.assemble_scalar(fem.form(u("+") * dS(MEMBRANE))) / area
+    assert area == pytest.approx(face_areas(tets.vertices, tets.faces, tets.face_markers)[MEMBRANE], rel=1e-10)
+    assert mean * R == pytest.approx(1, rel=0.02)
+    # The same values placed without the file rows land on the wrong vertices, far from 1/R.
+    wrong = fem.Function(u.function_space)
+    wrong.x.array[:] = values[:wrong.x.array.size]
+    assert abs(fem.assemble_scalar(fem.form(wrong("+") * dS(MEMBRANE))) / area * R - 1) > 0.1
+
+
+def test_point_data_is_checked_before_any_file_is_written(cell, tmp_path):
+    tets, _, _ = cell
+    with pytest.raises(ValueError, match=r"write_tet: point data name 'vertex_markers'"):
+        pygamer.write_tet(tets, str(tmp_path / "a"), formats=("dolfin_xml", "xdmf"),
+                          point_data={"vertex_markers": np.zeros(tets.n_vertices)})
+    with pytest.raises(ValueError, match=r"write_tet\['curvature'\]: values must have shape"):
+        pygamer.write_tet(tets, str(tmp_path / "a"), point_data={"curvature": np.zeros(2)})
+    with pytest.raises(ValueError, match="plain identifier"):
+        pygamer.write_xdmf_point_data(tmp_path / "a.xdmf", tets, {"a/b": np.zeros(tets.n_vertices)})
+    assert list(tmp_path.iterdir()) == []
