@@ -22,7 +22,7 @@ from bpy.types import Operator
 from . import _pygamer, mesh_io, metadata
 from .background_job import BackgroundOperator, Job
 from .domain_props import domain_settings, scene_domains
-from .tet_props import FORMAT_KEYS
+from .tet_props import CURVATURE_ITEMS, FORMAT_KEYS
 from .typed_values import typed
 
 RESULT_COLLECTION = "GAMer tetrahedralization"
@@ -146,8 +146,14 @@ def write_files(pygamer, stem, settings, mesh, domains):
             cell_names.setdefault(s["marker"], name)
         for marker, bname in boundaries:
             face_names.setdefault(marker, bname)
-    files = pygamer.write_tet(mesh, stem, formats=chosen_formats(settings),
-                              cell_names=cell_names, face_names=face_names)
+    formats = chosen_formats(settings)
+    point_data = None
+    method = CURVATURE_ITEMS[settings.export_curvature]
+    if method != "none" and set(formats) & set(pygamer.TET_POINT_DATA_FORMATS):
+        point_data = {"curvature": pygamer.boundary_vertex_curvature(mesh, build_surfaces(pygamer, domains),
+                                                                     method=method)}
+    files = pygamer.write_tet(mesh, stem, formats=formats, cell_names=cell_names, face_names=face_names,
+                              point_data=point_data)
     if settings.write_mcell:
         for name, arrays, _, boundaries in domains:
             regions = {marker: _identifier(bname) for marker, bname in boundaries}
@@ -191,6 +197,11 @@ def prepare(context):
     pygamer = _pygamer.load()
     settings = context.scene.gamer.tet
     stem = output_stem(settings)
+    if settings.export_curvature != 'NONE' and not settings.keep_input_surface:
+        # Without it TetGen may add vertices on the surfaces, which no surface vertex gives a value.
+        raise TetPrepError("Export Curvature needs Keep Input Surface: the curvature of a boundary vertex is "
+                           "that of the surface vertex it was made from; turn Keep Input Surface on or "
+                           "Export Curvature off")
     domains = read_domains(context.scene)
     try:
         surfaces = build_surfaces(pygamer, domains)

@@ -37,6 +37,7 @@ def draw_tet_settings(layout, context):
     grid = box.grid_flow(row_major=True, columns=0, even_columns=True, align=True)
     for prop, _, _ in FORMATS:
         grid.prop(settings, prop)
+    box.prop(settings, "export_curvature")
     col = box.column(align=True)
     col.prop(settings, "output_dir", text="Folder")
     col.prop(settings, "file_name", text="Name")

@@ -6,7 +6,7 @@ and switches, the files to write and the status line of the last run. Defaults a
 (gamer/tetrahedralization/tetrahedralize.h, docs/tetrahedralization.md). See docs/blender-tetrahedralization.md.
 """
 import bpy
-from bpy.props import BoolProperty, FloatProperty, IntProperty, StringProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, StringProperty
 from bpy.types import PropertyGroup
 
 from .compat import blend_relative_path_options
@@ -30,6 +30,11 @@ FORMATS = (
 # surfaces, not from the tet mesh).
 FORMAT_KEYS = {"write_dolfin": "dolfin_xml", "write_xdmf": "xdmf", "write_vtu": "vtu",
                "write_gmsh": "gmsh", "write_tetgen": "tetgen", "write_comsol": "comsol"}
+
+# Export Curvature item -> pygamer.curvature method ("none": no curvature written); the batch jobs'
+# --export-curvature takes the methods' names.
+CURVATURE_ITEMS = {'NONE': "none", 'MDSB': "mdsb", 'JET': "jet"}
+CURVATURE_ITEM_OF = {method: item for item, method in CURVATURE_ITEMS.items()}
 
 _INT_MAX = 2**31 - 1
 
@@ -87,6 +92,15 @@ class GAMerTetSettings(PropertyGroup):
     write_tetgen: _fmt(*FORMATS[4])
     write_comsol: _fmt(*FORMATS[5])
     write_mcell: _fmt(*FORMATS[6])
+    export_curvature: EnumProperty(
+        name="Export Curvature", default='NONE',
+        description="Mean curvature of the domain surfaces on the boundary vertices of the mesh (0 inside), "
+        "written next to it in the chosen formats that carry per-vertex values: <name>_curvature.xml "
+        "(DOLFIN vertex function, as SMART reads it), <name>_curvature.xdmf and point data in the VTU "
+        "files. Needs Keep Input Surface",
+        items=(('NONE', "None", "Write no curvature"),
+               ('MDSB', "MDSB", "Curvature by the Meyer-Desbrun-Schroeder-Barr discrete operators"),
+               ('JET', "Jets", "Curvature from jets (quadrics) fitted over two rings of neighbours")))
     output_dir: StringProperty(
         name="Output Folder", subtype='DIR_PATH', default="//",
         options=blend_relative_path_options(),

@@ -8,7 +8,8 @@ Fill Holes, Quality Check (self-intersections) and, when it finds any, Repair Se
 Smooth (with Fix Orientation First), Coarse Dense, Smooth, Normal Smooth, two boundaries
 (t-tubule membrane 30, other organelles 20) assigned to Edit-Mode face selections, Add Enclosing
 Domain (box, marker 10), the domain list (box = cytosol region 1, organelles = hole) and
-Tetrahedralize with XDMF, VTU, DOLFIN XML and Gmsh output into DIR. Then the solve of
+Tetrahedralize with XDMF, VTU, DOLFIN XML and Gmsh output into DIR (with Export Curvature, the
+membranes' curvature for SMART next to them). Then the solve of
 docs/examples/cell_workflow.py (simulate: dolfinx, which imports inside Debian's Blender, whose
 Python is /usr/bin/python3's) writes the solution XDMF, the PNGs and the balance check; DIR also gets
 summary.json and cell.blend. Markers, units and solver defaults are cell_workflow's.
@@ -24,6 +25,7 @@ import sys
 import numpy as np
 
 from . import batch, mesh_io, tet_ops
+from .tet_props import CURVATURE_ITEM_OF
 
 HELP = "organelle surface to a marked cytosol mesh and the reaction-diffusion solve"
 EXAMPLES = pathlib.Path(__file__).resolve().parent.parent / "docs" / "examples"
@@ -169,6 +171,7 @@ def _tetrahedralize(scene, box, organelles, cw, o, out, stem):
     tet.max_radius_edge_ratio = o["max_radius_edge_ratio"]
     tet.min_dihedral_angle = o["min_dihedral_angle"]
     tet.write_xdmf = tet.write_vtu = tet.write_dolfin = tet.write_gmsh = True
+    tet.export_curvature = CURVATURE_ITEM_OF[o["export_curvature"]]
     tet.output_dir = str(out)
     tet.file_name = f"{stem}_cytosol"
     _run(bpy.ops.gamer.tetrahedralize, "Tetrahedralize")
@@ -207,7 +210,8 @@ def run(args):
     package = sys.modules[__package__]
     pygamer = package._pygamer.load()
     cw = _load_cell_workflow(args.examples, pygamer)
-    given = {name: getattr(args, name) for name, _, _ in OPTIONS if getattr(args, name) is not None}
+    names = [name for name, _, _ in OPTIONS] + ["export_curvature"]
+    given = {name: getattr(args, name) for name in names if getattr(args, name) is not None}
     o = {**cw.MESH_DEFAULTS, **{k: v for k, v in given.items() if k in cw.MESH_DEFAULTS}}
     solve = {k: v for k, v in given.items() if k in cw.SOLVE_DEFAULTS}
     out = pathlib.Path(args.output).resolve()
@@ -232,3 +236,6 @@ def add_arguments(p):
     for name, kind, what in OPTIONS:
         p.add_argument(f"--{name.replace('_', '-')}", dest=name, type=kind, default=None,
                        help=f"{what} (default: cell_workflow.py's)")
+    p.add_argument("--export-curvature", choices=tuple(CURVATURE_ITEM_OF), default=None,
+                   help="Tetrahedralize's Export Curvature: the membranes' mean curvature on the mesh "
+                   "vertices for SMART (default: cell_workflow.py's)")

@@ -24,6 +24,7 @@ import bpy
 import numpy as np
 
 from . import _pygamer, mesh_io, tet_ops
+from .tet_props import CURVATURE_ITEM_OF
 
 PROTEIN_MARKER = 23      # face marker of the protein surface ("protein")
 BOX_MARKER = 50          # face marker of the enclosing box ("box")
@@ -47,6 +48,9 @@ def add_arguments(parser):
     parser.add_argument("--box-edge-length", type=float, default=0.0,
                         help="edge length of the box's triangles in A (default 0: automatic, "
                         "the box's longest side / 20)")
+    parser.add_argument("--export-curvature", choices=tuple(CURVATURE_ITEM_OF), default="none",
+                        help="Tetrahedralize's Export Curvature: the surfaces' mean curvature on the mesh "
+                        "vertices, next to the XDMF, DOLFIN XML and VTU files (default: none)")
     parser.add_argument("--output", default="protein-output",
                         help="output folder (default: protein-output)")
 
@@ -212,6 +216,7 @@ def _pipeline(args, pdb, stage, out):
     for switch in FORMATS:
         setattr(tet, switch, True)
     tet.output_dir, tet.file_name = str(stage), stem
+    tet.export_curvature = CURVATURE_ITEM_OF[args.export_curvature]
     _click(bpy.ops.gamer.tetrahedralize(), "Tetrahedralize")
     result = tet_ops.last_result
     mesh = result["mesh"]
@@ -246,7 +251,7 @@ def _pipeline(args, pdb, stage, out):
         "job": "protein-workflow", "input": str(pdb), "output": str(out),
         "options": {"spacing": args.spacing, "smooth_iterations": args.smooth_iterations,
                     "coarsen_iterations": args.coarsen_iterations, "margin": args.margin,
-                    "box_edge_length": args.box_edge_length},
+                    "box_edge_length": args.box_edge_length, "export_curvature": args.export_curvature},
         "markers": {PROTEIN_BOUNDARY: PROTEIN_MARKER, BOX_BOUNDARY: BOX_MARKER,
                     SOLVENT_NAME: SOLVENT_REGION},
         "surface_raw": raw, "surface": _surface_facts(protein), "box": _surface_facts(box),

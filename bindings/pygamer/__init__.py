@@ -18,7 +18,8 @@ from .report import (curvature, mesh_quality, plot_angle_histogram, plot_curvatu
                      plot_values_histogram,
                      plot_report, plot_valence, report, self_intersections, surface_distance,
                      topology_summary, write_report)
-from .tetrahedralize import FORMATS as TET_FORMATS, tetrahedralize, write_tet  # noqa: F401,E402
+from .tetrahedralize import (FORMATS as TET_FORMATS, POINT_DATA_FORMATS as TET_POINT_DATA_FORMATS,  # noqa: F401,E402
+                             tetrahedralize, write_tet)
 from . import tet_report  # noqa: F401,E402  (quality_report, plot_quality)
 from ._core import write_mcell_mdl  # noqa: F401,E402  (a surface format, apart from write_tet's)
 from .vertex_curvature import (boundary_vertex_curvature, write_dolfin_vertex_function,  # noqa: F401,E402

@@ -21,6 +21,7 @@ from .report import report, self_intersections
 from .smoothing import orient_outward
 from .coarsen import fill_holes
 from .tetrahedralize import tetrahedralize, write_tet
+from .vertex_curvature import boundary_vertex_curvature
 
 
 def result_path(out, name):
@@ -105,13 +106,16 @@ def figures(r):
 
 def _tets(mesh, label, stem, tet):
     """Tetrahedralize the object: cells get its label, interface faces keep the neighbour's label and
-    faces on the background get the object's own (so every boundary face is marked)."""
+    faces on the background get the object's own (so every boundary face is marked). With
+    tet["curvature"] (a pygamer.curvature method) the surface's curvature goes next to the mesh."""
     domain = mesh.copy()
     markers = domain.markers
     domain.set_markers(np.where(markers == 0, label, markers))
     domain.domain_marker = label
     tets, _ = tetrahedralize(domain, **tet["options"])
-    return tets.n_cells, write_tet(tets, stem, formats=tet["formats"])
+    method = tet.get("curvature")
+    point_data = {"curvature": boundary_vertex_curvature(tets, domain, method=method)} if method else None
+    return tets.n_cells, write_tet(tets, stem, formats=tet["formats"], point_data=point_data)
 
 
 def mesh_object(job):

@@ -114,9 +114,18 @@ def _progress_bar(total, initial, enabled):
     return tqdm(total=total, initial=initial, unit="object", desc="meshing", file=sys.stderr, smoothing=0.1)
 
 
+def _checked_curvature(method, options):
+    if method not in ("mdsb", "jet"):
+        raise ValueError(f"tet_curvature must be 'mdsb' or 'jet', got {method!r}")
+    if options.get("keep_input_surface") is False:
+        raise ValueError("tet_curvature needs keep_input_surface: the curvature of a tet vertex is that of the "
+                         "surface vertex it was made from")
+    return method
+
+
 def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None, recipe=None,
         workers=2, scheduler=None, memory_limit="4GiB", crash_retries=2, tetrahedralize=False,
-        tet_formats=("xdmf",), tet_options=None, labels=None, retry_failed=False,
+        tet_formats=("xdmf",), tet_options=None, tet_curvature=None, labels=None, retry_failed=False,
         max_crop_voxels=DEFAULT_MAX_CROP_VOXELS, progress=None, log=None):
     """Mesh every object of `input` into the folder `output`; returns the summary dict (also in
     output/summary.json; the rows are in output/manifest.csv, see read_manifest).
@@ -138,7 +147,9 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
         memory_limit     per worker of the embedded cluster (its nanny restarts a worker beyond it)
         crash_retries    how often an object whose worker died is tried again on a fresh one
         tetrahedralize   also tetrahedralize each surface (tet_options: pygamer.tetrahedralize
-                         keywords; tet_formats: write_tet formats)
+                         keywords; tet_formats: write_tet formats; tet_curvature: "mdsb" or "jet" to
+                         write the surface's curvature on the tet vertices next to the mesh, in the
+                         formats of pygamer.TET_POINT_DATA_FORMATS)
         labels           mesh only these labels (default: all)
         retry_failed     mesh again the objects an earlier run into `output` recorded as errors
         max_crop_voxels  objects whose crop is larger are skipped with the reason
@@ -156,6 +167,8 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
     source = open_source(input, dataset=dataset, voxel_size=voxel_size, origin=origin, unit=unit)
     steps = _batch_recipe.load(recipe)
     tet = {"options": dict(tet_options or {}), "formats": list(tet_formats)} if tetrahedralize else None
+    if tet and tet_curvature is not None:    # only then in the run's identity: earlier runs still resume
+        tet["curvature"] = _checked_curvature(tet_curvature, tet["options"])
     output = os.fspath(output)
     objects_dir = _output(output, {"source": source.describe(), "recipe": steps, "tetrahedralize": tet})
     found = _objects(source, output, log)
@@ -235,6 +248,8 @@ def _parser():
     p.add_argument("--crash-retries", type=int, default=2, help="tries on a fresh worker after a crash")
     p.add_argument("--tetrahedralize", action="store_true", help="also tetrahedralize every surface")
     p.add_argument("--tet-formats", nargs="+", default=["xdmf"], help="write_tet formats (default xdmf)")
+    p.add_argument("--tet-curvature", choices=("mdsb", "jet"),
+                   help="also write the surface's curvature on the tet vertices (xdmf, dolfin_xml, vtu)")
     p.add_argument("--labels", nargs="+", type=int, help="mesh only these labels")
     p.add_argument("--retry-failed", action="store_true", help="mesh again the objects recorded as errors")
     p.add_argument("--max-crop-voxels", type=int, default=DEFAULT_MAX_CROP_VOXELS,
@@ -251,6 +266,7 @@ def main(argv=None):
         s = run(a.input, a.output, dataset=a.dataset, voxel_size=a.voxel_size, origin=a.origin, unit=a.unit,
                 recipe=a.recipe, workers=a.workers, scheduler=a.scheduler, memory_limit=a.memory_limit,
                 crash_retries=a.crash_retries, tetrahedralize=a.tetrahedralize, tet_formats=a.tet_formats,
+                tet_curvature=a.tet_curvature,
                 labels=a.labels, retry_failed=a.retry_failed, max_crop_voxels=a.max_crop_voxels,
                 progress=False if a.no_progress else None)
     except (ValueError, FileError) as e:

@@ -30,7 +30,8 @@ _WRITERS = {
 }
 #: The format keys write_tet accepts (exported as pygamer.TET_FORMATS).
 FORMATS = tuple(_WRITERS)
-#: The formats that carry per-vertex values (write_tet's point_data); the others get none.
+#: The formats that carry per-vertex values, write_tet's point_data (exported as
+#: pygamer.TET_POINT_DATA_FORMATS); the others get none.
 POINT_DATA_FORMATS = ("dolfin_xml", "xdmf", "vtu")
 _POINT_DATA_WRITERS = {"xdmf": write_xdmf_point_data, "vtu": write_vtu_point_data}
 
@@ -100,9 +101,9 @@ def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_na
     Gmsh physical groups. The vertex markers go to the formats that have a place for them (all but
     gmsh and comsol, see docs/exports.md). point_data ({name: (n,) values per vertex}, such as
     {"curvature": boundary_vertex_curvature(...)}) goes next to the mesh in the formats of
-    POINT_DATA_FORMATS: <stem>_<name>.xml (a DOLFIN vertex MeshFunction), <stem>_<name>.xdmf (legacy
-    dolfin's vertex MeshFunction layout, meshio's point data) and point arrays in both VTU files; gmsh,
-    tetgen and comsol files carry none. Returns the list of files written. The folder of path_stem
+    pygamer.TET_POINT_DATA_FORMATS: <stem>_<name>.xml (a DOLFIN vertex MeshFunction),
+    <stem>_<name>.xdmf (legacy dolfin's vertex MeshFunction layout, meshio's point data) and point
+    arrays in both VTU files; gmsh, tetgen and comsol files carry none. Returns the list of files written. The folder of path_stem
     must exist. Raises ValueError for an unknown format or bad point data, TypeError for a mesh that is
     not a TetMesh and FileError when a file cannot be written."""
     if isinstance(formats, str):

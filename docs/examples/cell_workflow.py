@@ -56,7 +56,9 @@ MESH_DEFAULTS = {
     "box_edge_factor": 2.0,       # box edge length / mean edge length of the surface
     "max_radius_edge_ratio": 1.3,  # TetGen quality bound
     "min_dihedral_angle": 10.0,   # TetGen quality bound, degrees
+    "export_curvature": "mdsb",   # membranes' mean curvature next to the mesh for SMART: mdsb, jet or none
 }
+CURVATURE_CHOICES = ("none", "mdsb", "jet")
 #: Solver parameters (nm, us), the GAMer tutorial's values (cru_diffusion notebook).
 SOLVE_DEFAULTS = {
     "D": 30.0,                    # diffusion coefficient, nm^2/us
@@ -209,6 +211,9 @@ def mesh_part(surface_path, out, log=print, **options):
     if unknown:
         raise TypeError(f"unknown mesh options {sorted(unknown)}; valid: {sorted(MESH_DEFAULTS)}")
     o = {**MESH_DEFAULTS, **options}
+    if o["export_curvature"] not in CURVATURE_CHOICES:     # before the minutes of meshing
+        raise WorkflowError(f"export_curvature must be one of {', '.join(CURVATURE_CHOICES)}, "
+                            f"got {o['export_curvature']!r}")
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     stem = pathlib.Path(surface_path).stem.split(".")[0]
@@ -249,7 +254,10 @@ def mesh_part(surface_path, out, log=print, **options):
                                           min_dihedral_angle=o["min_dihedral_angle"])
     log(f"tetrahedralized the cytosol: {tets.n_vertices} vertices, {tets.n_cells} tetrahedra "
         f"(TetGen {tstats['tetgen_seconds']:.1f} s)")
-    files = pygamer.write_tet(tets, out / f"{stem}_cytosol", formats=FORMATS,
+    point_data = None
+    if o["export_curvature"] != "none":
+        point_data = {"curvature": curvature_on_tets(tets, [box, mesh], o["export_curvature"], summary, log)}
+    files = pygamer.write_tet(tets, out / f"{stem}_cytosol", formats=FORMATS, point_data=point_data,
                               cell_names={CYTOSOL_REGION: "cytosol"}, face_names=FACE_NAMES)
     log(f"exported: {', '.join(sorted(pathlib.Path(f).name for f in files))}")
     markers, counts = np.unique(tets.face_markers, return_counts=True)
@@ -259,6 +267,20 @@ def mesh_part(surface_path, out, log=print, **options):
     summary["files"] = sorted(str(f) for f in files)
     summary["xdmf"] = str(out / f"{stem}_cytosol.xdmf")
     return summary
+
+
+def curvature_on_tets(tets, surfaces, method, summary, log):
+    """The surfaces' mean curvature on the tet vertices (0 inside), as SMART reads it next to the mesh;
+    its range on the t-tubule membrane goes into summary["curvature"]."""
+    kh = pygamer.boundary_vertex_curvature(tets, surfaces, method=method)
+    on_tubule = np.unique(tets.faces[tets.face_markers == TUBULE_MARKER])
+    summary["curvature"] = {"method": method, "t_tubule_vertices": int(on_tubule.size),
+                            **{f"t_tubule_{k}": float(f(kh[on_tubule])) for k, f in
+                               (("min", np.min), ("mean", np.mean), ("max", np.max))}}
+    c = summary["curvature"]
+    log(f"curvature ({method}) on the t-tubule membrane's {on_tubule.size} vertices: "
+        f"{c['t_tubule_min']:.3g} .. {c['t_tubule_max']:.3g} per nm, mean {c['t_tubule_mean']:.3g}")
+    return kh
 
 
 def _membrane_triangles(V_space, facet_tags, marker):

@@ -334,7 +334,7 @@ def test_panel_draws_every_setting_format_and_the_status(tmp_path, error):
     assert {p for p, _, _ in tet_props.FORMATS} <= props
     assert {"max_radius_edge_ratio", "min_dihedral_angle", "optimization_level",
             "optimization_max_dihedral", "keep_input_surface", "use_max_volume", "max_volume", "second_order", "time_limit",
-            "output_dir", "file_name", "load_result"} <= props
+            "output_dir", "file_name", "load_result", "export_curvature"} <= props
     assert "gamer.tetrahedralize" in {c[1][0] for c in log if c[0] == "operator"}
     labels = [c for c in log if c[0] == "label"]
     assert any("self-intersecting" in c[2]["text"] for c in labels)

@@ -30,7 +30,8 @@ def run_protein(*args, before=()):
 
 
 def option_args():
-    return [a for k, v in OPTIONS.items() for a in (f"--{k.replace('_', '-')}", v)]
+    """OPTIONS as the job's flags, and Export Curvature by jets (the plain pipeline has no such step)."""
+    return [a for k, v in OPTIONS.items() for a in (f"--{k.replace('_', '-')}", v)] + ["--export-curvature", "jet"]
 
 
 @pytest.fixture(scope="module")
@@ -105,6 +106,7 @@ def test_every_file_is_written_and_the_last_line_names_the_folder(batch):
     ours = [line for line in stdout.splitlines() if line.startswith("GAMer batch")]
     assert ours[-1] == f"GAMer batch protein-workflow: outputs in {out}"
     expected = {"2jho.xdmf", "2jho.h5", "2jho.xml", "2jho.vtu", "2jho_faces.vtu", "2jho.msh", "2jho.blend",
+                "2jho_curvature.xdmf", "2jho_curvature.xml",
                 "2jho_tet_quality.json", "2jho_tet_quality_dihedral.png", "2jho_tet_quality_volume.png",
                 "2jho_surface_report.json", "2jho_surface_report.txt", "summary.json"}
     assert expected <= set(summary["files"]) == {p.name for p in out.iterdir()}
@@ -200,6 +202,27 @@ def test_dolfin_xml_is_read_by_legacy_dolfin(batch):
     assert (got["vertices"], got["cells"]) == (summary["tets"]["vertices"], summary["tets"]["cells"])
     assert got["cell_markers"] == [SOLVENT] and got["cells_marked"] == got["cells"]
     assert got["face_markers"] == summary["tets"]["face_markers"]
+
+
+def test_exported_curvature_is_the_protein_surfaces_own(batch):
+    meshio = pytest.importorskip("meshio")
+    import pygamer
+    out, summary, _ = batch
+    assert summary["options"]["export_curvature"] == "jet"
+    xdmf = meshio.read(out / "2jho_curvature.xdmf").point_data["curvature"]
+    vtu = meshio.read(out / "2jho.vtu")
+    np.testing.assert_array_equal(vtu.point_data["curvature"], xdmf)
+    faces = meshio.read(out / "2jho_faces.vtu")
+    tris = np.concatenate([c.data for c in faces.cells if c.type == "triangle"])
+    markers = np.concatenate([d for c, d in zip(faces.cells, faces.cell_data["face_markers"])
+                              if c.type == "triangle"]).ravel()
+    # The protein surface rebuilt from the marked tet faces: the surface given to TetGen (kept, Y).
+    used, F = np.unique(tris[markers == PROTEIN], return_inverse=True)
+    protein = pygamer.SurfaceMesh.from_arrays(faces.points[used], F.reshape(-1, 3).astype(np.int32))
+    np.testing.assert_allclose(xdmf[used], pygamer.curvature(protein, "jet")["mean"], rtol=1e-8, atol=1e-10)
+    assert np.median(xdmf[used]) > 0                         # a protein wound outward bulges out
+    inside = np.setdiff1d(np.arange(len(xdmf)), np.unique(tris))
+    assert inside.size and (xdmf[inside] == 0).all()
 
 
 def test_msh_is_read_by_gmsh_with_named_physical_groups(batch):

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import blender_under_test
+import smart_loading
 
 import pygamer
 
@@ -106,7 +107,8 @@ def conditioned(out):
 def test_every_output_exists(run):
     out, summary = run
     names = ["ttubule_conditioned.ply", "ttubule_cytosol.xdmf", "ttubule_cytosol.h5", "ttubule_cytosol.vtu",
-             "ttubule_cytosol_faces.vtu", "ttubule_cytosol.xml", "ttubule_cytosol.msh", "solution.xdmf",
+             "ttubule_cytosol_faces.vtu", "ttubule_cytosol.xml", "ttubule_cytosol.msh",
+             "ttubule_cytosol_curvature.xml", "ttubule_cytosol_curvature.xdmf", "solution.xdmf",
              "solution.h5", "balance.json", "summary.json", "total_amount.png"]
     names += [f"u_membrane_t{t:06.0f}us.png" for t in SNAPSHOT_TIMES]
     missing = [n for n in names if not (out / n).is_file() or (out / n).stat().st_size == 0]
@@ -159,6 +161,42 @@ def test_cytosol_volume_is_box_minus_organelle(run):
     organelle = np.einsum("ij,ij->i", V[F[:, 0]], np.cross(V[F[:, 1]], V[F[:, 2]])).sum() / 6
     assert organelle > 0   # outward
     assert tet_volumes(vtu.points, T).sum() == pytest.approx(box_volume - organelle, rel=1e-9)
+
+
+def test_smart_loads_the_mesh_markers_and_the_membrane_curvature(run):
+    """SMART's ParentMesh calls on the DOLFIN XML and both curvature files (smart_loading)."""
+    out, _ = run
+    stem = out / "ttubule_cytosol"
+    curvature_files = [f"{stem}_curvature.xml", f"{stem}_curvature.xdmf"]
+    got = smart_loading.read_like_smart(f"{stem}.xml", cw.TUBULE_MARKER, curvature_files)
+    vtu = meshio.read(f"{stem}.vtu")                     # the mesh's own measures, from another file
+    T = np.concatenate([c.data for c in vtu.cells if c.type == "tetra"])
+    cells = np.concatenate([d for c, d in zip(vtu.cells, vtu.cell_data["cell_markers"]) if c.type == "tetra"])
+    assert got["volumes"] == pytest.approx(smart_loading.tet_volumes(vtu.points, T, cells), rel=1e-10)
+    assert set(got["volumes"]) == {cw.CYTOSOL_REGION}
+    P, tris, markers = read_faces(out)
+    assert got["areas"] == pytest.approx(smart_loading.face_areas(P, tris, markers), rel=1e-10)
+    V, F = conditioned(out)
+    assert got["areas"][cw.TUBULE_MARKER] == pytest.approx(triangle_areas(V, F).sum(), rel=1e-9)
+
+    # The curvature on the t-tubule membrane is the conditioned surface's MDSB mean curvature; 0 inside.
+    xml, xdmf = (np.array(got[f]) for f in curvature_files)
+    np.testing.assert_array_equal(xml, xdmf)
+    points = np.array(got["points"])
+    membrane = np.array(got["membrane"])
+    rows = smart_loading.rows_of(points[membrane], V)
+    assert len(membrane) == len(V)
+    np.testing.assert_allclose(xml[membrane], pygamer.curvature(pygamer.read(out / "ttubule_conditioned.ply"))
+                               ["mean"][rows], rtol=1e-9, atol=1e-12)
+    assert np.median(xml[membrane]) > 0               # a tube wound outward: curved like a cylinder, +1/(2r)
+    on_surface = {tuple(p) for p in P[np.unique(tris)].tolist()}
+    inside = [i for i, p in enumerate(points.tolist()) if tuple(p) not in on_surface]
+    assert inside and (xml[inside] == 0).all()
+
+
+def test_export_curvature_is_checked_before_meshing(tubule):
+    with pytest.raises(cw.WorkflowError, match=r"export_curvature must be one of none, mdsb, jet, got 'median'"):
+        cw.mesh_part(tubule, "unused", export_curvature="median")
 
 
 def test_balance_and_total_amount_toward_the_steady_value(run):

@@ -112,3 +112,34 @@ def test_tetrahedralized_objects_keep_their_labels_as_markers(small, tmp_path):
         m = meshio.read(r["tet_files"].split()[0])
         cells = np.concatenate([d for d in m.cell_data[next(iter(m.cell_data))]])
         assert set(np.unique(cells)) == {r["label"]}
+
+
+def test_tetrahedralized_objects_with_their_curvature(small, tmp_path):
+    root, _, _ = small
+    s = batch.run(root / "cell.zarr", tmp_path / "tets", labels=[3], recipe=LIGHT, workers=0,
+                  tetrahedralize=True, tet_formats=("xdmf", "dolfin_xml"), tet_curvature="jet")
+    [r] = batch.read_manifest(s["manifest"])
+    assert r["status"] == "ok", r
+    files = r["tet_files"].split()
+    stem = files[0][:-len(".xdmf")]
+    assert files == [stem + ".xdmf", stem + ".h5", stem + "_curvature.xdmf", stem + ".xml", stem + "_curvature.xml"]
+    import meshio
+    m = meshio.read(stem + "_curvature.xdmf")
+    surface = pygamer.read(r["surface"])           # the conditioned surface the tets were made from
+    expected = pygamer.curvature(surface, "jet")["mean"]
+    at = {tuple(p): i for i, p in enumerate(m.points.tolist())}
+    rows = [at.get(tuple(p)) for p in surface.vertices.tolist()]
+    assert None not in rows                        # every surface vertex is a tet vertex
+    np.testing.assert_allclose(m.point_data["curvature"][rows], expected, rtol=1e-12, atol=1e-12)
+    inside = np.setdiff1d(np.arange(len(m.points)), rows)
+    assert inside.size and (m.point_data["curvature"][inside] == 0).all()
+
+
+def test_tet_curvature_is_checked_before_any_object(small, tmp_path):
+    root, _, _ = small
+    with pytest.raises(ValueError, match="tet_curvature must be 'mdsb' or 'jet', got 'median'"):
+        batch.run(root / "cell.zarr", tmp_path / "a", tetrahedralize=True, tet_curvature="median", workers=0)
+    with pytest.raises(ValueError, match="tet_curvature needs keep_input_surface"):
+        batch.run(root / "cell.zarr", tmp_path / "b", tetrahedralize=True, tet_curvature="mdsb", workers=0,
+                  tet_options={"keep_input_surface": False})
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
