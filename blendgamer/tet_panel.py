@@ -37,7 +37,10 @@ def draw_tet_settings(layout, context):
     grid = box.grid_flow(row_major=True, columns=0, even_columns=True, align=True)
     for prop, _, _ in FORMATS:
         grid.prop(settings, prop)
-    box.prop(settings, "export_curvature")
+    # The name would be cut beside a drop-down: a label row, then the three choices as buttons.
+    col = box.column(align=True)
+    col.label(text="Export Curvature:")
+    col.row(align=True).prop(settings, "export_curvature", expand=True)
     col = box.column(align=True)
     col.prop(settings, "output_dir", text="Folder")
     col.prop(settings, "file_name", text="Name")
