@@ -15,6 +15,7 @@ import numpy as np
 from . import _core, smoothing
 from .coarsen import coarsen, coarsen_dense, coarsen_flat, fill_holes
 from .report import curvature, topology_summary
+from ._gamer2_queries import SimplexQueries
 from ._gamer2_simplices import EdgeID, FaceID, IDs, VertexID
 
 #: GAMer 2's regionPoint sentinel for "find one automatically" (DBL_MAX), our None.
@@ -101,7 +102,7 @@ def compact_copy(mesh):
     return copy
 
 
-class SurfaceMesh:
+class SurfaceMesh(SimplexQueries):
     """A GAMer 2 SurfaceMesh. SurfaceMesh() is empty; SurfaceMesh(mesh) holds a copy of one of our
     pygamer.SurfaceMesh (.mesh gives the one under it back). Vertex keys are the rows 0..nVertices-1
     of our mesh; coarsening and fillHoles renumber them (GAMer 2 left gaps)."""
@@ -136,6 +137,7 @@ class SurfaceMesh:
     # ---- the caches handles read and write -------------------------------------------------------
     def _forget_arrays(self):
         self._V = self._F = self._F_lists = self._mk = self._E = self._esel = self._face_rows = self._nbrs = None
+        self._nE = self._vfaces = self._bd = None
         self._V_dirty = self._mk_dirty = False
 
     def _positions(self):
@@ -175,8 +177,14 @@ class SurfaceMesh:
         if self._E is None:
             F = self._faces().astype(np.int64)
             pairs = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-            self._E = np.unique(pairs, axis=0).astype(np.int32) if len(pairs) else np.zeros((0, 2), np.int32)
+            E, self._nE = np.unique(pairs, axis=0, return_counts=True) if len(pairs) else (pairs, np.zeros(0, int))
+            self._E = E.astype(np.int32)
         return self._E
+
+    def _edge_faces(self):
+        """(nEdges,) how many faces each edge has."""
+        self._edges()
+        return self._nE
 
     def _edge_selection(self):
         if self._esel is None:
