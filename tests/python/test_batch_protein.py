@@ -219,6 +219,7 @@ def test_exported_curvature_is_the_protein_surfaces_own(batch):
     # The protein surface rebuilt from the marked tet faces: the surface given to TetGen (kept, Y).
     used, F = np.unique(tris[markers == PROTEIN], return_inverse=True)
     protein = pygamer.SurfaceMesh.from_arrays(faces.points[used], F.reshape(-1, 3).astype(np.int32))
+    pygamer.orient_outward(protein)                          # the tets' faces come in either winding
     np.testing.assert_allclose(xdmf[used], pygamer.curvature(protein, "jet")["mean"], rtol=1e-8, atol=1e-10)
     assert np.median(xdmf[used]) > 0                         # a protein wound outward bulges out
     inside = np.setdiff1d(np.arange(len(xdmf)), np.unique(tris))
