@@ -24,6 +24,7 @@ import bpy
 import numpy as np
 
 from . import _pygamer, batch, mesh_io, tet_ops
+from .tet_props import CURVATURE_ITEM_OF
 
 PROTEIN_MARKER = 23      # face marker of the protein surface ("protein")
 BOX_MARKER = 50          # face marker of the enclosing box ("box")
@@ -52,6 +53,9 @@ def add_arguments(parser):
                         "gradation (default: no size field)")
     parser.add_argument("--max-size", type=float, default=None,
                         help="size field: largest tetrahedron edge length in A (default: no cap)")
+    parser.add_argument("--export-curvature", choices=tuple(CURVATURE_ITEM_OF), default="none",
+                        help="Tetrahedralize's Export Curvature: the surfaces' mean curvature on the mesh "
+                        "vertices, next to the XDMF, DOLFIN XML and VTU files (default: none)")
     parser.add_argument("--output", default="protein-output",
                         help="output folder (default: protein-output)")
 
@@ -217,6 +221,7 @@ def _pipeline(args, pdb, stage, out):
     for switch in FORMATS:
         setattr(tet, switch, True)
     tet.output_dir, tet.file_name = str(stage), stem
+    tet.export_curvature = CURVATURE_ITEM_OF[args.export_curvature]
     _click(bpy.ops.gamer.tetrahedralize(**batch.size_field_properties(args.size_gradation, args.max_size)),
            "Tetrahedralize")
     result = tet_ops.last_result
@@ -253,7 +258,7 @@ def _pipeline(args, pdb, stage, out):
         "options": {"spacing": args.spacing, "smooth_iterations": args.smooth_iterations,
                     "coarsen_iterations": args.coarsen_iterations, "margin": args.margin,
                     "box_edge_length": args.box_edge_length, "size_gradation": args.size_gradation,
-                    "max_size": args.max_size},
+                    "max_size": args.max_size, "export_curvature": args.export_curvature},
         "markers": {PROTEIN_BOUNDARY: PROTEIN_MARKER, BOX_BOUNDARY: BOX_MARKER,
                     SOLVENT_NAME: SOLVENT_REGION},
         "surface_raw": raw, "surface": _surface_facts(protein), "box": _surface_facts(box),
