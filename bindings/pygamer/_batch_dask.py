@@ -9,9 +9,14 @@ runs its task again on a fresh worker; the objects of a task whose worker died `
 times are meshed once more at the end, each alone (the scheduler also counts a death against the
 tasks queued on that worker), and only an object that kills its worker there too is an error row,
 saying why when the nanny said so (its memory limit); the run goes on.
+
+A cluster left with no worker at all for `workerless_timeout` seconds (nannies that cannot start
+new workers, seen on an overloaded machine) ends the run instead of leaving it waiting for ever:
+the objects not meshed by then are error rows saying so, which --retry-failed meshes again.
 """
 import importlib.util
 import logging
+import time
 import uuid
 
 from ._batch_object import mesh_object, write_result
@@ -93,7 +98,49 @@ def dashboard_link(client):
     return client.dashboard_link if "dashboard" in services and client.run_on_scheduler(_has_bokeh) else None
 
 
-def run_dask(jobs, on_row, client, tries=None, memory_limit=None, nanny_logs=None):
+#: The embedded cluster's workerless_timeout (seconds): its nannies restart a worker in seconds.
+WORKERLESS_TIMEOUT = 120.0
+
+
+class ClusterLost(RuntimeError):
+    """The cluster has had no worker for longer than the run's workerless_timeout."""
+
+
+def _as_finished(client, futures, workerless_timeout):
+    """The futures as they finish (distributed.as_completed's); raises ClusterLost once the cluster
+    has had no worker for workerless_timeout seconds (None: wait for ever). Polls ten times a
+    second and asks the scheduler about its workers once a second, only while nothing finishes."""
+    from distributed import as_completed
+    finished = as_completed(futures)
+    since, asked = None, 0.0
+    while not finished.is_empty():
+        done = finished.next_batch(block=False)
+        if done:
+            since = None
+            yield from done
+            continue
+        time.sleep(0.1)
+        now = time.monotonic()
+        if workerless_timeout is None or now - asked < 1.0:
+            continue
+        asked = now
+        if client.scheduler_info()["workers"]:
+            since = None
+        elif since is None:
+            since = now
+        elif now - since > workerless_timeout:
+            raise ClusterLost(f"the cluster has had no worker for {workerless_timeout:g} s (nannies that "
+                              "cannot start new workers: is the machine out of memory or processes?)")
+
+
+def _lost_row(job, error):
+    row = {"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
+           "message": f"not meshed: {error}; a rerun with --retry-failed meshes it"}
+    write_result(job["out"], row)
+    return row
+
+
+def run_dask(jobs, on_row, client, tries=None, memory_limit=None, nanny_logs=None, workerless_timeout=None):
     """Submit the objects to client's cluster, small ones several to a task (_batch_tasks.pack),
     and hand each object's row to on_row as its task finishes. tries / memory_limit (when known:
     the embedded cluster's) go into the message of a crash row, and so does the nanny's word that it
@@ -104,13 +151,15 @@ def run_dask(jobs, on_row, client, tries=None, memory_limit=None, nanny_logs=Non
     tasks queued on that worker (the scheduler counts the death against them too, so a healthy
     object can come back as KilledWorker because of a neighbour's crash). Suspects are meshed
     again at the end, one object per task and one task at a time, where only their own crashes
-    can count: an object is a crash row only when it killed its worker alone."""
-    from distributed import as_completed
+    can count: an object is a crash row only when it killed its worker alone.
+
+    workerless_timeout: see ClusterLost (None: wait for workers for ever, as an adaptive cluster may
+    have none for a while)."""
     tag = uuid.uuid4().hex[:8]          # keys unique to this run on a shared scheduler
     futures = {client.submit(mesh_task, task, key=_key(tag, task), pure=False): task for task in pack(jobs)}
     suspects = []
     try:
-        for future in as_completed(futures):
+        for future in _as_finished(client, list(futures), workerless_timeout):
             task = futures.pop(future)
             rows = _rows(future, task)
             if rows is None:
@@ -118,12 +167,19 @@ def run_dask(jobs, on_row, client, tries=None, memory_limit=None, nanny_logs=Non
             else:
                 for row in rows:
                     on_row(row)
-        for job in suspects:
+        while suspects:
+            job = suspects[0]
             future = client.submit(mesh_task, [job], key=_key(tag, [job]) + "-alone", pure=False)
             futures[future] = [job]
-            rows = _rows(future, [job])
+            for _ in _as_finished(client, [future], workerless_timeout):
+                rows = _rows(future, [job])
             on_row(rows[0] if rows else _crash_row(job, future.exception(), tries, memory_limit, nanny_logs))
             futures.pop(future)
+            suspects.pop(0)
+    except ClusterLost as lost:
+        # A suspect being meshed alone is in both lists.
+        for job in suspects + [job for task in futures.values() for job in task if job not in suspects]:
+            on_row(_lost_row(job, lost))
     finally:
         client.cancel(list(futures))
 

@@ -129,7 +129,7 @@ def _checked_curvature(method, options):
 def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None, recipe=None,
         workers=2, scheduler=None, memory_limit="4GiB", crash_retries=2, tetrahedralize=False,
         tet_formats=("xdmf",), tet_options=None, tet_curvature=None, labels=None, retry_failed=False,
-        max_crop_voxels=DEFAULT_MAX_CROP_VOXELS, progress=None, log=None):
+        max_crop_voxels=DEFAULT_MAX_CROP_VOXELS, workerless_timeout="auto", progress=None, log=None):
     """Mesh every object of `input` into the folder `output`; returns the summary dict (also in
     output/summary.json; the rows are in output/manifest.csv, see read_manifest).
 
@@ -156,6 +156,10 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
         labels           mesh only these labels (default: all)
         retry_failed     mesh again the objects an earlier run into `output` recorded as errors
         max_crop_voxels  objects whose crop is larger are skipped with the reason
+        workerless_timeout  seconds the cluster may have no worker before the objects not meshed yet
+                         are error rows and the run ends (None: wait for ever; "auto": 120 s on the
+                         embedded cluster, for ever on a scheduler given by address, where an
+                         adaptive cluster may have no worker for a while)
         progress         show a progress bar on stderr (default: when stderr is a terminal)
         log              callable(str) for progress messages (default: print to stderr)
 
@@ -167,6 +171,7 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
     progress = sys.stderr.isatty() if progress is None else progress
     if workers < 0 or (workers == 0 and scheduler):
         raise BatchError(f"workers must be >= 1 with a scheduler, or >= 0 without; got {workers}")
+    workerless_timeout = _checked_workerless_timeout(workerless_timeout, scheduler)
     source = open_source(input, dataset=dataset, voxel_size=voxel_size, origin=origin, unit=unit)
     steps = _batch_recipe.load(recipe)
     if tetrahedralize:
@@ -208,7 +213,7 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
         if workers == 0:
             _batch_dask.run_serial(jobs, on_row)
         else:
-            _on_cluster(jobs, on_row, scheduler, workers, memory_limit, crash_retries, log)
+            _on_cluster(jobs, on_row, scheduler, workers, memory_limit, crash_retries, workerless_timeout, log)
     except KeyboardInterrupt:
         log(f"interrupted after {len(meshed)} of {len(jobs)} objects; "
             "run again with the same output folder to finish the rest")
@@ -224,18 +229,27 @@ def run(input, output, *, dataset=None, voxel_size=None, origin=None, unit=None,
     return summary
 
 
-def _on_cluster(jobs, on_row, scheduler, workers, memory_limit, crash_retries, log):
+def _checked_workerless_timeout(value, scheduler):
+    if value == "auto":
+        return None if scheduler else _batch_dask.WORKERLESS_TIMEOUT
+    if value is not None and not (isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0):
+        raise ValueError(f"workerless_timeout must be a number of seconds > 0, None or 'auto', got {value!r}")
+    return value
+
+
+def _on_cluster(jobs, on_row, scheduler, workers, memory_limit, crash_retries, workerless_timeout, log):
     from distributed import Client
     if scheduler:
         with Client(scheduler) as client:
-            _batch_dask.run_dask(jobs, on_row, client, nanny_logs=_batch_dask.scheduler_nanny_logs(client))
+            _batch_dask.run_dask(jobs, on_row, client, nanny_logs=_batch_dask.scheduler_nanny_logs(client),
+                                 workerless_timeout=workerless_timeout)
         return
     with _batch_dask.local_cluster(workers, memory_limit, crash_retries) as cluster, Client(cluster) as client:
         link = _batch_dask.dashboard_link(client)
         if link:
             log(f"Dask dashboard: {link}")
         _batch_dask.run_dask(jobs, on_row, client, tries=crash_retries + 1, memory_limit=memory_limit,
-                             nanny_logs=_batch_dask.local_nanny_logs(cluster))
+                             nanny_logs=_batch_dask.local_nanny_logs(cluster), workerless_timeout=workerless_timeout)
 
 
 def _parser():
@@ -265,6 +279,9 @@ def _parser():
     p.add_argument("--retry-failed", action="store_true", help="mesh again the objects recorded as errors")
     p.add_argument("--max-crop-voxels", type=int, default=DEFAULT_MAX_CROP_VOXELS,
                    help="skip objects whose crop is larger (default 512^3)")
+    p.add_argument("--workerless-timeout", type=float, default=None,
+                   help="seconds the cluster may have no worker before the objects not meshed yet are error "
+                   "rows and the run ends (default: 120 on the embedded cluster, none with --scheduler)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -288,6 +305,7 @@ def main(argv=None):
                 crash_retries=a.crash_retries, tetrahedralize=a.tetrahedralize, tet_formats=a.tet_formats,
                 tet_options=_tet_options(a), tet_curvature=a.tet_curvature,
                 labels=a.labels, retry_failed=a.retry_failed, max_crop_voxels=a.max_crop_voxels,
+                workerless_timeout="auto" if a.workerless_timeout is None else a.workerless_timeout,
                 progress=False if a.no_progress else None)
     except (ValueError, FileError) as e:
         print(f"pygamer.batch: error: {e}", file=sys.stderr)

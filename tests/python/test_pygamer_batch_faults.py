@@ -134,3 +134,31 @@ def test_an_object_over_the_memory_limit_is_an_error_naming_memory_and_the_rest_
         assert r["message"].startswith("the worker process died once while meshing this object (its nanny "
                                        "restarted it for going over its memory limit of 1GiB: Worker tcp://"), r
         assert "exceeded 95% memory budget" in r["message"] and "--memory-limit" in r["message"], r
+
+
+def test_a_cluster_without_workers_ends_the_run_with_every_object_an_error_row(volume, tmp_path):
+    # Nannies that cannot start a worker (seen on an overloaded machine) leave a cluster with none:
+    # here one that never had any. The run must end, not wait for ever, and say so per object.
+    from distributed import LocalCluster
+    path, truth = volume
+    out = tmp_path / "out"
+    with LocalCluster(n_workers=0, processes=True, dashboard_address=None) as cluster:
+        start = time.monotonic()
+        summary = batch.run(path, out, recipe=RECIPE, scheduler=cluster.scheduler_address, workerless_timeout=2)
+        assert time.monotonic() - start < 60
+    rows = batch.read_manifest(summary["manifest"])
+    assert [r["label"] for r in rows] == sorted(truth) and summary["error"] == len(truth)
+    for r in rows:
+        assert r["status"] == "error" and r["message"].startswith(
+            "not meshed: the cluster has had no worker for 2 s") and "--retry-failed" in r["message"]
+    # As the message says: a rerun with retry_failed meshes them all.
+    again = batch.run(path, out, recipe=RECIPE, workers=1, retry_failed=True)
+    assert again["ok"] == len(truth)
+
+
+def test_a_bad_workerless_timeout_is_refused_before_anything(volume, tmp_path):
+    path, _ = volume
+    for bad in (0, -1, "soon", True):
+        with pytest.raises(ValueError, match="workerless_timeout must be a number of seconds > 0, None or 'auto'"):
+            batch.run(path, tmp_path / "out", workerless_timeout=bad)
+    assert not (tmp_path / "out").exists()
