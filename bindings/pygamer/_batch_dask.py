@@ -38,9 +38,14 @@ def _crash_row(job, error, tries, memory_limit, nanny_logs):
                "more memory (--memory-limit) or refuse objects this large (--max-crop-voxels)")
     else:
         why = f"a crash in compiled code, such as a segmentation fault or abort, or its memory limit{limit}"
-    row = {"label": job["label"], "name": job["name"], "status": "error", "attempts": tries, **job.get("box", {}),
-           "message": f"the worker process died {times} while meshing this object ({why}): "
-                      f"{type(error).__name__}: {error}"}
+    return _error_row(job, f"the worker process died {times} while meshing this object ({why}): "
+                           f"{type(error).__name__}: {error}", attempts=tries)
+
+
+def _error_row(job, message, **extra):
+    """The error row of an object that no worker could mesh, written to its result file."""
+    row = {"label": job["label"], "name": job["name"], "status": "error", **extra, **job.get("box", {}),
+           "message": message}
     write_result(job["out"], row)
     return row
 
@@ -134,10 +139,7 @@ def _as_finished(client, futures, workerless_timeout):
 
 
 def _lost_row(job, error):
-    row = {"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
-           "message": f"not meshed: {error}; a rerun with --retry-failed meshes it"}
-    write_result(job["out"], row)
-    return row
+    return _error_row(job, f"not meshed: {error}; a rerun with --retry-failed meshes it")
 
 
 def run_dask(jobs, on_row, client, tries=None, memory_limit=None, nanny_logs=None, workerless_timeout=None):
@@ -197,8 +199,4 @@ def _rows(future, task):
     except KilledWorker:
         return None
     except Exception as e:          # the task could not run (unpicklable, lost): its rows say why
-        rows = [{"label": job["label"], "name": job["name"], "status": "error", **job.get("box", {}),
-                 "message": f"task failed: {type(e).__name__}: {e}"} for job in task]
-        for job, row in zip(task, rows):
-            write_result(job["out"], row)
-        return rows
+        return [_error_row(job, f"task failed: {type(e).__name__}: {e}") for job in task]
