@@ -1,6 +1,6 @@
 """Benchmarks of pygamer.batch (docs/benchmarks.md, "Batch"), run by hand:
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/bench_batch.py scaling [--cells 10 10 8]
+    PYTHONPATH=build/python /usr/bin/python3 bench/bench_batch.py scaling [--cells 10 10 8] [--repeat 5]
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_batch.py scan [--shape 512 2048 2048]
     PYTHONPATH=build/python /usr/bin/python3 bench/bench_batch.py throughput [--cells 2 2 3]
 
@@ -18,6 +18,7 @@ import argparse
 import os
 import resource
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -40,19 +41,29 @@ def _run(volume, out, workers):
     return time.perf_counter() - start, s
 
 
-def scaling(cells, folder):
+def scaling(cells, folder, repeat):
+    """1 worker then 2, `repeat` times in turn (a shared machine's load drifts over minutes, so a
+    single pair can be off by +-0.15x either way): each pair's speed-up, then their median."""
     labels, truth = batch_shapes.make_volume(cells, seed=11, voxel_size=(20.0, 20.0, 24.0))
     volume = batch_shapes.write_ome_zarr(os.path.join(folder, "small.zarr"), labels,
                                          voxel_size=(20.0, 20.0, 24.0))
-    walls = {}
-    for workers in (1, 2):
-        wall, s = _run(volume, os.path.join(folder, f"out{workers}"), workers)
-        walls[workers] = wall
-        overhead = 1 - s["work_seconds"] / (wall * workers)
-        print(f"scaling: {s['objects']} objects ({s['ok']} ok, {s['faces'] / max(s['ok'], 1):.0f} faces each), "
-              f"{workers} worker(s): {wall:.1f} s wall, objects {s['work_seconds']:.1f} s, "
-              f"scheduling overhead {100 * overhead:.1f} % ({_when()})")
-    print(f"scaling: speed-up 2 workers / 1 worker = {walls[1] / walls[2]:.2f} x ({_when()})")
+    speedups = []
+    for run in range(repeat):
+        walls = {}
+        for workers in (1, 2):
+            out = os.path.join(folder, f"out{run}_{workers}")
+            wall, s = _run(volume, out, workers)
+            shutil.rmtree(out)
+            walls[workers] = wall
+            overhead = 1 - s["work_seconds"] / (wall * workers)
+            print(f"scaling: {s['objects']} objects ({s['ok']} ok, {s['faces'] / max(s['ok'], 1):.0f} faces each), "
+                  f"{workers} worker(s): {wall:.1f} s wall, objects {s['work_seconds']:.1f} s, "
+                  f"scheduling overhead {100 * overhead:.1f} % ({_when()})")
+        speedups.append(walls[1] / walls[2])
+        print(f"scaling: speed-up 2 workers / 1 worker = {speedups[-1]:.2f} x ({_when()})")
+    if repeat > 1:
+        print(f"scaling: median speed-up of {repeat} pairs = {statistics.median(speedups):.2f} x "
+              f"(range {min(speedups):.2f}-{max(speedups):.2f}) ({_when()})")
 
 
 def _write_volume(path, shape, chunks=(64, 256, 256), seed=0):
@@ -111,6 +122,7 @@ def main():
     p.add_argument("what", choices=("scaling", "scan", "throughput", "_scan_only"))
     p.add_argument("path", nargs="?")
     p.add_argument("--cells", nargs=3, type=int)
+    p.add_argument("--repeat", type=int, default=1, help="scaling: pairs of runs, reported with their median")
     p.add_argument("--shape", nargs=3, type=int, default=(512, 2048, 2048), help="z y x")
     a = p.parse_args()
     if a.what == "_scan_only":
@@ -118,7 +130,7 @@ def main():
     folder = tempfile.mkdtemp(prefix="bench_batch_")
     try:
         if a.what == "scaling":
-            scaling(a.cells or (10, 10, 8), folder)
+            scaling(a.cells or (10, 10, 8), folder, a.repeat)
         elif a.what == "scan":
             scan(tuple(a.shape), folder)
         else:

@@ -177,6 +177,11 @@ def _open_zarr(path, dataset, voxel_size, origin):
         level, file_size, file_origin, unit, leading = _ome_geometry(attrs, path, None)
         dataset = f"{dataset}/{level}" if dataset else level
         node = node[level]
+    elif _names_multiscale_level(store, dataset):
+        # A level named directly (--dataset s1 in an OME-Zarr group): its own transforms, not none.
+        parent, _, level = dataset.rpartition("/")
+        _, file_size, file_origin, unit, leading = _ome_geometry(
+            dict(zarr.open_group(store, mode="r", path=parent or None).attrs), path, level)
     elif n5:
         file_size, file_origin, unit = _n5_geometry(dict(node.attrs))
     if node.ndim != 3 + leading or any(s != 1 for s in node.shape[:leading]):
@@ -189,6 +194,19 @@ def _open_zarr(path, dataset, voxel_size, origin):
     return ZarrSource(path, dataset, n5, (0,) * leading, shape=node.shape[leading:], chunks=node.chunks[leading:],
                       dtype=node.dtype, voxel_size=_triple(voxel_size or file_size, "voxel size", path),
                       origin=_triple(origin or file_origin or (0, 0, 0), "origin", path), unit=unit)
+
+
+def _names_multiscale_level(store, dataset):
+    """Whether dataset is the path of a level listed in its parent group's OME-Zarr multiscales."""
+    import zarr
+    if not dataset:
+        return False
+    parent, _, level = dataset.rpartition("/")
+    try:
+        attrs = dict(zarr.open_group(store, mode="r", path=parent or None).attrs)
+    except (ValueError, KeyError, zarr.errors.GroupNotFoundError):
+        return False
+    return any(d.get("path") == level for ms in attrs.get("multiscales", [])[:1] for d in ms.get("datasets", []))
 
 
 def _open_image(path, voxel_size, origin):

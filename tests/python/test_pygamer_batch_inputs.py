@@ -171,3 +171,29 @@ def _recipe(tmp_path):
     path = tmp_path / "recipe.json"
     path.write_text(json.dumps(LIGHT))
     return path
+
+
+def test_a_coarser_multiscale_level_brings_its_own_voxel_size(small, tmp_path):
+    """--dataset 1 names the pyramid's second level: its scale (twice level 0's) and translation come
+    from that level's coordinateTransformations, so the objects keep their size in nm."""
+    import zarr
+    _, labels, _ = small
+    path = batch_shapes.write_ome_zarr(tmp_path / "pyramid.zarr", labels, voxel_size=COARSE)
+    root = zarr.open_group(str(path), mode="a")
+    root.create_dataset("1", data=labels[::2, ::2, ::2], chunks=(16, 32, 32))
+    # Every second voxel centre of level 0, from the same first one: the same origin, twice the size.
+    multiscales = root.attrs["multiscales"]
+    multiscales[0]["datasets"].append({"path": "1", "coordinateTransformations": [
+        {"type": "scale", "scale": [2 * COARSE[2], 2 * COARSE[1], 2 * COARSE[0]]},
+        {"type": "translation", "translation": list(batch_shapes.ORIGIN[::-1])}]})
+    root.attrs["multiscales"] = multiscales
+    _, truth = batch_shapes.make_volume((1, 1, 3), seed=7, voxel_size=COARSE)
+    s = batch.run(path, tmp_path / "out", dataset="1", recipe=LIGHT, workers=0)
+    assert s["source"]["voxel_size_xyz"] == [2 * v for v in COARSE]
+    assert s["source"]["origin_xyz"] == list(batch_shapes.ORIGIN) and s["source"]["unit"] == "nanometer"
+    rows = batch.read_manifest(s["manifest"])
+    assert [r["status"] for r in rows] == ["ok"] * 4
+    for r in rows:      # 4-6 voxels across at this level: within 15 % of the analytic volume
+        assert r["volume"] == pytest.approx(truth[r["label"]]["volume"], rel=0.15), r["label"]
+    explicit = batch.run(path, tmp_path / "given", dataset="1", voxel_size=(1, 1, 1), recipe=LIGHT, workers=0)
+    assert explicit["source"]["voxel_size_xyz"] == [1.0, 1.0, 1.0]    # an option overrides the file
