@@ -2,7 +2,7 @@
 colour, the buttons, the status of the last cut and the legend with the tet counts per colour)."""
 import bpy
 
-from .panel_text import wrapped_labels
+from .panel_text import available_width, text_width, wrapped_labels
 from .panels import panel
 
 
@@ -13,17 +13,28 @@ def _choice(layout, settings, prop, label):
     col.row(align=True).prop(settings, prop, expand=True)
 
 
+LABEL_SHARE = 0.34            # of the row, for a colour's meaning beside its bar and count
+
+
 def draw_legend(layout, context, settings):
     """The histogram with the colour key: one row per colour with its meaning, a bar of that
-    colour as long as its share of the tets, and the number of tets."""
+    colour as long as its share of the tets, and the number of tets. Meanings too wide for their
+    share of the row (the regions' names) get rows of their own above their bars, for every colour
+    alike."""
     box = layout.box()
     wrapped_labels(box, context, settings.legend_title, 'COLOR')
     most = max((row.count for row in settings.legend), default=0) or 1
+    room = LABEL_SHARE * available_width(context)
+    own_rows = any(text_width(row.label) > room for row in settings.legend)
     col = box.column(align=True)
     for row in settings.legend:
-        split = col.split(factor=0.34)
-        split.label(text=row.label)
-        split = split.split(factor=0.7)
+        if own_rows:
+            col.label(text=row.label)
+            split = col.split(factor=0.7)
+        else:
+            split = col.split(factor=LABEL_SHARE)
+            split.label(text=row.label)
+            split = split.split(factor=0.7)
         if row.count:
             bar = split.split(factor=max(row.count / most, 0.04), align=True)
             bar.prop(row, "color", text="")

@@ -6,6 +6,8 @@ from .domain_panel import draw_domains
 from .panel_text import wrapped_labels
 from .tet_props import FORMATS
 
+STATUS_LINES = 8
+
 
 def draw_tetrahedralization(layout, context):
     """The whole panel: the domain list, Add Enclosing Domain, then the settings below."""
@@ -73,5 +75,12 @@ def draw_tet_settings(layout, context):
     layout.operator("gamer.tetrahedralize", icon='MESH_ICOSPHERE')
     if settings.status:
         box = layout.box()
-        wrapped_labels(box, context, settings.status,
-                       'ERROR' if settings.status_error else 'CHECKMARK', settings.status_error)
+        # A report of the bounds it missed runs to 40 lines of the sidebar: folded to its first
+        # STATUS_LINES (the whole text is in the Info editor too) unless the user unfolds it.
+        hidden = wrapped_labels(box, context, settings.status,
+                                'ERROR' if settings.status_error else 'CHECKMARK', settings.status_error,
+                                max_lines=None if settings.show_full_status else STATUS_LINES)
+        if hidden or settings.show_full_status:
+            box.prop(settings, "show_full_status", emboss=False,
+                     icon='TRIA_UP' if settings.show_full_status else 'TRIA_DOWN',
+                     text="Show Less" if settings.show_full_status else f"Show {hidden} More Lines")

@@ -180,6 +180,9 @@ class GAMerTetSettings(options_mixin({'ANIMATABLE'}), PropertyGroup):
         name="Status", default="", description="Summary of the last Tetrahedralize run")
     status_error: BoolProperty(
         name="Status Is Error", default=False, description="The last Tetrahedralize run failed")
+    show_full_status: BoolProperty(
+        name="Show Full Status", default=False,
+        description="Show the whole status of the last run in the panel, not only its first lines")
     result_files: StringProperty(
         name="Files", default="", description="Files written by the last Tetrahedralize run")
     result_vertices: IntProperty(name="Vertices", default=0, min=0, max=_INT_MAX,

@@ -7,7 +7,7 @@ import types
 
 import bpy
 
-from blendgamer import domain_panel, panel_text, panels, quality_panels, tet_cutaway_panel
+from blendgamer import domain_panel, panel_text, panels, quality_panels, tet_cutaway_panel, tet_panel
 from helpers import CUBE_F, CUBE_V, LayoutRecorder, add_object
 
 NUMBER_NAME_MAX = 18          # + a value of about 4 characters
@@ -80,18 +80,67 @@ def test_domain_rows_give_the_name_the_whole_row():
 def test_wrapped_labels_break_at_the_region_width_and_keep_every_word():
     text = "Enclosing Box: box around single-TT, margin 58.1, edge length 12.01 (target 12), " \
         "14044 triangles with marker 10"
-    for width in (200, 400):
+    for width in (229, 400):
         log = []
         context = _context(width)
         panel_text.wrapped_labels(LayoutRecorder(log), context, text, 'CHECKMARK')
         lines = [(k["text"], k["icon"]) for name, a, k in log if name == "label"]
-        # 200 px: the default sidebar, where 22 characters fit on the screenshots.
-        assert all(len(t) <= (22 if width == 200 else 50) for t, _ in lines)
+        # The default 229-px sidebar shows 124 px of a boxed label's text (panel_text's screenshot
+        # measure); 400 px, 295 px.
+        assert all(panel_text.text_width(t) <= (124 if width == 229 else 295) for t, _ in lines)
         assert " ".join(t for t, _ in lines) == text
         assert [i for _, i in lines] == ['CHECKMARK'] + ['BLANK1'] * (len(lines) - 1)
     assert len(lines) < 4          # 400 px: two or three lines, not one per word
-    # No region (a script drawing the panel): still lines of a sidebar's width.
-    assert 20 <= panel_text.line_width(_context(None)) <= 40
+
+
+def test_wrapped_labels_measure_letters_not_characters():
+    """The Tetrahedralization panel's screenshot cut "Warning: the mesh misses" (24 characters) to
+    "Warning: the mesh mis..." on the default sidebar while "164.5°, 0 slivers; 6 files" (26) fit."""
+    log = []
+    panel_text.wrapped_labels(LayoutRecorder(log), _context(None),
+                              "164.5°, 0 slivers; 6 files Warning: the mesh misses the bounds", 'ERROR')
+    lines = [k["text"] for name, a, k in log if name == "label"]
+    assert lines[0] == "164.5°, 0 slivers; 6 files"
+    assert "Warning: the mesh misses" not in lines and lines[1] == "Warning: the mesh"
+
+
+def test_a_word_wider_than_the_sidebar_is_broken_so_all_of_it_shows():
+    path = "/home/someone/simulations/cell_with_a_long_name/tetrahedra"
+    log = []
+    panel_text.wrapped_labels(LayoutRecorder(log), _context(229), f"6 files in {path}.")
+    lines = [k["text"] for name, a, k in log if name == "label"]
+    assert "".join(lines[1:]) == path + "." and lines[0] == "6 files in"
+    assert all(panel_text.text_width(t) <= 124 for t in lines)
+
+
+def _status_drawn(status):
+    tet = bpy.context.scene.gamer.tet
+    tet.status, tet.status_error = status, False
+    log = []
+    tet_panel.draw_tet_settings(LayoutRecorder(log), bpy.context)
+    lines = [k["text"] for name, a, k in log if name == "label" and k.get("icon") in ('CHECKMARK', 'BLANK1')]
+    toggles = [k["text"] for name, a, k in log if name == "prop" and a[1] == "show_full_status"]
+    return lines, toggles
+
+
+def test_a_long_status_is_folded_to_its_first_lines_until_unfolded():
+    """A report of missed bounds wraps to about 40 lines of the default sidebar."""
+    words = " ".join(f"word{i}" for i in range(200))
+    tet = bpy.context.scene.gamer.tet
+    tet.show_full_status = False
+    lines, toggles = _status_drawn("1104 vertices, 6396 tets. Warning: " + words)
+    everything = panel_text.fitting_lines("1104 vertices, 6396 tets. Warning: " + words,
+                                          panel_text.available_width(bpy.context))
+    hidden = len(everything) - tet_panel.STATUS_LINES
+    assert hidden > 10 and len(lines) == tet_panel.STATUS_LINES
+    assert lines[:-1] == everything[:tet_panel.STATUS_LINES - 1] and lines[-1].endswith(" ...")
+    assert toggles == [f"Show {hidden} More Lines"]
+    tet.show_full_status = True
+    lines, toggles = _status_drawn("1104 vertices, 6396 tets. Warning: " + words)
+    assert lines == everything and toggles == ["Show Less"]
+    tet.show_full_status = False
+    lines, toggles = _status_drawn("8 vertices, 6 tets, min dihedral 35.3°")
+    assert " ".join(lines) == "8 vertices, 6 tets, min dihedral 35.3°" and toggles == []
 
 
 def test_labelled_prop_puts_the_name_on_a_row_of_its_own():

@@ -13,10 +13,11 @@ import numpy as np
 import pytest
 from mathutils import Vector
 
-from blendgamer import _pygamer, mesh_io, tet_cutaway_live, tet_cutaway_ops, tet_ops
+from blendgamer import _pygamer, mesh_io, tet_cutaway_live, tet_cutaway_ops, tet_cutaway_panel, tet_ops
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                 "python"))
+from helpers import LayoutRecorder  # noqa: E402
 from tet_meshes import box, cube_grid_tets, icosphere, tet_volumes  # noqa: E402
 
 pygamer = _pygamer.load()
@@ -326,6 +327,15 @@ def test_after_a_tetgen_run_colours_follow_the_legend_and_the_min_dihedral(tmp_p
         markers = np.asarray(mesh.cell_markers)
         assert [(r.label, r.count) for r in s.legend] == [("region 1: Box", int((markers == 1).sum())),
                                                          ("region 2: Ball", int((markers == 2).sum()))]
+        # The regions' names do not fit beside their bars on the default sidebar (the real window's
+        # screenshot cut them to "region ..."): rows of their own; the angle ranges do.
+        for color_by, own_rows in (('MIN_DIHEDRAL', False), ('REGION', True)):
+            s.color_by = color_by
+            log = []
+            tet_cutaway_panel.draw_legend(LayoutRecorder(log), bpy.context, s)
+            assert {r.label for r in s.legend} <= {k.get("text") for n, a, k in log if n == "label"}
+            beside = [k for n, a, k in log if n == "split" and k.get("factor") == tet_cutaway_panel.LABEL_SHARE]
+            assert len(beside) == (0 if own_rows else len(s.legend)), color_by
     finally:
         tet_ops.last_result = None
 

@@ -22,6 +22,17 @@ def arguments():
     return sys.argv[sys.argv.index("--") + 1:]
 
 
+def fold_panels_above_tetrahedralization():
+    """Starts the GAMer panels above Tetrahedralization collapsed (as a user would fold them), so
+    the whole Tetrahedralization panel fits on screen. Call before start_addon()."""
+    if SOURCE not in sys.path:
+        sys.path.insert(0, SOURCE)
+    from blendgamer import panels
+    for cls in (panels.GAMER_PT_surface_conditioning, panels.GAMER_PT_mesh_quality,
+                panels.GAMER_PT_boundary_marking):
+        cls.bl_options = {'DEFAULT_CLOSED'}
+
+
 def start_addon():
     """Registers blendgamer from the source tree; returns the package."""
     if SOURCE not in sys.path:

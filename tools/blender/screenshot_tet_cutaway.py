@@ -20,13 +20,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screenshot_common as shot  # noqa: E402
 
 OUT, MODE = shot.arguments()[:2]
-# The panels above Tetrahedralization start collapsed (as a user would fold them), so the Cut-Away
-# sub-panel at its bottom is on screen.
-sys.path.insert(0, shot.SOURCE)
-from blendgamer import panels  # noqa: E402
-for cls in (panels.GAMER_PT_surface_conditioning, panels.GAMER_PT_mesh_quality,
-            panels.GAMER_PT_boundary_marking):
-    cls.bl_options = {'DEFAULT_CLOSED'}
+# The Cut-Away sub-panel is at the bottom of Tetrahedralization.
+shot.fold_panels_above_tetrahedralization()
 shot.start_addon()
 
 
@@ -76,4 +71,4 @@ def setup():
     return None
 
 
-shot.run(setup, OUT, sidebar_scroll=12)
+shot.run(setup, OUT, sidebar_scroll=22)

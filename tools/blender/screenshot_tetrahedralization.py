@@ -6,8 +6,8 @@ Not a test; run in a virtual X server (Debian package xvfb), from the repository
         --enable-event-simulate -P tools/blender/screenshot_tetrahedralization.py -- \
         /tmp/tet.png
 
-docs/images/tetrahedralization-panel.png is that image cropped to the box (300, 60, 1135, 1320)
-(PIL: Image.open("/tmp/tet.png").crop((300, 60, 1135, 1320))). On a loaded machine the run takes
+docs/images/tetrahedralization-panel.png is that image cropped to the box (300, 60, 1135, 1490)
+(PIL: Image.open("/tmp/tet.png").crop((300, 60, 1135, 1490))). On a loaded machine the run takes
 a minute or more (software OpenGL).
 """
 import os
@@ -20,6 +20,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import screenshot_common as shot  # noqa: E402
 
 OUT = shot.arguments()[0]
+shot.fold_panels_above_tetrahedralization()
 shot.start_addon()
 from blendgamer import markers  # noqa: E402
 
@@ -42,6 +43,11 @@ def setup():
         bpy.ops.mesh.primitive_cube_add(size=4.0, location=(0, 0, 0))
         box = bpy.context.active_object
         box.name = "Cytosol"
+        # Sides cut 6 times: with Keep Input Surface TetGen cannot split the 12 triangles of a bare
+        # cube, whose tets then miss the asked bounds (the panel would show that warning instead).
+        bpy.ops.object.mode_set(mode='EDIT')
+        bpy.ops.mesh.subdivide(number_cuts=6)
+        bpy.ops.object.mode_set(mode='OBJECT')
         bpy.ops.object.modifier_add(type='TRIANGULATE')
         bpy.ops.object.modifier_apply(modifier="Triangulate")
         mark(box, "outer_membrane", 10, (0.2, 0.5, 0.9, 1))
