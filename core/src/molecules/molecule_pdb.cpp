@@ -3,6 +3,7 @@
 #include <cctype>
 
 #include "gamer/molecules/molecule.h"
+#include "molecules/line_records.h"
 #include "molecules/molecule_common.h"
 
 namespace gamer {
@@ -16,31 +17,17 @@ std::string column(const std::string& line, std::size_t first, std::size_t last)
 
 Molecule read_pdb(const std::string& path, const MoleculeReadOptions& options) {
   using namespace detail;
-  auto in = open_text(path);
-  Molecule mol;
-  mol.path = path;
-  mol.format = "pdb";
-  AtomFilter filter(options);
-  std::string line;
-  std::size_t lineno = 0;
-  bool any_record = false;
-  while (next_line(in, line, lineno)) {
+  const auto record = [&](const std::string& line, std::size_t lineno) -> std::string {
     const std::string rec = column(line, 1, 6);
-    if (rec == "MODEL " || rec == "MODEL") {
-      filter.model_start();
-      continue;
-    }
+    if (rec == "MODEL " || rec == "MODEL") return "MODEL";
     const bool atom = rec == "ATOM  " || rec == "ATOM";
-    const bool het = rec == "HETATM";
-    if (!atom && !het) continue;
-    any_record = true;
+    if (!atom && rec != "HETATM") return "";
     if (line.size() < 54)
       throw FileError(path, lineno, trim(rec) + " record has " + std::to_string(line.size()) +
                                         " columns, coordinates need 54 (x 31-38, y 39-46, z 47-54)");
-    if (!filter.in_model()) continue;
-    Atom a;
-    a.line = lineno;
-    a.hetatm = het;
+    return atom ? "ATOM" : "HETATM";
+  };
+  const auto parse = [&](const std::string& line, std::size_t lineno, Atom& a) {
     const std::string serial = trim(column(line, 7, 11));
     a.serial = serial.empty() ? 0 : std::atoi(serial.c_str());
     const std::string name_field = column(line, 13, 16);
@@ -65,11 +52,9 @@ Molecule read_pdb(const std::string& path, const MoleculeReadOptions& options) {
     const std::string ch = trim(column(line, 79, 80));
     if (ch.size() == 2 && std::isdigit(ch[0]) && (ch[1] == '+' || ch[1] == '-'))
       a.charge = (ch[1] == '-' ? -1 : 1) * (ch[0] - '0');
-    if (filter.keep(a, altloc)) mol.atoms.push_back(std::move(a));
-  }
-  if (!any_record) throw FileError(path, lineno, "no ATOM or HETATM records");
-  filter.check_something_kept(mol, path);
-  return mol;
+    return altloc;
+  };
+  return read_line_records(path, "pdb", options, record, parse);
 }
 
 Molecule read_molecule(const std::string& path, const MoleculeReadOptions& options) {

@@ -3,37 +3,21 @@
 #include <vector>
 
 #include "gamer/molecules/molecule.h"
+#include "molecules/line_records.h"
 #include "molecules/molecule_common.h"
 
 namespace gamer {
 
 Molecule read_pqr(const std::string& path, const MoleculeReadOptions& options) {
   using namespace detail;
-  auto in = open_text(path);
-  Molecule mol;
-  mol.path = path;
-  mol.format = "pqr";
-  mol.has_radii = true;
-  AtomFilter filter(options);
-  std::string line;
-  std::size_t lineno = 0;
-  bool any_record = false;
-  while (next_line(in, line, lineno)) {
+  std::vector<std::string> tok;  // the whitespace-separated fields of the line that record() named
+  const auto record = [&](const std::string& line, std::size_t) -> std::string {
     std::istringstream ss(line);
-    std::vector<std::string> tok;
+    tok.clear();
     for (std::string t; ss >> t;) tok.push_back(t);
-    if (tok.empty()) continue;
-    const std::string rec = upper(tok[0]);
-    if (rec == "MODEL") {
-      filter.model_start();
-      continue;
-    }
-    if (rec != "ATOM" && rec != "HETATM") continue;
-    any_record = true;
-    if (!filter.in_model()) continue;
-    Atom a;
-    a.line = lineno;
-    a.hetatm = rec == "HETATM";
+    return tok.empty() ? "" : upper(tok[0]);
+  };
+  const auto parse = [&](const std::string& line, std::size_t lineno, Atom& a) {
     char altloc = ' ';
     bool ok = false;
     if (tok.size() == 10 || tok.size() == 11) {
@@ -80,10 +64,10 @@ Molecule read_pqr(const std::string& path, const MoleculeReadOptions& options) {
     if (a.radius < 0) throw FileError(path, lineno, "negative radius " + std::to_string(a.radius));
     a.element = element_from_atom_name(a.name, a.resname, false);
     if (a.element.empty()) throw FileError(path, lineno, "cannot tell the element of atom '" + a.name + "'");
-    if (filter.keep(a, altloc)) mol.atoms.push_back(std::move(a));
-  }
-  if (!any_record) throw FileError(path, lineno, "no ATOM or HETATM records");
-  filter.check_something_kept(mol, path);
+    return altloc;
+  };
+  Molecule mol = read_line_records(path, "pqr", options, record, parse);
+  mol.has_radii = true;
   return mol;
 }
 
