@@ -9,6 +9,7 @@
 
 #include "conditioning/cap_flip.h"
 #include "conditioning/edge_flip_detail.h"
+#include "conditioning/pass_frame.h"
 #include "gamer/error.h"
 #include "mesh/parallel_schedule.h"
 
@@ -324,9 +325,7 @@ void check_options(const EdgeFlipOptions& options) { flip_detail::check_options(
 
 EdgeFlipStats flip_edges(SurfaceMesh& mesh, const EdgeFlipOptions& options, const std::vector<bool>* mask) {
   flip_detail::check_options(options, "flip_edges");
-  if (mask && mask->size() < mesh.capacity<0>())
-    throw InvalidArgument("flip_edges: mask has " + std::to_string(mask->size()) + " entries for " +
-                    std::to_string(mesh.capacity<0>()) + " vertex handles");
+  pass_frame::check_mask(mesh, mask, "flip_edges");
   VertexFaces vf;
   vf.build(mesh);
   const std::vector<std::uint8_t> cls = flip_detail::classify_vertices(mesh, vf);

@@ -11,6 +11,7 @@
 
 #include "conditioning/edge_flip_detail.h"
 #include "conditioning/move_guard.h"
+#include "conditioning/pass_frame.h"
 #include "conditioning/smooth_detail.h"
 #include "gamer/conditioning/smooth.h"
 #include "gamer/error.h"
@@ -86,21 +87,15 @@ void check_options(const NormalSmoothOptions& options) {
 NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& options, const std::vector<bool>* mask,
                                 const ProgressCallback& progress) {
   check_options(options);
-  if (mask && mask->size() < mesh.capacity<0>())
-    throw InvalidArgument("normal_smooth: mask has " + std::to_string(mask->size()) + " entries for " +
-                    std::to_string(mesh.capacity<0>()) + " vertex handles");
+  pass_frame::check_mask(mesh, mask, "normal_smooth");
   NormalSmoothStats stats;
-  const AngleRange before = angle_range_degrees(mesh);
-  stats.min_angle_before = before.min;
-  stats.max_angle_before = before.max;
+  const AngleRange before = pass_frame::record_angles_before(mesh, stats);
   if (options.iterations == 0 || mesh.size<2>() == 0) {
     stats.min_angle_after = before.min;
     stats.max_angle_after = before.max;
     return stats;
   }
-  std::optional<SurfaceMesh> backup;
-  if (progress) backup = mesh;
-  try {
+  pass_frame::run_restoring(mesh, progress, stats, [&] {
     const std::size_t nv = mesh.capacity<0>();
     const std::int64_t nf = static_cast<std::int64_t>(mesh.capacity<2>());
     VertexFaces vf;
@@ -215,19 +210,10 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
       stats.moves_put_back += guarded_step(mesh, movable, moved, ok, guard ? &*guard : nullptr, step_vertices, step_old,
                                            stats.max_displacement, ever);
       stats.iterations = it + 1;
-      if (progress && !progress(double(it + 1) / options.iterations,
-                                "normal_smooth: pass " + std::to_string(it + 1) + " of " +
-                                    std::to_string(options.iterations)))
-        throw Cancelled();
+      pass_frame::report_pass(progress, it + 1, options.iterations, "normal_smooth: pass");
     }
     for (char c : ever) stats.vertices_moved += c != 0;
-  } catch (...) {
-    if (backup) mesh = std::move(*backup);
-    throw;
-  }
-  const AngleRange after = angle_range_degrees(mesh);
-  stats.min_angle_after = after.min;
-  stats.max_angle_after = after.max;
+  });
   return stats;
 }
 

@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <array>
-#include <string>
 
-#include "gamer/error.h"
+#include "conditioning/pass_frame.h"
 #include "gamer/mesh/geometry.h"
 
 namespace gamer {
@@ -18,9 +17,7 @@ double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
 }  // namespace
 
 RefineStats refine(SurfaceMesh& mesh, const std::vector<bool>* mask) {
-  if (mask && mask->size() < mesh.capacity<0>())
-    throw InvalidArgument("refine: mask has " + std::to_string(mask->size()) + " entries for " +
-                    std::to_string(mesh.capacity<0>()) + " vertex handles");
+  pass_frame::check_mask(mesh, mask, "refine");
   RefineStats st;
   st.vertices_before = mesh.size<0>();
   st.faces_before = mesh.size<2>();

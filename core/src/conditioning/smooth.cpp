@@ -11,6 +11,7 @@
 
 #include "conditioning/edge_flip_detail.h"
 #include "conditioning/move_guard.h"
+#include "conditioning/pass_frame.h"
 #include "conditioning/smooth_detail.h"
 #include "gamer/error.h"
 #include "gamer/mesh/geometry.h"
@@ -121,18 +122,12 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
   EdgeFlipOptions flip = options.flip;
   flip.preserve_ridges = options.preserve_ridges;
   flip.ridge_angle = options.ridge_angle;
-  if (mask && mask->size() < mesh.capacity<0>())
-    throw InvalidArgument("smooth_surface: mask has " + std::to_string(mask->size()) + " entries for " +
-                    std::to_string(mesh.capacity<0>()) + " vertex handles");
+  pass_frame::check_mask(mesh, mask, "smooth_surface");
 
   SmoothStats stats;
-  const AngleRange before = angle_range_degrees(mesh);
-  stats.min_angle_before = before.min;
-  stats.max_angle_before = before.max;
+  pass_frame::record_angles_before(mesh, stats);
 
-  std::optional<SurfaceMesh> backup;
-  if (progress) backup = mesh;  // cancellation restores the input
-  try {
+  pass_frame::run_restoring(mesh, progress, stats, [&] {
     const std::size_t nv = mesh.capacity<0>();
     VertexFaces vf;
     vf.build(mesh);
@@ -241,19 +236,10 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
       stats.flips_per_iteration.push_back(flips);
       stats.flips += flips;
       stats.iterations = it + 1;
-      if (progress &&
-          !progress(double(it + 1) / options.iterations,
-                    "smooth_surface: iteration " + std::to_string(it + 1) + " of " + std::to_string(options.iterations)))
-        throw Cancelled();
+      pass_frame::report_pass(progress, it + 1, options.iterations, "smooth_surface: iteration");
     }
     for (char c : ever_moved) stats.vertices_moved += c != 0;
-  } catch (...) {
-    if (backup) mesh = std::move(*backup);
-    throw;
-  }
-  const AngleRange after = angle_range_degrees(mesh);
-  stats.min_angle_after = after.min;
-  stats.max_angle_after = after.max;
+  });
   return stats;
 }
 
