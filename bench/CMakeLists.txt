@@ -4,7 +4,9 @@ foreach(src ${GAMER_BENCH_SOURCES})
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
   target_link_libraries(${name} PRIVATE gamer::core)
-  # Shared with the tests: the conditioning recipe of the pipeline tables (tests/cpp/cell_pipeline.h).
-  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests/cpp")
+  # Shared with the tests: the conditioning recipe of the pipeline tables (tests/cpp/cell_pipeline.h),
+  # and, as the tests do, the core's internal headers (bench_tetrahedralize fills tetgenio with the
+  # core's fill_tetgenio).
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/tests/cpp" "${PROJECT_SOURCE_DIR}/core/src")
   gamer_warnings(${name})
 endforeach()

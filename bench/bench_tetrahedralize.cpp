@@ -1,5 +1,5 @@
 // Benchmark of gamer::tetrahedralize against TetGen alone on the same surface (issue 6 targets):
-//   time:   ours end to end <= 1.15 x TetGen alone (tetgenio filled directly + tetrahedralize()), 100k faces
+//   time:   ours end to end <= 1.15 x TetGen alone (tetgenio filled + tetrahedralize()), 100k faces
 //   memory: ours peak <= 1.5 x TetGen's own peak, 500k faces
 // Every run is a fresh forked process, so peak RSS (getrusage) is per run. The surface is a wavy torus made
 // here (no data files), closed, genus 1, triangles of aspect about 1.
@@ -17,11 +17,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <tetgen.h>
 
 #include "gamer/tetrahedralization/tetrahedralize.h"
+#include "tetrahedralization/tet_plc.h"
+#include "tetrahedralization/tetgen_io.h"
 
 using namespace gamer;
 
@@ -121,32 +124,18 @@ int main(int argc, char** argv) {
   double best_tetgen = 1e300, best_ours = 1e300, best_tetgen_wall = 1e300, best_ours_wall = 1e300;
   long tetgen_peak = 0, ours_peak = 0;
   for (int rep = 0; rep < repeats; ++rep) {
-    // TetGen alone: fill tetgenio from the arrays, one region point, tetrahedralize().
+    // TetGen alone: tetgenio filled as the core fills it (fill_tetgenio), one region point, tetrahedralize().
     const Run a = in_child([&] {
-      const SurfaceArrays s = wavy_torus(faces);
+      SurfaceArrays s = wavy_torus(faces);
       const double t0 = now(), c0 = cpu_of(RUSAGE_SELF);
       tetgenio in, out;
-      in.firstnumber = 0;
-      in.numberofpoints = int(s.vertices.size());
-      in.pointlist = new REAL[s.vertices.size() * 3];
-      for (std::size_t v = 0; v < s.vertices.size(); ++v)
-        for (int k = 0; k < 3; ++k) in.pointlist[3 * v + k] = s.vertices[v][k];
-      in.numberoffacets = int(s.faces.size());
-      in.facetlist = new tetgenio::facet[s.faces.size()];
-      in.facetmarkerlist = new int[s.faces.size()];
-      for (std::size_t f = 0; f < s.faces.size(); ++f) {
-        tetgenio::facet& fc = in.facetlist[f];
-        tetgenio::init(&fc);
-        fc.numberofpolygons = 1;
-        fc.polygonlist = new tetgenio::polygon[1];
-        tetgenio::init(fc.polygonlist);
-        fc.polygonlist[0].numberofvertices = 3;
-        fc.polygonlist[0].vertexlist = new int[3];
-        for (int k = 0; k < 3; ++k) fc.polygonlist[0].vertexlist[k] = int(s.faces[f][k]);
-        in.facetmarkerlist[f] = 1;
-      }
-      in.numberofregions = 1;
-      in.regionlist = new REAL[5]{1.0, 0.0, 0.0, 1.0, -1.0};  // on the torus' core circle
+      // Moved, not copied: the peak stays the arrays plus tetgenio, as for a program filling tetgenio itself.
+      Plc plc;
+      plc.vertices = std::move(s.vertices);
+      plc.faces = std::move(s.faces);
+      plc.markers = std::move(s.markers);
+      plc.regions = {1.0, 0.0, 0.0, 1.0, -1.0};  // on the torus' core circle
+      fill_tetgenio(plc, in);
       tetgenbehavior b;
       std::vector<char> sw(switches.begin(), switches.end());
       sw.push_back('\0');
