@@ -39,16 +39,22 @@ ScalarGrid to_grid(const py::array_t<float, py::array::c_style | py::array::forc
   return g;
 }
 
+// What both surfaces made from a grid (molecular and volume) report of themselves, under the same keys.
+template <class Stats>
+void put_surface_counts(py::dict& d, const Stats& s) {
+  d["vertices"] = s.vertices;
+  d["faces"] = s.faces;
+  d["components"] = s.components;
+  d["cavity_volumes"] = s.cavity_volumes;
+}
+
 py::dict molecular_stats(const MolecularSurfaceStats& s) {
   py::dict d;
   d["grid_dims"] = py::make_tuple(s.grid_dims[0], s.grid_dims[1], s.grid_dims[2]);
   d["spacing"] = s.spacing;
   d["grid_origin"] = py::make_tuple(s.grid_origin.x(), s.grid_origin.y(), s.grid_origin.z());
   d["atoms"] = s.atoms;
-  d["vertices"] = s.vertices;
-  d["faces"] = s.faces;
-  d["components"] = s.components;
-  d["cavity_volumes"] = s.cavity_volumes;
+  put_surface_counts(d, s);
   d["cavities_kept"] = s.cavities_kept;
   d["volume"] = s.volume;
   d["area"] = s.area;
@@ -62,10 +68,7 @@ py::dict volume_stats(const VolumeSurfaceStats& s) {
   d["spacing"] = py::make_tuple(s.spacing.x(), s.spacing.y(), s.spacing.z());
   d["inside_voxels"] = s.inside_voxels;
   d["voxel_volume"] = s.voxel_volume;
-  d["vertices"] = s.vertices;
-  d["faces"] = s.faces;
-  d["components"] = s.components;
-  d["cavity_volumes"] = s.cavity_volumes;
+  put_surface_counts(d, s);
   d["volume"] = s.volume;
   d["seconds"] = s.seconds;
   return d;
