@@ -104,7 +104,6 @@ class GAMER_OT_import_batch_results(import_ops.GamerImport, Operator):
     what the batch did"""
     bl_idname = "import_scene.gamer_batch_results"
     bl_label = "Import Batch Results"
-    bl_options = {'REGISTER', 'UNDO'}
     report_name = "Import batch results"
 
     filename_ext = ".csv"

@@ -117,7 +117,9 @@ def keep_cavities_property(default):
 class GamerImport(ImportHelper):
     """What the File > Import operators (and batch_import_ops) share: pygamer is loaded, the file read by read_file,
     every failure reported as an ERROR "<report_name>: <what and where>" with nothing added to
-    the scene, success as one INFO line; dialogs lay out with split properties in boxes."""
+    the scene, success as one INFO line; dialogs lay out with split properties in boxes. Each adds
+    to the scene, so each can be undone."""
+    bl_options = {'REGISTER', 'UNDO'}
     report_name = ""   # "Import surface", ...
 
     def read_file(self, context, pygamer, name):
@@ -209,7 +211,6 @@ class GAMER_OT_import_surface(GamerImport, Operator):
     markers, each marker value as a boundary"""
     bl_idname = "import_scene.gamer_surface"
     bl_label = "Import Surface Mesh as GAMer"
-    bl_options = {'REGISTER', 'UNDO'}
     report_name = "Import surface"
 
     filename_ext = ".off"
@@ -240,7 +241,6 @@ class GAMER_OT_import_molecule(GamerImport, Operator):
     """Import a PDB, PQR or mmCIF structure as a closed molecular surface mesh (Angstrom)"""
     bl_idname = "import_scene.gamer_molecule"
     bl_label = "Import Molecule as GAMer Surface"
-    bl_options = {'REGISTER', 'UNDO'}
     report_name = "Import molecule"
 
     filename_ext = ".pdb"
@@ -324,7 +324,6 @@ class GAMER_OT_import_volume(GamerImport, Operator):
     volume's units"""
     bl_idname = "import_scene.gamer_volume"
     bl_label = "Import Volume as GAMer Surface"
-    bl_options = {'REGISTER', 'UNDO'}
     report_name = "Import volume"
 
     filename_ext = ".mrc"
