@@ -28,6 +28,22 @@ Aabb face_box(const SurfaceMesh& m, Index f) {
 
 bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
 
+// max_corner_cos_key of face f (grows as its smallest angle shrinks), its corners at pos().
+template <class Position>
+double face_key(const SurfaceMesh& m, FaceId f, Position&& pos) {
+  const Triangle& t = m.vertices(f);
+  const Vec3 &a = pos(t[0]), &b = pos(t[1]), &c = pos(t[2]);
+  return max_corner_cos_key((b - c).squaredNorm(), (c - a).squaredNorm(), (a - b).squaredNorm());
+}
+
+// The largest face_key of the faces at v: that of its smallest angle.
+template <class Position>
+double fan_key(const SurfaceMesh& m, Index v, Position&& pos) {
+  double worst = -1;
+  for_each_face_at(m, v, [&](FaceId f, Index, Index) { worst = std::max(worst, face_key(m, f, pos)); });
+  return worst;
+}
+
 }  // namespace
 
 template <class Position>
@@ -181,8 +197,9 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
     step[i] = (position(m, v) - old[i]).norm();
     if (drift_[v] + step[i] > kCheckFraction * clearance_[v]) remeasure.push_back(static_cast<Index>(i));
   }
-  // Position of v before the step (reverted vertices are there already).
+  // Position of v before the step (reverted vertices are there already), and now.
   auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
+  const auto now = [&](Index v) -> const Vec3& { return position(m, v); };
   // Clearances the moves would use up are measured again, at the positions before the step (the
   // index still holds their boxes), out to what the move needs.
   const std::int64_t nr = static_cast<std::int64_t>(remeasure.size());
@@ -233,71 +250,121 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
     }
     return tangle_state[v] == 1;
   };
+  // Rounds of exact tests of the faces in `check` until none makes a new pair.
   std::uint32_t rounds = 0;
-  while (!check.empty()) {
-    ++rounds;
-    std::sort(check.begin(), check.end());
-    check.erase(std::unique(check.begin(), check.end()), check.end());
-    std::vector<std::pair<Index, Index>> fresh;
-    const std::int64_t nc = static_cast<std::int64_t>(check.size());
-    for (Index f : check) in_check[f] = 1;
+  auto settle_rounds = [&] {
+    while (!check.empty()) {
+      ++rounds;
+      std::sort(check.begin(), check.end());
+      check.erase(std::unique(check.begin(), check.end()), check.end());
+      std::vector<std::pair<Index, Index>> fresh;
+      const std::int64_t nc = static_cast<std::int64_t>(check.size());
+      for (Index f : check) in_check[f] = 1;
 #pragma omp parallel if (nc > kParallelQueryMin)
-    {
-      std::vector<std::pair<Index, Index>> local;
+      {
+        std::vector<std::pair<Index, Index>> local;
 #pragma omp for schedule(dynamic, 64)
-      for (std::int64_t i = 0; i < nc; ++i) {
-        const Index f = check[i];
-        const Triangle& tf = m.vertices(FaceId(f));
-        const auto pf = corners(m, FaceId(f));
-        bvh_.for_each_overlap(bvh_.box(item_of_[f]), [&](Index item) {
-          const Index g = faces_[item];
-          if (g == f || (g < f && in_check[g])) return;  // a pair of two checked faces is tested once
-          const Triangle& tg = m.vertices(FaceId(g));
-          if (!predicates::faces_intersect(pf, tf, corners(m, FaceId(g)), tg)) return;
-          const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
-          const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
-          if (predicates::faces_intersect(bf, tf, bg, tg)) return;
-          // A face already tangled before the step (an input that intersects itself) may move on.
-          if (meets_any(m, tf, before, kInvalidIndex, kInvalidIndex) || meets_any(m, tg, before, kInvalidIndex, kInvalidIndex))
-            return;
-          local.emplace_back(std::min(f, g), std::max(f, g));
-        });
-      }
-#pragma omp critical
-      fresh.insert(fresh.end(), local.begin(), local.end());
-    }
-    std::sort(fresh.begin(), fresh.end());
-    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
-    for (Index f : check) in_check[f] = 0;
-    check.clear();
-    // The moved corners of both faces of a new pair go half of the way back (once per round), and
-    // after kHalvings halvings all of it: a short move keeps most of what smoothing gains.
-    for (const auto& [f, g] : fresh)
-      for (Index face : {f, g})
-        for (Index v : m.vertices(FaceId(face))) {
-          const Index i = slot[v];
-          if (i == kInvalidIndex || shortened[i] > kHalvings || shortened_in[i] == rounds || tangled(v)) continue;
-          shortened_in[i] = rounds;
-          double kept = ++shortened[i] > kHalvings ? 0.0 : std::ldexp(1.0, -shortened[i]);
-          if (kept > 0) {
-            // A shorter move must not make the smallest angle at v worse than where v was (the
-            // smoother checked only the whole move): else it is put back.
-            star.clear();
-            incident_faces(m, v, star);
-            if (local_angle_key(m, v, old[i] + kept * (full[i] - old[i]), star) > local_angle_key(m, v, old[i], star) + 1e-12) {
-              kept = 0;
-              shortened[i] = kHalvings + 1;
-            }
-          }
-          const Vec3 x = old[i] + kept * (full[i] - old[i]);
-          drift_[v] -= (position(m, v) - x).norm();
-          m.data(VertexId(v)).position = x;
-          incident_faces(m, v, check);
+        for (std::int64_t i = 0; i < nc; ++i) {
+          const Index f = check[i];
+          const Triangle& tf = m.vertices(FaceId(f));
+          const auto pf = corners(m, FaceId(f));
+          bvh_.for_each_overlap(bvh_.box(item_of_[f]), [&](Index item) {
+            const Index g = faces_[item];
+            if (g == f || (g < f && in_check[g])) return;  // a pair of two checked faces is tested once
+            const Triangle& tg = m.vertices(FaceId(g));
+            if (!predicates::faces_intersect(pf, tf, corners(m, FaceId(g)), tg)) return;
+            const std::array<Vec3, 3> bf{before(tf[0]), before(tf[1]), before(tf[2])};
+            const std::array<Vec3, 3> bg{before(tg[0]), before(tg[1]), before(tg[2])};
+            if (predicates::faces_intersect(bf, tf, bg, tg)) return;
+            // A face already tangled before the step (an input that intersects itself) may move on.
+            if (meets_any(m, tf, before, kInvalidIndex, kInvalidIndex) || meets_any(m, tg, before, kInvalidIndex, kInvalidIndex))
+              return;
+            local.emplace_back(std::min(f, g), std::max(f, g));
+          });
         }
+#pragma omp critical
+        fresh.insert(fresh.end(), local.begin(), local.end());
+      }
+      std::sort(fresh.begin(), fresh.end());
+      fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+      for (Index f : check) in_check[f] = 0;
+      check.clear();
+      // The moved corners of both faces of a new pair go half of the way back (once per round), and
+      // after kHalvings halvings all of it: a short move keeps most of what smoothing gains.
+      for (const auto& [f, g] : fresh)
+        for (Index face : {f, g})
+          for (Index v : m.vertices(FaceId(face))) {
+            const Index i = slot[v];
+            if (i == kInvalidIndex || shortened[i] > kHalvings || shortened_in[i] == rounds || tangled(v)) continue;
+            shortened_in[i] = rounds;
+            double kept = ++shortened[i] > kHalvings ? 0.0 : std::ldexp(1.0, -shortened[i]);
+            if (kept > 0) {
+              // A shorter move must not make the smallest angle at v worse than where v was (the
+              // smoother checked only the whole move): else it is put back.
+              star.clear();
+              incident_faces(m, v, star);
+              if (local_angle_key(m, v, old[i] + kept * (full[i] - old[i]), star) > local_angle_key(m, v, old[i], star) + 1e-12) {
+                kept = 0;
+                shortened[i] = kHalvings + 1;
+              }
+            }
+            const Vec3 x = old[i] + kept * (full[i] - old[i]);
+            drift_[v] -= (position(m, v) - x).norm();
+            m.data(VertexId(v)).position = x;
+            incident_faces(m, v, check);
+          }
+      for (Index f : check) bvh_.grow(item_of_[f], face_box(m, f));
+    }
+  };
+  settle_rounds();
+  // Quality of the step as a whole. The smoother checks each move against its neighbours' positions
+  // before the step (a Jacobi step), and each shortening above against its neighbours at the time;
+  // two neighbours that both move, or a neighbour shortened later, can together make a face between
+  // them worse than any check saw (on the bouton, two neighbours in a fold, both moving their whole
+  // way, took a face from 2.0 to 1.1 degrees). So every moved vertex with a face whose smallest
+  // angle is now below min(kAngleFloor, the smallest angle of the mesh before the step) gets the
+  // moved corners of those faces put back, and the faces are settled again, until none is left: a
+  // guarded step never lowers the mesh's smallest angle, nor takes it below kAngleFloor. Each round
+  // puts at least one move back for good; with all back, the step is undone. (A floor of what each
+  // vertex's own faces had put back a quarter of the bouton's moves and left single-TT and d001
+  // with smaller angles after smooth 10 than the whole moves.)
+  LargeVector<char>& worse = worse_;
+  worse.resize(moved.size());
+  double floor_key = max_corner_cos_key(1, 1, 2 - 2 * std::cos(kAngleFloor));  // isosceles, apex kAngleFloor
+  {
+    const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) reduction(max : floor_key) if (nf > kParallelMin)
+    for (std::int64_t k = 0; k < nf; ++k) {
+      const FaceId f(static_cast<Index>(k));
+      if (m.alive(f)) floor_key = std::max(floor_key, face_key(m, f, before));
+    }
+  }
+  for (;;) {
+    const std::int64_t nm = static_cast<std::int64_t>(moved.size());
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nm > kParallelMin)
+    for (std::int64_t i = 0; i < nm; ++i)
+      worse[i] = shortened[i] <= kHalvings && fan_key(m, moved[i], now) > floor_key + 1e-12;
+    bool any = false;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      if (!worse[i]) continue;
+      for_each_face_at(m, moved[i], [&](FaceId f, Index, Index) {
+        if (face_key(m, f, now) <= floor_key + 1e-12) return;
+        for (Index v : m.vertices(f)) {
+          const Index j = slot[v];
+          if (j == kInvalidIndex || shortened[j] > kHalvings) continue;
+          shortened[j] = kHalvings + 1;
+          drift_[v] -= (position(m, v) - old[j]).norm();
+          m.data(VertexId(v)).position = old[j];
+          incident_faces(m, v, check);
+          any = true;
+        }
+      });
+    }
+    if (!any) break;
     for (Index f : check) bvh_.grow(item_of_[f], face_box(m, f));
+    settle_rounds();
   }
   // The vertices tested that kept their move start again from where they are.
-  const auto now = [&](Index v) -> const Vec3& { return position(m, v); };
   const std::int64_t nt = static_cast<std::int64_t>(tested.size());
 #pragma omp parallel for schedule(dynamic, 32) if (nt > kParallelQueryMin)
   for (std::int64_t k = 0; k < nt; ++k) {

@@ -14,7 +14,10 @@
 // predicates of intersections.h); a pair that intersects now but not at the positions before the
 // step shortens the moves of the moved corners of both faces to half (at most kHalvings times,
 // then puts them back), and the faces of those vertices are tested again, until no new pair is
-// left. Clearances are measured lazily: when a move would use up a vertex's clearance it is
+// left. Last, the moves that together leave a face with a smaller angle than min(kAngleFloor, the
+// mesh's smallest before the step) are put back (neighbours that move at once, each checked against
+// the other's old place, can do that), so a guarded step never lowers the mesh's smallest angle.
+// Clearances are measured lazily: when a move would use up a vertex's clearance it is
 // measured again at the positions before the step, but only out to kMeasureReach times what the
 // move needs (at least to the thin-place distance, never beyond the vertex's longest edge, which
 // is the clearance when nothing is nearer), so the search stays in the vertex's own
@@ -48,6 +51,9 @@ class MoveGuard {
   // thin place (a fold, a pleat, a sliver fan), where two faces can be much closer than any vertex is
   // to a face: its faces are tested exactly whenever it moves, whatever its drift.
   static constexpr double kThinFraction = 0.25;
+  // No step takes the smallest angle of the mesh below min(this, what it was), in radians (15
+  // degrees, as coarsening's floor): losses above it are the price of smoothing.
+  static constexpr double kAngleFloor = 15.0 * 3.14159265358979323846 / 180.0;
 
   // Indexes the live faces of m; no clearance is known yet.
   explicit MoveGuard(const SurfaceMesh& m);
@@ -101,6 +107,7 @@ class MoveGuard {
   LargeVector<std::uint32_t> shortened_in_;
   LargeVector<Vec3> full_;
   LargeVector<Index> remeasure_, tested_, check_;
+  LargeVector<char> worse_;  // per row: a face at its vertex is below the step's angle floor
 };
 
 // One Jacobi step of a smoother: movable[i] goes to moved[i] where ok[i] (and it differs); with a
