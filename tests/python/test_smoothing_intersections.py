@@ -76,8 +76,8 @@ def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
 def test_cap_flips_lift_the_last_caps_of_single_tt_and_can_be_turned_off():
     # Cap flips are made in single-TT's pipeline, and none with cap_flips=False. They were what lifted
     # it above 15 degrees (12.8 without them: caps on one crease that the smoothing sharpened) until
-    # the guard put back the moves of a step that together lower the mesh's smallest angle; the caps
-    # no longer form, and it ends above 15 degrees either way (20.0 with them, 19.9 without).
+    # the guard put back the moves of a step that together lower the mesh's smallest angle: those
+    # faces are not made, and it ends above 15 degrees either way (20.0 with them, 19.9 without).
     assert pygamer.SmoothOptions().cap_flips is True
     results = {}
     for cap_flips in (True, False):
