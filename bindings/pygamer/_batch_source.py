@@ -177,11 +177,9 @@ def _open_zarr(path, dataset, voxel_size, origin):
         level, file_size, file_origin, unit, leading = _ome_geometry(attrs, path, None)
         dataset = f"{dataset}/{level}" if dataset else level
         node = node[level]
-    elif _names_multiscale_level(store, dataset):
+    elif (group_attrs := _multiscales_listing(store, dataset)) is not None:
         # A level named directly (--dataset s1 in an OME-Zarr group): its own transforms, not none.
-        parent, _, level = dataset.rpartition("/")
-        _, file_size, file_origin, unit, leading = _ome_geometry(
-            dict(zarr.open_group(store, mode="r", path=parent or None).attrs), path, level)
+        _, file_size, file_origin, unit, leading = _ome_geometry(group_attrs, path, dataset.rpartition("/")[2])
     elif n5:
         file_size, file_origin, unit = _n5_geometry(dict(node.attrs))
     if node.ndim != 3 + leading or any(s != 1 for s in node.shape[:leading]):
@@ -196,17 +194,19 @@ def _open_zarr(path, dataset, voxel_size, origin):
                       origin=_triple(origin or file_origin or (0, 0, 0), "origin", path), unit=unit)
 
 
-def _names_multiscale_level(store, dataset):
-    """Whether dataset is the path of a level listed in its parent group's OME-Zarr multiscales."""
+def _multiscales_listing(store, dataset):
+    """The attributes of dataset's parent group when its OME-Zarr multiscales list dataset as a
+    level, else None."""
     import zarr
     if not dataset:
-        return False
+        return None
     parent, _, level = dataset.rpartition("/")
     try:
         attrs = dict(zarr.open_group(store, mode="r", path=parent or None).attrs)
     except (ValueError, KeyError, zarr.errors.GroupNotFoundError):
-        return False
-    return any(d.get("path") == level for ms in attrs.get("multiscales", [])[:1] for d in ms.get("datasets", []))
+        return None
+    listed = any(d.get("path") == level for ms in attrs.get("multiscales", [])[:1] for d in ms.get("datasets", []))
+    return attrs if listed else None
 
 
 def _open_image(path, voxel_size, origin):
