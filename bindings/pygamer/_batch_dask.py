@@ -14,6 +14,7 @@ A cluster left with no worker at all for `workerless_timeout` seconds (nannies t
 new workers, seen on an overloaded machine) ends the run instead of leaving it waiting for ever:
 the objects not meshed by then are error rows saying so, which --retry-failed meshes again.
 """
+import contextlib
 import importlib.util
 import logging
 import time
@@ -80,16 +81,32 @@ def scheduler_nanny_logs(client):
     return lines
 
 
+#: How long the embedded cluster waits for a lost worker to come back before it closes its nanny
+#: for good: long enough never to happen during a run (see local_cluster).
+NANNY_PATIENCE = "7 days"
+
+
+@contextlib.contextmanager
 def local_cluster(workers, memory_limit, crash_retries):
     """An embedded LocalCluster: `workers` single-threaded worker processes (one object at a time
-    each, OpenMP to one thread so two workers share two cores without oversubscription)."""
+    each, OpenMP to one thread so two workers share two cores without oversubscription).
+
+    Its nannies restart a worker that died. Dask's cluster object, though, closes a nanny for good
+    when no worker of its name is back `distributed.deploy.lost-worker-timeout` (15 s) after a death;
+    on a loaded machine a worker's restart (a new Python process importing pygamer and Dask) takes
+    longer than that, and with both nannies closed the run had no worker left and ended with healthy
+    objects as error rows. Closing the nanny helps nothing here (nobody starts a new one), so the
+    embedded cluster waits for its nannies instead; a cluster whose nannies really cannot restart
+    their workers is still ended by the run's workerless_timeout."""
     import dask
     from distributed import LocalCluster
-    dask.config.set({"distributed.scheduler.allowed-failures": crash_retries})
     dashboard = ":0" if _has_bokeh() else None     # the dashboard needs bokeh
-    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, memory_limit=memory_limit,
-                        dashboard_address=dashboard, env={"OMP_NUM_THREADS": "1"},
-                        silence_logs=logging.ERROR)
+    with dask.config.set({"distributed.scheduler.allowed-failures": crash_retries,
+                          "distributed.deploy.lost-worker-timeout": NANNY_PATIENCE}), \
+            LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, memory_limit=memory_limit,
+                         dashboard_address=dashboard, env={"OMP_NUM_THREADS": "1"},
+                         silence_logs=logging.ERROR) as cluster:
+        yield cluster
 
 
 def _has_bokeh():

@@ -3,6 +3,7 @@ a segmentation fault in one kind of object, an interrupted run resumed, failed o
 only when asked."""
 import json
 import os
+import pathlib
 import signal
 import subprocess
 import sys
@@ -80,6 +81,21 @@ def test_a_segfault_in_some_objects_is_their_error_row_and_the_rest_finish(volum
         assert r["message"].startswith("the worker process died 2 times while meshing this object "
                                        "(a crash in compiled code, such as a segmentation fault"), r
         assert "KilledWorker" in r["message"]
+
+
+def test_workers_slow_to_restart_are_waited_for(volume, tmp_path):
+    """Dask's cluster closes a nanny for good when its worker is not back lost-worker-timeout after a
+    death; under heavy load a restart outlasts the default 15 s, and the run lost both workers and
+    recorded healthy objects as errors. Here every worker start takes 4 s against a 1-s timeout."""
+    import dask
+    path, truth = volume
+    preload = str(pathlib.Path(__file__).with_name("slow_worker_start.py"))
+    recipe = [{"step": "python", "function": "batch_steps:segfault_on_tori"}] + RECIPE
+    with dask.config.set({"distributed.deploy.lost-worker-timeout": "1s", "distributed.worker.preload": [preload]}):
+        summary = batch.run(path, tmp_path / "out", recipe=recipe, workers=2, crash_retries=0,
+                            workerless_timeout=60)
+    for r in _tori_rows(summary, truth):
+        assert r["status"] == "error" and r["message"].startswith("the worker process died once"), r
 
 
 def _cli(*args):
