@@ -7,8 +7,10 @@ point (an Empty whose world location lies inside the region; none = chosen autom
 The Tetrahedralization panel lists the domains of the scene (objects with is_domain set).
 """
 import bpy
-from bpy.props import BoolProperty, FloatProperty, IntProperty, PointerProperty
+from bpy.props import BoolProperty, IntProperty, PointerProperty
 from bpy.types import PropertyGroup
+
+from .optional_props import optional_value, positive_value, property_mixin
 
 DEFAULT_VOLUME_CONSTRAINT = 10.0
 
@@ -17,7 +19,14 @@ def _is_empty(self, obj):
     return obj.type == 'EMPTY'
 
 
-class GAMerDomain(PropertyGroup):
+# use_volume_constraint and volume_constraint, a switched value as Tetrahedralize's Max Volume is.
+_VolumeConstraint = property_mixin("VolumeConstraint", optional_value(
+    "use_volume_constraint", "Constrain Volume", "Limit the volume of the tetrahedra of this region",
+    "volume_constraint", positive_value("Max Volume", DEFAULT_VOLUME_CONSTRAINT,
+                                        "Largest tetrahedron volume in this region (mesh units cubed)")))
+
+
+class GAMerDomain(_VolumeConstraint, PropertyGroup):
     """Per-object tetrahedralization settings."""
     is_domain: BoolProperty(
         name="Domain", description="Tetrahedralize the inside of this closed surface",
@@ -28,13 +37,6 @@ class GAMerDomain(PropertyGroup):
     region_marker: IntProperty(
         name="Region Marker", description="Marker given to the tetrahedra of this region",
         default=1, min=-(2**31 - 1), max=2**31 - 1)
-    use_volume_constraint: BoolProperty(
-        name="Constrain Volume", description="Limit the volume of the tetrahedra of this region",
-        default=False)
-    volume_constraint: FloatProperty(
-        name="Max Volume",
-        description="Largest tetrahedron volume in this region (mesh units cubed)",
-        default=DEFAULT_VOLUME_CONSTRAINT, min=0.0, soft_min=1e-6)
     region_point: PointerProperty(
         type=bpy.types.Object, name="Region Point", poll=_is_empty,
         description="Optional Empty whose location is inside this region "

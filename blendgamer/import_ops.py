@@ -26,6 +26,7 @@ from bpy.types import Operator
 from bpy_extras.io_utils import ImportHelper
 
 from . import _pygamer, fix_hints, markers, mesh_io, metadata
+from .optional_props import optional_value, property_mixin
 from .typed_values import typed, typed3
 
 MOLECULE_METHODS = (
@@ -319,7 +320,25 @@ class GAMER_OT_import_molecule(GamerImport, Operator):
                 f"{stats['seconds']:.2f} s")
 
 
-class GAMER_OT_import_volume(GamerImport, Operator):
+def _file_override(key, label, value):
+    """{"override_<key>": checkbox "Override <label>", key: value}: value is used instead of the
+    file's <label> when the checkbox is on."""
+    return optional_value(f"override_{key}", f"Override {label}",
+                          f"Use the {label.lower()} below instead of the file's", key, value)
+
+
+# override_voxel_size + voxel_size, override_origin + origin.
+_VolumeGeometryOverrides = property_mixin("VolumeGeometryOverrides", {
+    **_file_override("voxel_size", "Voxel Size", FloatVectorProperty(
+        name="Voxel Size", description="Voxel size (x, y, z) in the length unit of the mesh",
+        size=3, default=(1.0, 1.0, 1.0), min=1e-9, soft_min=1e-4, precision=4)),
+    **_file_override("origin", "Origin", FloatVectorProperty(
+        name="Origin", description="Position (x, y, z) of the first voxel's centre",
+        size=3, default=(0.0, 0.0, 0.0), precision=4, subtype='TRANSLATION')),
+})
+
+
+class GAMER_OT_import_volume(GamerImport, _VolumeGeometryOverrides, Operator):
     """Import a volume (MRC/CCP4 map, TIFF stack, NumPy array) as closed surface mesh(es) in the
     volume's units"""
     bl_idname = "import_scene.gamer_volume"
@@ -347,18 +366,6 @@ class GAMER_OT_import_volume(GamerImport, Operator):
     labels: StringProperty(
         name="Labels", description="Labels to mesh, e.g. \"1 3 4\" (empty: every non-zero "
         "label)", default="")
-    override_voxel_size: BoolProperty(
-        name="Override Voxel Size", description="Use the voxel size below instead of the file's",
-        default=False)
-    voxel_size: FloatVectorProperty(
-        name="Voxel Size", description="Voxel size (x, y, z) in the length unit of the mesh",
-        size=3, default=(1.0, 1.0, 1.0), min=1e-9, soft_min=1e-4, precision=4)
-    override_origin: BoolProperty(
-        name="Override Origin", description="Use the origin below instead of the file's",
-        default=False)
-    origin: FloatVectorProperty(
-        name="Origin", description="Position (x, y, z) of the first voxel's centre",
-        size=3, default=(0.0, 0.0, 0.0), precision=4, subtype='TRANSLATION')
 
     def draw(self, context):
         box = self.dialog_box("Surface", 'MESH_ICOSPHERE')

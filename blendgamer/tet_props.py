@@ -10,6 +10,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, St
 from bpy.types import PropertyGroup
 
 from .compat import blend_relative_path_options
+from .optional_props import optional_value, positive_value, property_mixin
 
 # (property name, file format label, description); the order of the checkboxes in the panel.
 FORMATS = (
@@ -65,6 +66,27 @@ def _bounded(prop, option, **kw):
     return prop(min=lo, **kw)
 
 
+# The positive values Tetrahedralize applies only when their checkbox "use_<key>" is on:
+# key -> (checkbox label, checkbox description, value label, default, value description).
+SWITCHED = {
+    "max_volume": ("Global Max Volume", "Limit the volume of every tetrahedron (TetGen a<volume>); the "
+                   "per-domain constraints apply as well", "Max Volume", 1.0,
+                   "Largest tetrahedron volume anywhere (mesh units cubed; must be > 0)"),
+    "surface_size": ("Fixed Surface Size", "Use one edge length at the marked faces; off: each vertex's "
+                     "own boundary edge lengths", "Surface Size", 1.0,
+                     "Tetrahedron edge length at the marked faces (mesh units; must be > 0)"),
+    "max_size": ("Max Size", "Cap the edge length the size field grows to", "Max Size", 10.0,
+                 "Largest tetrahedron edge length of the size field (mesh units; must be > 0)"),
+}
+
+
+def _switched(key, options):
+    """The checkbox use_<key> and the value <key> of SWITCHED[key], with the given property options."""
+    switch_name, switch_description, name, default, description = SWITCHED[key]
+    return optional_value(f"use_{key}", switch_name, switch_description, key,
+                          positive_value(name, default, description, options), options)
+
+
 def _option_properties(options):
     """The option properties, each with the given Blender property options."""
     return {
@@ -93,13 +115,7 @@ def _option_properties(options):
             name="Keep Input Surface", default=True, options=options,
             description="Add no points on the input surfaces, so the marked faces come back unchanged "
             "(TetGen Y)"),
-        "use_max_volume": BoolProperty(
-            name="Global Max Volume", default=False, options=options,
-            description="Limit the volume of every tetrahedron (TetGen a<volume>); the per-domain "
-            "constraints apply as well"),
-        "max_volume": FloatProperty(
-            name="Max Volume", default=1.0, min=0.0, soft_min=1e-6, options=options,
-            description="Largest tetrahedron volume anywhere (mesh units cubed; must be > 0)"),
+        **_switched("max_volume", options),
         "second_order": BoolProperty(
             name="Second Order", default=False, options=options,
             description="10-node tetrahedra (TetGen o2); the mid-edge nodes are added to the mesh"),
@@ -111,24 +127,13 @@ def _option_properties(options):
             name="Size Field", default=False, options=options,
             description="Let tetrahedra grow with the distance from the marked faces (TetGen m), from "
             "the surface size at the faces by the gradation, up to the max size"),
-        "use_surface_size": BoolProperty(
-            name="Fixed Surface Size", default=False, options=options,
-            description="Use one edge length at the marked faces; off: each vertex's own boundary edge "
-            "lengths"),
-        "surface_size": FloatProperty(
-            name="Surface Size", default=1.0, min=0.0, soft_min=1e-6, options=options,
-            description="Tetrahedron edge length at the marked faces (mesh units; must be > 0)"),
+        **_switched("surface_size", options),
         "gradation": _bounded(
             FloatProperty, "gradation", name="Gradation", default=1.3, soft_max=2.0, precision=2,
             options=options,
             description="Size ratio of neighbouring tetrahedra: the edge length grows by (gradation - 1) "
             "times the distance from the marked faces; 1 = the surface size everywhere"),
-        "use_max_size": BoolProperty(
-            name="Max Size", default=False, options=options,
-            description="Cap the edge length the size field grows to"),
-        "max_size": FloatProperty(
-            name="Max Size", default=10.0, min=0.0, soft_min=1e-6, options=options,
-            description="Largest tetrahedron edge length of the size field (mesh units; must be > 0)"),
+        **_switched("max_size", options),
     }
 
 
@@ -137,7 +142,7 @@ def options_mixin(options):
     panel (options {'ANIMATABLE'}, Blender's default); the operator has them as its properties
     (bpy.ops.gamer.tetrahedralize(min_dihedral_angle=15)) with {'SKIP_SAVE'}, so one a script does not
     give comes from the panel, never from the previous run."""
-    return type("TetOptionProperties", (), {"__annotations__": _option_properties(options)})
+    return property_mixin("TetOptionProperties", _option_properties(options))
 
 
 #: The names of the option properties, in panel order.
