@@ -21,54 +21,69 @@ def active_domain_object(context):
     return None
 
 
-class GAMER_OT_domain_add_selected(Operator):
+def _make_domains(scene, objects):
+    """Makes each mesh object of `objects` that is not a domain yet a domain, in name order; it keeps
+    its region marker unless a domain of the scene has it (then one more than the largest in use).
+    Returns (the names of the new domains, the names of the objects that are not meshes)."""
+    used = {o.gamer.domain.region_marker for o in scene_domains(scene)}
+    added, skipped = [], []
+    for obj in sorted(objects, key=lambda o: o.name):
+        if obj.type != 'MESH':
+            skipped.append(obj.name)
+            continue
+        d = obj.gamer.domain
+        if d.is_domain:
+            continue
+        if d.region_marker in used:
+            d.region_marker = max(used) + 1
+        used.add(d.region_marker)
+        d.is_domain = True
+        metadata.stamp(obj)
+        added.append(obj.name)
+    return added, skipped
+
+
+def _added_text(added, skipped):
+    """The report of Add Selected: how many domains were added, which, and which objects were skipped."""
+    msg = f"{len(added)} domain(s) added" + (f": {', '.join(added)}" if added else "")
+    if skipped:
+        msg += f"; not meshes, skipped: {', '.join(skipped)}"
+    return msg
+
+
+class _DomainListOperator:
+    """What the domain list's operators share: undo, and a poll that needs a writable file and
+    what `requires` names: (a test of the context, the poll message when it fails)."""
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        test, reason = cls.requires
+        return metadata.poll_writable(cls) and polls.check(cls, test(context), reason)
+
+
+class GAMER_OT_domain_add_selected(_DomainListOperator, Operator):
     """Make the selected mesh objects tetrahedralization domains (each new domain gets an unused
     region marker)"""
     bl_idname = "gamer.domain_add_selected"
     bl_label = "Add Selected"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return metadata.poll_writable(cls) and polls.check(
-            cls, any(o.type == 'MESH' for o in context.selected_objects), "Select one or more mesh objects")
+    requires = (lambda context: any(o.type == 'MESH' for o in context.selected_objects),
+                "Select one or more mesh objects")
 
     def execute(self, context):
-        used = {o.gamer.domain.region_marker for o in scene_domains(context.scene)}
-        added, skipped = [], []
-        for obj in sorted(context.selected_objects, key=lambda o: o.name):
-            if obj.type != 'MESH':
-                skipped.append(obj.name)
-                continue
-            d = obj.gamer.domain
-            if d.is_domain:
-                continue
-            if d.region_marker in used:
-                d.region_marker = max(used) + 1
-            used.add(d.region_marker)
-            d.is_domain = True
-            metadata.stamp(obj)
-            added.append(obj.name)
-        last = added[-1] if added else None
-        if last is not None:
-            context.scene.gamer.active_domain_index = bpy.data.objects.find(last)
-        msg = f"{len(added)} domain(s) added" + (f": {', '.join(added)}" if added else "")
-        if skipped:
-            msg += f"; not meshes, skipped: {', '.join(skipped)}"
-        self.report({'INFO'}, msg)
+        added, skipped = _make_domains(context.scene, context.selected_objects)
+        if added:
+            context.scene.gamer.active_domain_index = bpy.data.objects.find(added[-1])
+        self.report({'INFO'}, _added_text(added, skipped))
         return {'FINISHED'}
 
 
-class GAMER_OT_domain_remove(Operator):
+class GAMER_OT_domain_remove(_DomainListOperator, Operator):
     """Remove the highlighted object from the domain list (its settings are kept on the object)"""
     bl_idname = "gamer.domain_remove"
     bl_label = "Remove Domain"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return metadata.poll_writable(cls) and polls.check(
-            cls, active_domain_object(context) is not None, "No domain highlighted in the list")
+    requires = (lambda context: active_domain_object(context) is not None,
+                "No domain highlighted in the list")
 
     def execute(self, context):
         obj = active_domain_object(context)
@@ -77,16 +92,11 @@ class GAMER_OT_domain_remove(Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_domain_remove_all(Operator):
+class GAMER_OT_domain_remove_all(_DomainListOperator, Operator):
     """Remove every object of the scene from the domain list (their settings are kept)"""
     bl_idname = "gamer.domain_remove_all"
     bl_label = "Remove All Domains"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return metadata.poll_writable(cls) and polls.check(
-            cls, bool(scene_domains(context.scene)), "The scene has no domains")
+    requires = (lambda context: bool(scene_domains(context.scene)), "The scene has no domains")
 
     def execute(self, context):
         objs = scene_domains(context.scene)

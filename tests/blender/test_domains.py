@@ -6,7 +6,7 @@ import pytest
 
 from blendgamer import domain_panel, panels
 from blendgamer.domain_props import DEFAULT_VOLUME_CONSTRAINT, domain_settings, scene_domains
-from helpers import CUBE_F, CUBE_V, LayoutRecorder, add_object
+from helpers import CUBE_F, CUBE_V, LayoutRecorder, add_object, info_lines
 
 
 def select_only(*objs):
@@ -27,13 +27,15 @@ def test_defaults_are_not_a_domain_region_1_no_constraint_no_point():
                                     "region_point": None}
 
 
-def test_add_selected_makes_domains_with_unique_region_markers_and_skips_non_meshes():
+def test_add_selected_makes_domains_with_unique_region_markers_and_skips_non_meshes(capfd):
     a = add_object("a", CUBE_V, CUBE_F)
     b = add_object("b", CUBE_V + 3, CUBE_F)
     cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
     bpy.context.scene.collection.objects.link(cam)
     select_only(a, b, cam)
+    capfd.readouterr()
     assert bpy.ops.gamer.domain_add_selected() == {'FINISHED'}
+    assert info_lines(capfd) == ["2 domain(s) added: a, b; not meshes, skipped: Cam"]
     assert [o.name for o in scene_domains(bpy.context.scene)] == ["a", "b"]
     assert {a.gamer.domain.region_marker, b.gamer.domain.region_marker} == {1, 2}
     assert not cam.gamer.domain.is_domain
@@ -41,7 +43,9 @@ def test_add_selected_makes_domains_with_unique_region_markers_and_skips_non_mes
     assert a.gamer.schema_version == 1 and bpy.context.scene.gamer.schema_version == 1
     # Adding again changes nothing (already domains keep their marker).
     b.gamer.domain.region_marker = 7
+    capfd.readouterr()
     assert bpy.ops.gamer.domain_add_selected() == {'FINISHED'}
+    assert info_lines(capfd) == ["0 domain(s) added; not meshes, skipped: Cam"]
     assert b.gamer.domain.region_marker == 7
 
 
