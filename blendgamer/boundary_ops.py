@@ -109,26 +109,29 @@ class GAMER_OT_boundary_remove_all(_MarkerOperator, Operator):
         return {'FINISHED'}
 
 
-def _selected_faces(obj):
-    """(the boundary highlighted in the list, the face selection mask, the face markers) of obj."""
-    return active_boundary(obj), face_flags(obj, "select"), read_face_markers(obj)
-
-
 def _write_markers(obj, mk, changed):
     """Writes the markers mk of the faces `changed` (a mask), with their colours."""
     write_face_markers(obj, mk, changed)
     update_marker_colors(obj, changed, mk)
 
 
-class GAMER_OT_boundary_assign(_MarkerOperator, Operator):
-    """Give the selected faces the marker of the selected boundary (Edit Mode)"""
-    bl_idname = "gamer.boundary_assign"
-    bl_label = "Assign"
+class _SelectedFacesOperator(_MarkerOperator):
+    """Assign and Remove: they change the markers of the faces selected in Edit Mode against the
+    boundary highlighted in the list. execute hands relabel(obj, boundary, selection mask, face
+    markers) what both read; relabel returns the operator's result."""
     needs_edit_mode = needs_boundary = True
 
     def execute(self, context):
         obj = context.active_object
-        b, sel, mk = _selected_faces(obj)
+        return self.relabel(obj, active_boundary(obj), face_flags(obj, "select"), read_face_markers(obj))
+
+
+class GAMER_OT_boundary_assign(_SelectedFacesOperator, Operator):
+    """Give the selected faces the marker of the selected boundary (Edit Mode)"""
+    bl_idname = "gamer.boundary_assign"
+    bl_label = "Assign"
+
+    def relabel(self, obj, b, sel, mk):
         n = int(np.count_nonzero(sel))
         if n == 0:
             self.report({'WARNING'}, "No faces selected: select faces in Edit Mode first")
@@ -145,15 +148,12 @@ class GAMER_OT_boundary_assign(_MarkerOperator, Operator):
         return {'FINISHED'}
 
 
-class GAMER_OT_boundary_unassign(_MarkerOperator, Operator):
+class GAMER_OT_boundary_unassign(_SelectedFacesOperator, Operator):
     """Unmark the selected faces that belong to the selected boundary (Edit Mode)"""
     bl_idname = "gamer.boundary_unassign"
     bl_label = "Remove"
-    needs_edit_mode = needs_boundary = True
 
-    def execute(self, context):
-        obj = context.active_object
-        b, sel, mk = _selected_faces(obj)
+    def relabel(self, obj, b, sel, mk):
         hit = sel & (mk == b.applied_marker)
         n = int(np.count_nonzero(hit))
         if n:

@@ -6,7 +6,7 @@ import pytest
 
 from blendgamer import markers, mesh_io
 from blendgamer.markers import UNLISTED_COLOR, UNMARKED_COLOR
-from helpers import CUBE_F, CUBE_V, add_object, grid
+from helpers import CUBE_F, CUBE_V, add_object, grid, info_lines
 
 MARKER = mesh_io.MARKER_ATTRIBUTE
 
@@ -109,7 +109,7 @@ def test_assign_marks_exactly_the_selected_faces():
     assert (attr.domain, attr.data_type) == ('FACE', 'INT')
 
 
-def test_assign_takes_faces_from_another_boundary_and_unassign_only_touches_the_active():
+def test_assign_takes_faces_from_another_boundary_and_unassign_only_touches_the_active(capfd):
     obj, V, F = make_grid()
     a, b = add_boundary(obj, "a"), add_boundary(obj, "b")
     first = np.zeros(len(F), dtype=bool)
@@ -121,7 +121,10 @@ def test_assign_takes_faces_from_another_boundary_and_unassign_only_touches_the_
     second[5:15] = True
     set_active(obj, b)
     edit_with_faces_selected(obj, second)
+    capfd.readouterr()
     bpy.ops.gamer.boundary_assign()
+    assert info_lines(capfd) == [f"{obj.name}: 10 faces assigned to 'b' (marker 2), 5 of them taken "
+                                 "from other boundaries"]
     expect = np.zeros(len(F), dtype=np.int32)
     expect[:5] = 1
     expect[5:15] = 2
@@ -131,7 +134,9 @@ def test_assign_takes_faces_from_another_boundary_and_unassign_only_touches_the_
     sel = np.zeros(len(F), dtype=bool)
     sel[:8] = True
     edit_with_faces_selected(obj, sel)
+    capfd.readouterr()
     assert bpy.ops.gamer.boundary_unassign() == {'FINISHED'}
+    assert info_lines(capfd) == [f"{obj.name}: 5 selected faces removed from 'a' (now unmarked)"]
     expect[:5] = 0
     assert np.array_equal(face_markers(obj), expect)
 
