@@ -63,16 +63,17 @@ class PackageError(RuntimeError):
     """Packaging failed; the message says what and where."""
 
 
-def _load_python_abi():
-    """blendgamer/python_abi.py (no bpy in it), loaded by path: the add-on is not a package here."""
-    spec = importlib.util.spec_from_file_location("python_abi", os.path.join(ROOT, ADDON,
-                                                                             "python_abi.py"))
+def _load(folder, name):
+    """FOLDER/NAME.py loaded by path: neither the add-on nor tools/ is a package here. Both modules
+    are standard library only (python_abi.py has no bpy in it)."""
+    spec = importlib.util.spec_from_file_location(name, os.path.join(ROOT, folder, name + ".py"))
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
 
 
-python_abi = _load_python_abi()
+python_abi = _load(ADDON, "python_abi")
+cli_exit = _load("tools", "cli_exit")
 
 
 def find_wheel(build_dir, wheel=None):
@@ -364,27 +365,27 @@ def main(argv=None):
     ap.add_argument("--blender", default="blender",
                     help="Blender executable for --install (default: blender on PATH)")
     args = ap.parse_args(argv)
-    try:
-        wheel = read_wheel(find_wheel(os.path.abspath(args.build_dir), args.wheel))
-        with open(os.path.join(ROOT, ADDON, "__init__.py"), encoding="utf-8") as f, \
-                open(os.path.join(ROOT, ADDON, MANIFEST), encoding="utf-8") as g:
-            check_versions(f.read(), g.read(), wheel.version)
-        out = os.path.abspath(args.output_dir)
-        legacy = build_legacy(wheel, out)
-        _report(legacy, check_legacy_zip(legacy, wheel.version))
-        extension = build_extension(wheel, out)
-        _report(extension, check_extension_zip(extension, wheel))
-        low, high = extension_bounds(wheel)
-        print(f"module: {wheel.name} (Python {python_abi.dotted(wheel.python)}); legacy zip for a "
-              f"Blender before 4.2 with that Python, extension for Blender {low} up to "
-              f"{high + ' (exclusive)' if high else 'any later release'}")
-        if args.install:
-            for line in install(legacy, args.blender):
-                print(line)
-    except PackageError as exc:
-        print(f"package_addon.py: error: {exc}", file=sys.stderr)
-        return 1
-    return 0
+    return cli_exit.exit_status("package_addon.py", PackageError, lambda: package(args))
+
+
+def package(args):
+    """Builds, checks and (with --install) installs the downloads the parsed arguments ask for."""
+    wheel = read_wheel(find_wheel(os.path.abspath(args.build_dir), args.wheel))
+    with open(os.path.join(ROOT, ADDON, "__init__.py"), encoding="utf-8") as f, \
+            open(os.path.join(ROOT, ADDON, MANIFEST), encoding="utf-8") as g:
+        check_versions(f.read(), g.read(), wheel.version)
+    out = os.path.abspath(args.output_dir)
+    legacy = build_legacy(wheel, out)
+    _report(legacy, check_legacy_zip(legacy, wheel.version))
+    extension = build_extension(wheel, out)
+    _report(extension, check_extension_zip(extension, wheel))
+    low, high = extension_bounds(wheel)
+    print(f"module: {wheel.name} (Python {python_abi.dotted(wheel.python)}); legacy zip for a "
+          f"Blender before 4.2 with that Python, extension for Blender {low} up to "
+          f"{high + ' (exclusive)' if high else 'any later release'}")
+    if args.install:
+        for line in install(legacy, args.blender):
+            print(line)
 
 
 if __name__ == "__main__":

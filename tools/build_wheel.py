@@ -21,6 +21,7 @@ import os
 import subprocess
 import sys
 
+import cli_exit         # beside this file
 import wheel_licences   # beside this file
 
 
@@ -96,13 +97,13 @@ def main(argv=None):
     parser.add_argument("--plat", required=True, help="auditwheel platform, e.g. manylinux_2_34_x86_64")
     parser.add_argument("--python", required=True, help="the interpreter the module is built for")
     args = parser.parse_args(argv)
-    try:
-        check_interpreter(args.python)
-        print(build(os.path.abspath(args.source), os.path.abspath(args.output), args.plat))
-    except WheelError as e:
-        print(f"build_wheel.py: error: {e}", file=sys.stderr)
-        return 1
-    return 0
+    return cli_exit.exit_status("build_wheel.py", WheelError, lambda: check_and_build(args))
+
+
+def check_and_build(args):
+    """Checks --python, builds the wheel and prints its path."""
+    check_interpreter(args.python)
+    print(build(os.path.abspath(args.source), os.path.abspath(args.output), args.plat))
 
 
 if __name__ == "__main__":
