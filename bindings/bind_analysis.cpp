@@ -7,6 +7,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/analysis/curvature.h"
 #include "gamer/analysis/distance.h"
 #include "gamer/analysis/intersections.h"
@@ -33,21 +34,13 @@ py::array_t<std::int64_t> count_array(const std::vector<Size>& v) {
 py::list vec(const Vec3& v) { return py::cast(std::vector<double>{v.x(), v.y(), v.z()}); }
 
 py::dict histogram_dict(const Histogram& h) {
-  py::dict d;
-  d["lo"] = h.lo;
-  d["hi"] = h.hi;
+  py::dict d = fields_dict({GAMER_FIELD(h, lo), GAMER_FIELD(h, hi)});
   d["counts"] = count_array(h.counts);
-  d["below"] = h.below;
-  d["above"] = h.above;
+  put_fields(d, {GAMER_FIELD(h, below), GAMER_FIELD(h, above)});
   return d;
 }
 py::dict summary_dict(const Summary& s) {
-  py::dict d;
-  d["min"] = s.min;
-  d["max"] = s.max;
-  d["mean"] = s.mean;
-  d["count"] = s.count;
-  return d;
+  return fields_dict({GAMER_FIELD(s, min), GAMER_FIELD(s, max), GAMER_FIELD(s, mean), GAMER_FIELD(s, count)});
 }
 
 // Row of every vertex handle of the mesh (handles have gaps after removals).
@@ -80,17 +73,14 @@ py::dict quality_dict(const QualityReport& q) {
   d["area_histogram"] = histogram_dict(q.area_histogram);
   d["aspect_ratio_histogram"] = histogram_dict(q.aspect_ratio_histogram);
   d["edge_length_histogram"] = histogram_dict(q.edge_length_histogram);
-  d["angles_below_min"] = q.angles_below_min;
-  d["angles_above_max"] = q.angles_above_max;
+  put_fields(d, {GAMER_FIELD(q, angles_below_min), GAMER_FIELD(q, angles_above_max)});
   d["faces_below_min_angle"] = index_array(q.faces_below_min_angle);
   d["faces_above_max_angle"] = index_array(q.faces_above_max_angle);
   d["valence_counts"] = count_array(q.valence_counts);
   d["wagon_wheels"] = index_array(q.wagon_wheels);
   d["degenerate_faces"] = index_array(q.degenerate_faces);
   d["degenerate_edges"] = index_rows_array(q.degenerate_edges);
-  d["degeneracy_length"] = q.degeneracy_length;
-  d["surface_area"] = q.surface_area;
-  d["volume"] = q.volume;
+  put_fields(d, {GAMER_FIELD(q, degeneracy_length), GAMER_FIELD(q, surface_area), GAMER_FIELD(q, volume)});
   d["area_centroid"] = vec(q.area_centroid);
   d["volume_centroid"] = vec(q.volume_centroid);
   d["bounding_box"] = py::make_tuple(vec(q.bounding_box.lo), vec(q.bounding_box.hi));
@@ -126,19 +116,15 @@ py::dict topology_summary_dict(const SurfaceMesh& m, const TopologySummary& t) {
   d["euler_characteristic"] = t.solid.euler_characteristic;
   d["n_components"] = t.components.size();
   d["betti"] = py::cast(std::vector<long long>(t.betti.begin(), t.betti.end()));
-  d["genus"] = t.genus;
-  d["boundary_loops"] = t.boundary_loops;
+  put_fields(d, {GAMER_FIELD(t, genus), GAMER_FIELD(t, boundary_loops)});
   py::list comps;
   for (const auto& c : t.components) {
     py::dict cd;
     cd["n_vertices"] = c.vertices;
     cd["n_edges"] = c.edges;
     cd["n_faces"] = c.faces;
-    cd["euler_characteristic"] = c.euler_characteristic;
-    cd["boundary_loops"] = c.boundary_loops;
-    cd["closed"] = c.closed;
-    cd["orientable"] = c.orientable;
-    cd["manifold"] = c.manifold;
+    put_fields(cd, {GAMER_FIELD(c, euler_characteristic), GAMER_FIELD(c, boundary_loops), GAMER_FIELD(c, closed),
+        GAMER_FIELD(c, orientable), GAMER_FIELD(c, manifold)});
     cd["betti"] = py::cast(std::vector<long long>(c.betti.begin(), c.betti.end()));
     cd["genus"] = c.genus >= 0 ? py::object(py::int_(c.genus)) : py::object(py::none());
     comps.append(cd);
@@ -166,17 +152,12 @@ py::dict curvature_dict(const CurvatureField& c) {
   py::array_t<bool> b(static_cast<py::ssize_t>(c.boundary.size()));
   for (std::size_t i = 0; i < c.boundary.size(); ++i) b.mutable_data()[i] = c.boundary[i] != 0;
   d["boundary"] = b;
-  d["isolated_vertices"] = c.isolated_vertices;
-  d["underdetermined_fits"] = c.underdetermined_fits;
+  put_fields(d, {GAMER_FIELD(c, isolated_vertices), GAMER_FIELD(c, underdetermined_fits)});
   return d;
 }
 
 py::dict one_sided_dict(const OneSidedDistance& o) {
-  py::dict d;
-  d["max"] = o.max;
-  d["mean"] = o.mean;
-  d["rms"] = o.rms;
-  d["samples"] = o.samples;
+  py::dict d = fields_dict({GAMER_FIELD(o, max), GAMER_FIELD(o, mean), GAMER_FIELD(o, rms), GAMER_FIELD(o, samples)});
   d["worst_point"] = vec(o.worst_point);
   return d;
 }
@@ -255,11 +236,8 @@ void bind_analysis(py::module_& m) {
         py::dict out;
         out["a_to_b"] = one_sided_dict(d.a_to_b);
         out["b_to_a"] = one_sided_dict(d.b_to_a);
-        out["hausdorff"] = d.hausdorff;
-        out["rms"] = d.rms;
-        out["diagonal"] = d.diagonal;
-        out["relative_hausdorff"] = d.relative_hausdorff;
-        out["relative_rms"] = d.relative_rms;
+        put_fields(out, {GAMER_FIELD(d, hausdorff), GAMER_FIELD(d, rms), GAMER_FIELD(d, diagonal),
+            GAMER_FIELD(d, relative_hausdorff), GAMER_FIELD(d, relative_rms)});
         return out;
       },
       py::arg("a"), py::arg("b"), py::arg("options") = DistanceOptions(),

@@ -12,6 +12,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/conditioning/edge_flip.h"
 #include "gamer/conditioning/normal_smooth.h"
 #include "gamer/conditioning/refine.h"
@@ -41,39 +42,22 @@ std::optional<std::vector<bool>> handle_mask(const SurfaceMesh& mesh, const Mask
 // The fields SmoothStats and NormalSmoothStats share (same names, same meaning).
 template <class Stats>
 py::dict smoothing_stats_dict(const Stats& s) {
-  py::dict d;
-  d["iterations"] = s.iterations;
-  d["free_vertices"] = s.free_vertices;
-  d["vertices_moved"] = s.vertices_moved;
-  d["max_displacement"] = s.max_displacement;
-  d["min_angle_before"] = s.min_angle_before;
-  d["max_angle_before"] = s.max_angle_before;
-  d["min_angle_after"] = s.min_angle_after;
-  d["max_angle_after"] = s.max_angle_after;
-  return d;
+  return fields_dict({GAMER_FIELD(s, iterations), GAMER_FIELD(s, free_vertices), GAMER_FIELD(s, vertices_moved),
+      GAMER_FIELD(s, max_displacement), GAMER_FIELD(s, min_angle_before), GAMER_FIELD(s, max_angle_before),
+      GAMER_FIELD(s, min_angle_after), GAMER_FIELD(s, max_angle_after)});
 }
 
 py::dict smooth_stats_dict(const SmoothStats& s) {
   py::dict d = smoothing_stats_dict(s);
-  d["fixed_vertices"] = s.fixed_vertices;
-  d["ridge_vertices"] = s.ridge_vertices;
-  d["ridge_sliding"] = s.ridge_sliding;
-  d["flips"] = s.flips;
-  d["flips_per_iteration"] = s.flips_per_iteration;
-  d["moves_put_back"] = s.moves_put_back;
-  d["flips_refused"] = s.flips_refused;
-  d["cap_flips"] = s.cap_flips;
+  put_fields(d, {GAMER_FIELD(s, fixed_vertices), GAMER_FIELD(s, ridge_vertices), GAMER_FIELD(s, ridge_sliding),
+      GAMER_FIELD(s, flips), GAMER_FIELD(s, flips_per_iteration), GAMER_FIELD(s, moves_put_back),
+      GAMER_FIELD(s, flips_refused), GAMER_FIELD(s, cap_flips)});
   return d;
 }
 
 py::dict flip_stats_dict(const EdgeFlipStats& s) {
-  py::dict d;
-  d["edges_considered"] = s.edges_considered;
-  d["candidates"] = s.candidates;
-  d["flipped"] = s.flipped;
-  d["rejected_ridge"] = s.rejected_ridge;
-  d["rejected_intersection"] = s.rejected_intersection;
-  return d;
+  return fields_dict({GAMER_FIELD(s, edges_considered), GAMER_FIELD(s, candidates), GAMER_FIELD(s, flipped),
+      GAMER_FIELD(s, rejected_ridge), GAMER_FIELD(s, rejected_intersection)});
 }
 
 py::dict normal_stats_dict(const NormalSmoothStats& s) {
@@ -83,14 +67,9 @@ py::dict normal_stats_dict(const NormalSmoothStats& s) {
 }
 
 py::dict refine_stats_dict(const RefineStats& s) {
-  py::dict d;
-  d["vertices_before"] = s.vertices_before;
-  d["vertices_after"] = s.vertices_after;
-  d["faces_before"] = s.faces_before;
-  d["faces_after"] = s.faces_after;
-  d["faces_split"] = s.faces_split;
-  d["faces_closed"] = s.faces_closed;
-  return d;
+  return fields_dict({GAMER_FIELD(s, vertices_before), GAMER_FIELD(s, vertices_after),
+      GAMER_FIELD(s, faces_before), GAMER_FIELD(s, faces_after), GAMER_FIELD(s, faces_split),
+      GAMER_FIELD(s, faces_closed)});
 }
 
 // What every masked conditioning binding does around its core call: the row mask becomes a handle
@@ -218,13 +197,9 @@ void bind_smoothing(py::module_& m) {
       "orient_outward",
       [](SurfaceMesh& mesh) {
         const OrientStats s = without_gil([&] { return orient_outward(mesh); });
-        py::dict d;
-        d["components"] = s.components;
-        d["closed_components"] = s.closed_components;
-        d["non_orientable_components"] = s.non_orientable_components;
-        d["faces_flipped"] = s.faces_flipped;
-        d["components_turned"] = s.components_turned;
-        return d;
+        return fields_dict({GAMER_FIELD(s, components), GAMER_FIELD(s, closed_components),
+            GAMER_FIELD(s, non_orientable_components), GAMER_FIELD(s, faces_flipped),
+            GAMER_FIELD(s, components_turned)});
       },
       py::arg("mesh"), R"doc(
 Consistent winding for every orientable component, then closed components with negative volume

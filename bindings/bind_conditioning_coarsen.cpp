@@ -10,6 +10,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/conditioning/coarsen.h"
 #include "gamer/repair/fill_holes.h"
 #include "python_progress.h"
@@ -54,15 +55,10 @@ py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s) {
     codes[i] = static_cast<int>(s.kept_reasons[i]);
     names.append(to_string(s.kept_reasons[i]));
   }
-  py::dict d;
-  d["vertices_before"] = s.vertices_before;
-  d["vertices_after"] = s.vertices_after;
-  d["faces_before"] = s.faces_before;
-  d["faces_after"] = s.faces_after;
-  d["removed_per_pass"] = s.removed_per_pass;
-  d["sliver_vertices_removed"] = s.sliver_vertices_removed;
-  d["min_angle_before_deg"] = s.min_angle_before_deg;
-  d["min_angle_after_deg"] = s.min_angle_after_deg;
+  py::dict d = fields_dict({GAMER_FIELD(s, vertices_before), GAMER_FIELD(s, vertices_after),
+      GAMER_FIELD(s, faces_before), GAMER_FIELD(s, faces_after), GAMER_FIELD(s, removed_per_pass),
+      GAMER_FIELD(s, sliver_vertices_removed), GAMER_FIELD(s, min_angle_before_deg),
+      GAMER_FIELD(s, min_angle_after_deg)});
   d["kept"] = index_array(kept);
   d["kept_reason_codes"] = int_array(codes);
   d["kept_reasons"] = py::module_::import("numpy").attr("array")(names, "U24");
@@ -87,16 +83,11 @@ py::dict fill_dict(const SurfaceMesh& m, const FillHolesStats& s) {
     py::dict hd;
     hd["status"] = to_string(h.status);
     hd["loop"] = rows(h.loop);
-    hd["faces_added"] = h.faces_added;
-    hd["vertices_added"] = h.vertices_added;
+    put_fields(hd, {GAMER_FIELD(h, faces_added), GAMER_FIELD(h, vertices_added)});
     holes.append(hd);
   }
-  py::dict d;
-  d["holes_found"] = s.holes_found;
-  d["holes_filled"] = s.holes_filled;
-  d["faces_added"] = s.faces_added;
-  d["vertices_added"] = s.vertices_added;
-  d["min_angle_new_deg"] = s.min_angle_new_deg;
+  py::dict d = fields_dict({GAMER_FIELD(s, holes_found), GAMER_FIELD(s, holes_filled), GAMER_FIELD(s, faces_added),
+      GAMER_FIELD(s, vertices_added), GAMER_FIELD(s, min_angle_new_deg)});
   d["holes"] = holes;
   d["unfilled_vertices"] = rows(s.unfilled_vertices);
   return d;

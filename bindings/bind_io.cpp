@@ -9,6 +9,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/io/io.h"
 
 namespace py = pybind11;
@@ -28,27 +29,14 @@ std::string shape_of(const py::array& a) {
 }
 
 py::dict report_dict(const ReadReport& r, bool has_markers) {
-  py::dict d;
-  d["format"] = r.format;
-  d["encoding"] = r.encoding;
-  d["input_vertices"] = r.input_vertices;
-  d["input_faces"] = r.input_faces;
-  d["polygons_triangulated"] = r.polygons_triangulated;
-  d["degenerate_faces_dropped"] = r.degenerate_faces_dropped;
-  d["first_degenerate_line"] = r.first_degenerate_line;
-  d["first_degenerate_face"] = r.first_degenerate_face;
-  d["degenerate_triangles_skipped"] = r.degenerate_triangles_skipped;
-  d["welded_vertices"] = r.welded_vertices;
-  d["group_names"] = r.group_names;
-  d["group_markers"] = r.group_markers;
-  d["marker_property"] = r.marker_property;
-  d["missing_vertex_faces_dropped"] = r.missing_vertex_faces_dropped;
-  d["missing_vertex_ids"] = r.missing_vertex_ids;
-  d["first_missing_vertex_line"] = r.first_missing_vertex_line;
-  d["unrecognized_lines_skipped"] = r.unrecognized_lines_skipped;
-  d["first_unrecognized_line"] = r.first_unrecognized_line;
-  d["non_surface_cells_skipped"] = r.non_surface_cells_skipped;
-  d["notes"] = r.notes;
+  py::dict d = fields_dict({GAMER_FIELD(r, format), GAMER_FIELD(r, encoding), GAMER_FIELD(r, input_vertices),
+      GAMER_FIELD(r, input_faces), GAMER_FIELD(r, polygons_triangulated), GAMER_FIELD(r, degenerate_faces_dropped),
+      GAMER_FIELD(r, first_degenerate_line), GAMER_FIELD(r, first_degenerate_face),
+      GAMER_FIELD(r, degenerate_triangles_skipped), GAMER_FIELD(r, welded_vertices), GAMER_FIELD(r, group_names),
+      GAMER_FIELD(r, group_markers), GAMER_FIELD(r, marker_property), GAMER_FIELD(r, missing_vertex_faces_dropped),
+      GAMER_FIELD(r, missing_vertex_ids), GAMER_FIELD(r, first_missing_vertex_line),
+      GAMER_FIELD(r, unrecognized_lines_skipped), GAMER_FIELD(r, first_unrecognized_line),
+      GAMER_FIELD(r, non_surface_cells_skipped), GAMER_FIELD(r, notes)});
   d["markers_in_file"] = has_markers;
   return d;
 }

@@ -9,6 +9,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/mesh/surface_mesh.h"
 #include "gamer/tetrahedralization/tet_mesh.h"
 
@@ -48,10 +49,7 @@ py::array_t<std::int32_t> vertex_rows(const std::vector<Index>& vs, const std::v
 }
 
 py::dict orientation_dict(const OrientationReport& r) {
-  py::dict d;
-  d["components"] = r.components;
-  d["orientable"] = r.orientable;
-  d["pseudo_manifold"] = r.pseudo_manifold;
+  py::dict d = fields_dict({GAMER_FIELD(r, components), GAMER_FIELD(r, orientable), GAMER_FIELD(r, pseudo_manifold)});
   d["inconsistent_edges"] = r.inconsistent_facets;
   d["flipped"] = r.flipped;
   return d;

@@ -8,6 +8,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "python_progress.h"
 #include "gamer/error.h"
 #include "gamer/molecules/molecular_surface.h"
@@ -42,10 +43,8 @@ ScalarGrid to_grid(const py::array_t<float, py::array::c_style | py::array::forc
 // What both surfaces made from a grid (molecular and volume) report of themselves, under the same keys.
 template <class Stats>
 void put_surface_counts(py::dict& d, const Stats& s) {
-  d["vertices"] = s.vertices;
-  d["faces"] = s.faces;
-  d["components"] = s.components;
-  d["cavity_volumes"] = s.cavity_volumes;
+  put_fields(d, {GAMER_FIELD(s, vertices), GAMER_FIELD(s, faces), GAMER_FIELD(s, components),
+      GAMER_FIELD(s, cavity_volumes)});
 }
 
 py::dict molecular_stats(const MolecularSurfaceStats& s) {
@@ -55,10 +54,7 @@ py::dict molecular_stats(const MolecularSurfaceStats& s) {
   d["grid_origin"] = py::make_tuple(s.grid_origin.x(), s.grid_origin.y(), s.grid_origin.z());
   d["atoms"] = s.atoms;
   put_surface_counts(d, s);
-  d["cavities_kept"] = s.cavities_kept;
-  d["volume"] = s.volume;
-  d["area"] = s.area;
-  d["seconds"] = s.seconds;
+  put_fields(d, {GAMER_FIELD(s, cavities_kept), GAMER_FIELD(s, volume), GAMER_FIELD(s, area), GAMER_FIELD(s, seconds)});
   return d;
 }
 
@@ -66,11 +62,9 @@ py::dict volume_stats(const VolumeSurfaceStats& s) {
   py::dict d;
   d["dims"] = py::make_tuple(s.dims[0], s.dims[1], s.dims[2]);
   d["spacing"] = py::make_tuple(s.spacing.x(), s.spacing.y(), s.spacing.z());
-  d["inside_voxels"] = s.inside_voxels;
-  d["voxel_volume"] = s.voxel_volume;
+  put_fields(d, {GAMER_FIELD(s, inside_voxels), GAMER_FIELD(s, voxel_volume)});
   put_surface_counts(d, s);
-  d["volume"] = s.volume;
-  d["seconds"] = s.seconds;
+  put_fields(d, {GAMER_FIELD(s, volume), GAMER_FIELD(s, seconds)});
   return d;
 }
 
@@ -81,10 +75,7 @@ py::dict volume_dict(Volume&& v) {
   d["data"] = data;
   d["spacing"] = py::make_tuple(v.grid.spacing.x(), v.grid.spacing.y(), v.grid.spacing.z());
   d["origin"] = py::make_tuple(v.grid.origin.x(), v.grid.origin.y(), v.grid.origin.z());
-  d["unit"] = v.unit;
-  d["format"] = v.format;
-  d["dtype"] = v.dtype;
-  d["path"] = v.path;
+  put_fields(d, {GAMER_FIELD(v, unit), GAMER_FIELD(v, format), GAMER_FIELD(v, dtype), GAMER_FIELD(v, path)});
   return d;
 }
 
@@ -214,9 +205,7 @@ void bind_molecule(py::module_& m) {
         d["serial"] = serial;
         d["line"] = line;
         d["hetatm"] = het;
-        d["format"] = mol.format;
-        d["path"] = mol.path;
-        d["has_radii"] = mol.has_radii;
+        put_fields(d, {GAMER_FIELD(mol, format), GAMER_FIELD(mol, path), GAMER_FIELD(mol, has_radii)});
         d["default_radius_atoms"] = fallback;
         return d;
       },
@@ -389,10 +378,8 @@ void bind_molecule(py::module_& m) {
     d["lo"] = py::make_tuple(st.lo.x(), st.lo.y(), st.lo.z());
     d["hi"] = py::make_tuple(st.hi.x(), st.hi.y(), st.hi.z());
     d["centre"] = py::make_tuple(st.centre.x(), st.centre.y(), st.centre.z());
-    d["radius"] = st.radius;
-    d["margin"] = st.margin;
-    d["edge_length"] = st.edge_length;
-    d["mean_edge"] = st.mean_edge;
+    put_fields(d, {GAMER_FIELD(st, radius), GAMER_FIELD(st, margin), GAMER_FIELD(st, edge_length),
+        GAMER_FIELD(st, mean_edge)});
     return py::make_tuple(vec3_array(s.vertices), triangle_array(s.faces), int_array(s.markers), d);
   };
   const std::tuple<const char*, EnclosingShape, const char*> shapes[] = {

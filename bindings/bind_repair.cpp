@@ -5,6 +5,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/repair/repair_intersections.h"
 #include "python_progress.h"
 #include "without_gil.h"
@@ -21,25 +22,13 @@ py::dict repair_dict(const SurfaceMesh& m, const RepairIntersectionsStats& s) {
   m.for_each<2>([&](FaceId f) { row[f.index] = next++; });
   std::vector<Index> left(s.faces_left.size());
   for (std::size_t i = 0; i < left.size(); ++i) left[i] = row[s.faces_left[i]];
-  py::dict d;
-  d["pairs_before"] = s.pairs_before;
-  d["pairs_after"] = s.pairs_after;
-  d["pleat_faces_before"] = s.pleat_faces_before;
-  d["pleat_faces_after"] = s.pleat_faces_after;
-  d["faces_before"] = s.faces_before;
-  d["faces_after"] = s.faces_after;
-  d["faces_removed"] = s.faces_removed;
-  d["faces_added"] = s.faces_added;
-  d["vertices_removed"] = s.vertices_removed;
-  d["vertices_added"] = s.vertices_added;
-  d["holes_filled"] = s.holes_filled;
-  d["specks_dropped"] = s.specks_dropped;
-  d["pleat_regions_kept"] = s.pleat_regions_kept;
-  d["iterations"] = s.iterations;
-  d["volume_before"] = s.volume_before;
-  d["volume_after"] = s.volume_after;
-  d["euler_before"] = s.euler_before;
-  d["euler_after"] = s.euler_after;
+  py::dict d = fields_dict({GAMER_FIELD(s, pairs_before), GAMER_FIELD(s, pairs_after),
+      GAMER_FIELD(s, pleat_faces_before), GAMER_FIELD(s, pleat_faces_after), GAMER_FIELD(s, faces_before),
+      GAMER_FIELD(s, faces_after), GAMER_FIELD(s, faces_removed), GAMER_FIELD(s, faces_added),
+      GAMER_FIELD(s, vertices_removed), GAMER_FIELD(s, vertices_added), GAMER_FIELD(s, holes_filled),
+      GAMER_FIELD(s, specks_dropped), GAMER_FIELD(s, pleat_regions_kept), GAMER_FIELD(s, iterations),
+      GAMER_FIELD(s, volume_before), GAMER_FIELD(s, volume_after), GAMER_FIELD(s, euler_before),
+      GAMER_FIELD(s, euler_after)});
   d["faces_left"] = index_array(left);
   return d;
 }

@@ -8,6 +8,7 @@
 
 #include "array_convert.h"
 #include "bind.h"
+#include "fields_dict.h"
 #include "gamer/error.h"
 #include "gamer/export/tet_export.h"
 #include "gamer/mesh/surface_mesh.h"
@@ -90,18 +91,10 @@ MarkerNames to_names(const py::object& cell_names, const py::object& face_names)
 
 // TetBoundsReport as a dict (the same field names).
 py::dict bounds_dict(const TetBoundsReport& b) {
-  py::dict d;
-  d["met"] = b.met;
-  d["message"] = b.message;
-  d["asked_min_dihedral"] = b.asked_min_dihedral;
-  d["asked_max_radius_edge"] = b.asked_max_radius_edge;
-  d["min_dihedral"] = b.min_dihedral;
-  d["max_radius_edge"] = b.max_radius_edge;
-  d["cells_below_dihedral"] = b.cells_below_dihedral;
-  d["cells_above_radius_edge"] = b.cells_above_radius_edge;
-  d["bad_cells_on_surface"] = b.bad_cells_on_surface;
-  d["bad_cells_all_on_surface"] = b.bad_cells_all_on_surface;
-  d["worst_cell"] = b.worst_cell;
+  py::dict d = fields_dict({GAMER_FIELD(b, met), GAMER_FIELD(b, message), GAMER_FIELD(b, asked_min_dihedral),
+      GAMER_FIELD(b, asked_max_radius_edge), GAMER_FIELD(b, min_dihedral), GAMER_FIELD(b, max_radius_edge),
+      GAMER_FIELD(b, cells_below_dihedral), GAMER_FIELD(b, cells_above_radius_edge),
+      GAMER_FIELD(b, bad_cells_on_surface), GAMER_FIELD(b, bad_cells_all_on_surface), GAMER_FIELD(b, worst_cell)});
   d["worst_centroid"] = py::make_tuple(b.worst_centroid.x(), b.worst_centroid.y(), b.worst_centroid.z());
   return d;
 }
@@ -223,21 +216,13 @@ void bind_tetrahedralize(py::module_& m) {
         if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
         py::dict st;
         const TetStats& s = r.stats;
-        st["num_vertices"] = s.num_vertices;
-        st["num_cells"] = s.num_cells;
-        st["num_faces"] = s.num_faces;
-        st["num_regions"] = s.num_regions;
-        st["num_holes"] = s.num_holes;
-        st["input_vertices"] = s.input_vertices;
-        st["input_faces"] = s.input_faces;
-        st["switches"] = s.switches;
+        put_fields(st, {GAMER_FIELD(s, num_vertices), GAMER_FIELD(s, num_cells), GAMER_FIELD(s, num_faces),
+            GAMER_FIELD(s, num_regions), GAMER_FIELD(s, num_holes), GAMER_FIELD(s, input_vertices),
+            GAMER_FIELD(s, input_faces), GAMER_FIELD(s, switches)});
         st["region_points"] = vec3_list(s.region_points);
         st["hole_points"] = vec3_list(s.hole_points);
-        st["check_seconds"] = s.check_seconds;
-        st["tetgen_seconds"] = s.tetgen_seconds;
-        st["total_seconds"] = s.total_seconds;
-        st["child_max_rss_kb"] = s.child_max_rss_kb;
-        st["log"] = s.log;
+        put_fields(st, {GAMER_FIELD(s, check_seconds), GAMER_FIELD(s, tetgen_seconds), GAMER_FIELD(s, total_seconds),
+            GAMER_FIELD(s, child_max_rss_kb), GAMER_FIELD(s, log)});
         if (opt.quality) st["bounds"] = bounds_dict(s.bounds);
         out["stats"] = st;
         return out;
@@ -308,26 +293,16 @@ void bind_tetrahedralize(py::module_& m) {
           py::gil_scoped_release release;
           r = tet_quality(mesh, o);
         }
-        py::dict d;
-        d["num_cells"] = r.num_cells;
-        d["num_inverted"] = r.num_inverted;
-        d["num_slivers"] = r.num_slivers;
-        d["min_dihedral"] = r.min_dihedral;
-        d["max_dihedral"] = r.max_dihedral;
-        d["min_radius_edge"] = r.min_radius_edge;
-        d["max_radius_edge"] = r.max_radius_edge;
-        d["mean_radius_edge"] = r.mean_radius_edge;
-        d["min_radius_ratio"] = r.min_radius_ratio;
-        d["mean_radius_ratio"] = r.mean_radius_ratio;
-        d["min_volume"] = r.min_volume;
-        d["max_volume"] = r.max_volume;
-        d["total_volume"] = r.total_volume;
+        py::dict d = fields_dict({GAMER_FIELD(r, num_cells), GAMER_FIELD(r, num_inverted), GAMER_FIELD(r, num_slivers),
+            GAMER_FIELD(r, min_dihedral), GAMER_FIELD(r, max_dihedral), GAMER_FIELD(r, min_radius_edge),
+            GAMER_FIELD(r, max_radius_edge), GAMER_FIELD(r, mean_radius_edge), GAMER_FIELD(r, min_radius_ratio),
+            GAMER_FIELD(r, mean_radius_ratio), GAMER_FIELD(r, min_volume), GAMER_FIELD(r, max_volume),
+            GAMER_FIELD(r, total_volume)});
         d["volume_bin_edges"] = py::array_t<double>(py::ssize_t(r.volume_bin_edges.size()), r.volume_bin_edges.data());
         d["volume_histogram"] = py::array_t<std::size_t>(py::ssize_t(r.volume_histogram.size()), r.volume_histogram.data());
         d["dihedral_histogram"] =
             py::array_t<std::size_t>(py::ssize_t(r.dihedral_histogram.size()), r.dihedral_histogram.data());
-        d["sliver_min_dihedral"] = o.sliver_min_dihedral;
-        d["sliver_max_radius_edge"] = o.sliver_max_radius_edge;
+        put_fields(d, {GAMER_FIELD(o, sliver_min_dihedral), GAMER_FIELD(o, sliver_max_radius_edge)});
         if (o.per_cell) {
           const auto arr = [](const std::vector<double>& v) { return py::array_t<double>(py::ssize_t(v.size()), v.data()); };
           d["cell_min_dihedral"] = arr(r.cell_min_dihedral);
