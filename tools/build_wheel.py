@@ -35,7 +35,10 @@ IDENTITY = "import sys, sysconfig; print(sys.base_prefix, sys.version, sysconfig
 def check_interpreter(python):
     """The backend's interpreter decides the wheel's tags and the module's ABI: it must be --python
     itself or a venv made from it (same installation, same version, same extension suffix)."""
-    theirs = subprocess.run([python, "-c", IDENTITY], capture_output=True, text=True)
+    try:
+        theirs = subprocess.run([python, "-c", IDENTITY], capture_output=True, text=True)
+    except OSError as e:        # no such file, not executable
+        raise WheelError(f"cannot run {python}: {e.strerror}") from e
     if theirs.returncode != 0:
         raise WheelError(f"cannot run {python}: {theirs.stderr.strip()}")
     ours = subprocess.run([sys.executable, "-c", IDENTITY], capture_output=True, text=True).stdout

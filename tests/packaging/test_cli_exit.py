@@ -1,6 +1,8 @@
 """tools/cli_exit.py, the end of package_addon.py and tools/build_wheel.py: an expected failure is
 one error line and exit status 1, anything else keeps its traceback."""
 import importlib.util
+import subprocess
+import sys
 
 import pytest
 
@@ -32,3 +34,13 @@ def test_any_other_exception_is_not_caught():
         raise KeyError("bug")
     with pytest.raises(KeyError):
         cli_exit.exit_status("prog.py", Expected, bug)
+
+
+def test_build_wheel_names_an_interpreter_it_cannot_start(tmp_path):
+    """--python is run first; one that does not exist is the one-line error, not a traceback."""
+    missing = tmp_path / "no-python"
+    command = [sys.executable, str(SOURCE_DIR / "tools" / "build_wheel.py"), "--source", str(SOURCE_DIR),
+               "--output", str(tmp_path / "out"), "--plat", "manylinux_2_34_x86_64", "--python", str(missing)]
+    done = subprocess.run(command, capture_output=True, text=True)
+    assert (done.returncode, done.stdout) == (1, "")
+    assert done.stderr == f"build_wheel.py: error: cannot run {missing}: No such file or directory\n"
