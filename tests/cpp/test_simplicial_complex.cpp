@@ -2,9 +2,11 @@
 // against facts of the shapes (Euler characteristics, boundary counts) and validate() after every
 // mutation.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <set>
+#include <string>
 
 #include "gamer/mesh/primitives.h"
 #include "gamer/mesh/surface_mesh.h"
@@ -335,4 +337,64 @@ TEST(TetMesh, CubeOfSixTetsSameApi) {
   EXPECT_EQ(m.size<2>(), 12u);  // the boundary triangles stay
   a.faces = {{0, 1, 6}};
   EXPECT_THROW(tet_from_arrays(a), MeshError);
+}
+
+TEST(TetMesh, BuildNumbersSimplicesInNameOrderOnAnyThreadCount) {
+  // A 16^3 grid of cubes of six tets (4,913 vertices: the buckets of build's grouping span several
+  // chunks of its parallel loops), every 97th tet given again later with its corners rotated (a
+  // duplicate to drop). Whatever the thread count, build keeps the first of each tet in input order and
+  // numbers faces and edges in the lexicographic order of their sorted names, as a std::set of them does.
+  const int n = 16;
+  const auto vid = [&](int x, int y, int z) { return Index((z * (n + 1) + y) * (n + 1) + x); };
+  TetArrays a;
+  for (int z = 0; z <= n; ++z)
+    for (int y = 0; y <= n; ++y)
+      for (int x = 0; x <= n; ++x) a.vertices.emplace_back(x, y, z);
+  const int six[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7}, {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        for (const auto& t : six) {
+          Tetrahedron c;
+          for (int k = 0; k < 4; ++k) c[k] = vid(x + (t[k] & 1), y + ((t[k] >> 1) & 1), z + ((t[k] >> 2) & 1));
+          a.cells.push_back(c);
+        }
+  const std::size_t unique_cells = a.cells.size();
+  std::vector<Index> dropped, duplicate_of;
+  for (std::size_t c = 0; c < unique_cells; c += 97) {
+    const Tetrahedron& t = a.cells[c];
+    dropped.push_back(Index(a.cells.size()));
+    duplicate_of.push_back(Index(c));
+    a.cells.push_back({t[1], t[2], t[0], t[3]});
+  }
+  std::set<std::array<Index, 3>> faces;
+  std::set<std::array<Index, 2>> edges;
+  for (std::size_t c = 0; c < unique_cells; ++c) {
+    Tetrahedron s = a.cells[c];
+    std::sort(s.begin(), s.end());
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        edges.insert({s[i], s[j]});
+        for (int k = j + 1; k < 4; ++k) faces.insert({s[i], s[j], s[k]});
+      }
+  }
+  const int threads = omp_get_max_threads();
+  for (int t : {1, 2}) {
+    SCOPED_TRACE(std::to_string(t) + " threads");
+    omp_set_num_threads(t);
+    BuildReport report;
+    TetMesh m = tet_from_arrays(a, &report);
+    m.validate();
+    EXPECT_EQ(report.dropped_inputs, dropped);
+    EXPECT_EQ(report.duplicate_of, duplicate_of);
+    ASSERT_EQ(m.size<3>(), unique_cells);
+    for (std::size_t c = 0; c < unique_cells; ++c) ASSERT_EQ(m.vertices(CellId(Index(c))), a.cells[c]) << c;
+    ASSERT_EQ(m.size<2>(), faces.size());
+    Index f = 0;
+    for (const auto& names : faces) ASSERT_EQ(m.vertices(FaceId(f++)), names);
+    ASSERT_EQ(m.size<1>(), edges.size());
+    Index e = 0;
+    for (const auto& names : edges) ASSERT_EQ(m.vertices(EdgeId(e++)), names);
+  }
+  omp_set_num_threads(threads);
 }

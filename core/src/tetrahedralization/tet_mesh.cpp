@@ -17,6 +17,7 @@ TetMesh tet_from_arrays(const TetArrays& arrays, BuildReport* report) {
     throw MeshError("vertex_markers: " + std::to_string(arrays.vertex_markers.size()) + " markers for " +
                     std::to_string(arrays.vertices.size()) + " vertices");
   TetMesh mesh;
+  mesh.reserve_vertices(arrays.vertices.size());
   for (std::size_t i = 0; i < arrays.vertices.size(); ++i) {
     if (!arrays.vertices[i].allFinite())
       throw MeshError("vertex " + std::to_string(i) + " has a non-finite coordinate");

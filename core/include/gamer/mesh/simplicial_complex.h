@@ -131,6 +131,14 @@ class SimplicialComplex {
     std::get<0>(data_)[i] = d;
     return VertexId(i);
   }
+  // Room for n vertex slots, so that adding vertices one by one up to n moves no storage (each
+  // growth of a large level copies it into fresh pages).
+  void reserve_vertices(std::size_t n) {
+    auto& st = store<0>();
+    st.live.reserve(n);
+    st.first_up.reserve(n);
+    std::get<0>(data_).reserve(n);
+  }
 
   // Inserts the K-simplex with these vertex names and its whole closure; returns its handle (the
   // existing one when it is already there). At the top level the given order is the orientation.

@@ -5,33 +5,28 @@
 namespace gamer {
 namespace casc_detail {
 
+// Equality of vertex-name arrays, written out: std::array's operator== calls memcmp, a library call
+// per comparison, which was 28 % of building a complex of 548k tetrahedra.
+template <std::size_t N>
+bool names_equal(const std::array<Index, N>& a, const std::array<Index, N>& b) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
 // Groups equal keys (sorted index arrays) in linear time: a counting sort on the smallest vertex,
 // then a small sort inside each bucket. Returns the group of every key; groups are numbered in
-// bucket order, and the first member of a group is its smallest key index.
+// bucket order, and the first member of a group is its smallest key index. Defined for N = 2, 3, 4
+// in core/src/mesh/group_equal_keys.cpp (the buckets are sorted in parallel).
 template <std::size_t N>
 std::vector<Index> group_equal_keys(const std::vector<std::array<Index, N>>& keys, std::size_t n_vertices,
-                                    std::vector<Index>* first_member) {
-  std::vector<Index> offset(n_vertices + 1, 0);
-  for (const auto& k : keys) ++offset[k[0] + 1];
-  for (std::size_t v = 0; v < n_vertices; ++v) offset[v + 1] += offset[v];
-  std::vector<Index> order(keys.size());
-  {
-    std::vector<Index> fill(offset.begin(), offset.end() - 1);
-    for (Index i = 0; i < keys.size(); ++i) order[fill[keys[i][0]]++] = i;
-  }
-  std::vector<Index> group(keys.size());
-  first_member->clear();
-  auto less = [&](Index a, Index b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; };
-  for (std::size_t v = 0; v < n_vertices; ++v) {
-    auto begin = order.begin() + offset[v], end = order.begin() + offset[v + 1];
-    if (end - begin > 1) std::sort(begin, end, less);
-    for (auto it = begin; it != end; ++it) {
-      if (it == begin || keys[*it] != keys[*(it - 1)]) first_member->push_back(*it);
-      group[*it] = static_cast<Index>(first_member->size() - 1);
-    }
-  }
-  return group;
-}
+                                    std::vector<Index>* first_member);
+extern template std::vector<Index> group_equal_keys<2>(const std::vector<std::array<Index, 2>>&, std::size_t,
+                                                       std::vector<Index>*);
+extern template std::vector<Index> group_equal_keys<3>(const std::vector<std::array<Index, 3>>&, std::size_t,
+                                                       std::vector<Index>*);
+extern template std::vector<Index> group_equal_keys<4>(const std::vector<std::array<Index, 4>>&, std::size_t,
+                                                       std::vector<Index>*);
 
 template <std::size_t N>
 std::string names_to_string(const std::array<Index, N>& a) {
@@ -118,7 +113,7 @@ SimplexId<K> SimplicialComplex<Dim, Colors>::find(const Names<K>& names) const {
     if (!f.valid()) return SimplexId<K>();
     SimplexId<K> found;
     for_each_up(f, [&](SimplexId<K> c) {
-      if (!found.valid() && sorted(vertices(c)) == key) found = c;
+      if (!found.valid() && casc_detail::names_equal(sorted(vertices(c)), key)) found = c;
     });
     return found;
   }
