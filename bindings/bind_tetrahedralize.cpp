@@ -14,6 +14,7 @@
 #include "gamer/mesh/surface_mesh.h"
 #include "gamer/tetrahedralization/region_point.h"
 #include "gamer/tetrahedralization/tet_bounds.h"
+#include "gamer/tetrahedralization/tet_mesh.h"
 #include "gamer/tetrahedralization/tet_quality.h"
 #include "gamer/tetrahedralization/tetrahedralize.h"
 
@@ -105,6 +106,72 @@ py::list vec3_list(const std::vector<Vec3>& v) {
   return l;
 }
 
+// The core's tetrahedralize on Python arguments, the GIL released while it runs: options from a
+// TetOptions and/or its fields as keywords (an unknown keyword is a ValueError naming it), progress
+// called with the GIL held (a Python exception it raises, or Ctrl-C, cancels and is raised again).
+// *used gets the options it ran with.
+TetResult run_tetrahedralize(const py::list& domains, const std::optional<TetOptions>& options,
+                             const py::object& progress, const py::kwargs& kwargs, TetOptions* used) {
+  py::object opt_obj = py::cast(options.value_or(TetOptions()));
+  for (auto item : kwargs) {
+    const std::string key = py::str(item.first);
+    if (!py::hasattr(opt_obj, key.c_str()))
+      throw py::value_error("tetrahedralize: unknown option '" + key + "' (see pygamer.TetOptions)");
+    opt_obj.attr(key.c_str()) = item.second;
+  }
+  *used = opt_obj.cast<TetOptions>();
+  const std::vector<Domain> ds = to_domains(domains);
+  std::optional<py::error_already_set> py_error;
+  ProgressCallback cb = [&](double f, const std::string& what) {
+    py::gil_scoped_acquire gil;
+    try {
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (!progress.is_none()) {
+        py::object r = progress(f, what);
+        if (!r.is_none() && !r.cast<bool>()) return false;
+      }
+      return true;
+    } catch (py::error_already_set& e) {
+      py_error.emplace(std::move(e));
+      return false;
+    }
+  };
+  try {
+    py::gil_scoped_release release;
+    return tetrahedralize(ds, *used, cb);
+  } catch (const Cancelled&) {
+    if (py_error) throw *py_error;
+    throw;
+  }
+}
+
+py::dict stats_dict(const TetStats& s, bool quality) {
+  py::dict st;
+  put_fields(st, {GAMER_FIELD(s, num_vertices), GAMER_FIELD(s, num_cells), GAMER_FIELD(s, num_faces),
+      GAMER_FIELD(s, num_regions), GAMER_FIELD(s, num_holes), GAMER_FIELD(s, input_vertices),
+      GAMER_FIELD(s, input_faces), GAMER_FIELD(s, switches)});
+  st["region_points"] = vec3_list(s.region_points);
+  st["hole_points"] = vec3_list(s.hole_points);
+  put_fields(st, {GAMER_FIELD(s, check_seconds), GAMER_FIELD(s, tetgen_seconds), GAMER_FIELD(s, total_seconds),
+      GAMER_FIELD(s, child_max_rss_kb), GAMER_FIELD(s, log)});
+  if (quality) st["bounds"] = bounds_dict(s.bounds);
+  return st;
+}
+
+// Drops the faces with marker 0 (a TetMesh holds marked faces only) and returns how many there were.
+std::size_t keep_marked_faces(TetArrays& m) {
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    if (m.face_markers[f] != kUnmarked) {
+      m.faces[kept] = m.faces[f];
+      m.face_markers[kept++] = m.face_markers[f];
+    }
+  const std::size_t unmarked = m.faces.size() - kept;
+  m.faces.resize(kept);
+  m.face_markers.resize(kept);
+  return unmarked;
+}
+
 }  // namespace
 
 void bind_tetrahedralize(py::module_& m) {
@@ -174,38 +241,8 @@ void bind_tetrahedralize(py::module_& m) {
       "tetrahedralize",
       [](const py::list& domains, std::optional<TetOptions> options, const py::object& progress,
          const py::kwargs& kwargs) {
-        py::object opt_obj = py::cast(options.value_or(TetOptions()));
-        for (auto item : kwargs) {
-          const std::string key = py::str(item.first);
-          if (!py::hasattr(opt_obj, key.c_str()))
-            throw py::value_error("tetrahedralize: unknown option '" + key + "' (see pygamer.TetOptions)");
-          opt_obj.attr(key.c_str()) = item.second;
-        }
-        const TetOptions opt = opt_obj.cast<TetOptions>();
-        const std::vector<Domain> ds = to_domains(domains);
-        std::optional<py::error_already_set> py_error;
-        ProgressCallback cb = [&](double f, const std::string& what) {
-          py::gil_scoped_acquire gil;
-          try {
-            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            if (!progress.is_none()) {
-              py::object r = progress(f, what);
-              if (!r.is_none() && !r.cast<bool>()) return false;
-            }
-            return true;
-          } catch (py::error_already_set& e) {
-            py_error.emplace(std::move(e));
-            return false;
-          }
-        };
-        TetResult r;
-        try {
-          py::gil_scoped_release release;
-          r = tetrahedralize(ds, opt, cb);
-        } catch (const Cancelled&) {
-          if (py_error) throw *py_error;
-          throw;
-        }
+        TetOptions opt;
+        TetResult r = run_tetrahedralize(domains, options, progress, kwargs, &opt);
         py::dict out;
         out["vertices"] = vec3_array(r.mesh.vertices);
         out["cells"] = tet_array(r.mesh.cells);
@@ -214,17 +251,7 @@ void bind_tetrahedralize(py::module_& m) {
         out["face_markers"] = int_array(r.mesh.face_markers);
         out["vertex_markers"] = int_array(r.mesh.vertex_markers);
         if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
-        py::dict st;
-        const TetStats& s = r.stats;
-        put_fields(st, {GAMER_FIELD(s, num_vertices), GAMER_FIELD(s, num_cells), GAMER_FIELD(s, num_faces),
-            GAMER_FIELD(s, num_regions), GAMER_FIELD(s, num_holes), GAMER_FIELD(s, input_vertices),
-            GAMER_FIELD(s, input_faces), GAMER_FIELD(s, switches)});
-        st["region_points"] = vec3_list(s.region_points);
-        st["hole_points"] = vec3_list(s.hole_points);
-        put_fields(st, {GAMER_FIELD(s, check_seconds), GAMER_FIELD(s, tetgen_seconds), GAMER_FIELD(s, total_seconds),
-            GAMER_FIELD(s, child_max_rss_kb), GAMER_FIELD(s, log)});
-        if (opt.quality) st["bounds"] = bounds_dict(s.bounds);
-        out["stats"] = st;
+        out["stats"] = stats_dict(r.stats, opt.quality);
         return out;
       },
       py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
@@ -234,6 +261,32 @@ void bind_tetrahedralize(py::module_& m) {
       "Returns {vertices, cells, cell_markers, faces, face_markers, vertex_markers, [edge_nodes], stats}; with\n"
       "quality, stats['bounds'] says whether the asked bounds were met (met, message, ...).");
 
+  m.def(
+      "tetrahedralize_mesh",
+      [](const py::list& domains, std::optional<TetOptions> options, const py::object& progress,
+         const py::kwargs& kwargs) {
+        TetOptions opt;
+        TetResult r = run_tetrahedralize(domains, options, progress, kwargs, &opt);
+        py::dict out;
+        if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
+        out["stats"] = stats_dict(r.stats, opt.quality);
+        std::size_t unmarked = 0;
+        TetMesh mesh;
+        {
+          // Straight from the core's arrays, which TetGen made: none of the numpy copies and checks of
+          // TetMesh.from_arrays, whose round trip was about a fifth of the Python layer (issue 21).
+          py::gil_scoped_release release;
+          unmarked = keep_marked_faces(r.mesh);
+          mesh = tet_from_arrays(r.mesh);
+        }
+        out["unmarked_faces"] = unmarked;
+        out["mesh"] = py::cast(std::move(mesh));
+        return out;
+      },
+      py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+      "tetrahedralize with the result as a TetMesh: {mesh, unmarked_faces, [edge_nodes], stats}. The TetMesh\n"
+      "keeps the marked faces only (marker != 0); unmarked_faces counts the boundary and interface faces with\n"
+      "marker 0; the vertex markers are computed from all faces.");
 
   m.def(
       "check_tet_domains",

@@ -25,7 +25,7 @@ import numpy as np
 
 from . import _core, _dolfin_xml, _legacy_vtk, _tetgen_switches, mesh as _mesh, molecules, smoothing
 from . import vertex_curvature
-from .tetrahedralize import domain_dict, tet_mesh_from_result  # by name: pygamer.tetrahedralize is the function
+from .tetrahedralize import domain_dict  # by name: pygamer.tetrahedralize is the function
 from ._gamer2_simplices import Edge, EdgeID, Face, FaceID, Vertex, VertexID  # noqa: F401
 from ._gamer2_surface import Global, SelectionWarning, SurfaceMesh  # noqa: F401
 from ._gamer2_tet import TetMesh
@@ -232,10 +232,10 @@ def makeTetMesh(meshes, tetgen_params):
             d["marker"] = 0
     if not domains:
         raise ValueError("makeTetMesh: no surfaces given")
-    result = _core.tetrahedralize(domains, **options)
+    result = _core.tetrahedralize_mesh(domains, **options)
     if not options.get("quiet", True):
         print(result["stats"]["log"])
-    return TetMesh(tet_mesh_from_result(result))
+    return TetMesh(result["mesh"])
 
 
 def _cube_base():

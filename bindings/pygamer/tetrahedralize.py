@@ -12,8 +12,6 @@ region_point); options are the fields of pygamer._core.TetOptions as keywords.
 """
 import os
 
-import numpy as np
-
 from . import _core, _validate
 from ._core import SurfaceMesh, TetMesh
 from .vertex_curvature import (check_point_data, write_dolfin_vertex_function, write_vtu_point_data,
@@ -47,17 +45,6 @@ def domain_dict(surface):
     return {"V": surface.vertices, "F": surface.faces, "markers": surface.markers,
             "marker": surface.domain_marker, "is_hole": surface.is_hole,
             "max_volume": surface.max_volume, "region_point": surface.region_point}
-
-
-def tet_mesh_from_result(result):
-    """A TetMesh from the dict _core.tetrahedralize returns (vertices, cells, cell_markers, faces,
-    face_markers, vertex_markers). Unmarked faces (marker 0) are not kept: TetMesh holds marked faces
-    only; the vertex markers, computed from all faces, are kept as they are."""
-    faces = np.asarray(result["faces"])
-    markers = np.asarray(result["face_markers"])
-    keep = markers != 0
-    return TetMesh.from_arrays(result["vertices"], result["cells"], result["cell_markers"],
-                               faces[keep], markers[keep], result["vertex_markers"])
 
 
 def _options(options):
@@ -109,12 +96,12 @@ def tetrahedralize(surfaces, progress=None, **options):
             raise TypeError(f"tetrahedralize: expected a pygamer.SurfaceMesh, got {type(s).__name__}")
     if not surfaces:
         raise ValueError("tetrahedralize: no surfaces given")
-    result = _core.tetrahedralize(surfaces, opts, progress=progress)
+    result = _core.tetrahedralize_mesh(surfaces, opts, progress=progress)
     stats = dict(result["stats"])
-    stats["unmarked_faces"] = int(np.count_nonzero(np.asarray(result["face_markers"]) == 0))
+    stats["unmarked_faces"] = result["unmarked_faces"]
     if "edge_nodes" in result:
         stats["edge_nodes"] = result["edge_nodes"]
-    return tet_mesh_from_result(result), stats
+    return result["mesh"], stats
 
 
 def write_tet(mesh, path_stem, formats=("dolfin_xml",), cell_names=None, face_names=None, point_data=None):
