@@ -12,6 +12,7 @@
 #include "gamer/mesh/surface_mesh.h"
 #include "gamer/tetrahedralization/tet_mesh.h"
 #include "mesh_checks.h"
+#include "tet_test_meshes.h"
 
 using namespace gamer;
 using gamer::testing::enclosed_volume;
@@ -344,21 +345,7 @@ TEST(TetMesh, BuildNumbersSimplicesInNameOrderOnAnyThreadCount) {
   // chunks of its parallel loops), every 97th tet given again later with its corners rotated (a
   // duplicate to drop). Whatever the thread count, build keeps the first of each tet in input order and
   // numbers faces and edges in the lexicographic order of their sorted names, as a std::set of them does.
-  const int n = 16;
-  const auto vid = [&](int x, int y, int z) { return Index((z * (n + 1) + y) * (n + 1) + x); };
-  TetArrays a;
-  for (int z = 0; z <= n; ++z)
-    for (int y = 0; y <= n; ++y)
-      for (int x = 0; x <= n; ++x) a.vertices.emplace_back(x, y, z);
-  const int six[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7}, {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x)
-        for (const auto& t : six) {
-          Tetrahedron c;
-          for (int k = 0; k < 4; ++k) c[k] = vid(x + (t[k] & 1), y + ((t[k] >> 1) & 1), z + ((t[k] >> 2) & 1));
-          a.cells.push_back(c);
-        }
+  TetArrays a = gamer::test::tet_grid(16);
   const std::size_t unique_cells = a.cells.size();
   std::vector<Index> dropped, duplicate_of;
   for (std::size_t c = 0; c < unique_cells; c += 97) {

@@ -1,8 +1,10 @@
 // The bounds check of a tetrahedralization (check_tet_bounds): tets with known angles, then TetGen runs
 // whose report must agree with the angles measured here from the coordinates.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "gamer/error.h"
 #include "gamer/tetrahedralization/tet_bounds.h"
@@ -13,6 +15,7 @@ using namespace gamer;
 using gamer::test::box_surface;
 using gamer::test::make_domain;
 using gamer::test::sphere_surface;
+using gamer::test::tet_grid;
 
 namespace {
 
@@ -107,6 +110,53 @@ TEST(TetBounds, IndexOutOfRangeIsAnError) {
   m.cells.pop_back();
   m.faces = {{0, 1, 42}};
   EXPECT_THROW(check_tet_bounds(m, 10, 1.3, true), MeshError);
+}
+
+// A 14^3 grid of 16,464 jittered tets (eight chunks of the parallel loop) against a 40 degree bound that
+// 45 % of them miss, on 1 and 2 threads: the counts measured here, and the first cell of the smallest angle
+// as the worst one, whatever the thread count.
+TEST(TetBounds, SameReportOnAnyThreadCount) {
+  TetArrays m = tet_grid(14);
+  std::uint64_t state = 12345;
+  for (Vec3& p : m.vertices)
+    for (int k = 0; k < 3; ++k) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      p[k] += 0.3 * (double(state >> 11) / double(1ull << 53) - 0.5);
+    }
+  m.faces = {{0, 1, 15}};
+  double lo = 180;
+  std::size_t below = 0, worst = 0;
+  for (std::size_t c = 0; c < m.cells.size(); ++c) {
+    const auto& t = m.cells[c];
+    const double a = min_dihedral_of({m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]});
+    below += a < 40.0;
+    if (a < lo) {
+      lo = a;
+      worst = c;
+    }
+  }
+  ASSERT_GT(below, m.cells.size() / 4);
+  const int threads = omp_get_max_threads();
+  std::vector<TetBoundsReport> reports;
+  for (int t : {1, 2}) {
+    omp_set_num_threads(t);
+    reports.push_back(check_tet_bounds(m, 40.0, 1.3, true));
+  }
+  omp_set_num_threads(threads);
+  for (const TetBoundsReport& r : reports) {
+    EXPECT_EQ(r.cells_below_dihedral, below);
+    EXPECT_NEAR(r.min_dihedral, lo, 1e-6);
+    EXPECT_EQ(r.worst_cell, worst);
+    EXPECT_FALSE(r.met);
+  }
+  const TetBoundsReport &a = reports[0], &b = reports[1];
+  EXPECT_EQ(a.min_dihedral, b.min_dihedral);
+  EXPECT_EQ(a.max_radius_edge, b.max_radius_edge);
+  EXPECT_EQ(a.cells_above_radius_edge, b.cells_above_radius_edge);
+  EXPECT_EQ(a.bad_cells_on_surface, b.bad_cells_on_surface);
+  EXPECT_EQ(a.bad_cells_all_on_surface, b.bad_cells_all_on_surface);
+  EXPECT_EQ(a.worst_centroid, b.worst_centroid);
+  EXPECT_EQ(a.message, b.message);
 }
 
 // tetrahedralize's report agrees with the cells it returns: the smallest dihedral angle measured here, and

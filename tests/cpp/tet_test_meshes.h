@@ -108,4 +108,24 @@ inline SurfaceArrays read_obj_triangles(const std::string& path) {
   return s;
 }
 
+// The cube [0, n]^3 as n^3 unit cubes of six positively oriented tets around their diagonals, vertex
+// (x, y, z) at index (z (n + 1) + y) (n + 1) + x; cells cube by cube, no markers.
+inline TetArrays tet_grid(int n) {
+  const auto vid = [&](int x, int y, int z) { return Index((z * (n + 1) + y) * (n + 1) + x); };
+  TetArrays a;
+  for (int z = 0; z <= n; ++z)
+    for (int y = 0; y <= n; ++y)
+      for (int x = 0; x <= n; ++x) a.vertices.emplace_back(x, y, z);
+  const int six[6][4] = {{0, 1, 3, 7}, {0, 3, 2, 7}, {0, 2, 6, 7}, {0, 6, 4, 7}, {0, 4, 5, 7}, {0, 5, 1, 7}};
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x)
+        for (const auto& t : six) {
+          Tetrahedron c;
+          for (int k = 0; k < 4; ++k) c[k] = vid(x + (t[k] & 1), y + ((t[k] >> 1) & 1), z + ((t[k] >> 2) & 1));
+          a.cells.push_back(c);
+        }
+  return a;
+}
+
 }  // namespace gamer::test

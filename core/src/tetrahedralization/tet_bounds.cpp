@@ -2,11 +2,15 @@
 // gamer/tetrahedralization/tet_bounds.h).
 #include "gamer/tetrahedralization/tet_bounds.h"
 
+#include <omp.h>
+
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "gamer/error.h"
+#include "mesh/parallel_schedule.h"
 #include "tetrahedralization/tet_cell_shape.h"
 
 namespace gamer {
@@ -23,6 +27,15 @@ std::string point_text(const Vec3& p) {
   std::snprintf(buf, sizeof buf, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
   return buf;
 }
+
+// What one thread found in its share of the cells.
+struct BoundsShare {
+  double min_dihedral = 180.0, max_radius_edge = 0.0;
+  std::size_t below = 0, above = 0, bad = 0, on_surface = 0, all_on_surface = 0;
+  double worst_score = -1;
+  std::size_t worst_cell = 0;
+  Vec3 worst_centroid = Vec3::Zero();
+};
 
 std::string tets(std::size_t n) { return std::to_string(n) + (n == 1 ? " tet" : " tets"); }
 
@@ -74,38 +87,64 @@ TetBoundsReport check_tet_bounds(const TetArrays& mesh, double min_dihedral, dou
       on_surface[v] = 1;
     }
   const std::size_t nc = mesh.cells.size();
-  r.min_dihedral = nc ? 180.0 : 0.0;
-  double worst_score = -1;  // how far the worst cell misses: dihedral deficit first, then radius-edge excess
-  std::size_t bad = 0;
-  for (std::size_t c = 0; c < nc; ++c) {
-    Vec3 p[4];
-    int on = 0;  // corners on the surface
-    for (int k = 0; k < 4; ++k) {
-      const Index v = mesh.cells[c][k];
+  // In cell order first, so that the message names the first bad cell: the parallel loop may not throw.
+  for (std::size_t c = 0; c < nc; ++c)
+    for (const Index v : mesh.cells[c])
       if (v >= nv)
         throw MeshError("check_tet_bounds: cell " + std::to_string(c) + " refers to vertex " + std::to_string(v) +
                         " of " + std::to_string(nv));
-      p[k] = mesh.vertices[v];
-      on += on_surface[v] != 0;
+  // Each thread sums its own share of the cells (dynamic chunks, taken in increasing order); the shares
+  // merged below give what one thread gives.
+  std::vector<BoundsShare> shares(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto cells = static_cast<std::int64_t>(nc);
+#pragma omp parallel
+  {
+    BoundsShare& my = shares[std::size_t(omp_get_thread_num())];
+#pragma omp for schedule(dynamic, kBusyCoreChunk)
+    for (std::int64_t c = 0; c < cells; ++c) {
+      Vec3 p[4];
+      int on = 0;  // corners on the surface
+      for (int k = 0; k < 4; ++k) {
+        p[k] = mesh.vertices[mesh.cells[c][k]];
+        on += on_surface[mesh.cells[c][k]] != 0;
+      }
+      const detail::CellShape s = detail::cell_shape(p);
+      my.min_dihedral = std::min(my.min_dihedral, s.min_dihedral);
+      my.max_radius_edge = std::max(my.max_radius_edge, s.radius_edge);
+      const bool low = r.asked_min_dihedral > 0 && s.min_dihedral < r.asked_min_dihedral;
+      const bool long_ = r.asked_max_radius_edge > 0 && s.radius_edge > r.asked_max_radius_edge;
+      my.below += low;
+      my.above += long_;
+      if (!low && !long_) continue;
+      ++my.bad;
+      my.on_surface += on > 0;
+      my.all_on_surface += on == 4;
+      // Any dihedral miss (score >= 1) ranks above every radius-edge-only miss (score < 1).
+      const double score = low ? 1.0 + (r.asked_min_dihedral - s.min_dihedral)
+                               : 1.0 - r.asked_max_radius_edge / s.radius_edge;
+      if (score > my.worst_score) {
+        my.worst_score = score;
+        my.worst_cell = std::size_t(c);
+        my.worst_centroid = 0.25 * (p[0] + p[1] + p[2] + p[3]);
+      }
     }
-    const detail::CellShape s = detail::cell_shape(p);
-    r.min_dihedral = std::min(r.min_dihedral, s.min_dihedral);
-    r.max_radius_edge = std::max(r.max_radius_edge, s.radius_edge);
-    const bool low = r.asked_min_dihedral > 0 && s.min_dihedral < r.asked_min_dihedral;
-    const bool long_ = r.asked_max_radius_edge > 0 && s.radius_edge > r.asked_max_radius_edge;
-    r.cells_below_dihedral += low;
-    r.cells_above_radius_edge += long_;
-    if (!low && !long_) continue;
-    ++bad;
-    r.bad_cells_on_surface += on > 0;
-    r.bad_cells_all_on_surface += on == 4;
-    // Any dihedral miss (score >= 1) ranks above every radius-edge-only miss (score < 1).
-    const double score = low ? 1.0 + (r.asked_min_dihedral - s.min_dihedral)
-                             : 1.0 - r.asked_max_radius_edge / s.radius_edge;
-    if (score > worst_score) {
-      worst_score = score;
-      r.worst_cell = c;
-      r.worst_centroid = 0.25 * (p[0] + p[1] + p[2] + p[3]);
+  }
+  r.min_dihedral = nc ? 180.0 : 0.0;
+  double worst_score = -1;  // how far the worst cell misses: dihedral deficit first, then radius-edge excess
+  std::size_t bad = 0;
+  for (const BoundsShare& my : shares) {
+    if (nc) r.min_dihedral = std::min(r.min_dihedral, my.min_dihedral);
+    r.max_radius_edge = std::max(r.max_radius_edge, my.max_radius_edge);
+    r.cells_below_dihedral += my.below;
+    r.cells_above_radius_edge += my.above;
+    bad += my.bad;
+    r.bad_cells_on_surface += my.on_surface;
+    r.bad_cells_all_on_surface += my.all_on_surface;
+    // The worst cell of one thread is the first of its worst; of equally bad ones the first cell wins.
+    if (my.worst_score > worst_score || (my.worst_score == worst_score && my.bad && my.worst_cell < r.worst_cell)) {
+      worst_score = my.worst_score;
+      r.worst_cell = my.worst_cell;
+      r.worst_centroid = my.worst_centroid;
     }
   }
   r.met = bad == 0;
