@@ -36,14 +36,6 @@ double face_key(const SurfaceMesh& m, FaceId f, Position&& pos) {
   return max_corner_cos_key((b - c).squaredNorm(), (c - a).squaredNorm(), (a - b).squaredNorm());
 }
 
-// The largest face_key of the faces at v: that of its smallest angle.
-template <class Position>
-double fan_key(const SurfaceMesh& m, Index v, Position&& pos) {
-  double worst = -1;
-  for_each_face_at(m, v, [&](FaceId f, Index, Index) { worst = std::max(worst, face_key(m, f, pos)); });
-  return worst;
-}
-
 }  // namespace
 
 template <class Position>
@@ -328,25 +320,55 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   // puts at least one move back for good; with all back, the step is undone. (A floor of what each
   // vertex's own faces had put back a quarter of the bouton's moves and left single-TT and d001
   // with smaller angles after smooth 10 than the whole moves.)
-  LargeVector<char>& worse = worse_;
-  worse.resize(moved.size());
-  double floor_key = max_corner_cos_key(1, 1, 2 - 2 * std::cos(kAngleFloor));  // isosceles, apex kAngleFloor
-  {
-    const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
-#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) reduction(max : floor_key) if (nf > kParallelMin)
-    for (std::int64_t k = 0; k < nf; ++k) {
-      const FaceId f(static_cast<Index>(k));
-      if (m.alive(f)) floor_key = std::max(floor_key, face_key(m, f, before));
-    }
-  }
+  // What keeps this cheap: a face without a moved corner keeps its angles, and one that is no worse
+  // than before the step, or not below kAngleFloor, is above the floor whatever the mesh's smallest
+  // angle was. So each face with a moved corner is evaluated once (by its moved corner of lowest
+  // handle), and the pass over all faces that finds the smallest angle before the step is made only
+  // when a face got worse than both (on the 100k jittered sphere, never).
+  const double angle_floor_key = max_corner_cos_key(1, 1, 2 - 2 * std::cos(kAngleFloor));  // isosceles, apex kAngleFloor
+  double floor_key = -1;  // max(angle_floor_key, the largest face_key before the step): measured when first needed
+  LargeVector<Index>& worse = worse_;  // rows of `moved` with a face below the floor
   for (;;) {
+    LargeVector<Index>& got_worse = got_worse_;  // faces now worse than before the step and than the floor
+    got_worse.clear();
     const std::int64_t nm = static_cast<std::int64_t>(moved.size());
-#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nm > kParallelMin)
-    for (std::int64_t i = 0; i < nm; ++i)
-      worse[i] = shortened[i] <= kHalvings && fan_key(m, moved[i], now) > floor_key + 1e-12;
+#pragma omp parallel if (nm > kParallelMin)
+    {
+      std::vector<Index> local;
+#pragma omp for schedule(dynamic, kBusyCoreChunk)
+      for (std::int64_t i = 0; i < nm; ++i) {
+        const Index v = moved[i];
+        for_each_face_at(m, v, [&](FaceId f, Index a, Index b) {
+          if ((a < v && slot[a] != kInvalidIndex) || (b < v && slot[b] != kInvalidIndex)) return;  // not f's owner
+          const double key = face_key(m, f, now);
+          if (key > angle_floor_key + 1e-12 && key > face_key(m, f, before) + 1e-12) local.push_back(f.index);
+        });
+      }
+#pragma omp critical
+      got_worse.insert(got_worse.end(), local.begin(), local.end());
+    }
+    if (got_worse.empty()) break;
+    if (floor_key < 0) {
+      floor_key = angle_floor_key;
+      const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) reduction(max : floor_key) if (nf > kParallelMin)
+      for (std::int64_t k = 0; k < nf; ++k) {
+        const FaceId f(static_cast<Index>(k));
+        if (m.alive(f)) floor_key = std::max(floor_key, face_key(m, f, before));
+      }
+    }
+    // The rows whose vertex has a face below the floor, in order (the put-backs below change faces
+    // that later rows look at, so the order is part of the result).
+    worse.clear();
+    for (Index f : got_worse) {
+      if (face_key(m, FaceId(f), now) <= floor_key + 1e-12) continue;
+      for (Index v : m.vertices(FaceId(f)))
+        if (slot[v] != kInvalidIndex && shortened[slot[v]] <= kHalvings) worse.push_back(slot[v]);
+    }
+    std::sort(worse.begin(), worse.end());
+    worse.erase(std::unique(worse.begin(), worse.end()), worse.end());
     bool any = false;
-    for (std::size_t i = 0; i < moved.size(); ++i) {
-      if (!worse[i]) continue;
+    for (Index i : worse) {
       for_each_face_at(m, moved[i], [&](FaceId f, Index, Index) {
         if (face_key(m, f, now) <= floor_key + 1e-12) return;
         for (Index v : m.vertices(f)) {

@@ -107,7 +107,9 @@ class MoveGuard {
   LargeVector<std::uint32_t> shortened_in_;
   LargeVector<Vec3> full_;
   LargeVector<Index> remeasure_, tested_, check_;
-  LargeVector<char> worse_;  // per row: a face at its vertex is below the step's angle floor
+  // The whole-step angle check: faces now worse than before the step and below kAngleFloor; the
+  // rows of `moved` with a face below the step's floor.
+  LargeVector<Index> got_worse_, worse_;
 };
 
 // One Jacobi step of a smoother: movable[i] goes to moved[i] where ok[i] (and it differs); with a
