@@ -28,14 +28,6 @@ Aabb face_box(const SurfaceMesh& m, Index f) {
 
 bool has_vertex(const Triangle& t, Index v) { return t[0] == v || t[1] == v || t[2] == v; }
 
-// max_corner_cos_key of face f (grows as its smallest angle shrinks), its corners at pos().
-template <class Position>
-double face_key(const SurfaceMesh& m, FaceId f, Position&& pos) {
-  const Triangle& t = m.vertices(f);
-  const Vec3 &a = pos(t[0]), &b = pos(t[1]), &c = pos(t[2]);
-  return max_corner_cos_key((b - c).squaredNorm(), (c - a).squaredNorm(), (a - b).squaredNorm());
-}
-
 }  // namespace
 
 template <class Position>
@@ -326,7 +318,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   // handle), and the pass over all faces that finds the smallest angle before the step is made only
   // when a face got worse than both (on the 100k jittered sphere, never).
   const double angle_floor_key = max_corner_cos_key(1, 1, 2 - 2 * std::cos(kAngleFloor));  // isosceles, apex kAngleFloor
-  double floor_key = -1;  // max(angle_floor_key, the largest face_key before the step): measured when first needed
+  double floor_key = -1;  // max(angle_floor_key, the largest face_angle_key before the step): measured when first needed
   LargeVector<Index>& worse = worse_;  // rows of `moved` with a face below the floor
   for (;;) {
     LargeVector<Index>& got_worse = got_worse_;  // faces now worse than before the step and than the floor
@@ -340,8 +332,8 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
         const Index v = moved[i];
         for_each_face_at(m, v, [&](FaceId f, Index a, Index b) {
           if ((a < v && slot[a] != kInvalidIndex) || (b < v && slot[b] != kInvalidIndex)) return;  // not f's owner
-          const double key = face_key(m, f, now);
-          if (key > angle_floor_key + 1e-12 && key > face_key(m, f, before) + 1e-12) local.push_back(f.index);
+          const double key = face_angle_key(m, f, now);
+          if (key > angle_floor_key + 1e-12 && key > face_angle_key(m, f, before) + 1e-12) local.push_back(f.index);
         });
       }
 #pragma omp critical
@@ -354,14 +346,14 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
 #pragma omp parallel for schedule(dynamic, kBusyCoreChunk) reduction(max : floor_key) if (nf > kParallelMin)
       for (std::int64_t k = 0; k < nf; ++k) {
         const FaceId f(static_cast<Index>(k));
-        if (m.alive(f)) floor_key = std::max(floor_key, face_key(m, f, before));
+        if (m.alive(f)) floor_key = std::max(floor_key, face_angle_key(m, f, before));
       }
     }
     // The rows whose vertex has a face below the floor, in order (the put-backs below change faces
     // that later rows look at, so the order is part of the result).
     worse.clear();
     for (Index f : got_worse) {
-      if (face_key(m, FaceId(f), now) <= floor_key + 1e-12) continue;
+      if (face_angle_key(m, FaceId(f), now) <= floor_key + 1e-12) continue;
       for (Index v : m.vertices(FaceId(f)))
         if (slot[v] != kInvalidIndex && shortened[slot[v]] <= kHalvings) worse.push_back(slot[v]);
     }
@@ -370,7 +362,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
     bool any = false;
     for (Index i : worse) {
       for_each_face_at(m, moved[i], [&](FaceId f, Index, Index) {
-        if (face_key(m, f, now) <= floor_key + 1e-12) return;
+        if (face_angle_key(m, f, now) <= floor_key + 1e-12) return;
         for (Index v : m.vertices(f)) {
           const Index j = slot[v];
           if (j == kInvalidIndex || shortened[j] > kHalvings) continue;

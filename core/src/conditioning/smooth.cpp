@@ -92,13 +92,18 @@ void check_rings(int rings, const char* where) {
     throw InvalidArgument(std::string(where) + ": rings must be in 1..5, got " + std::to_string(rings));
 }
 
-void face_normals(const SurfaceMesh& m, LargeVector<Vec3>& normals) {
+// The unit normal and face_angle_key of every live face, in one pass over the corners.
+void face_records(const SurfaceMesh& m, LargeVector<Vec3>& normals, LargeVector<double>& angle_keys) {
   const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
   normals.resize(static_cast<std::size_t>(nf));
+  angle_keys.resize(static_cast<std::size_t>(nf));
+  const auto at = [&](Index v) -> const Vec3& { return position(m, v); };
 #pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
   for (std::int64_t i = 0; i < nf; ++i) {
     const FaceId f(static_cast<Index>(i));
-    if (m.alive(f)) normals[i] = face_normal(m, f);
+    if (!m.alive(f)) continue;
+    normals[i] = face_normal(m, f);
+    angle_keys[i] = face_angle_key(m, f, at);
   }
 }
 
@@ -178,6 +183,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     const int threads = omp_get_max_threads();
     std::vector<StampStore> stamps(static_cast<std::size_t>(threads));
     LargeVector<Vec3> normals, umbrellas, moved(movable.size());
+    LargeVector<double> angle_keys;
     LargeVector<char> ok(movable.size()), ever_moved(nv, 0);
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
     LargeVector<Index> step_vertices;
@@ -196,7 +202,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
 
     for (int it = 0; it < options.iterations; ++it) {
       if (it > 0 && stats.flips_per_iteration.back() > 0) vf.build(mesh);  // flips changed the faces
-      face_normals(mesh, normals);
+      face_records(mesh, normals, angle_keys);
       // Needed with any noise_weight: a folded star moves to its umbrella (vertex_move), and with
       // noise_weight 0 an empty table there was read out of bounds (a segfault).
       umbrellas.resize(nv);
@@ -208,7 +214,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
           for (const Index* p = vf.begin(v); p != vf.end(v); ++p) f(*p);
         });
       }
-      const CsrSource src{&vf, &normals, &umbrellas};
+      const CsrSource src{&vf, &normals, &umbrellas, &angle_keys};
       const SurfaceMesh& cm = mesh;
 #pragma omp parallel if (nm > kParallelMin)
       {

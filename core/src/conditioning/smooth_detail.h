@@ -152,6 +152,44 @@ inline VertexClass classify(const SurfaceMesh& m, Index v, const std::vector<Ind
   return ones ? kBoundary : kInterior;
 }
 
+// The law of cosines at the smallest corner of a triangle given squared side lengths opposite each
+// corner: numerator p + q - s and the squared side lengths p, q adjacent to it (s the shortest,
+// opposite it), so that its cosine is num / (2 sqrt(p q)).
+struct SmallestCorner {
+  double num, p, q;
+};
+inline SmallestCorner smallest_corner(double a2, double b2, double c2) {
+  double shortest = a2, p = b2, q = c2;
+  if (b2 < shortest) shortest = b2, p = a2, q = c2;
+  if (c2 < shortest) shortest = c2, p = a2, q = b2;
+  return {p + q - shortest, p, q};
+}
+
+// Largest cosine among the three corners of a triangle given squared side lengths opposite each
+// corner: the cosine of the smallest angle, which is opposite the shortest side (one square root
+// instead of three; this runs for every edge of every flip pass). 1 for a degenerate triangle.
+inline double max_corner_cos(double a2, double b2, double c2) {
+  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
+  const SmallestCorner c = smallest_corner(a2, b2, c2);
+  return std::min(1.0, c.num / (2 * std::sqrt(c.p * c.q)));
+}
+
+// For comparisons only: c |c| of max_corner_cos's c, which orders triangles the same way (it
+// grows as the smallest angle shrinks) without the square root. 1 for a degenerate triangle.
+inline double max_corner_cos_key(double a2, double b2, double c2) {
+  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
+  const SmallestCorner c = smallest_corner(a2, b2, c2);
+  return std::min(1.0, c.num * std::abs(c.num) / (4 * c.p * c.q));
+}
+
+// max_corner_cos_key of face f, its corners at pos(v).
+template <class Position>
+double face_angle_key(const SurfaceMesh& m, FaceId f, Position&& pos) {
+  const Triangle& t = m.vertices(f);
+  const Vec3 &a = pos(t[0]), &b = pos(t[1]), &c = pos(t[2]);
+  return max_corner_cos_key((b - c).squaredNorm(), (c - a).squaredNorm(), (a - b).squaredNorm());
+}
+
 // Per-thread scratch of the vertex move.
 struct MoveScratch {
   std::vector<NeighbourEntry> table;
@@ -170,8 +208,10 @@ struct CsrSource {
   void for_each_face(const SurfaceMesh&, Index v, F&& f) const {
     for (const Index* p = vf->begin(v); p != vf->end(v); ++p) f(*p);
   }
+  const LargeVector<double>* angle_keys;  // face_angle_key of every face slot
   Vec3 normal(const SurfaceMesh&, Index f) const { return (*normals)[f]; }
   Vec3 umbrella(const SurfaceMesh&, Index v) const { return (*umbrellas)[v]; }
+  double angle_key(const SurfaceMesh&, Index f) const { return (*angle_keys)[f]; }
 };
 
 // Umbrella vector of v: mean of the other corners of its faces minus v (each neighbour of an
@@ -199,6 +239,9 @@ struct MeshSource {
   Vec3 umbrella(const SurfaceMesh& m, Index v) const {
     // Faces come twice through the edge lists; the mean is the same.
     return umbrella_vector(m, v, [&](auto&& f) { for_each_face(m, v, f); });
+  }
+  double angle_key(const SurfaceMesh& m, Index f) const {
+    return face_angle_key(m, FaceId(f), [&](Index v) -> const Vec3& { return position(m, v); });
   }
 };
 
@@ -302,36 +345,6 @@ inline bool angle_target(const SurfaceMesh& m, Index v, const std::vector<Neighb
   if (!(wsum > 0)) return false;
   target = sum / wsum;
   return true;
-}
-
-// The law of cosines at the smallest corner of a triangle given squared side lengths opposite each
-// corner: numerator p + q - s and the squared side lengths p, q adjacent to it (s the shortest,
-// opposite it), so that its cosine is num / (2 sqrt(p q)).
-struct SmallestCorner {
-  double num, p, q;
-};
-inline SmallestCorner smallest_corner(double a2, double b2, double c2) {
-  double shortest = a2, p = b2, q = c2;
-  if (b2 < shortest) shortest = b2, p = a2, q = c2;
-  if (c2 < shortest) shortest = c2, p = a2, q = b2;
-  return {p + q - shortest, p, q};
-}
-
-// Largest cosine among the three corners of a triangle given squared side lengths opposite each
-// corner: the cosine of the smallest angle, which is opposite the shortest side (one square root
-// instead of three; this runs for every edge of every flip pass). 1 for a degenerate triangle.
-inline double max_corner_cos(double a2, double b2, double c2) {
-  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
-  const SmallestCorner c = smallest_corner(a2, b2, c2);
-  return std::min(1.0, c.num / (2 * std::sqrt(c.p * c.q)));
-}
-
-// For comparisons only: c |c| of max_corner_cos's c, which orders triangles the same way (it
-// grows as the smallest angle shrinks) without the square root. 1 for a degenerate triangle.
-inline double max_corner_cos_key(double a2, double b2, double c2) {
-  if (!(a2 > 0 && b2 > 0 && c2 > 0)) return 1.0;
-  const SmallestCorner c = smallest_corner(a2, b2, c2);
-  return std::min(1.0, c.num * std::abs(c.num) / (4 * c.p * c.q));
 }
 
 // max_corner_cos_key of v's worst face (deduplicated list) with v placed at x: grows as the
@@ -449,8 +462,11 @@ bool vertex_move_from_table(const SurfaceMesh& m, const Source& src, Index v, in
   if (!moved.allFinite()) return false;
   if (ridge) moved = along_ridge(x, *ridge, moved);
   // Quality guard: the smallest angle of the faces around v (neighbours where they are now) must not
-  // get smaller; otherwise try half and a quarter of the move, else stay.
-  const double before = local_angle_key(m, v, x, s.seen);
+  // get smaller; otherwise try half and a quarter of the move, else stay. (The faces' keys where
+  // they are come from the source, a CsrSource's from the step's face pass: each face once instead
+  // of once per corner; the same values, the key not depending on where a face's corners start.)
+  double before = -1;
+  for (Index f : s.seen) before = std::max(before, src.angle_key(m, f));
   for (int attempt = 0; attempt < 3; ++attempt) {
     if (local_angle_key(m, v, moved, s.seen) <= before + 1e-12) {
       new_position = moved;
