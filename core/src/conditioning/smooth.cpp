@@ -92,18 +92,15 @@ void check_rings(int rings, const char* where) {
     throw InvalidArgument(std::string(where) + ": rings must be in 1..5, got " + std::to_string(rings));
 }
 
-// The unit normal and face_angle_key of every live face, in one pass over the corners.
-void face_records(const SurfaceMesh& m, LargeVector<Vec3>& normals, LargeVector<double>& angle_keys) {
+// The record (unit normal, face_angle_key) of every live face, in one pass over the corners.
+void face_records(const SurfaceMesh& m, LargeVector<StepFace>& records) {
   const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
-  normals.resize(static_cast<std::size_t>(nf));
-  angle_keys.resize(static_cast<std::size_t>(nf));
+  records.resize(static_cast<std::size_t>(nf));
   const auto at = [&](Index v) -> const Vec3& { return position(m, v); };
 #pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (nf > kParallelMin)
   for (std::int64_t i = 0; i < nf; ++i) {
     const FaceId f(static_cast<Index>(i));
-    if (!m.alive(f)) continue;
-    normals[i] = face_normal(m, f);
-    angle_keys[i] = face_angle_key(m, f, at);
+    if (m.alive(f)) records[i] = {face_normal(m, f), face_angle_key(m, f, at)};
   }
 }
 
@@ -182,8 +179,8 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
 
     const int threads = omp_get_max_threads();
     std::vector<StampStore> stamps(static_cast<std::size_t>(threads));
-    LargeVector<Vec3> normals, umbrellas, moved(movable.size());
-    LargeVector<double> angle_keys;
+    LargeVector<StepFace> records;
+    LargeVector<Vec3> umbrellas, moved(movable.size());
     LargeVector<char> ok(movable.size()), ever_moved(nv, 0);
     const std::int64_t nm = static_cast<std::int64_t>(movable.size());
     LargeVector<Index> step_vertices;
@@ -202,7 +199,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
 
     for (int it = 0; it < options.iterations; ++it) {
       if (it > 0 && stats.flips_per_iteration.back() > 0) vf.build(mesh);  // flips changed the faces
-      face_records(mesh, normals, angle_keys);
+      face_records(mesh, records);
       // Needed with any noise_weight: a folded star moves to its umbrella (vertex_move), and with
       // noise_weight 0 an empty table there was read out of bounds (a segfault).
       umbrellas.resize(nv);
@@ -214,7 +211,7 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
           for (const Index* p = vf.begin(v); p != vf.end(v); ++p) f(*p);
         });
       }
-      const CsrSource src{&vf, &normals, &umbrellas, &angle_keys};
+      const CsrSource src{&vf, &records, &umbrellas};
       const SurfaceMesh& cm = mesh;
 #pragma omp parallel if (nm > kParallelMin)
       {

@@ -199,19 +199,25 @@ struct MoveScratch {
   StampStore* stamps = nullptr;  // sized to the mesh; one per thread
 };
 
-// Adjacency through the CSR and precomputed unit face normals.
+// What a smoothing step computes once per face before the moves: its unit normal and its
+// face_angle_key (one 32-byte record, so the array of 100k faces and up lies on huge pages).
+struct StepFace {
+  Vec3 normal;
+  double angle_key;
+};
+
+// Adjacency through the CSR and precomputed face records.
 struct CsrSource {
   const VertexFaces* vf;
-  const LargeVector<Vec3>* normals;
+  const LargeVector<StepFace>* faces;
   const LargeVector<Vec3>* umbrellas;  // umbrella_vector() of every vertex slot
   template <class F>
   void for_each_face(const SurfaceMesh&, Index v, F&& f) const {
     for (const Index* p = vf->begin(v); p != vf->end(v); ++p) f(*p);
   }
-  const LargeVector<double>* angle_keys;  // face_angle_key of every face slot
-  Vec3 normal(const SurfaceMesh&, Index f) const { return (*normals)[f]; }
+  Vec3 normal(const SurfaceMesh&, Index f) const { return (*faces)[f].normal; }
   Vec3 umbrella(const SurfaceMesh&, Index v) const { return (*umbrellas)[v]; }
-  double angle_key(const SurfaceMesh&, Index f) const { return (*angle_keys)[f]; }
+  double angle_key(const SurfaceMesh&, Index f) const { return (*faces)[f].angle_key; }
 };
 
 // Umbrella vector of v: mean of the other corners of its faces minus v (each neighbour of an
