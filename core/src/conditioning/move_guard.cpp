@@ -314,8 +314,9 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   // with smaller angles after smooth 10 than the whole moves.)
   // What keeps this cheap: a face without a moved corner keeps its angles, and one that is no worse
   // than before the step, or not below kAngleFloor, is above the floor whatever the mesh's smallest
-  // angle was. So each face with a moved corner is evaluated once (by its moved corner of lowest
-  // handle), and the pass over all faces that finds the smallest angle before the step is made only
+  // angle was. So one pass over the faces evaluates those with a moved corner (a contiguous pass:
+  // cheaper than the faces around each moved vertex through the edges, and the refit above passes
+  // over all faces anyway), and the pass that finds the smallest angle before the step is made only
   // when a face got worse than both (on the 100k jittered sphere, never).
   const double angle_floor_key = max_corner_cos_key(1, 1, 2 - 2 * std::cos(kAngleFloor));  // isosceles, apex kAngleFloor
   double floor_key = -1;  // max(angle_floor_key, the largest face_angle_key before the step): measured when first needed
@@ -323,18 +324,18 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   for (;;) {
     LargeVector<Index>& got_worse = got_worse_;  // faces now worse than before the step and than the floor
     got_worse.clear();
-    const std::int64_t nm = static_cast<std::int64_t>(moved.size());
-#pragma omp parallel if (nm > kParallelMin)
+    const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
+#pragma omp parallel if (nf > kParallelMin)
     {
       std::vector<Index> local;
 #pragma omp for schedule(dynamic, kBusyCoreChunk)
-      for (std::int64_t i = 0; i < nm; ++i) {
-        const Index v = moved[i];
-        for_each_face_at(m, v, [&](FaceId f, Index a, Index b) {
-          if ((a < v && slot[a] != kInvalidIndex) || (b < v && slot[b] != kInvalidIndex)) return;  // not f's owner
-          const double key = face_angle_key(m, f, now);
-          if (key > angle_floor_key + 1e-12 && key > face_angle_key(m, f, before) + 1e-12) local.push_back(f.index);
-        });
+      for (std::int64_t k = 0; k < nf; ++k) {
+        const FaceId f(static_cast<Index>(k));
+        if (!m.alive(f)) continue;
+        const Triangle& t = m.vertices(f);
+        if (slot[t[0]] == kInvalidIndex && slot[t[1]] == kInvalidIndex && slot[t[2]] == kInvalidIndex) continue;
+        const double key = face_angle_key(m, f, now);
+        if (key > angle_floor_key + 1e-12 && key > face_angle_key(m, f, before) + 1e-12) local.push_back(f.index);
       }
 #pragma omp critical
       got_worse.insert(got_worse.end(), local.begin(), local.end());
