@@ -343,7 +343,6 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
     if (got_worse.empty()) break;
     if (floor_key < 0) {
       floor_key = angle_floor_key;
-      const std::int64_t nf = static_cast<std::int64_t>(m.capacity<2>());
 #pragma omp parallel for schedule(dynamic, kBusyCoreChunk) reduction(max : floor_key) if (nf > kParallelMin)
       for (std::int64_t k = 0; k < nf; ++k) {
         const FaceId f(static_cast<Index>(k));
