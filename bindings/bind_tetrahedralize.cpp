@@ -158,6 +158,13 @@ py::dict stats_dict(const TetStats& s, bool quality) {
   return st;
 }
 
+// What both tetrahedralize bindings return beside the mesh: the mid-edge nodes of 10-node
+// tetrahedra (with second_order) and the stats.
+void put_edge_nodes_and_stats(py::dict& out, const TetResult& r, const TetOptions& used) {
+  if (used.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
+  out["stats"] = stats_dict(r.stats, used.quality);
+}
+
 // Drops the faces with marker 0 (a TetMesh holds marked faces only) and returns how many there were.
 std::size_t keep_marked_faces(TetArrays& m) {
   std::size_t kept = 0;
@@ -250,8 +257,7 @@ void bind_tetrahedralize(py::module_& m) {
         out["faces"] = triangle_array(r.mesh.faces);
         out["face_markers"] = int_array(r.mesh.face_markers);
         out["vertex_markers"] = int_array(r.mesh.vertex_markers);
-        if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
-        out["stats"] = stats_dict(r.stats, opt.quality);
+        put_edge_nodes_and_stats(out, r, opt);
         return out;
       },
       py::arg("domains"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
@@ -268,8 +274,7 @@ void bind_tetrahedralize(py::module_& m) {
         TetOptions opt;
         TetResult r = run_tetrahedralize(domains, options, progress, kwargs, &opt);
         py::dict out;
-        if (opt.second_order) out["edge_nodes"] = index_rows_array(r.edge_nodes);
-        out["stats"] = stats_dict(r.stats, opt.quality);
+        put_edge_nodes_and_stats(out, r, opt);
         std::size_t unmarked = 0;
         TetMesh mesh;
         {
