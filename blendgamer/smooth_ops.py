@@ -30,8 +30,9 @@ class GAMER_OT_smooth_surface(_RedoPanel, _MeshOperator, Operator):
 
     iterations: IntProperty(name="Iterations", description="Smoothing iterations (a vertex pass and "
                             "an edge-flip pass each)", default=6, min=1, soft_max=50, max=1000)
-    preserve_ridges: BoolProperty(name="Preserve Ridges", description="Keep sharp edges: their "
-                                  "vertices stay fixed and no edge flip crosses them", default=False)
+    preserve_ridges: BoolProperty(name="Preserve Ridges", description="Keep sharp edges: no edge "
+                                  "flip crosses them, their vertices slide along them, ridge ends "
+                                  "and corners stay", default=False)
     ridge_angle: FloatProperty(name="Ridge Angle", description="Angle between face normals (degrees) "
                                "above which an edge is a ridge", default=60.0, min=1.0, max=179.0)
     flip_edges: BoolProperty(name="Flip Edges", description="Run the quality edge-flip pass in every "
