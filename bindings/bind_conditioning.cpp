@@ -50,8 +50,8 @@ py::dict smoothing_stats_dict(const Stats& s) {
 py::dict smooth_stats_dict(const SmoothStats& s) {
   py::dict d = smoothing_stats_dict(s);
   put_fields(d, {GAMER_FIELD(s, fixed_vertices), GAMER_FIELD(s, ridge_vertices), GAMER_FIELD(s, ridge_sliding),
-      GAMER_FIELD(s, ridge_facet_tips), GAMER_FIELD(s, flips), GAMER_FIELD(s, flips_per_iteration),
-      GAMER_FIELD(s, moves_put_back), GAMER_FIELD(s, flips_refused), GAMER_FIELD(s, cap_flips)});
+      GAMER_FIELD(s, flips), GAMER_FIELD(s, flips_per_iteration), GAMER_FIELD(s, moves_put_back),
+      GAMER_FIELD(s, flips_refused), GAMER_FIELD(s, cap_flips)});
   return d;
 }
 

@@ -59,11 +59,10 @@ ridge_angle is in degrees. keep_volume takes the volume-changing part out of the
 gives GAMer's move, which shrinks curved parts); noise_weight weighs the normal-noise term (0 gives
 GAMer's target). Boundary, non-manifold and unselected vertices do not move; with
 preserve_ridges edges sharper than ridge_angle are never flipped, a vertex on two of them (a ridge
-line) moves only along them, unless they are two sides of a face whose third side is sharp too (a
-facet tip, which moves freely), and one on one or on three or more (a ridge's end, a corner) stays. cap_flips removes caps at creases (a face with an angle above 120 degrees whose long edge
+line) moves only along them, and one on one or on three or more (a ridge's end, a corner) stays. cap_flips removes caps at creases (a face with an angle above 120 degrees whose long edge
 cannot be flipped without changing the shape): the edge is flipped and the cap's apex moves onto
 it (not with preserve_ridges). Returns a dict: iterations, free_vertices, fixed_vertices,
-ridge_vertices (fixed ridge ends and corners), ridge_sliding, ridge_facet_tips, vertices_moved, flips, flips_per_iteration, cap_flips (of the flips), moves_put_back
+ridge_vertices (fixed ridge ends and corners), ridge_sliding, vertices_moved, flips, flips_per_iteration, cap_flips (of the flips), moves_put_back
 and flips_refused (by the intersection guard), max_displacement, min/max_angle_before/after
 (degrees).
 Raises ValueError for an unknown or invalid option (naming the option and the value, e.g. a

@@ -139,7 +139,6 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
     // end) or three or more (a corner) stays.
     std::vector<std::uint8_t> sharp(nv, 0);
     std::vector<std::array<Index, 2>> ends(nv, {kInvalidIndex, kInvalidIndex});
-    std::vector<char> sharp_edge(options.preserve_ridges ? mesh.capacity<1>() : 0, 0);
     if (options.preserve_ridges) {
       const double cos_ridge = std::cos(options.ridge_angle / kDeg);
       mesh.for_each<1>([&](EdgeId e) {
@@ -153,7 +152,6 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         const Vec3 a = face_area_vector(mesh, f[0]), b = face_area_vector(mesh, f[1]);
         const double la = a.norm(), lb = b.norm();
         if (!(la > 0 && lb > 0 && a.dot(b) < cos_ridge * la * lb)) return;
-        sharp_edge[e.index] = 1;
         const auto& n = mesh.vertices(e);
         for (int k = 0; k < 2; ++k) {
           std::uint8_t& count = sharp[n[k]];
@@ -162,32 +160,17 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
         }
       });
     }
-    // A vertex v whose two sharp edges are two sides of one face (v, a, b) whose third side is sharp
-    // too is on no ridge line: the sharp edges close around that face (a facet, which coarsening
-    // leaves where it thins a crease). Sliding towards a keeps the face's angle at a and narrows the
-    // one at b (and the other way round), so it can only widen the angle at v: at the end of 2JHO's
-    // recipe at 0.5 A such slides had made a 140 degree angle, and the faces whose smallest angle is
-    // at a or b could not be mended. So such a facet tip moves freely (LST-damped and guarded like
-    // any vertex).
-    const auto closes_a_facet = [&](Index v) {
-      const Index a = ends[v][0], b = ends[v][1];
-      if (!mesh.find<2>({v, a, b}).valid()) return false;
-      const EdgeId third = mesh.find<1>({a, b});
-      return third.valid() && sharp_edge[third.index];
-    };
     LargeVector<Index> movable;
     std::vector<std::array<Index, 2>> slide;  // per movable vertex: its ridge line's ends, or invalid
     mesh.for_each<0>([&](VertexId v) {
       const std::uint8_t count = sharp[v.index];
-      const bool facet_tip = count == 2 && closes_a_facet(v.index);
-      const bool sliding = count == 2 && !facet_tip, ridge_fixed = count == 1 || count == 3;
+      const bool sliding = count == 2, ridge_fixed = count == 1 || count == 3;
       if (ridge_fixed) ++stats.ridge_vertices;
       const bool selected = !mask || (*mask)[v.index];
       if (cls[v.index] == kInterior && selected && !ridge_fixed) {
         movable.push_back(v.index);
         slide.push_back(sliding ? ends[v.index] : std::array<Index, 2>{kInvalidIndex, kInvalidIndex});
         stats.ridge_sliding += sliding;
-        stats.ridge_facet_tips += facet_tip;
       }
     });
     stats.free_vertices = movable.size();

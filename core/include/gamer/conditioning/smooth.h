@@ -48,10 +48,7 @@
 // edges is on a ridge line and slides along it: its move goes to the nearest point of its two sharp
 // edges (at most a third of the way along), so the ridge stays on the polyline it was while the
 // triangles at it even out (fixing these vertices too kept 2JHO's SES at 1 degree through GAMer's
-// tutorial recipe: the needles along its creases could neither move nor be flipped). Unless its two
-// sharp edges are two sides of one face whose third side is sharp too (a facet tip): such a vertex
-// is on no ridge line, and sliding could only widen the face's angle at it, never the others (a
-// face with a 140 degree angle at the end of 2JHO's recipe at 0.5 A), so it moves freely.
+// tutorial recipe: the needles along its creases could neither move nor be flipped).
 // Each iteration then runs one pass of independent quality flips (edge_flip.h) with the same
 // ridge settings and mask. With cap_flips (not with preserve_ridges) the pass also removes caps at
 // creases: a face (a, b, c) with an angle above 120 degrees at c whose edge (a, b) cannot be flipped
@@ -91,7 +88,6 @@ struct SmoothStats {
   std::size_t fixed_vertices = 0;   // live vertices kept fixed (boundary, non-manifold, mask, ridge)
   std::size_t ridge_vertices = 0;   // of those, fixed as a ridge's end or a corner (preserve_ridges)
   std::size_t ridge_sliding = 0;    // of the free vertices, those on a ridge line, moving only along it
-  std::size_t ridge_facet_tips = 0;  // of the free vertices, facet tips: two sharp edges closing around a face
   std::size_t vertices_moved = 0;   // distinct vertices whose position changed
   std::size_t flips = 0;            // edge flips over all iterations
   std::size_t moves_put_back = 0;   // vertex moves shortened or undone by the intersection guard, over all iterations
