@@ -231,7 +231,7 @@ struct Case {
 void PrintTo(const Case& c, std::ostream* os) { *os << c.path; }
 class RepairReal : public ::testing::TestWithParam<Case> {};
 
-TEST_P(RepairReal, NoIntersectionLeftAndThePipelineThenKeepsEveryAngleAbove15) {
+TEST_P(RepairReal, NoIntersectionLeftAndThePipelineThenKeepsEveryAngleAbove20) {
   const std::string path = data_path(GetParam().path);
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   SurfaceMesh m = surface_from_arrays(read_surface(path));
@@ -250,7 +250,7 @@ TEST_P(RepairReal, NoIntersectionLeftAndThePipelineThenKeepsEveryAngleAbove15) {
   const double vol1 = signed_volume(m);
   testing::run_cell_pipeline(m);
   EXPECT_NO_THROW(m.validate());
-  EXPECT_GE(min_face_angle_deg(m), 15.0);
+  EXPECT_GE(min_face_angle_deg(m), 20.0);  // issue 21's bound for the cell meshes
   EXPECT_EQ(small_angle_faces(m).below, 0u);
   EXPECT_NEAR(signed_volume(m) / vol1, 1.0, 0.01);
   EXPECT_NEAR(signed_volume(m) / vol0, 1.0, 0.01);

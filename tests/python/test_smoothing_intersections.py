@@ -56,21 +56,25 @@ def test_protein_pipeline_at_half_angstrom_ends_without_self_intersections():
 
 
 def test_coarsen_dense_keeps_vertices_whose_hole_would_intersect():
-    # 2JHO at 1 A after smoothing: unguarded coarsening re-triangulates holes through nearby
-    # folds of the surface (5 pairs); the guard keeps those vertices and names the reason. The folds
-    # are those of the exact grid crossings (edge_margin=0); the default margin has none to show.
-    smoothed, _ = pygamer.molecular_surface(SOURCE / "docs/examples/data/2jho.pdb", "ses", spacing=1.0,
-                                            keep_cavities=False, edge_margin=0.0)
-    pygamer.smooth_surface(smoothed, iterations=10)
-    assert len(pygamer.self_intersections(smoothed)) == 0
-    unguarded, guarded = smoothed.copy(), smoothed.copy()
-    pygamer.coarsen_dense(unguarded, iterations=2, guard_intersections=False)
+    # A unit icosphere (level 3, edges ~0.16) over a copy of itself shrunk by 0.5 % (masked, so it
+    # stays). Removing an outer vertex fills its hole with chords that dip about 1 - cos(0.16) = 1.3 %
+    # below the outer sphere, through the inner one: unguarded coarsening makes pairs, the guard keeps
+    # every outer vertex and names the reason. (2JHO at 1 A on the exact grid crossings was this
+    # test's input until coarsening stopped making pleats: its fills no longer reach its folds.)
+    from test_coarsen import icosphere
+    V, F = (np.asarray(a) for a in icosphere(3))
+    mesh = pygamer.SurfaceMesh.from_arrays(np.vstack([V, 0.995 * V]), np.vstack([F, F[:, ::-1] + len(V)]))
+    assert len(pygamer.self_intersections(mesh)) == 0
+    outer = np.arange(2 * len(V)) < len(V)
+    unguarded, guarded = mesh.copy(), mesh.copy()
+    pygamer.coarsen_dense(unguarded, rate=1e6, mask=outer, guard_intersections=False)
     assert len(pygamer.self_intersections(unguarded)) > 0
-    stats = pygamer.coarsen_dense(guarded, iterations=2)
+    stats = pygamer.coarsen_dense(guarded, rate=1e6, mask=outer)
     guarded.validate()
     assert len(pygamer.self_intersections(guarded)) == 0
-    assert "would_intersect" in stats["kept_reasons"].tolist()
-    assert stats["vertices_after"] < 0.9 * stats["vertices_before"]
+    reasons = stats["kept_reasons"].tolist()
+    assert reasons.count("would_intersect") == reasons.count("masked") == len(V)
+    assert stats["vertices_after"] == stats["vertices_before"]
 
 
 def test_cap_flips_lift_the_last_caps_of_single_tt_and_can_be_turned_off():

@@ -121,6 +121,42 @@ std::uint8_t analyse_star(const SurfaceMesh& m, VertexId v, StarInfo& s) {
 }
 
 constexpr double kRidgeCos = 0.90630778703665;  // cos 25 degrees
+// An edge whose two faces' normals are more than 120 degrees apart is a pleat: the surface folds
+// back on itself there (the angle of small_angle_faces and of repair_self_intersections).
+constexpr double kPleatCos = -0.5;  // cos 120 degrees
+
+// A hole's fill leaves no pleat on the hole's rim. Each fill triangle on a polygon edge is held to a
+// normal there (it may not fold against it, polygon_triangulation.h): the removed face's, except
+// across a pleat, where the removed face is the one folded back onto the face outside the hole and
+// holding the fill to it would keep the fold; there it is held to the outside face, and the fold
+// goes with the vertex. And no fill triangle may make a pleat with the outside face, which holding it
+// to the removed face alone allows (that face within 90 degrees of the fill, the outside face up to
+// 120 beyond it). d001's last faces below 20 degrees after the cell pipeline sat on such folds, one
+// face wide, and the 1 A GAMer recipe on 2JHO made 18 pleat edges where smoothing had left none.
+// outside[i]: unit normal of the face across polygon edge (link[i], link[i + 1]) (zero if degenerate).
+void hold_fill_off_pleats(const SurfaceMesh& m, const StarInfo& s, std::vector<Vec3>& edge_normals,
+                          std::vector<Vec3>& outside) {
+  const std::size_t n = s.link.size();
+  outside.assign(n, Vec3::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    m.for_each_up(m.find<1>({s.link[i], s.link[(i + 1) % n]}), [&](FaceId f) {
+      if (f != s.faces[i]) outside[i] = face_normal(m, f);
+    });
+    if (outside[i].dot(edge_normals[i]) < kPleatCos) edge_normals[i] = outside[i];
+  }
+}
+
+// Whether fill triangle (i, j, k) of the polygon (i < j < k) makes a pleat with a face outside it.
+bool makes_pleat(const std::vector<Vec3>& points, const std::vector<Vec3>& outside, int i, int j, int k) {
+  const Vec3 a = (points[j] - points[i]).cross(points[k] - points[i]);
+  const double len = a.norm();
+  if (!(len > 0)) return false;  // degenerate: the triangulation refuses it anyway
+  const Vec3 t = a / len;
+  const int n = static_cast<int>(points.size());
+  return (j == i + 1 && t.dot(outside[i]) < kPleatCos) || (k == j + 1 && t.dot(outside[j]) < kPleatCos) ||
+         (i == 0 && k == n - 1 && t.dot(outside[n - 1]) < kPleatCos);
+}
+
 // Coarsening never lowers the smallest angle below min(15 degrees, what it was): removals and the
 // local smoothing after them are refused where they would.
 constexpr double kPi = 3.14159265358979323846;
@@ -420,6 +456,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
   StarInfo star;
   PolygonTriangulationScratch scratch;
   PolygonInput poly;
+  std::vector<Vec3> outside;  // normals of the faces outside the hole (hold_fill_off_pleats)
   SmoothWorkspace smooth_ws;
   LiftScratch lift_scratch;
   Lifts lifts;  // volume-restoring moves of the pass (record_lift)
@@ -456,13 +493,12 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
       poly.edge_normals[i] = len > 0 ? Vec3(a / len) : Vec3::Zero();
     }
     poly.reference_normal = ref.squaredNorm() > 0 ? Vec3(ref.normalized()) : Vec3::Zero();
+    hold_fill_off_pleats(mesh, star, poly.edge_normals, outside);
     poly.chord_allowed = [&](int i, int j) { return !mesh.find<1>({star.link[i], star.link[j]}).valid(); };
-    if (n == 3)
-      poly.triangle_allowed = [&](int i, int j, int k) {
-        return !mesh.find<2>({star.link[i], star.link[j], star.link[k]}).valid();
-      };
-    else
-      poly.triangle_allowed = nullptr;
+    poly.triangle_allowed = [&](int i, int j, int k) {
+      if (n == 3 && mesh.find<2>({star.link[i], star.link[j], star.link[k]}).valid()) return false;
+      return !makes_pleat(poly.points, outside, i, j, k);
+    };
     const PolygonTriangulation tri = triangulate_polygon(poly, popt, &scratch);
     if (!tri.ok) {
       if (!sliver) reason[vi] = static_cast<std::uint8_t>(KeepReason::no_valid_triangulation);
