@@ -116,3 +116,21 @@ TEST(Bvh, GrowMakesAMovedItemFindableWithoutARefit) {
   const Vec3 inside = Vec3::Constant(500.5);
   EXPECT_EQ(tree.nearest(inside, [&](Index i, double) { return tree.box(i).squared_distance(inside); }).first, 123u);
 }
+
+TEST(Bvh, BoxesStoredInTreeOrderStillAnswerByItem) {
+  // The tree keeps the item boxes in slot order (items()[k] at slot k): box(item) must still be the
+  // box that was given for that item, and set_box_at(k) must change the box of items()[k] only.
+  const LargeVector<Aabb> boxes = random_boxes(30000, 7);
+  Bvh tree(boxes, 8);
+  std::size_t wrong = 0;
+  for (Index i = 0; i < boxes.size(); ++i) wrong += tree.box(i).lo != boxes[i].lo || tree.box(i).hi != boxes[i].hi;
+  EXPECT_EQ(wrong, 0u);
+  const Index slot = 777, item = tree.items()[slot];
+  const Aabb far{Vec3::Constant(500), Vec3::Constant(501)};
+  tree.set_box_at(slot, far);
+  tree.refit();
+  EXPECT_EQ(tree.box(item).lo, far.lo);
+  std::vector<Index> at_far;
+  tree.for_each_overlap(far, [&](Index i) { at_far.push_back(i); });
+  EXPECT_EQ(at_far, std::vector<Index>{item});
+}

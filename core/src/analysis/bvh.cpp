@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "gamer/error.h"
+#include "mesh/parallel_schedule.h"
 
 namespace gamer {
 
@@ -46,11 +47,11 @@ LargeVector<std::uint64_t> morton_codes(const LargeVector<Aabb>& boxes) {
 }
 
 // Sorts items (0..n-1 on entry) by code: a stable least-significant-digit radix sort, so equal codes
-// stay in item order and the tree does not depend on anything but the boxes. codes comes back sorted.
-void radix_sort(LargeVector<std::uint64_t>& codes, LargeVector<Index>& items) {
+// stay in item order and the tree does not depend on anything but the boxes. codes comes back sorted;
+// items_tmp (as long as items) is scratch, handed back for the caller's own use.
+void radix_sort(LargeVector<std::uint64_t>& codes, LargeVector<Index>& items, LargeVector<Index>& items_tmp) {
   constexpr int kBits = 11, kBuckets = 1 << kBits;
   LargeVector<std::uint64_t> codes_tmp(codes.size());
-  LargeVector<Index> items_tmp(items.size());
   for (int shift = 0; shift < 63; shift += kBits) {
     std::array<std::size_t, kBuckets + 1> start{};
     for (std::uint64_t c : codes) ++start[((c >> shift) & (kBuckets - 1)) + 1];
@@ -70,7 +71,7 @@ void radix_sort(LargeVector<std::uint64_t>& codes, LargeVector<Index>& items) {
 // its codes differ changes (an octree-like cut through the middle of its cell), or in half when all
 // its codes are equal.
 struct Builder {
-  const LargeVector<Aabb>& boxes;
+  const LargeVector<Aabb>& boxes;  // in tree order: boxes[k] is the box of items[k]
   const LargeVector<Index>& items;
   const LargeVector<std::uint64_t>& codes;  // codes[k]: code of items[k]
   Index leaf_size;
@@ -92,7 +93,7 @@ struct Builder {
     nodes.emplace_back();
     if (count <= leaf_size) {
       Aabb box;
-      for (Index k = first; k < first + count; ++k) box.expand(boxes[items[k]]);
+      for (Index k = first; k < first + count; ++k) box.expand(boxes[k]);
       nodes[id].box = box;
       nodes[id].first = first;
       nodes[id].count = count;
@@ -126,11 +127,24 @@ void Bvh::build(LargeVector<Aabb> item_boxes, int leaf_size) {
   nodes_.clear();
   parent_.clear();
   leaf_of_.clear();
+  slot_of_.clear();
   items_.resize(boxes_.size());
   std::iota(items_.begin(), items_.end(), Index(0));
   if (boxes_.empty()) return;
   LargeVector<std::uint64_t> codes = morton_codes(boxes_);
-  radix_sort(codes, items_);
+  LargeVector<Index> scratch(boxes_.size());
+  radix_sort(codes, items_, scratch);
+  // The boxes into tree order, once, so that every later query reads a leaf's boxes from consecutive
+  // slots; slot_of_ goes into the sort's scratch (memory touched already).
+  slot_of_.swap(scratch);
+  const std::int64_t count = static_cast<std::int64_t>(boxes_.size());
+  LargeVector<Aabb> in_order(boxes_.size());
+#pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (count > std::int64_t(kParallelBuildMin))
+  for (std::int64_t k = 0; k < count; ++k) {
+    in_order[k] = boxes_[items_[k]];
+    slot_of_[items_[k]] = static_cast<Index>(k);
+  }
+  boxes_.swap(in_order);
   const Index size = static_cast<Index>(std::max(1, leaf_size)), n = static_cast<Index>(boxes_.size());
   // Leaves hold leaf_size / 2 items on average on surface meshes; a short reserve only costs a copy.
   const std::size_t expected_nodes = 4 * boxes_.size() / size + 16;
@@ -179,13 +193,13 @@ void Bvh::refit(const LargeVector<Aabb>& boxes) {
   if (boxes.size() != boxes_.size())
     throw MeshError("Bvh::refit: " + std::to_string(boxes.size()) + " boxes for a tree over " +
                     std::to_string(boxes_.size()) + " items");
-  boxes_ = boxes;
+  for (std::size_t k = 0; k < boxes_.size(); ++k) boxes_[k] = boxes[items_[k]];
   refit();
 }
 
 void Bvh::grow(Index item, const Aabb& box) {
   if (leaf_of_.size() != boxes_.size()) link_parents();  // first grow since the build
-  boxes_[item].expand(box);
+  boxes_[slot_of_[item]].expand(box);
   for (Index i = leaf_of_[item]; i != kInvalidIndex; i = parent_[i]) nodes_[i].box.expand(box);
 }
 
@@ -196,7 +210,7 @@ void Bvh::refit() {
     Node& n = nodes_[i];
     Aabb box;
     if (n.leaf()) {
-      for (Index k = n.first; k < n.first + n.count; ++k) box.expand(boxes_[items_[k]]);
+      for (Index k = n.first; k < n.first + n.count; ++k) box.expand(boxes_[k]);
     } else {
       box.expand(nodes_[i + 1].box);
       box.expand(nodes_[n.right].box);

@@ -70,9 +70,11 @@ void MoveGuard::index_faces(const SurfaceMesh& m) {
 }
 
 void MoveGuard::refit(const SurfaceMesh& m) {
+  // In the tree's slot order, so that the boxes are written where they lie one after the other.
   const std::int64_t n = static_cast<std::int64_t>(faces_.size());
+  const LargeVector<Index>& items = bvh_.items();
 #pragma omp parallel for schedule(dynamic, kBusyCoreChunk) if (n > kParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) bvh_.set_box(static_cast<Index>(i), face_box(m, faces_[i]));
+  for (std::int64_t k = 0; k < n; ++k) bvh_.set_box_at(static_cast<Index>(k), face_box(m, faces_[items[k]]));
   bvh_.refit();
 }
 

@@ -5,7 +5,9 @@
 // cut where the highest bit of its codes changes, which halves its octree cell. Building is O(n)
 // after the sort (about ten times faster than a median split, the trees are as good for the
 // well-spread boxes of a surface), the depth is at most 63 + log2(n); an overlap query costs
-// O(log n + k). Nodes are stored depth first: the left child of node i is i + 1.
+// O(log n + k). Nodes are stored depth first: the left child of node i is i + 1. The item boxes are
+// stored in tree order (the box of items()[k] at slot k), so that a leaf's boxes share cache lines:
+// a query reads them one after the other instead of one random line per item.
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -59,8 +61,11 @@ class Bvh {
   // O(n), for items that moved a little (queries stay exact, only their speed depends on how far).
   void refit(const LargeVector<Aabb>& boxes);
   // The same in place, for owners that change some boxes: set_box, then refit() before the next query.
-  void set_box(Index item, const Aabb& box) { boxes_[item] = box; }
-  const Aabb& box(Index item) const { return boxes_[item]; }
+  // set_box_at takes a slot (a position in items()): owners that refit every box go through the slots
+  // in order, so the boxes are written in the order they are stored.
+  void set_box(Index item, const Aabb& box) { boxes_[slot_of_[item]] = box; }
+  void set_box_at(Index slot, const Aabb& box) { boxes_[slot] = box; }
+  const Aabb& box(Index item) const { return boxes_[slot_of_[item]]; }
   std::size_t size() const { return boxes_.size(); }
   void refit();
   // Grows the box of item to contain `box`, and the boxes of the nodes above it: O(depth), for an
@@ -83,7 +88,7 @@ class Bvh {
       if (!n.box.overlaps(query)) continue;
       if (n.leaf()) {
         for (Index k = n.first; k < n.first + n.count; ++k)
-          if (boxes_[items_[k]].overlaps(query)) f(items_[k]);
+          if (boxes_[k].overlaps(query)) f(items_[k]);
       } else {
         stack[top++] = n.right;
         stack[top++] = static_cast<Index>(&n - nodes_.data()) + 1;
@@ -100,17 +105,21 @@ class Bvh {
                                    double max_distance2 = std::numeric_limits<double>::infinity()) const {
     std::pair<Index, double> best{kInvalidIndex, max_distance2};
     if (nodes_.empty()) return best;
-    std::pair<Index, double> stack[128];
+    // Two plain arrays, not pairs: an array of pairs is zeroed on every call (2 KiB per search).
+    Index stack_node[128];
+    double stack_d2[128];
     int top = 0;
-    stack[top++] = {0, nodes_[0].box.squared_distance(p)};
+    stack_node[top] = 0;
+    stack_d2[top++] = nodes_[0].box.squared_distance(p);
     while (top > 0) {
-      const auto [ni, d2] = stack[--top];
-      if (d2 >= best.second) continue;
+      --top;
+      const Index ni = stack_node[top];
+      if (stack_d2[top] >= best.second) continue;
       const Node& n = nodes_[ni];
       if (n.leaf()) {
         for (Index k = n.first; k < n.first + n.count; ++k) {
+          if (boxes_[k].squared_distance(p) >= best.second) continue;
           const Index it = items_[k];
-          if (boxes_[it].squared_distance(p) >= best.second) continue;
           const double d = item_distance2(it, best.second);
           if (d < best.second || (d == best.second && it < best.first)) best = {it, d};
         }
@@ -118,13 +127,11 @@ class Bvh {
         const Index l = ni + 1, r = n.right;
         const double dl = nodes_[l].box.squared_distance(p), dr = nodes_[r].box.squared_distance(p);
         // Visit the nearer child first (pushed last).
-        if (dl < dr) {
-          stack[top++] = {r, dr};
-          stack[top++] = {l, dl};
-        } else {
-          stack[top++] = {l, dl};
-          stack[top++] = {r, dr};
-        }
+        const bool left_first = dl < dr;
+        stack_node[top] = left_first ? r : l;
+        stack_d2[top++] = left_first ? dr : dl;
+        stack_node[top] = left_first ? l : r;
+        stack_d2[top++] = left_first ? dl : dr;
       }
     }
     return best;
@@ -133,7 +140,8 @@ class Bvh {
  private:
   LargeVector<Node> nodes_;
   LargeVector<Index> items_;
-  LargeVector<Aabb> boxes_;
+  LargeVector<Aabb> boxes_;     // slot k: the box of items_[k]
+  LargeVector<Index> slot_of_;  // item -> slot
   // Made by the first grow(), so trees that are only queried do not pay for them.
   LargeVector<Index> parent_, leaf_of_;  // node -> parent (kInvalidIndex at the root), item -> leaf
   void link_parents();
