@@ -162,7 +162,8 @@ void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>
   for_each_face_at(m, v, [&](FaceId f, Index, Index) { out.push_back(f.index); });
 }
 
-std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old) {
+std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old,
+                              bool last) {
   const std::size_t nv = m.capacity<0>();
   if (clearance_.size() < nv) {  // vertices added since the guard was made: measured when they move
     clearance_.resize(nv, 0.0);
@@ -187,17 +188,25 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   auto before = [&](Index v) -> const Vec3& { return slot[v] != kInvalidIndex ? old[slot[v]] : position(m, v); };
   const auto now = [&](Index v) -> const Vec3& { return position(m, v); };
   // Clearances the moves would use up are measured again, at the positions before the step (the
-  // index still holds their boxes), out to what the move needs.
+  // index still holds their boxes), out to what the move needs. After the last step a clearance only
+  // decides whether the move is tested exactly, for which kDecideReach suffices: the same moves are.
+  const double reach = last ? kDecideReach : kMeasureReach;
   const std::int64_t nr = static_cast<std::int64_t>(remeasure.size());
 #pragma omp parallel for schedule(dynamic, 32) if (nr > kParallelQueryMin)
   for (std::int64_t k = 0; k < nr; ++k) {
     const Index i = remeasure[k], v = moved[i];
     bool thin;
-    clearance_[v] = clearance(m, v, before, kMeasureReach * step[i] / kCheckFraction, thin);
+    clearance_[v] = clearance(m, v, before, reach * step[i] / kCheckFraction, thin);
     thin_[v] = thin;
     drift_[v] = 0;
   }
-  refit(m);
+  // The index moves on to the new positions; after the last step only if a test below needs it.
+  bool current = !last;
+  if (current) refit(m);
+  const auto make_current = [&] {
+    if (!current) refit(m);
+    current = true;
+  };
   LargeVector<Index>& tested = tested_;
   LargeVector<Index>& check = check_;
   tested.clear();
@@ -239,6 +248,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   // Rounds of exact tests of the faces in `check` until none makes a new pair.
   std::uint32_t rounds = 0;
   auto settle_rounds = [&] {
+    if (!check.empty()) make_current();
     while (!check.empty()) {
       ++rounds;
       std::sort(check.begin(), check.end());
@@ -377,11 +387,12 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
       });
     }
     if (!any) break;
+    make_current();
     for (Index f : check) bvh_.grow(item_of_[f], face_box(m, f));
     settle_rounds();
   }
-  // The vertices tested that kept their move start again from where they are.
-  const std::int64_t nt = static_cast<std::int64_t>(tested.size());
+  // The vertices tested that kept their move start again from where they are (unless no step follows).
+  const std::int64_t nt = last ? 0 : static_cast<std::int64_t>(tested.size());
 #pragma omp parallel for schedule(dynamic, 32) if (nt > kParallelQueryMin)
   for (std::int64_t k = 0; k < nt; ++k) {
     const Index v = tested[k], i = slot[v];

@@ -44,6 +44,10 @@ class MoveGuard {
   // A clearance is measured out to this many times the clearance the current move needs, so that it
   // covers the next few moves of about the same length without being measured again.
   static constexpr double kMeasureReach = 3.0;
+  // The same when no step follows: a clearance then only has to tell whether the move is within
+  // kCheckFraction of it, and a search out to just over what the move needs (the margin over 1
+  // keeps rounding from testing a move that a longer search would not) tells the same.
+  static constexpr double kDecideReach = 1.125;
   // A move that makes a new pair is halved this many times before it is put back: most such moves
   // are a fold of a thin fan, which a shorter move avoids while keeping some of the smoothing.
   static constexpr int kHalvings = 2;
@@ -71,8 +75,11 @@ class MoveGuard {
                const Vec3& from = Vec3::Zero());
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
   // step (same order); m holds the new positions. Shortens or puts back moves as described above
-  // and returns how many vertices had their move shortened or put back.
-  std::size_t settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old);
+  // and returns how many vertices had their move shortened or put back. last: no step, flip or query
+  // follows (normal_smooth's last pass), so the index is brought to the new positions only when an
+  // exact test needs it and no clearance is measured for a next step; the moves are the same.
+  std::size_t settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old,
+                     bool last = false);
 
  private:
   void index_faces(const SurfaceMesh& m);
@@ -115,11 +122,12 @@ class MoveGuard {
 // One Jacobi step of a smoother: movable[i] goes to moved[i] where ok[i] (and it differs); with a
 // guard, moves that make faces intersect are then shortened or put back (settle). Every vertex that
 // ended up elsewhere gets ever[v] = 1 and counts for max_displacement. step_vertices and step_old
-// are scratch. Returns the number of moves the guard shortened or put back.
+// are scratch. last: the guard is not used after this step (settle). Returns the number of moves the
+// guard shortened or put back.
 template <class Movable, class Moved, class Ok, class Ever>
 std::size_t guarded_step(SurfaceMesh& mesh, const Movable& movable, const Moved& moved, const Ok& ok, MoveGuard* guard,
                          LargeVector<Index>& step_vertices, LargeVector<Vec3>& step_old, double& max_displacement,
-                         Ever& ever) {
+                         Ever& ever, bool last = false) {
   step_vertices.clear();
   step_old.clear();
   for (std::size_t i = 0; i < movable.size(); ++i) {
@@ -130,7 +138,7 @@ std::size_t guarded_step(SurfaceMesh& mesh, const Movable& movable, const Moved&
     step_old.push_back(x);
     x = moved[i];
   }
-  const std::size_t put_back = guard ? guard->settle(mesh, step_vertices, step_old) : 0;
+  const std::size_t put_back = guard ? guard->settle(mesh, step_vertices, step_old, last) : 0;
   for (std::size_t i = 0; i < step_vertices.size(); ++i) {
     const double d = (position(mesh, step_vertices[i]) - step_old[i]).norm();
     if (d == 0) continue;
