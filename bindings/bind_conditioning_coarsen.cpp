@@ -45,7 +45,9 @@ std::vector<bool> mask_by_handle(const SurfaceMesh& m, const py::array_t<bool, p
   return out;
 }
 
-py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s) {
+// row_before: handle_rows of the mesh before the call (coarsening only removes vertices, so every
+// surviving handle has a row there).
+py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s, const std::vector<Index>& row_before) {
   const std::vector<Index> row = handle_rows(m);
   std::vector<Index> kept(s.kept.size());
   std::vector<int> codes(s.kept.size());
@@ -62,11 +64,11 @@ py::dict coarsen_dict(const SurfaceMesh& m, const CoarsenStats& s) {
   d["kept"] = index_array(kept);
   d["kept_reason_codes"] = int_array(codes);
   d["kept_reasons"] = py::module_::import("numpy").attr("array")(names, "U24");
-  // Vertex handle of every output row: for a mesh built from arrays (no removals before), the
-  // input row each remaining vertex came from.
+  // The row each output row had before the call. Not the handle itself: after an earlier removal
+  // handles have gaps, and rows do not.
   std::vector<Index> source;
   source.reserve(m.size<0>());
-  m.for_each<0>([&](VertexId v) { source.push_back(v.index); });
+  m.for_each<0>([&](VertexId v) { source.push_back(row_before[v.index]); });
   d["vertex_source"] = index_array(source);
   return d;
 }
@@ -99,7 +101,9 @@ py::dict run_coarsen(SurfaceMesh& mesh, Options o, const std::optional<py::array
   std::vector<bool> by_handle;
   if (mask) by_handle = mask_by_handle(mesh, *mask);
   o.progress = python_progress(progress);
-  return coarsen_dict(mesh, without_gil([&] { return fn(mesh, o, mask ? &by_handle : nullptr); }));
+  const std::vector<Index> row_before = handle_rows(mesh);
+  const CoarsenStats stats = without_gil([&] { return fn(mesh, o, mask ? &by_handle : nullptr); });
+  return coarsen_dict(mesh, stats, row_before);
 }
 
 }  // namespace

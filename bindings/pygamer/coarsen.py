@@ -43,7 +43,7 @@ def coarsen_dense(mesh, rate=_DENSE.rate, weight=_DENSE.weight, iterations=_DENS
     those, by the sliver rounds), min_angle_before/after_deg, kept (int32 rows of vertices whose
     criterion was met but that were kept), kept_reasons (str array, see KEEP_REASONS),
     kept_reason_codes (int32) and vertex_source (int32, for each vertex row after the call the row
-    it had before, when the mesh was built from arrays).
+    it had before the call).
     Raises TypeError for a mesh that is not a SurfaceMesh, ValueError for a wrong mask or an invalid
     option value (naming the option and the value: a rate that is not positive, a sliver_angle
     outside [0, 60), a keep_volume that is not True or False, ...).

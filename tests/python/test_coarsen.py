@@ -65,6 +65,22 @@ def test_mask_keeps_vertices_bit_for_bit(sphere):
     assert (V1[rows, 2] <= 0).all()
 
 
+def test_vertex_source_gives_rows_before_the_call_also_on_a_coarsened_mesh(sphere):
+    # After a first coarsening the mesh's vertex handles have gaps; the second call's vertex_source
+    # must still index the rows the vertices had before that call (the rows of V1), so that masked
+    # vertices, which keep their coordinates bit for bit, are found at their source rows.
+    pygamer.coarsen_dense(sphere, rate=1e6)
+    V1 = sphere.vertices.copy()
+    mask = V1[:, 2] > 0
+    s = pygamer.coarsen_dense(sphere, rate=1e6, mask=mask)
+    assert s["vertices_after"] < s["vertices_before"] == len(V1)
+    src = s["vertex_source"]
+    assert len(src) == sphere.n_vertices and src.max() < len(V1) and (np.diff(src) > 0).all()
+    kept = ~mask[src]
+    assert kept.sum() == (~mask).sum()  # every masked vertex survives
+    assert np.array_equal(sphere.vertices[kept], V1[src[kept]])
+
+
 def test_marker_interfaces_are_reported(sphere):
     F = sphere.faces
     z = sphere.vertices[F].mean(axis=1)[:, 2]
