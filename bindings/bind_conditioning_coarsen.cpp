@@ -23,7 +23,7 @@ namespace {
 
 // Docs of the fields every coarsening options struct has.
 constexpr const char* kSliverAngleDoc =
-    "Degrees, [0, 60) (15): corners of faces with a smaller angle are removed too where that raises the smallest "
+    "Degrees, [0, 60) (18): corners of faces with a smaller angle are removed too where that raises the smallest "
     "angle of their hole; 0 = off.";
 constexpr const char* kKeepVolumeDoc = "Give the volume a removal cuts off back to its hole's rim (True).";
 

@@ -33,7 +33,7 @@ class _Coarsen(_RedoPanel, _MeshOperator):
     sliver_angle: FloatProperty(
         name="Sliver Angle", description="Also remove corners of faces with an angle below this "
         "(degrees) where that raises the smallest angle of their hole; 0: off (advanced)",
-        default=15.0, min=0.0, max=59.0, soft_max=30.0)
+        default=18.0, min=0.0, max=59.0, soft_max=30.0)
     keep_volume: BoolProperty(
         name="Keep Volume", description="Give the volume each removal cuts off back by moving the "
         "hole's rim along its normals (off: GAMer's removal, which shrinks curved parts; advanced)",

@@ -177,7 +177,7 @@ def test_coarsen_verbose_reports_every_pass_and_the_kept_vertices_by_reason(capf
                         for i, n in enumerate(stats["removed_per_pass"], start=1)]
     assert f"Coarse Dense: faces {stats['faces_before']} -> {stats['faces_after']}" in loud
     assert f"Coarse Dense: {stats['sliver_vertices_removed']} vertices of those at slivers (faces with " \
-           "an angle below 15 deg)" in loud
+           "an angle below 18 deg)" in loud
     reasons = stats["kept_reasons"]
     assert "marker_interface" in reasons.tolist()
     for reason in set(reasons.tolist()):

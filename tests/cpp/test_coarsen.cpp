@@ -335,34 +335,56 @@ TEST(Coarsen, ReasonNamesAreStable) {
   EXPECT_STREQ(to_string(KeepReason::no_valid_triangulation), "no_valid_triangulation");
 }
 
+// A flat fan: centre 0 and a ring of n points on the unit circle (boundary: the ring stays).
+SurfaceMesh flat_fan(int n, const Vec3& centre) {
+  SurfaceArrays a;
+  a.vertices.push_back(centre);
+  for (int i = 0; i < n; ++i) a.vertices.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0.0);
+  for (int i = 0; i < n; ++i) a.faces.push_back({0, Index(1 + i), Index(1 + (i + 1) % n)});
+  return surface_from_arrays(a);
+}
+
 // Removing the centre of a flat regular n-gon fan re-triangulates the n-gon, whose best
 // triangulation has a smallest angle of 180/n degrees (every triangle of a convex regular polygon
 // has an inscribed angle that is a multiple of 180/n). The fan's own angles are 360/n and
-// 90 - 180/n, so for n = 16 the removal would drop the minimum from min(15, 22.5) = 15 to 11.25
-// degrees and must be refused; for n = 6 (30 >= 15) it goes ahead.
+// 90 - 180/n, all at least 22.5 degrees for n <= 16, so the floor min(18, the fan's smallest) is 18:
+// n = 16 (11.25) and n = 11 (16.36, which a floor of 15 let through) must be refused, n = 9 (20)
+// and n = 6 (30) go ahead.
 TEST(CoarsenDense, RefusesARemovalThatWouldLowerTheMinimumAngle) {
-  for (int n : {16, 6}) {
-    SurfaceArrays a;
-    a.vertices.push_back(Vec3::Zero());
-    for (int i = 0; i < n; ++i)
-      a.vertices.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0.0);
-    for (int i = 0; i < n; ++i) a.faces.push_back({0, Index(1 + i), Index(1 + (i + 1) % n)});
-    SurfaceMesh m = surface_from_arrays(a);
+  for (int n : {16, 11, 9, 6}) {
+    SurfaceMesh m = flat_fan(n, Vec3::Zero());
     CoarsenDenseOptions o;
     o.rate = 1e30;  // every vertex is a candidate; the ring is boundary and stays anyway
     const CoarsenStats s = coarsen_dense(m, o);
     m.validate();
-    if (n == 16) {
-      EXPECT_TRUE(m.alive(VertexId(0)));
-      EXPECT_EQ(reason_of(s, 0), KeepReason::would_lower_min_angle);
+    if (180.0 / n < 18.0) {
+      EXPECT_TRUE(m.alive(VertexId(0))) << n;
+      EXPECT_EQ(reason_of(s, 0), KeepReason::would_lower_min_angle) << n;
       EXPECT_STREQ(to_string(KeepReason::would_lower_min_angle), "would_lower_min_angle");
     } else {
-      EXPECT_FALSE(m.alive(VertexId(0)));
-      EXPECT_GE(s.min_angle_after_deg, 15.0);
+      EXPECT_FALSE(m.alive(VertexId(0))) << n;
+      EXPECT_NEAR(s.min_angle_after_deg, 180.0 / n, 1e-9) << n;
     }
   }
 }
 
+// The sliver rounds' default reaches faces between 15 and 18 degrees: a regular hexagon fan whose
+// centre is moved 0.7 towards a ring point has a smallest angle of 17.0 degrees (below 18, above
+// the old default of 15). No vertex meets the criterion (rate 1e-30); the sliver round removes the
+// centre because every triangulation of the regular hexagon has 30 degrees as its smallest angle
+// (inscribed angles are multiples of 180/6), more than the fan had.
+TEST(CoarsenDense, SliverRoundsByDefaultTakeFacesBelowEighteenDegrees) {
+  SurfaceMesh m = flat_fan(6, Vec3(0.7, 0, 0));
+  ASSERT_GT(min_face_angle_deg(m), 15.0);
+  ASSERT_LT(min_face_angle_deg(m), 18.0);
+  CoarsenDenseOptions o;
+  o.rate = 1e-30;
+  const CoarsenStats s = coarsen_dense(m, o);
+  m.validate();
+  EXPECT_FALSE(m.alive(VertexId(0)));
+  EXPECT_EQ(s.sliver_vertices_removed, 1u);
+  EXPECT_NEAR(s.min_angle_after_deg, 30.0, 1e-9);
+}
 
 // Icosphere level 3 with vertex 0 moved to 5 % of the way to a neighbour: its faces become
 // needles (angles of a few degrees) although no edge there is short enough for coarsen_dense.

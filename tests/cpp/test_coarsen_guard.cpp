@@ -139,7 +139,7 @@ TEST(CoarsenGuard, OptionsShareOneBase) {
                                         static_cast<const CoarsenCommonOptions*>(&c)}) {
     EXPECT_EQ(o->iterations, 1);
     EXPECT_EQ(o->smooth_iterations, 1);
-    EXPECT_EQ(o->sliver_angle, 15.0);
+    EXPECT_EQ(o->sliver_angle, 18.0);
     EXPECT_TRUE(o->keep_volume);
     EXPECT_TRUE(o->guard_intersections);
   }

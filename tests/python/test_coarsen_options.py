@@ -19,10 +19,10 @@ FUNCTIONS = [f for f, _ in REMOVE_MANY]
 
 
 def test_new_options_default_to_the_header_values_and_are_keyword_only():
-    # coarsen.h: sliver_angle = 15.0 (degrees), keep_volume = true, for all three option structs.
+    # coarsen.h: sliver_angle = 18.0 (degrees), keep_volume = true, for all three option structs.
     for f in FUNCTIONS:
         params = inspect.signature(f).parameters
-        assert params["sliver_angle"].default == 15.0 and params["keep_volume"].default is True, f.__name__
+        assert params["sliver_angle"].default == 18.0 and params["keep_volume"].default is True, f.__name__
         assert params["sliver_angle"].kind == params["keep_volume"].kind == inspect.Parameter.KEYWORD_ONLY
     doc = pygamer.coarsen_dense.__doc__   # the others refer to it
     assert "sliver_angle" in doc and "keep_volume" in doc and "sliver_vertices_removed" in doc

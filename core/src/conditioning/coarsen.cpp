@@ -157,10 +157,15 @@ bool makes_pleat(const std::vector<Vec3>& points, const std::vector<Vec3>& outsi
          (i == 0 && k == n - 1 && t.dot(outside[n - 1]) < kPleatCos);
 }
 
-// Coarsening never lowers the smallest angle below min(15 degrees, what it was): removals and the
-// local smoothing after them are refused where they would.
+// Coarsening never lowers the smallest angle below min(18 degrees, what it was): removals and the
+// local smoothing after them are refused where they would. At 15 degrees, GAMer's recipe on 2JHO
+// (0.5 A) ended at 15.28: fills made faces of 15.3-16.6 degrees, and the rims' volume moves narrowed
+// an SES face from 17.4 to 15.5, at ridge ends and corners that smoothing with preserve_ridges then
+// holds, so nothing mended them (docs/conditioning.md, "GAMer's protein recipe on 2JHO"). 18 goes
+// with the sliver rounds' default (sliver_angle, coarsen.h), which takes apart the faces below it
+// that this floor keeps from being filled over.
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kAngleFloor = 15.0 * kPi / 180.0;
+constexpr double kAngleFloor = 18.0 * kPi / 180.0;
 // Sliver rounds per pass (each removes an independent set; they stop early when one removes nothing)
 // and the smallest gain (radians) of the smallest angle that justifies removing a sliver corner.
 constexpr int kSliverRounds = 8;
@@ -257,7 +262,7 @@ bool feature_vertex(const SurfaceMesh& m, VertexId v, Vec3& n) {
 // before the move) is kept, so flat regions stay exactly flat and the volume is kept. Feature
 // vertices (see feature_vertex) are lifted but not smoothed; masked vertices do neither.
 // Repair, in rounds: a face that folds (its normal turning by more than 90 degrees) or whose smallest
-// angle drops below min(15 degrees, what it had) gets its corners put back, and so do (guard) the
+// angle drops below min(18 degrees, what it had) gets its corners put back, and so do (guard) the
 // corners of two faces that intersect now and did not before the move; after 3 rounds with repairs
 // the whole move is undone. So the guarantees of the re-triangulation survive.
 // holes: the link vertices of each hole one after the other, hole k from hole_starts[k] on.
@@ -309,7 +314,7 @@ void settle_rims(SurfaceMesh& m, const std::vector<Index>& holes, const std::vec
       });
     });
   // Each face's normal before, and the cosine of the smallest angle it may end with: what it had, or
-  // 15 degrees if it had more (the smallest angle's cosine is the largest).
+  // 18 degrees if it had more (the smallest angle's cosine is the largest).
   const double cos_floor = std::cos(kAngleFloor);
   std::vector<Vec3> old_normal(faces.size());
   std::vector<double> floor_cos(faces.size());
@@ -466,7 +471,7 @@ CoarsenStats coarsen(SurfaceMesh& mesh, const CoarsenOptions& o, const std::vect
 
   const double sliver_cos = o.sliver_angle > 0 ? std::cos(o.sliver_angle * kPi / 180.0) : 1.0;
   // Removes vertex vi if it may go and its hole has a valid re-triangulation that is good enough:
-  // for a criterion candidate no angle below min(15 degrees, the star's smallest), for a sliver
+  // for a criterion candidate no angle below min(18 degrees, the star's smallest), for a sliver
   // candidate a smallest angle larger than the star's. Returns whether it was removed.
   auto try_remove = [&](Index vi, bool sliver) -> bool {
     const VertexId v(vi);

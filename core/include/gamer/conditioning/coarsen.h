@@ -20,7 +20,7 @@
 // kept, so flat regions stay exactly flat. Masked vertices, vertices on a ridge or corner (a face
 // normal more than 25 degrees from their mean normal) and marker-interface vertices do not move
 // (sharp edges and interface curves are kept exactly); a face the move would fold, or whose smallest
-// angle would drop below min(15 degrees, its own), has its corners put back.
+// angle would drop below min(18 degrees, its own), has its corners put back.
 //
 // Sliver rounds (sliver_angle > 0): after the criterion candidates of a pass, the corners of faces
 // with an angle below sliver_angle are tried, worst face first, in rounds of independent sets (at
@@ -64,7 +64,7 @@ enum class KeepReason : std::uint8_t {
   masked = 3,
   no_valid_triangulation = 4,
   inconsistent_orientation = 5,  // two incident faces disagree on orientation
-  would_lower_min_angle = 6,     // the best re-triangulation has an angle below min(15 deg, the star's)
+  would_lower_min_angle = 6,     // the best re-triangulation has an angle below min(18 deg, the star's)
   would_intersect = 7,           // the best re-triangulation meets another face (guard_intersections)
 };
 const char* to_string(KeepReason r);
@@ -74,8 +74,9 @@ const char* to_string(KeepReason r);
 struct CoarsenCommonOptions {
   int iterations = 1;          // passes; each pass re-evaluates the criterion
   int smooth_iterations = 1;   // local smoothing steps of the holes' link vertices after each pass; 0 = none
-  double sliver_angle = 15.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
-                               // where that raises the smallest angle of their hole; 0 = off
+  double sliver_angle = 18.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
+                               // where that raises the smallest angle of their hole; 0 = off. The
+                               // removals' floor (18 degrees) keeps such faces from being filled over.
   bool keep_volume = true;     // give the volume a removal cuts off back to its hole's rim (see above)
   bool guard_intersections = true;  // no pass makes two faces intersect that did not (see above)
   ProgressCallback progress;   // called once per pass; returning false throws Cancelled (mesh unchanged)
