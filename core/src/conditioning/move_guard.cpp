@@ -178,6 +178,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   step.resize(moved.size());
   LargeVector<Index>& remeasure = remeasure_;  // rows of `moved`
   remeasure.clear();
+  remeasure.reserve(moved.size());  // grown by doubling, it would touch fresh memory twice
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
     slot[v] = static_cast<Index>(i);
@@ -211,6 +212,8 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
   LargeVector<Index>& check = check_;
   tested.clear();
   check.clear();
+  tested.reserve(moved.size());
+  check.reserve(3 * m.size<2>());  // the faces at the tested vertices, each counted at its 3 corners at most
   for (std::size_t i = 0; i < moved.size(); ++i) {
     const Index v = moved[i];
     drift_[v] += step[i];

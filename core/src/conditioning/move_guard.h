@@ -130,6 +130,9 @@ std::size_t guarded_step(SurfaceMesh& mesh, const Movable& movable, const Moved&
                          Ever& ever, bool last = false) {
   step_vertices.clear();
   step_old.clear();
+  // Room for every move at once: growing by doubling touches fresh memory twice (a first call).
+  step_vertices.reserve(movable.size());
+  step_old.reserve(movable.size());
   for (std::size_t i = 0; i < movable.size(); ++i) {
     if (!ok[i]) continue;
     Vec3& x = mesh.data(VertexId(movable[i])).position;

@@ -102,6 +102,9 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
     vf.build(mesh);  // topology does not change here
     const std::vector<std::uint8_t> cls = flip_detail::classify_vertices(mesh, vf);
     std::vector<Index> movable;
+    // Reserved: grown by doubling, its freed buffers made glibc give the heap's top back, and every
+    // later call faulted its arrays in again (about 1,000 page faults a call on the 100k sphere).
+    movable.reserve(nv);
     mesh.for_each<0>([&](VertexId v) {
       if (cls[v.index] == kInterior && (!mask || (*mask)[v.index])) movable.push_back(v.index);
     });
