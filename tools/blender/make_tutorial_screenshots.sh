@@ -9,7 +9,7 @@
 set -eu
 SRC=$(cd "$(dirname "$0")/../.." && pwd)
 export PYTHONPATH=${PYTHONPATH:-$SRC/build/python} GAMER_SOURCE_DIR=$SRC
-DATA=${GAMER_DATA_DIR:-$SRC/../../shared/data}
+DATA=${GAMER_DATA_DIR:-$SRC/../shared/data}  # as tests/CMakeLists.txt
 TMP=${TMPDIR:-/tmp}
 for which in ${*:-protein cell conditioning}; do
   case $which in
