@@ -18,7 +18,15 @@ for which in ${*:-protein cell conditioning}; do
     conditioning) args="$SRC/docs/images/conditioning $DATA/cell_meshes/d001_dendrite.obj" ;;
     *) echo "unknown picture set '$which' (protein, cell or conditioning)" >&2; exit 2 ;;
   esac
+  log=$(mktemp)
   # shellcheck disable=SC2086
   xvfb-run -a -s "-screen 0 1280x1080x24" blender --factory-startup --enable-event-simulate \
-    -P "$SRC/tools/blender/screenshot_tutorial_$which.py" -- $args | grep -E "SCREENSHOT|TOUR|TABLE|Error|error"
+    -P "$SRC/tools/blender/screenshot_tutorial_$which.py" -- $args > "$log" 2>&1 || true
+  grep -E "SCREENSHOT|TOUR|TABLE|^Info: |^Warning: |Error|error" "$log" | grep -v "Draw window" || true  # Info: the transcripts
+  # A failed step still leaves a (wrong) picture behind: say so, with a status git-checkout can act on.
+  if ! grep -q "TOUR DONE failed steps: none" "$log"; then
+    echo "$which: the tour did not finish cleanly (whole log: $log); restore the pictures with git checkout" >&2
+    exit 1
+  fi
+  rm -f "$log"
 done
