@@ -161,11 +161,10 @@ bool makes_pleat(const std::vector<Vec3>& points, const std::vector<Vec3>& outsi
 // local smoothing after them are refused where they would. At 15 degrees, GAMer's recipe on 2JHO
 // (0.5 A) ended at 15.28: fills made faces of 15.3-16.6 degrees, and the rims' volume moves narrowed
 // an SES face from 17.4 to 15.5, at ridge ends and corners that smoothing with preserve_ridges then
-// holds, so nothing mended them (docs/conditioning.md, "GAMer's protein recipe on 2JHO"). 18 goes
-// with the sliver rounds' default (sliver_angle, coarsen.h), which takes apart the faces below it
-// that this floor keeps from being filled over.
+// holds, so nothing mended them (docs/conditioning.md, "GAMer's protein recipe on 2JHO"). The
+// sliver rounds' default is the same angle (kCoarsenAngleFloorDeg, coarsen.h).
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kAngleFloor = 18.0 * kPi / 180.0;
+constexpr double kAngleFloor = kCoarsenAngleFloorDeg * kPi / 180.0;
 // Sliver rounds per pass (each removes an independent set; they stop early when one removes nothing)
 // and the smallest gain (radians) of the smallest angle that justifies removing a sliver corner.
 constexpr int kSliverRounds = 8;

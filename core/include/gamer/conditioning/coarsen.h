@@ -69,14 +69,19 @@ enum class KeepReason : std::uint8_t {
 };
 const char* to_string(KeepReason r);
 
+// No removal or rim move lowers a face's smallest angle below min(this, what it had), in degrees.
+// The sliver rounds' default is the same angle: they take apart the faces below it, which the floor
+// keeps from being filled over.
+inline constexpr double kCoarsenAngleFloorDeg = 18.0;
+
 // What coarsen, coarsen_dense and coarsen_flat share (each options struct below derives from it, so
 // `o.keep_volume = false` works on all three).
 struct CoarsenCommonOptions {
   int iterations = 1;          // passes; each pass re-evaluates the criterion
   int smooth_iterations = 1;   // local smoothing steps of the holes' link vertices after each pass; 0 = none
-  double sliver_angle = 18.0;  // degrees, [0, 60): corners of faces with a smaller angle are removed too
-                               // where that raises the smallest angle of their hole; 0 = off. The
-                               // removals' floor (18 degrees) keeps such faces from being filled over.
+  double sliver_angle = kCoarsenAngleFloorDeg;  // degrees, [0, 60): corners of faces with a smaller
+                               // angle are removed too where that raises the smallest angle of their
+                               // hole; 0 = off
   bool keep_volume = true;     // give the volume a removal cuts off back to its hole's rim (see above)
   bool guard_intersections = true;  // no pass makes two faces intersect that did not (see above)
   ProgressCallback progress;   // called once per pass; returning false throws Cancelled (mesh unchanged)
