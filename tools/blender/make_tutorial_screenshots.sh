@@ -2,7 +2,9 @@
 # Regenerates the pictures of docs/tutorial-protein.md, docs/tutorial-cell.md and
 # docs/conditioning-guide.md: Blender in a virtual X server (xvfb-run, Debian package xvfb) runs
 # the real operators (tools/blender/screenshot_tutorial_*.py) and saves one screenshot per step
-# (the conditioning run also prints the numbers of the guide's tables as "TABLE" lines).
+# (the conditioning run also prints the numbers of the guide's tables as "TABLE" lines, and every run
+# the operators' Info/Warning reports the docs' transcripts are copied from). Exits 1, naming the
+# log, when a step of a tour failed: its pictures are then wrong (git checkout restores them).
 # Needs a pygamer build on PYTHONPATH (default build/python). On a loaded 2-core machine each
 # tutorial takes several minutes (software OpenGL).
 # Usage: tools/blender/make_tutorial_screenshots.sh [protein|cell|conditioning ...]   (default: all)
