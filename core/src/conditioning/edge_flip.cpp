@@ -133,10 +133,40 @@ namespace {
 // smooth_detail.h but without building tables: every neighbour must be a corner of at most two
 // faces, exactly none or two of one (the ends of an open fan), and walking from face to face across
 // the shared neighbours (from an end, if any) must reach all faces. Orientation is not looked at.
+// A closed fan oriented alike (consistent_closed_fan: most vertices) is interior without the walk.
 // Returns false when n is too large for the fixed scratch (the caller then uses classify()).
 constexpr int kFanMax = 32;
+
+// The common case, found with far fewer comparisons than the counts and the walk below (a tenth of
+// normal_smooth's instructions on a 100k-face sphere went to them): the faces are oriented alike and
+// close one fan, so following a -> b from face to face, from face 0, visits every face once and
+// comes back, the a's distinct. Then each neighbour is an a once and a b once, and the walk below
+// reaches every face: what its rules call interior. n <= kFanMax.
+bool consistent_closed_fan(const Index* a, const Index* b, int n) {
+  bool used[kFanMax] = {};
+  int face = 0;
+  for (int step = 0; step < n; ++step) {
+    if (used[face]) return false;
+    used[face] = true;
+    int next = -1;
+    for (int i = 0; i < n && next < 0; ++i)
+      if (a[i] == b[face]) next = i;
+    if (next < 0) return false;
+    face = next;
+  }
+  if (face != 0) return false;
+  for (int i = 0; i < n; ++i)  // a repeated a would have hidden a face from the search above
+    for (int j = i + 1; j < n; ++j)
+      if (a[i] == a[j]) return false;
+  return true;
+}
+
 bool classify_fan(const Index* a, const Index* b, int n, std::uint8_t& out) {
   if (n > kFanMax) return false;
+  if (consistent_closed_fan(a, b, n)) {
+    out = kInterior;
+    return true;
+  }
   auto count = [&](Index u) {
     int c = 0;
     for (int i = 0; i < n; ++i) c += (a[i] == u) + (b[i] == u);
