@@ -267,6 +267,42 @@ TEST(CoarsenGuardFan, CertifiesFansThatTurnOnceAndNothingElse) {
   EXPECT_FALSE(coarsen_detail::fan_embedded(w, flat_spoke));
 }
 
+TEST(CoarsenGuardFan, TheMarginIsTheBoundOfEveryTriangleAndMovesWithinItKeepTheFanEmbedded) {
+  // The regular hexagon of unit spokes, flat: every projected triangle has cross = sin 60 degrees and
+  // |dp| + |dq| = 2, so the margin is 0.999 sin 60 / (2 + sqrt(4 + 2 sin 60)).
+  const Vec3 w = Vec3::Zero();
+  const std::vector<Spoke> hexagon = regular_fan(6, 0.0);
+  double margin = -1;
+  ASSERT_TRUE(coarsen_detail::fan_embedded(w, hexagon, &margin));
+  const double c = std::sin(60 * kDegree);
+  EXPECT_NEAR(margin, 0.999 * c / (2 + std::sqrt(4 + 2 * c)), 1e-12);
+  // Moves of w and of every neighbour that add up to at most the margin (|move of w| + the largest
+  // |move of a neighbour|), in random directions, leave the fan embedded, also a crown's.
+  std::mt19937 gen(16);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> share(0, 1);
+  auto direction = [&] { return Vec3(normal(gen), normal(gen), normal(gen)).normalized(); };
+  for (const std::vector<Spoke>& fan : {hexagon, regular_fan(8, 0.7)}) {
+    double d = -1;
+    ASSERT_TRUE(coarsen_detail::fan_embedded(w, fan, &d));
+    for (int trial = 0; trial < 2000; ++trial) {
+      const double own = share(gen) * d, rest = d - own;
+      const Vec3 w2 = w + own * direction();
+      std::map<Index, Vec3> moved;
+      for (const Spoke& s : fan) moved[s.p] = s.at_p + share(gen) * rest * direction();
+      std::vector<Spoke> after;
+      for (const Spoke& s : fan) after.push_back({s.p, s.q, moved[s.p], moved[s.q]});
+      ASSERT_TRUE(coarsen_detail::fan_embedded(w2, after)) << "trial " << trial;
+    }
+  }
+  // Not slack by orders of magnitude: w moved onto the edge between its first two neighbours (cos 30
+  // degrees away) flattens a triangle, and the margin is more than a fifth of that distance.
+  const Vec3 onto = 0.5 * (hexagon[0].at_p + hexagon[0].at_q);
+  EXPECT_NEAR(onto.norm(), std::cos(30 * kDegree), 1e-12);
+  EXPECT_FALSE(coarsen_detail::fan_embedded(onto, hexagon));
+  EXPECT_GT(margin, 0.2 * onto.norm());
+}
+
 // --- the patch certificate (patch_embedded.h) ------------------------------------------------------
 
 // Whether patch_embedded certifies all the faces of a (as one patch).

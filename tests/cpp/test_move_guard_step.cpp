@@ -17,6 +17,12 @@
 namespace gamer {
 namespace {
 
+smooth_detail::VertexFaces faces_at(const SurfaceMesh& m) {
+  smooth_detail::VertexFaces vf;
+  vf.build(m);
+  return vf;
+}
+
 // Smallest angle of the mesh in degrees, from the corners' cosines (independent of the guard's keys).
 double smallest_angle_deg(const SurfaceMesh& m) {
   double smallest = 180;
@@ -69,7 +75,7 @@ TEST(MoveGuardStep, ManyNeighboursMovingAtOnceLeaveNoPairAndNoSmallerAngle) {
   smooth_detail::MoveGuard guard(m);
   for (std::size_t i = 0; i < s.moved.size(); ++i) m.data(VertexId(s.moved[i])).position = s.full[i];
   ASSERT_LT(smallest_angle_deg(m), 0.5 * before);  // the unchecked step is as bad as it is meant to be
-  guard.settle(m, s.moved, s.old);
+  guard.settle(m, faces_at(m), s.moved, s.old);
   EXPECT_TRUE(self_intersections(m).empty());
   EXPECT_GE(smallest_angle_deg(m), before - 1e-9);
   std::size_t whole = 0, partial = 0;
@@ -90,8 +96,8 @@ TEST(MoveGuardStep, ALastStepSettlesExactlyAsAStepWithMoreToCome) {
   smooth_detail::MoveGuard guard_a(a.m), guard_b(b.m);
   for (RandomStep* s : {&a, &b})
     for (std::size_t i = 0; i < s->moved.size(); ++i) s->m.data(VertexId(s->moved[i])).position = s->full[i];
-  const std::size_t changed_a = guard_a.settle(a.m, a.moved, a.old, false);
-  const std::size_t changed_b = guard_b.settle(b.m, b.moved, b.old, true);
+  const std::size_t changed_a = guard_a.settle(a.m, faces_at(a.m), a.moved, a.old, false);
+  const std::size_t changed_b = guard_b.settle(b.m, faces_at(b.m), b.moved, b.old, true);
   EXPECT_GT(changed_a, a.moved.size() / 10);  // the guard had work to do
   EXPECT_EQ(changed_a, changed_b);
   std::size_t differ = 0;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <omp.h>
 
@@ -114,7 +115,7 @@ bool hole_patch_certified(const SurfaceMesh& m, Index v, const std::vector<Index
 
 }  // namespace
 
-bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
+bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes, double* margin) {
   const std::size_t n = spokes.size();
   if (n < 3) return false;
   // One closed chain: every spoke's p is exactly one spoke's q, and no p repeats.
@@ -135,14 +136,23 @@ bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes) {
   // Winding number of the projected chain about w: signed crossings of the ray x > 0, y = 0 (the
   // half-open rule on y counts a point on the ray once for the two spokes that share it).
   int winding = 0;
+  double drift = std::numeric_limits<double>::infinity();
   for (const Spoke& t : spokes) {
     const Vec3 dp = t.at_p - w, dq = t.at_q - w;
     const double px = dp.dot(e1), py = dp.dot(e2), qx = dq.dot(e1), qy = dq.dot(e2);
     const double cross = px * qy - py * qx;
     if (!(cross > 0 && cross * cross > 1e-18 * (px * px + py * py) * (qx * qx + qy * qy))) return false;
     winding += ray_crossing(px, py, qx, qy);
+    if (margin) {
+      // Moves of w, p and q that change dp and dq by at most D change cross by at most
+      // D (|dp| + |dq|) + D^2; it stays above cross / 2 up to the positive root of that bound.
+      const double sum = dp.norm() + dq.norm();
+      drift = std::min(drift, cross / (sum + std::sqrt(sum * sum + 2 * cross)));
+    }
   }
-  return winding == 1;
+  if (winding != 1) return false;
+  if (margin) *margin = 0.999 * drift;  // the factor: rounding in cross and the norms
+  return true;
 }
 
 Index FaceGrid::bucket(int level, std::int64_t x, std::int64_t y, std::int64_t z) const {

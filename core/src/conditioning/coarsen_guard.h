@@ -80,8 +80,11 @@ struct Spoke {
 // above rounding). Then their projections are angular sectors that tile the turn once, so two of them
 // meet only in w and in a shared edge, with their other points on opposite sides: no pair of faces
 // sharing w intersects under the adjacency rules of intersections.h. This certificate replaces the
-// exact test of each such pair (most pairs around a smooth patch).
-bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes);
+// exact test of each such pair (most pairs around a smooth patch). margin (when given, on success):
+// how far w and, together, any of its neighbours may still move (the sum of the two displacements)
+// with every projected triangle keeping at least half its orientation in the same plane; the
+// winding number cannot change while none degenerates, so the fan stays embedded under such moves.
+bool fan_embedded(const Vec3& w, const std::vector<Spoke>& spokes, double* margin = nullptr);
 
 // Scratch of one thread of the checks.
 struct CheckScratch {

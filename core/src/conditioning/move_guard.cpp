@@ -7,6 +7,7 @@
 #include <limits>
 #include <utility>
 
+#include "conditioning/coarsen_guard.h"
 #include "conditioning/smooth_detail.h"
 #include "gamer/analysis/distance.h"
 #include "gamer/analysis/intersections.h"
@@ -150,7 +151,11 @@ void MoveGuard::flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId n
   quad.expand(bvh_.box(i2));
   bvh_.grow(i1, quad);
   bvh_.grow(i2, quad);
+  // The fans at the quad's corners changed; with an apex, every fan at its faces' corners too.
+  forget_fans_at(m, new1);
+  forget_fans_at(m, new2);
   if (apex == kInvalidIndex) return;
+  for_each_face_at(m, apex, [&](FaceId f, Index, Index) { forget_fans_at(m, f); });
   // The apex moved onto the old edge, inside the quad's box; its other faces grow to where they are.
   for_each_face_at(m, apex, [&](FaceId f, Index, Index) {
     if (f != new1 && f != new2) bvh_.grow(item_of_[f.index], face_box(m, f.index));
@@ -158,12 +163,84 @@ void MoveGuard::flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId n
   drift_[apex] += (position(m, apex) - from).norm();
 }
 
+void MoveGuard::add_folded_fans(const SurfaceMesh& m, const VertexFaces& vf, const LargeVector<Index>& tested,
+                                bool last, LargeVector<Index>& check) {
+  // Every face of a tested vertex is tested against all the faces it overlaps, so only fans with an
+  // untested move in them are to be certified. A certificate holds while the fan's vertices have
+  // moved less, in all, than its margin (fan_embedded): each step adds the moves (whole, as a bound)
+  // of the fan's centre and of its farthest moving neighbour to the fan's travel.
+  const std::size_t nv = m.capacity<0>();
+  LargeVector<char>& is_tested = fan_tested_;
+  is_tested.resize(nv, 0);
+  for (Index v : tested) is_tested[v] = 1;
+  if (fan_margin_.size() < nv) {
+    fan_margin_.resize(nv, -1.0);
+    fan_travel_.resize(nv, 0.0);
+  }
+  const LargeVector<Index>& slot = slot_;
+  const LargeVector<double>& step = step_;
+  LargeVector<Index>& folded = fans_folded_;
+  folded.clear();
+  const std::int64_t n = static_cast<std::int64_t>(nv);
+#pragma omp parallel if (n > kParallelMin)
+  {
+    std::vector<coarsen_detail::Spoke> spokes;
+    std::vector<Index> local;
+#pragma omp for schedule(dynamic, kBusyCoreChunk)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const Index w = static_cast<Index>(i);
+      if (vf.count(w) == 0) continue;
+      bool any_moved = slot[w] != kInvalidIndex, untested_move = any_moved && !is_tested[w];
+      const double own = any_moved ? step[slot[w]] : 0.0;
+      double farthest = 0;
+      for (const Index* f = vf.begin(w); f != vf.end(w); ++f) {
+        const Triangle& t = m.vertices(FaceId(*f));
+        for (Index u : t) {
+          if (u == w || slot[u] == kInvalidIndex) continue;
+          any_moved = true;
+          untested_move = untested_move || !is_tested[u];
+          farthest = std::max(farthest, step[slot[u]]);
+        }
+      }
+      if (!any_moved) continue;
+      double& margin = fan_margin_[w];
+      double& travel = fan_travel_[w];
+      if (margin >= 0) travel += own + farthest;
+      if (is_tested[w] || !untested_move || (margin >= 0 && travel <= margin)) continue;
+      spokes.clear();
+      for (const Index* f = vf.begin(w); f != vf.end(w); ++f) {
+        Index p, q;
+        others(m.vertices(FaceId(*f)), w, p, q);
+        spokes.push_back({p, q, position(m, p), position(m, q)});
+      }
+      // After the last step no certificate is used again: its margin is not worth its square roots.
+      if (coarsen_detail::fan_embedded(position(m, w), spokes, last ? nullptr : &margin)) {
+        // Certified at the whole moves: the step's shortenings still to come stay within them.
+        travel = own + farthest;
+      } else {
+        margin = -1;
+        local.push_back(w);
+      }
+    }
+#pragma omp critical
+    folded.insert(folded.end(), local.begin(), local.end());
+  }
+  std::sort(folded.begin(), folded.end());  // the threads' order is not the result's
+  for (Index w : folded) incident_faces(m, w, check);
+  for (Index v : tested) is_tested[v] = 0;
+}
+
+void MoveGuard::forget_fans_at(const SurfaceMesh& m, FaceId f) {
+  for (Index v : m.vertices(f))
+    if (v < fan_margin_.size()) fan_margin_[v] = -1;
+}
+
 void MoveGuard::incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const {
   for_each_face_at(m, v, [&](FaceId f, Index, Index) { out.push_back(f.index); });
 }
 
-std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old,
-                              bool last) {
+std::size_t MoveGuard::settle(SurfaceMesh& m, const VertexFaces& vf, const LargeVector<Index>& moved,
+                              const LargeVector<Vec3>& old, bool last) {
   const std::size_t nv = m.capacity<0>();
   if (clearance_.size() < nv) {  // vertices added since the guard was made: measured when they move
     clearance_.resize(nv, 0.0);
@@ -222,6 +299,7 @@ std::size_t MoveGuard::settle(SurfaceMesh& m, const LargeVector<Index>& moved, c
       incident_faces(m, v, check);
     }
   }
+  add_folded_fans(m, vf, tested, last, check);
   // Per row: how often the move was halved (kHalvings + 1: put back), and in which round last.
   LargeVector<std::uint8_t>& shortened = shortened_;
   LargeVector<std::uint32_t>& shortened_in = shortened_in_;

@@ -10,8 +10,9 @@
 // How it stays cheap: every vertex has a clearance, a lower bound on its distance to the nearest
 // face that is not incident to it, and a drift, how far it moved since the clearance was
 // measured. Only the faces of vertices whose drift exceeds kCheckFraction of their clearance (or
-// that moved at all in a thin place, see kThinFraction) are tested exactly (BVH query with the
-// predicates of intersections.h); a pair that intersects now but not at the positions before the
+// that moved at all in a thin place, see kThinFraction), and of the vertices around such a move
+// whose fan is not certified embedded (a pleat, see add_folded_fans), are tested exactly (BVH query
+// with the predicates of intersections.h); a pair that intersects now but not at the positions before the
 // step shortens the moves of the moved corners of both faces to half (at most kHalvings times,
 // then puts them back), and the faces of those vertices are tested again, until no new pair is
 // left. Last, the moves that together leave a face with a smaller angle than min(kAngleFloor, the
@@ -30,6 +31,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "conditioning/smooth_detail.h"
 #include "gamer/analysis/bvh.h"
 #include "gamer/mesh/geometry.h"
 #include "gamer/mesh/surface_mesh.h"
@@ -74,12 +76,12 @@ class MoveGuard {
   void flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId new1, FaceId new2, Index apex = kInvalidIndex,
                const Vec3& from = Vec3::Zero());
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
-  // step (same order); m holds the new positions. Shortens or puts back moves as described above
+  // step (same order); m holds the new positions, vf the faces at each vertex (the step's topology). Shortens or puts back moves as described above
   // and returns how many vertices had their move shortened or put back. last: no step, flip or query
   // follows (normal_smooth's last pass), so the index is brought to the new positions only when an
   // exact test needs it and no clearance is measured for a next step; the moves are the same.
-  std::size_t settle(SurfaceMesh& m, const LargeVector<Index>& moved, const LargeVector<Vec3>& old,
-                     bool last = false);
+  std::size_t settle(SurfaceMesh& m, const VertexFaces& vf, const LargeVector<Index>& moved,
+                     const LargeVector<Vec3>& old, bool last = false);
 
  private:
   void index_faces(const SurfaceMesh& m);
@@ -95,6 +97,17 @@ class MoveGuard {
   // positions pos() gives.
   template <class Position>
   double clearance(const SurfaceMesh& m, Index v, Position&& pos, double reach, bool& thin) const;
+  // Adds to check the faces at every vertex w whose fan has an untested move in it and is not
+  // certified embedded (coarsen_guard.h fan_embedded: no two of its faces meet), the certificate kept
+  // from an earlier step while the fan's vertices have moved less than its margin. A vertex's
+  // clearance bounds its distance to the faces not at it, but a face at a neighbour w can be folded
+  // onto another face at w by far less: at a pleat two faces at w lie nearly on top of each other,
+  // and a move of a hundredth of an edge makes them cross (seen in GAMer's recipe on 2JHO, session 10).
+  // last: no step follows (no margin is kept).
+  void add_folded_fans(const SurfaceMesh& m, const VertexFaces& vf, const LargeVector<Index>& tested, bool last,
+                       LargeVector<Index>& check);
+  // Drops the fan certificates of f's corners (a flip changed their fans).
+  void forget_fans_at(const SurfaceMesh& m, FaceId f);
   // Appends the faces at v to out, each once.
   void incident_faces(const SurfaceMesh& m, Index v, LargeVector<Index>& out) const;
 
@@ -117,17 +130,22 @@ class MoveGuard {
   // The whole-step angle check: faces now worse than before the step and below kAngleFloor; the
   // rows of `moved` with a face below the step's floor.
   LargeVector<Index> got_worse_, worse_;
+  // Per vertex handle: the margin of its fan's certificate (-1: none) and how far the fan's vertices
+  // may have moved since (add_folded_fans). Scratch: tested (0 between calls); the folded fans.
+  LargeVector<double> fan_margin_, fan_travel_;
+  LargeVector<char> fan_tested_;
+  LargeVector<Index> fans_folded_;
 };
 
 // One Jacobi step of a smoother: movable[i] goes to moved[i] where ok[i] (and it differs); with a
 // guard, moves that make faces intersect are then shortened or put back (settle). Every vertex that
-// ended up elsewhere gets ever[v] = 1 and counts for max_displacement. step_vertices and step_old
-// are scratch. last: the guard is not used after this step (settle). Returns the number of moves the
+// ended up elsewhere gets ever[v] = 1 and counts for max_displacement. vf: the faces at each vertex
+// (the mesh's topology now). step_vertices and step_old are scratch. last: the guard is not used after this step (settle). Returns the number of moves the
 // guard shortened or put back.
 template <class Movable, class Moved, class Ok, class Ever>
-std::size_t guarded_step(SurfaceMesh& mesh, const Movable& movable, const Moved& moved, const Ok& ok, MoveGuard* guard,
-                         LargeVector<Index>& step_vertices, LargeVector<Vec3>& step_old, double& max_displacement,
-                         Ever& ever, bool last = false) {
+std::size_t guarded_step(SurfaceMesh& mesh, const VertexFaces& vf, const Movable& movable, const Moved& moved,
+                         const Ok& ok, MoveGuard* guard, LargeVector<Index>& step_vertices, LargeVector<Vec3>& step_old,
+                         double& max_displacement, Ever& ever, bool last = false) {
   step_vertices.clear();
   step_old.clear();
   // Room for every move at once: growing by doubling touches fresh memory twice (a first call).
@@ -141,7 +159,7 @@ std::size_t guarded_step(SurfaceMesh& mesh, const Movable& movable, const Moved&
     step_old.push_back(x);
     x = moved[i];
   }
-  const std::size_t put_back = guard ? guard->settle(mesh, step_vertices, step_old, last) : 0;
+  const std::size_t put_back = guard ? guard->settle(mesh, vf, step_vertices, step_old, last) : 0;
   for (std::size_t i = 0; i < step_vertices.size(); ++i) {
     const double d = (position(mesh, step_vertices[i]) - step_old[i]).norm();
     if (d == 0) continue;

@@ -37,7 +37,8 @@
 //   neighbours can fold a fan over, and a move across the surface can cross a nearby sheet. After
 //   each step the faces of every vertex that moved further than a quarter of its clearance (distance
 //   to the nearest face not incident to it) since it was last checked, or that moved at all while a
-//   face not incident to it is nearer than a quarter of its longest edge, are tested exactly, and the
+//   face not incident to it is nearer than a quarter of its longest edge, and of every vertex at or
+//   next to an untested move whose fan is not certified embedded (a pleat), are tested exactly, and the
 //   moves of the moved corners of every face pair that intersects now but not before the step are
 //   shortened to half, a quarter, then put back, until none is left (move_guard.h); a flip whose new
 //   faces would meet another face is refused.
