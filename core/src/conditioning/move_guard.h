@@ -76,10 +76,11 @@ class MoveGuard {
   void flipped(const SurfaceMesh& m, FaceId old1, FaceId old2, FaceId new1, FaceId new2, Index apex = kInvalidIndex,
                const Vec3& from = Vec3::Zero());
   // After a step: `moved` lists the vertex handles that moved, `old` their positions before the
-  // step (same order); m holds the new positions, vf the faces at each vertex (the step's topology). Shortens or puts back moves as described above
-  // and returns how many vertices had their move shortened or put back. last: no step, flip or query
-  // follows (normal_smooth's last pass), so the index is brought to the new positions only when an
-  // exact test needs it and no clearance is measured for a next step; the moves are the same.
+  // step (same order); m holds the new positions, vf the faces at each vertex (the step's topology).
+  // Shortens or puts back moves as described above and returns how many vertices had their move
+  // shortened or put back. last: no step, flip or query follows (normal_smooth's last pass), so the
+  // index is brought to the new positions only when an exact test needs it and no clearance is
+  // measured for a next step; the moves are the same.
   std::size_t settle(SurfaceMesh& m, const VertexFaces& vf, const LargeVector<Index>& moved,
                      const LargeVector<Vec3>& old, bool last = false);
 
@@ -140,8 +141,8 @@ class MoveGuard {
 // One Jacobi step of a smoother: movable[i] goes to moved[i] where ok[i] (and it differs); with a
 // guard, moves that make faces intersect are then shortened or put back (settle). Every vertex that
 // ended up elsewhere gets ever[v] = 1 and counts for max_displacement. vf: the faces at each vertex
-// (the mesh's topology now). step_vertices and step_old are scratch. last: the guard is not used after this step (settle). Returns the number of moves the
-// guard shortened or put back.
+// (the mesh's topology now). step_vertices and step_old are scratch. last: the guard is not used
+// after this step (settle). Returns the number of moves the guard shortened or put back.
 template <class Movable, class Moved, class Ok, class Ever>
 std::size_t guarded_step(SurfaceMesh& mesh, const VertexFaces& vf, const Movable& movable, const Moved& moved,
                          const Ok& ok, MoveGuard* guard, LargeVector<Index>& step_vertices, LargeVector<Vec3>& step_old,

@@ -210,8 +210,8 @@ NormalSmoothStats normal_smooth(SurfaceMesh& mesh, const NormalSmoothOptions& op
           }
         }
       }
-      stats.moves_put_back += guarded_step(mesh, vf, movable, moved, ok, guard ? &*guard : nullptr, step_vertices, step_old,
-                                           stats.max_displacement, ever, it + 1 == options.iterations);
+      stats.moves_put_back += guarded_step(mesh, vf, movable, moved, ok, guard ? &*guard : nullptr, step_vertices,
+                                           step_old, stats.max_displacement, ever, it + 1 == options.iterations);
       stats.iterations = it + 1;
       pass_frame::report_pass(progress, it + 1, options.iterations, "normal_smooth: pass");
     }

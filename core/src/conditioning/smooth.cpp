@@ -226,8 +226,8 @@ SmoothStats smooth_surface(SurfaceMesh& mesh, const SmoothOptions& options, cons
                               e[0] != kInvalidIndex ? &line : nullptr);
         }
       }
-      stats.moves_put_back += guarded_step(mesh, vf, movable, moved, ok, guard ? &*guard : nullptr, step_vertices, step_old,
-                                           stats.max_displacement, ever_moved);
+      stats.moves_put_back += guarded_step(mesh, vf, movable, moved, ok, guard ? &*guard : nullptr, step_vertices,
+                                           step_old, stats.max_displacement, ever_moved);
       std::size_t flips = 0;
       if (options.flip_edges) {
         const EdgeFlipStats fs =
