@@ -92,11 +92,43 @@ def _intersecting_faces(obj):
     return sum(item.count for item in obj.gamer_findings.items if item.check == 'INTERSECTIONS')
 
 
-def _repair_and_condition(obj, o):
+def _faces_below(obj, angle):
+    """Quality Check with the angle check at Min Angle `angle` (the scene's setting is put back);
+    the number of faces it lists below it."""
+    import bpy
+    settings = bpy.context.scene.gamer_quality
+    kept = settings.min_angle
+    settings.min_angle = angle
+    try:
+        _run(bpy.ops.gamer.quality_check, "Quality Check (angles)", check='ANGLES')
+    finally:
+        settings.min_angle = kept
+    return next(item.count for item in obj.gamer_findings.items
+                if item.check == 'ANGLES' and item.label.startswith("Angle <"))
+
+
+def _clean_folds(obj, cw):
+    """cell_workflow.clean_folds through the operators: when Quality Check finds faces below
+    cw.FOLD_ANGLE, Repair Self-Intersections (which cuts the pleats they sit at) and Smooth. A repair
+    that cannot refill its cut leaves the mesh as it was, and the record says so."""
+    import bpy
+    found = _faces_below(obj, cw.FOLD_ANGLE)
+    if not found:
+        return {"faces_below": 0}
+    try:
+        result = bpy.ops.gamer.repair_self_intersections()
+    except RuntimeError as e:   # the operator reported an error; the mesh is as it was
+        return {"faces_below": found, "not_cleaned_up": str(e).strip()}
+    batch._operator_result(result, "Repair Self-Intersections")
+    _run(bpy.ops.gamer.smooth_surface, "Smooth", iterations=cw.FOLD_SMOOTH_ITERATIONS)
+    return {"faces_below": found, "faces_below_after": _faces_below(obj, cw.FOLD_ANGLE)}
+
+
+def _repair_and_condition(obj, o, cw):
     """Check Topology, Fill Holes, Repair Self-Intersections when the Quality Check finds any, then
-    the conditioning operators; returns the topology reports and the intersecting faces found. A
-    surface still open or non-manifold after Fill Holes, or still intersecting itself after the
-    repair, stops the job with the counts."""
+    the conditioning operators and the folds' clean-up (_clean_folds); returns the topology reports,
+    the intersecting faces found and the clean-up's record. A surface still open or non-manifold
+    after Fill Holes, or still intersecting itself after the repair, stops the job with the counts."""
     import bpy
     before = _check_topology(obj)
     _run(bpy.ops.gamer.fill_holes, "Fill Holes", max_hole_edges=o["max_hole_edges"])
@@ -120,8 +152,9 @@ def _repair_and_condition(obj, o):
     _run(bpy.ops.gamer.coarsen_dense, "Coarse Dense", rate=o["coarsen_rate"], iterations=o["coarsen_iterations"])
     _run(bpy.ops.gamer.smooth_surface, "Smooth", iterations=o["smooth_iterations"])
     _run(bpy.ops.gamer.normal_smooth, "Normal Smooth")
+    folds = _clean_folds(obj, cw)
     return {"before": before, "after_fill_holes": after, "conditioned": _check_topology(obj),
-            "intersecting_faces": intersecting}
+            "intersecting_faces": intersecting, "folds": folds}
 
 
 def _assign_boundary(obj, name, marker, faces):
@@ -187,7 +220,7 @@ def _mesh_part(obj, pygamer, cw, o, out):
     """Repair, conditioning, markers, box, domains, Tetrahedralize; returns the summary so far."""
     import bpy
     stem = obj.name.split(".")[0]
-    summary = {"options": o, "topology": _repair_and_condition(obj, o),
+    summary = {"options": o, "topology": _repair_and_condition(obj, o, cw),
                "tiny_components": "not handled: no operator drops components (Check Topology counts "
                                   "them, see topology)"}
     summary["tubule_component"] = _mark(obj, cw, pygamer, o["tubule_component"])

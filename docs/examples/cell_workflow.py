@@ -42,6 +42,10 @@ CYTOSOL_REGION = 1
 FORMATS = ("xdmf", "vtu", "dolfin_xml", "gmsh")
 BALANCE_TOLERANCE = 1e-6
 FACE_NAMES = {TUBULE_MARKER: "t_tubule", ORGANELLE_MARKER: "organelles", BOX_MARKER: "box"}
+#: Faces with an angle below this (degrees) left by the smoothings sit at folds: see clean_folds.
+FOLD_ANGLE = 15.0
+#: Smoothing iterations after the folds are cut out (clean_folds).
+FOLD_SMOOTH_ITERATIONS = 3
 
 #: Mesh options (mesh_part) and their defaults, with what they mean.
 MESH_DEFAULTS = {
@@ -180,14 +184,44 @@ def repair_intersections(mesh, repair_iterations):
 
 
 def condition(mesh, smooth_iterations, coarsen_rate, coarsen_iterations):
-    """GAMer's conditioning sequence: smooth, coarsen dense, smooth, normal smooth (in place);
-    returns a dict of what each did."""
+    """GAMer's conditioning sequence: smooth, coarsen dense, smooth, normal smooth, then clean_folds
+    (in place); returns a dict of what each did."""
     s1 = pygamer.smooth_surface(mesh, iterations=smooth_iterations)
     c = pygamer.coarsen_dense(mesh, rate=coarsen_rate, iterations=coarsen_iterations)
     s2 = pygamer.smooth_surface(mesh, iterations=smooth_iterations)
     ns = pygamer.normal_smooth(mesh)
     return {"smooth_1_moved": s1["vertices_moved"], "coarsen_removed": c["vertices_before"] - c["vertices_after"],
-            "smooth_2_moved": s2["vertices_moved"], "normal_smooth_moved": ns["vertices_moved"]}
+            "smooth_2_moved": s2["vertices_moved"], "normal_smooth_moved": ns["vertices_moved"],
+            "folds": clean_folds(mesh)}
+
+
+def faces_below(mesh, angle):
+    return len(pygamer.mesh_quality(mesh, min_angle_deg=angle)["faces_below_min_angle"])
+
+
+def clean_folds(mesh):
+    """Last step of condition (mesh changed in place); returns what it did. The faces that the
+    smoothings leave with an angle below FOLD_ANGLE sit at folds, pleats whose faces' normals are
+    more than 120 degrees apart, which no smoothing opens and where coarsening finds no better fill
+    (docs/conditioning.md). pygamer.repair_self_intersections cuts those pleats out with a small
+    neighbourhood and refills the holes; FOLD_SMOOTH_ITERATIONS of smoothing then even the new faces.
+    When the cut cannot be refilled the repair leaves the mesh as it was, and the record says why. A
+    surface without such faces is left alone."""
+    def small_faces(n):
+        return f"{n} {'face' if n == 1 else 'faces'} below {FOLD_ANGLE:g} deg"
+    found = faces_below(mesh, FOLD_ANGLE)
+    if not found:
+        return "nothing to do"
+    before = min_angle(mesh)
+    try:
+        r = pygamer.repair_self_intersections(mesh)
+    except pygamer.MeshError as e:
+        return f"{small_faces(found)}, not cleaned up: {e}"
+    pygamer.smooth_surface(mesh, iterations=FOLD_SMOOTH_ITERATIONS)
+    return (f"{small_faces(found)}: cut out the pleats (pleat faces {r['pleat_faces_before']} -> "
+            f"{r['pleat_faces_after']}; {r['faces_removed']} faces removed, {r['faces_added']} added), smoothed "
+            f"{FOLD_SMOOTH_ITERATIONS} times; min angle {before:.1f} -> {min_angle(mesh):.1f} deg, "
+            f"{small_faces(faces_below(mesh, FOLD_ANGLE))} left")
 
 
 def mark_organelles(mesh, tubule_component=None):
@@ -263,7 +297,8 @@ def mesh_part(surface_path, out, log=print, **options):
                           "volume": signed_volume(V, F)}
     mesh.write(out / f"{stem}_conditioned.ply")
     log(f"conditioned: {mesh.n_vertices} vertices, {mesh.n_faces} faces, min angle {angle_before:.1f} -> "
-        f"{summary['conditioning']['min_angle_after']:.1f} deg; t-tubule = component {k} "
+        f"{summary['conditioning']['min_angle_after']:.1f} deg (folds: {summary['conditioning']['folds']}); "
+        f"t-tubule = component {k} "
         f"({int(np.count_nonzero(mesh.markers == TUBULE_MARKER))} faces, marker {TUBULE_MARKER})")
 
     box, bstats = cytosol_box(mesh, o["margin"], o["box_edge_factor"])

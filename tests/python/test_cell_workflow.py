@@ -282,6 +282,49 @@ def test_repair_reports_what_it_did_and_nothing_to_do(tubule):
     assert repaired.n_faces >= len(F) + hole_faces - 2   # the hole is closed again
 
 
+def test_a_clean_surface_needs_no_clean_up_of_folds(run):
+    out, s = run
+    if "conditioning" in s:   # the plain version's record
+        assert s["conditioning"]["folds"] == "nothing to do"
+    else:                     # the batch job's
+        assert s["topology"]["folds"] == {"faces_below": 0}
+
+
+def test_faces_left_at_folds_are_cut_out_and_smoothed(monkeypatch):
+    # single-TT has pleats but no intersection, so the repair step leaves it as it is, and the
+    # smoothings leave a face below 15 degrees at a pleat.
+    o = cw.MESH_DEFAULTS
+    mesh, _ = cw.repair(pygamer.read(DATA / "cell_meshes" / "cru_ttubule" / "single-TT.off"),
+                        o["min_component_faces"], o["max_hole_edges"])
+    monkeypatch.setattr(cw, "clean_folds", lambda m: None)   # condition up to its last step
+    cw.condition(mesh, o["smooth_iterations"], o["coarsen_rate"], o["coarsen_iterations"])
+    monkeypatch.undo()
+    volume = cw.signed_volume(mesh.vertices, mesh.faces)
+    folds = cw.clean_folds(mesh)
+    m = re.fullmatch(r"(\d+) faces? below 15 deg: cut out the pleats \(pleat faces (\d+) -> (\d+); \d+ faces "
+                     r"removed, \d+ added\), smoothed 3 times; min angle ([\d.]+) -> ([\d.]+) deg, 0 faces below "
+                     r"15 deg left", folds)
+    assert m, folds
+    assert int(m.group(1)) > 0 and int(m.group(3)) < int(m.group(2))
+    assert float(m.group(4)) < 15 <= float(m.group(5)) == pytest.approx(cw.min_angle(mesh), abs=0.05)
+    assert cw.faces_below(mesh, 15) == 0
+    t = mesh.topology()
+    assert t["closed"] and t["manifold"] and t["consistently_oriented"]
+    assert len(pygamer.self_intersections(mesh)) == 0
+    assert cw.signed_volume(mesh.vertices, mesh.faces) == pytest.approx(volume, rel=1e-3)
+
+
+def test_folds_whose_cut_cannot_be_refilled_are_left_as_they_are():
+    # A flat tetrahedron: its thin face (6.1 degrees) is at a pleat, and so is every other face, so the
+    # cut would leave no face and the repair refuses it.
+    V = np.array([[0, 0, 0], [1, 0, 0], [0.5, 0.2, 0], [0.5, 0.05, 0.02]], dtype=float)
+    F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    mesh = pygamer.SurfaceMesh.from_arrays(V, F)
+    assert cw.clean_folds(mesh) == ("1 face below 15 deg, not cleaned up: repair_self_intersections: the repair "
+                                    "would leave no face: the whole surface is tangled; the mesh is unchanged")
+    assert np.array_equal(mesh.vertices, V) and np.array_equal(mesh.faces, F)
+
+
 @pytest.fixture(scope="module")
 def tangled(tubule, tmp_path_factory):
     """The t-tubule with one vertex pushed along its inward normal half again as far as the tube's
