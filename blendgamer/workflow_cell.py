@@ -116,10 +116,9 @@ def _clean_folds(obj, cw):
     if not found:
         return {"faces_below": 0}
     try:
-        result = bpy.ops.gamer.repair_self_intersections()
+        _run(bpy.ops.gamer.repair_self_intersections, "Repair Self-Intersections")
     except RuntimeError as e:   # the operator reported an error; the mesh is as it was
         return {"faces_below": found, "not_cleaned_up": str(e).strip()}
-    batch._operator_result(result, "Repair Self-Intersections")
     _run(bpy.ops.gamer.smooth_surface, "Smooth", iterations=cw.FOLD_SMOOTH_ITERATIONS)
     return {"faces_below": found, "faces_below_after": _faces_below(obj, cw.FOLD_ANGLE)}
 

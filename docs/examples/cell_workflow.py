@@ -184,15 +184,21 @@ def repair_intersections(mesh, repair_iterations):
 
 
 def condition(mesh, smooth_iterations, coarsen_rate, coarsen_iterations):
-    """GAMer's conditioning sequence: smooth, coarsen dense, smooth, normal smooth, then clean_folds
-    (in place); returns a dict of what each did."""
+    """gamer_sequence, then clean_folds (in place); returns a dict of what each step did."""
+    steps = gamer_sequence(mesh, smooth_iterations, coarsen_rate, coarsen_iterations)
+    steps["folds"] = clean_folds(mesh)
+    return steps
+
+
+def gamer_sequence(mesh, smooth_iterations, coarsen_rate, coarsen_iterations):
+    """GAMer's conditioning sequence: smooth, coarsen dense, smooth, normal smooth (in place);
+    returns a dict of what each did."""
     s1 = pygamer.smooth_surface(mesh, iterations=smooth_iterations)
     c = pygamer.coarsen_dense(mesh, rate=coarsen_rate, iterations=coarsen_iterations)
     s2 = pygamer.smooth_surface(mesh, iterations=smooth_iterations)
     ns = pygamer.normal_smooth(mesh)
     return {"smooth_1_moved": s1["vertices_moved"], "coarsen_removed": c["vertices_before"] - c["vertices_after"],
-            "smooth_2_moved": s2["vertices_moved"], "normal_smooth_moved": ns["vertices_moved"],
-            "folds": clean_folds(mesh)}
+            "smooth_2_moved": s2["vertices_moved"], "normal_smooth_moved": ns["vertices_moved"]}
 
 
 def faces_below(mesh, angle):

@@ -16,19 +16,17 @@ pygamer = _pygamer.load()
 cw = workflow_cell._load_cell_workflow(os.path.join(SOURCE_DIR, "docs", "examples"), pygamer)
 
 
-def conditioned_single_tt(data_dir, monkeypatch):
+def conditioned_single_tt(data_dir):
     """single-TT (pleats, no intersection) after the workflow's smoothings and coarsening, before the
     clean-up: one face below 15 degrees at a pleat."""
     mesh = pygamer.read(os.path.join(data_dir, "cell_meshes/cru_ttubule/single-TT.off"))
     o = cw.MESH_DEFAULTS
-    monkeypatch.setattr(cw, "clean_folds", lambda m: None)
-    cw.condition(mesh, o["smooth_iterations"], o["coarsen_rate"], o["coarsen_iterations"])
-    monkeypatch.undo()
+    cw.gamer_sequence(mesh, o["smooth_iterations"], o["coarsen_rate"], o["coarsen_iterations"])
     return mesh
 
 
-def test_faces_at_a_pleat_are_cut_out_and_smoothed_as_in_the_plain_workflow(data_dir, monkeypatch):
-    mesh = conditioned_single_tt(data_dir, monkeypatch)
+def test_faces_at_a_pleat_are_cut_out_and_smoothed_as_in_the_plain_workflow(data_dir):
+    mesh = conditioned_single_tt(data_dir)
     below = cw.faces_below(mesh, cw.FOLD_ANGLE)
     assert below > 0
     obj = add_object("single_tt", mesh.vertices, mesh.faces)

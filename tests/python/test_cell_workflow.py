@@ -290,15 +290,13 @@ def test_a_clean_surface_needs_no_clean_up_of_folds(run):
         assert s["topology"]["folds"] == {"faces_below": 0}
 
 
-def test_faces_left_at_folds_are_cut_out_and_smoothed(monkeypatch):
+def test_faces_left_at_folds_are_cut_out_and_smoothed():
     # single-TT has pleats but no intersection, so the repair step leaves it as it is, and the
-    # smoothings leave a face below 15 degrees at a pleat.
+    # smoothings leave a face below 15 degrees at a pleat (condition up to clean_folds).
     o = cw.MESH_DEFAULTS
     mesh, _ = cw.repair(pygamer.read(DATA / "cell_meshes" / "cru_ttubule" / "single-TT.off"),
                         o["min_component_faces"], o["max_hole_edges"])
-    monkeypatch.setattr(cw, "clean_folds", lambda m: None)   # condition up to its last step
-    cw.condition(mesh, o["smooth_iterations"], o["coarsen_rate"], o["coarsen_iterations"])
-    monkeypatch.undo()
+    cw.gamer_sequence(mesh, o["smooth_iterations"], o["coarsen_rate"], o["coarsen_iterations"])
     volume = cw.signed_volume(mesh.vertices, mesh.faces)
     folds = cw.clean_folds(mesh)
     m = re.fullmatch(r"(\d+) faces? below 15 deg: cut out the pleats \(pleat faces (\d+) -> (\d+); \d+ faces "
