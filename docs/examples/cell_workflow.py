@@ -4,7 +4,7 @@
     -> markers -> tetrahedralize -> FEM exports -> solve du/dt = D lap u - u/tau with an inward flux
     J_in on the t-tubule membrane -> solution at several times (XDMF), PNG snapshots, balance check.
 
-    PYTHONPATH=build/python python3 docs/examples/cell_workflow.py \\
+    PYTHONPATH=build/python /usr/bin/python3 docs/examples/cell_workflow.py \\
         /work/shared/data/cell_meshes/cru_ttubule/tt-sr-mit.gamer_proc_1.T-Tub_1.obj --output cell-output
 
 The input is a closed surface in nm with one or more components (the CRU of the GAMer tutorial has

@@ -3,7 +3,7 @@
     PDB -> molecular surface -> conditioning -> enclosing box -> tetrahedralize the space around the
     protein (protein and box faces marked) -> FEM exports -> quality reports with plots.
 
-    PYTHONPATH=build/python python3 docs/examples/protein_workflow.py docs/examples/data/2jho.pdb --output out/
+    PYTHONPATH=build/python /usr/bin/python3 docs/examples/protein_workflow.py docs/examples/data/2jho.pdb --output out/
 
 Every step prints one line; the last line names the output folder. Markers: the protein surface
 23, the box 50 (PROTEIN_MARKER, BOX_MARKER); the solvent region is region 1.

@@ -13,7 +13,8 @@ round-off:
 so `solve` checks it at every step and reports the largest relative residual.
 
 Usage as a script:
-    python3 reaction_diffusion.py MESH.xdmf --marker 30 --out results/ [--D 1 --tau 1 --J 1 --dt 0.05 --steps 10]
+    /usr/bin/python3 reaction_diffusion.py MESH.xdmf --marker 30 --out results/ \
+        [--D 1 --tau 1 --J 1 --dt 0.05 --steps 10]
 MESH.xdmf holds the mesh ("mesh") and facet tags ("facet_tags"), as pygamer's XDMF writer stores them.
 """
 import argparse
