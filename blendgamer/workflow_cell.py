@@ -85,11 +85,16 @@ def _check_topology(obj):
                                                "inconsistent_edges", "closed", "manifold")}
 
 
+def _quality_findings(obj, check, what):
+    """Quality Check with the one check `check` (its enum item); the findings it lists for it."""
+    import bpy
+    _run(bpy.ops.gamer.quality_check, what, check=check)
+    return [item for item in obj.gamer_findings.items if item.check == check]
+
+
 def _intersecting_faces(obj):
     """Quality Check with the Self-Intersections check; the number of faces it lists."""
-    import bpy
-    _run(bpy.ops.gamer.quality_check, "Quality Check (self-intersections)", check='INTERSECTIONS')
-    return sum(item.count for item in obj.gamer_findings.items if item.check == 'INTERSECTIONS')
+    return sum(item.count for item in _quality_findings(obj, 'INTERSECTIONS', "Quality Check (self-intersections)"))
 
 
 def _faces_below(obj, angle):
@@ -100,11 +105,10 @@ def _faces_below(obj, angle):
     kept = settings.min_angle
     settings.min_angle = angle
     try:
-        _run(bpy.ops.gamer.quality_check, "Quality Check (angles)", check='ANGLES')
+        findings = _quality_findings(obj, 'ANGLES', "Quality Check (angles)")
     finally:
         settings.min_angle = kept
-    return next(item.count for item in obj.gamer_findings.items
-                if item.check == 'ANGLES' and item.label.startswith("Angle <"))
+    return next(item.count for item in findings if item.label.startswith("Angle <"))
 
 
 def _clean_folds(obj, cw):
